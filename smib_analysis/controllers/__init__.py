@@ -1,0 +1,31 @@
+"""Controller registry: name -> factory.
+
+>>> from smib_analysis.controllers import get_controller
+>>> get_controller("backstepping_like").gains
+BacksteppingLikeGains(c1=10.0, c2=10.0, c3=10.0)
+"""
+
+from __future__ import annotations
+
+from ..errors import check_choice
+from .backstepping_like import BacksteppingLike, BacksteppingLikeGains
+from .base import Controller, Gains
+
+__all__ = ["REGISTRY", "get_controller", "available_controllers", "Controller", "Gains",
+           "BacksteppingLike", "BacksteppingLikeGains"]
+
+#: registry key -> controller class (call with optional gains)
+REGISTRY: dict[str, type[Controller]] = {
+    BacksteppingLike.name: BacksteppingLike,
+}
+
+
+def available_controllers() -> tuple[str, ...]:
+    """Names of every registered controller."""
+    return tuple(REGISTRY)
+
+
+def get_controller(name: str, gains=None) -> Controller:
+    """Instantiate the registered controller ``name`` (with its paper gains unless ``gains`` is given)."""
+    check_choice("controller", name, REGISTRY)
+    return REGISTRY[name](gains)

@@ -1,0 +1,128 @@
+"""The controller protocol shared by every design in the registry.
+
+A controller is written once, symbolically: :meth:`Controller.law` returns
+``u(x) = [u_f/T'_0, u_r/T_r]`` (pu/s) as SymPy expressions of the paper states
+``x`` (:data:`smib_analysis.symbols.X`), the plant parameters and the gain
+symbols; :meth:`Controller.lyapunov` returns its Lyapunov function ``V(x)``.
+Numeric callables come from :mod:`smib_analysis.codegen` only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from abc import ABC, abstractmethod
+from functools import cached_property
+
+import sympy as sp
+
+from .. import model
+from .. import symbols as S
+from ..codegen import compile_expressions
+from ..errors import check_real
+
+__all__ = ["Gains", "Controller", "design_model"]
+
+
+@dataclasses.dataclass(frozen=True)
+class Gains:
+    """Base class of gain sets: every field is a positive, finite float (1/s unless stated)."""
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            object.__setattr__(self, f.name, check_real(f"{type(self).__name__}.{f.name}",
+                                                        getattr(self, f.name), lo=0.0))
+
+    @classmethod
+    def symbols(cls) -> tuple[sp.Symbol, ...]:
+        """One positive SymPy symbol per field, named like the field."""
+        return tuple(sp.Symbol(f.name, real=True, positive=True) for f in dataclasses.fields(cls))
+
+    def values(self) -> tuple[float, ...]:
+        """The numeric gains, in field order."""
+        return tuple(getattr(self, f.name) for f in dataclasses.fields(self))
+
+    def substitution(self) -> dict[sp.Symbol, float]:
+        """``{symbol: value}`` for every gain."""
+        return dict(zip(self.symbols(), self.values()))
+
+
+def design_model(lag: str = "corrected", convention: str = "printed"):
+    """``(f, g)`` of (3) that a controller is designed on (derived, see :func:`smib_analysis.model.derived_fg`)."""
+    return model.derived_fg(lag, convention)
+
+
+class Controller(ABC):
+    """A state-feedback law ``u(x) = [u_f/T'_0, u_r/T_r]`` with a Lyapunov function.
+
+    Subclasses set :attr:`name`, :attr:`label`, :attr:`provenance`,
+    :attr:`gains_type` and implement :meth:`law_from` and :meth:`lyapunov`.
+
+    Parameters
+    ----------
+    gains : Gains, optional
+        The controller's gains; default: the paper's values.
+    """
+
+    #: registry key
+    name: str = ""
+    #: human-readable name for plots and tables
+    label: str = ""
+    #: where the law comes from (paper equation numbers, or "reconstruction")
+    provenance: str = ""
+    #: the gains dataclass
+    gains_type: type = Gains
+
+    def __init__(self, gains: Gains | None = None):
+        if gains is None:
+            gains = self.gains_type()
+        if not isinstance(gains, self.gains_type):
+            raise TypeError(f"{self.name}: gains must be {self.gains_type.__name__}, got {type(gains).__name__}")
+        self.gains = gains
+
+    def __repr__(self):
+        return f"{type(self).__name__}({self.gains!r})"
+
+    # ------------------------------------------------------------ symbolic
+    @property
+    def gain_symbols(self) -> tuple[sp.Symbol, ...]:
+        """Gain symbols, in the order of :meth:`Gains.values`."""
+        return self.gains_type.symbols()
+
+    @abstractmethod
+    def law_from(self, f, g) -> sp.ImmutableMatrix:
+        """The law ``[u_f/T'_0, u_r/T_r]`` (pu/s) written on the model functions ``f, g``."""
+
+    def law(self, lag: str = "corrected", convention: str = "printed") -> sp.ImmutableMatrix:
+        """The law on the derived (corrected by default) model: ``[u_f/T'_0, u_r/T_r]`` (pu/s)."""
+        f, g = design_model(lag, convention)
+        return sp.ImmutableMatrix(self.law_from(f, g))
+
+    @abstractmethod
+    def lyapunov(self) -> sp.Expr:
+        """The Lyapunov function ``V(x)`` (symbolic, in x, parameters and gains)."""
+
+    def lyapunov_rate_claim(self) -> sp.Expr | None:
+        """The closed-loop ``dV/dt`` the design claims (``None`` if it claims none)."""
+        return None
+
+    # ------------------------------------------------------------- numeric
+    @cached_property
+    def _numeric_law(self):
+        return compile_expressions(self.law(), [S.X, S.PARAM_ORDER, self.gain_symbols], "math")
+
+    def law_function(self):
+        """Compiled ``fn(x, p, k) -> [v1, v2]`` with ``p`` = :data:`~smib_analysis.symbols.PARAM_ORDER` values and ``k`` the gains."""
+        return self._numeric_law
+
+    def numeric_law(self, params):
+        """A function ``u(x) -> (u_f/T'_0, u_r/T_r)`` (pu/s) for plant parameters ``params``.
+
+        Parameters
+        ----------
+        params : PlantParameters
+            The parameters the controller's formulas use (nominal values).
+        """
+        fn = self._numeric_law
+        p = S.parameter_vector(params)
+        k = self.gains.values()
+        return lambda x: fn(x, p, k)

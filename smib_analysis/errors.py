@@ -1,0 +1,67 @@
+"""Exceptions raised by smib-analysis.
+
+Every bad value a user can give (a parameter, a gain, a scenario file, a CLI
+argument) raises :class:`SmibInputError`, a :class:`ValueError` subclass whose
+message names the field, the value received and the allowed range.
+"""
+
+from __future__ import annotations
+
+import math
+from numbers import Real
+
+__all__ = ["SmibInputError", "check_real", "check_choice"]
+
+
+class SmibInputError(ValueError):
+    """A user-supplied value is invalid.
+
+    The message always names the offending field, the value received and the
+    allowed range or set of choices.  The command-line interface turns it into
+    a one-line message and exit code 2.
+    """
+
+    def __init__(self, field: str, value: object, allowed: str):
+        self.field = field
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"{field} = {value!r} is invalid: allowed {allowed}")
+
+
+def check_real(field: str, value: object, *, lo: float | None = None,
+               hi: float | None = None, lo_open: bool = True,
+               hi_open: bool = True) -> float:
+    """Return ``value`` as a finite float, or raise :class:`SmibInputError`.
+
+    Parameters
+    ----------
+    field : str
+        Name used in the error message.
+    value : object
+        The value to check. Booleans and strings are refused.
+    lo, hi : float, optional
+        Bounds; ``None`` means unbounded.
+    lo_open, hi_open : bool
+        Whether the bound itself is excluded (default: open interval).
+    """
+    lo_s = "-inf" if lo is None else repr(lo)
+    hi_s = "inf" if hi is None else repr(hi)
+    rng = f"a finite real in {'(' if lo_open else '['}{lo_s}, {hi_s}{')' if hi_open else ']'}"
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise SmibInputError(field, value, rng)
+    v = float(value)
+    if not math.isfinite(v):
+        raise SmibInputError(field, value, rng)
+    if lo is not None and (v < lo or (lo_open and v == lo)):
+        raise SmibInputError(field, value, rng)
+    if hi is not None and (v > hi or (hi_open and v == hi)):
+        raise SmibInputError(field, value, rng)
+    return v
+
+
+def check_choice(field: str, value: object, choices) -> object:
+    """Return ``value`` if it is one of ``choices``, else raise :class:`SmibInputError`."""
+    choices = tuple(choices)
+    if not isinstance(value, str) or value not in choices:
+        raise SmibInputError(field, value, "one of " + ", ".join(repr(c) for c in choices))
+    return value

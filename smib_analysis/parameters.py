@@ -1,0 +1,268 @@
+"""Plant parameters of the paper (Section 4), derived quantities and the equilibrium.
+
+Everything here is plain numbers (no SymPy), so that every other module can
+import it.  Units: reactances, susceptances, voltages and powers in per unit
+(pu) on the machine base; angles in rad; speeds in rad/s; times in s;
+``M = 2H/omega_s`` in s^2/rad (pu power per rad/s^2); ``D`` in pu power per
+rad/s.
+
+The paper prints ``T_r`` twice in its parameter list (0.2 and 0.02).  Both
+readings are available through :data:`TR_READINGS`; the default is
+:data:`DEFAULT_TR_READING`.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import asdict, dataclass, field, fields, replace
+
+from .errors import SmibInputError, check_choice, check_real
+
+__all__ = [
+    "TR_READINGS",
+    "DEFAULT_TR_READING",
+    "PlantParameters",
+    "Equilibrium",
+    "paper_parameters",
+]
+
+#: The two values of the SVC time constant ``T_r`` (s) printed in Section 4.
+#: ``"first"`` is the value printed on the second line of the list (0.2 s),
+#: ``"second"`` the value printed on the fourth line (0.02 s).
+TR_READINGS: dict[str, float] = {"first": 0.2, "second": 0.02}
+
+#: Default reading of ``T_r``: 0.02 s, one to two cycles at 60 Hz, the usual
+#: order of a thyristor-controlled reactor's firing and measurement lag.  In
+#: every closed loop of this package the states (delta, omega, E, B_L) do not
+#: depend on ``T_r`` (the laws command ``u_r/T_r``); ``T_r`` changes the open
+#: loop SVC pole (-1/T_r) and the size of ``u_r`` itself.
+DEFAULT_TR_READING = "second"
+
+
+@dataclass(frozen=True)
+class PlantParameters:
+    """Parameters of the SMIB system with a TCR-FC SVC (paper, Section 4).
+
+    Parameters
+    ----------
+    f : float
+        System frequency (Hz); ``omega_s = 2*pi*f`` (rad/s).
+    D : float
+        Damping constant (pu power per rad/s), ``D >= 0``.
+    H : float
+        Inertia constant (s), ``H > 0``.
+    T_d0 : float
+        d-axis transient open-circuit time constant ``T'_0`` (s), ``> 0``.
+    T_r : float
+        SVC time constant (s), ``> 0``; see :data:`TR_READINGS`.
+    V_inf : float
+        Infinite-bus voltage magnitude (pu), ``> 0``.
+    X_d, X_d_prime : float
+        Direct-axis synchronous and transient reactances (pu), ``X_d > X'_d > 0``.
+    X_T : float
+        Transformer reactance (pu), ``>= 0``.
+    X_L : float
+        Transmission reactance between the SVC bus and the infinite bus (pu),
+        ``> 0``; the paper's 0.2 pu is the two parallel lines together.
+    delta_e : float
+        Equilibrium power angle (rad), in ``(0, pi/2)``.
+    P_m : float
+        Mechanical input power (pu), ``> 0``.
+    B_L0, B_C : float
+        Initial TCR susceptance and fixed-capacitor susceptance (pu), ``>= 0``.
+    """
+
+    f: float = 60.0
+    D: float = 0.2
+    H: float = 5.0
+    T_d0: float = 4.0
+    T_r: float = TR_READINGS[DEFAULT_TR_READING]
+    V_inf: float = 1.0
+    X_d: float = 1.1
+    X_d_prime: float = 0.2
+    X_T: float = 0.1
+    X_L: float = 0.2
+    delta_e: float = 0.4964
+    P_m: float = 1.0
+    B_L0: float = 0.3
+    B_C: float = 0.3
+
+    # (name, lo, hi, lo_open, hi_open) for every field
+    _RANGES = {
+        "f": (0.0, None, True, True),
+        "D": (0.0, None, False, True),
+        "H": (0.0, None, True, True),
+        "T_d0": (0.0, None, True, True),
+        "T_r": (0.0, None, True, True),
+        "V_inf": (0.0, None, True, True),
+        "X_d": (0.0, None, True, True),
+        "X_d_prime": (0.0, None, True, True),
+        "X_T": (0.0, None, False, True),
+        "X_L": (0.0, None, True, True),
+        "delta_e": (0.0, math.pi / 2, True, True),
+        "P_m": (0.0, None, True, True),
+        "B_L0": (0.0, None, False, True),
+        "B_C": (0.0, None, False, True),
+    }
+
+    def __post_init__(self):
+        for fld in fields(self):
+            lo, hi, lo_open, hi_open = self._RANGES[fld.name]
+            v = check_real(fld.name, getattr(self, fld.name), lo=lo, hi=hi,
+                           lo_open=lo_open, hi_open=hi_open)
+            object.__setattr__(self, fld.name, v)
+        if not self.X_d > self.X_d_prime:
+            raise SmibInputError("X_d", self.X_d, f"X_d > X_d_prime = {self.X_d_prime!r}")
+        # the transfer reactance must stay positive at the equilibrium B_L = B_C
+        # (it is X'_dSigma there), which the positive reactances guarantee.
+
+    # ------------------------------------------------------------------ API
+    @classmethod
+    def paper(cls, tr_reading: str = DEFAULT_TR_READING, **overrides) -> "PlantParameters":
+        """The paper's Section 4 values, with ``T_r`` from ``tr_reading``.
+
+        Parameters
+        ----------
+        tr_reading : {"first", "second"}
+            Which printed ``T_r`` to use: ``"first"`` = 0.2 s, ``"second"`` = 0.02 s.
+        **overrides
+            Any field of :class:`PlantParameters` to change.
+        """
+        check_choice("tr_reading", tr_reading, TR_READINGS)
+        if "T_r" in overrides:
+            raise SmibInputError("T_r", overrides["T_r"],
+                                 "not both tr_reading and T_r; use PlantParameters(T_r=...)")
+        return cls(T_r=TR_READINGS[tr_reading], **overrides)
+
+    def replace(self, **changes) -> "PlantParameters":
+        """A copy with some fields changed (validated again)."""
+        unknown = set(changes) - {f.name for f in fields(self)}
+        if unknown:
+            raise SmibInputError("parameter", sorted(unknown)[0],
+                                 "one of " + ", ".join(f.name for f in fields(self)))
+        return replace(self, **changes)
+
+    def as_dict(self) -> dict[str, float]:
+        """The fields as a plain ``dict`` (units as in the class docstring)."""
+        return asdict(self)
+
+    @property
+    def tr_reading(self) -> str:
+        """``"first"``, ``"second"`` or ``"custom"``: which printed ``T_r`` this is."""
+        for k, v in TR_READINGS.items():
+            if v == self.T_r:
+                return k
+        return "custom"
+
+    # ---------------------------------------------------- derived quantities
+    @property
+    def omega_s(self) -> float:
+        """Synchronous speed ``2*pi*f`` (rad/s)."""
+        return 2.0 * math.pi * self.f
+
+    @property
+    def M(self) -> float:
+        """Inertia coefficient ``M = 2H/omega_s`` (s^2/rad)."""
+        return 2.0 * self.H / self.omega_s
+
+    @property
+    def X1(self) -> float:
+        """``X_1 = X'_d + X_T`` (pu): generator EMF to SVC bus."""
+        return self.X_d_prime + self.X_T
+
+    @property
+    def X2(self) -> float:
+        """``X_2 = X_L`` (pu): SVC bus to infinite bus."""
+        return self.X_L
+
+    @property
+    def X_dS_prime(self) -> float:
+        """``X'_dSigma = X'_d + X_T + X_L`` (pu)."""
+        return self.X_d_prime + self.X_T + self.X_L
+
+    @property
+    def X_dS(self) -> float:
+        """``X_dSigma = X_d + X_T + X_L`` (pu)."""
+        return self.X_d + self.X_T + self.X_L
+
+    @property
+    def a(self) -> float:
+        """``a = X_dSigma / (X'_dSigma T'_0)`` (1/s), eq. (5)."""
+        return self.X_dS / (self.X_dS_prime * self.T_d0)
+
+    @property
+    def b(self) -> float:
+        """``b = (X_dSigma - X'_dSigma) V_inf / (X'_dSigma T'_0)`` (pu/s), eq. (5)."""
+        return (self.X_dS - self.X_dS_prime) * self.V_inf / (self.X_dS_prime * self.T_d0)
+
+    def equilibrium(self) -> "Equilibrium":
+        """The operating point ``x_e`` and the inputs that hold it (see :class:`Equilibrium`)."""
+        return Equilibrium.of(self)
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """The operating equilibrium ``x_e = [0, 0, P_m, 0]`` in physical terms.
+
+    Attributes
+    ----------
+    delta : float
+        ``delta_e`` (rad).
+    omega : float
+        ``omega_s`` (rad/s).
+    E : float
+        Transient EMF ``E_0`` (pu) that delivers ``P_m`` at ``delta_e``.
+    B_L : float
+        TCR susceptance ``= B_C`` (pu), so that ``P_svc = 0``.
+    u_f : float
+        Field voltage ``u_f0`` (pu) that holds ``dE/dt = 0``.
+    u_r : float
+        SVC input ``u_r0 = B_C - B_L0`` (pu) that holds ``dB_L/dt = 0``.
+    P_e, P_svc, P_E : float
+        Powers (pu) at the equilibrium.
+    V_t : float
+        SVC-bus voltage magnitude (pu), from the phasor network solution.
+    """
+
+    delta: float
+    omega: float
+    E: float
+    B_L: float
+    u_f: float
+    u_r: float
+    P_e: float
+    P_svc: float
+    P_E: float
+    V_t: float
+
+    @classmethod
+    def of(cls, p: PlantParameters) -> "Equilibrium":
+        """Compute the equilibrium of ``p`` from the model (1), (2).
+
+        ``x3 = P_e = E V sin(delta)/X'_dSigma = P_m`` with ``B_L = B_C`` gives
+        ``E_0``; ``dE/dt = 0`` in (1) gives ``u_f0``; the network phasors give
+        ``V_t``.
+        """
+        s, c = math.sin(p.delta_e), math.cos(p.delta_e)
+        E0 = p.P_m * p.X_dS_prime / (p.V_inf * s)
+        uf0 = p.X_dS / p.X_dS_prime * E0 - (p.X_d - p.X_d_prime) / p.X_dS_prime * p.V_inf * c
+        # SVC-bus phasor with zero net SVC susceptance: series X1 + X2
+        vm = (E0 * p.X2 * cmath.exp(1j * p.delta_e) + p.V_inf * p.X1) / (p.X1 + p.X2)
+        return cls(delta=p.delta_e, omega=p.omega_s, E=E0, B_L=p.B_C, u_f=uf0,
+                   u_r=p.B_C - p.B_L0, P_e=p.P_m, P_svc=0.0, P_E=p.P_m, V_t=abs(vm))
+
+    @property
+    def physical(self) -> tuple[float, float, float, float]:
+        """``(delta, omega, E, B_L)`` in (rad, rad/s, pu, pu)."""
+        return (self.delta, self.omega, self.E, self.B_L)
+
+    @property
+    def x(self) -> tuple[float, float, float, float]:
+        """``x_e = (0, 0, P_m, 0)`` in (rad, rad/s, pu, pu)."""
+        return (0.0, 0.0, self.P_e, self.P_svc)
+
+
+def paper_parameters(tr_reading: str = DEFAULT_TR_READING) -> PlantParameters:
+    """Shorthand for :meth:`PlantParameters.paper`."""
+    return PlantParameters.paper(tr_reading)
