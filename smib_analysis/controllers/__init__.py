@@ -10,6 +10,7 @@ from __future__ import annotations
 from ..errors import check_choice
 from .backstepping_like import BacksteppingLike, BacksteppingLikeGains
 from .base import Controller, Gains
+from .linear import Conventional, LinearisedBacksteppingLike, Lqr
 
 __all__ = ["REGISTRY", "get_controller", "available_controllers", "Controller", "Gains",
            "BacksteppingLike", "BacksteppingLikeGains"]
@@ -17,6 +18,9 @@ __all__ = ["REGISTRY", "get_controller", "available_controllers", "Controller", 
 #: registry key -> controller class (call with optional gains)
 REGISTRY: dict[str, type[Controller]] = {
     BacksteppingLike.name: BacksteppingLike,
+    LinearisedBacksteppingLike.name: LinearisedBacksteppingLike,
+    Lqr.name: Lqr,
+    Conventional.name: Conventional,
 }
 
 
