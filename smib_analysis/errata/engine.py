@@ -391,7 +391,8 @@ def candidate_edits(printed, derived=None, factor_symbols=DEFAULT_FACTOR_SYMBOLS
     :data:`CONSTANT_FACTORS`; by a parameter ``p`` or ``1/p`` of ``factor_symbols``;
     replace one symbol by another of the same kind (:data:`SYMBOL_KINDS`, or a
     symbol that occurs only in ``derived``, e.g. ``c -> c1``); drop one additive term.
-    Size 2: multiply two terms of the same sum (a parenthesised sub-sum such as
+    Size 2: multiply one node by a constant times a parameter factor (e.g. ``-1/T_r``);
+    multiply two terms of the same sum (a parenthesised sub-sum such as
     ``B_L - B_L0``, which SymPy flattens) by the same factor.
     Relational expressions are not edited.
     """
@@ -428,6 +429,13 @@ def candidate_edits(printed, derived=None, factor_symbols=DEFAULT_FACTOR_SYMBOLS
                 yield r
     if max_size < 2:
         return
+    for k in CONSTANT_FACTORS:
+        for q in factors[len(CONSTANT_FACTORS):]:
+            for node, path, par in nodes:
+                kind = "expression" if par is None else ("term" if par.is_Add else "factor")
+                r = emit(2, f"multiply {kind} {node} by {k * q}", _replace_at(printed, path, k * q * node))
+                if r:
+                    yield r
     for node, path, _par in _nodes(printed):
         if node.is_Add and len(node.args) > 2:
             for i, j in itertools.combinations(range(len(node.args)), 2):

@@ -85,7 +85,7 @@ class _LazyRegistry(dict):
                 continue
             mod = importlib.import_module(f"{__name__}.{name}")
             for item in mod.printed_items():
-                if item.label in self:
+                if dict.__contains__(self, item.label):
                     raise ValueError(f"duplicate printed item label {item.label!r}")
                 dict.__setitem__(self, item.label, item)
         self._loaded = TRANSCRIPTION_MODULES
