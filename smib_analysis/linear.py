@@ -26,11 +26,12 @@ paper states ``x``.  In physical coordinates the plant (1) receives
 change (2) (:func:`smib_analysis.model.state_map`); ``T'_0``, ``T_r`` and every
 parameter inside ``v`` are the controller's *design* parameters.  Which
 parameters the state change ``x(phys)`` uses is the ``measurement`` option
-(:data:`MEASUREMENTS`): ``"controller"`` (default; the controller computes
-``x`` from the measured ``(delta, omega, E, B_L)`` with its own nominal model)
-or ``"plant"`` (``x3 = P_e``, ``x4 = P_svc`` are the plant's true values; only
-the set-point ``delta_e`` is the controller's).  With matching plant and design
-parameters the two are identical.
+(:data:`MEASUREMENTS`, named as in :mod:`smib_analysis.simulate`):
+``"measured"`` (default; ``x3 = P_e``, ``x4 = P_svc`` are the plant's true
+values, only the set-point ``delta_e`` is the controller's) or ``"nominal"``
+(the controller rebuilds ``x`` from ``(delta, omega, E, B_L)`` with its own
+nominal formulas (2)).  With matching plant and design parameters the two are
+identical.
 
 Exactness
 ---------
@@ -88,7 +89,7 @@ def _measure_plant(p_plant, p_ctrl):
 
 
 #: which parameter vector the state change x(phys) of the controller uses
-MEASUREMENTS = {"controller": _measure_controller, "plant": _measure_plant}
+MEASUREMENTS = {"measured": _measure_plant, "nominal": _measure_controller}
 
 
 # --------------------------------------------------------------- compiled pieces
@@ -204,7 +205,11 @@ class _Loop:
         return A, B, C, np.zeros((4, 1))
 
     def equilibrium(self, guess=None, tol=1e-10):
-        """The equilibrium nearest ``guess`` (default: the design equilibrium), by scipy.optimize.root."""
+        """The equilibrium nearest ``guess`` (default: the design equilibrium), by scipy.optimize.root.
+
+        Accepted only with ``0 < delta < pi`` (rad) and ``E > 0`` (pu), where the
+        state change (2) and the laws (``g31 ~ sin(delta)``) are defined.
+        """
         from scipy.optimize import root
 
         if guess is None:
@@ -215,7 +220,7 @@ class _Loop:
                    method="hybr", tol=1e-13)
         sol = guess + res.x
         resid = float(np.max(np.abs(self.rhs(sol))))
-        if not np.all(np.isfinite(sol)) or resid > tol:
+        if not np.all(np.isfinite(sol)) or resid > tol or not 0.0 < sol[0] < np.pi or sol[2] <= 0.0:
             raise SmibInputError("operating point", tuple(np.round(guess, 6)),
                                  f"one where the closed loop has an equilibrium nearby "
                                  f"(root finder: {res.message.strip()} residual {resid:.3g})")
@@ -282,25 +287,25 @@ def open_loop_statespace(params, *, design_params=None, lag="corrected", convent
     >>> sys.nstates, sys.state_labels[0]
     (4, 'delta')
     """
-    loop = _Loop(None, _operating_point(params, design_params, "controller"), *_options(lag, convention, e_dynamics))
+    loop = _Loop(None, _operating_point(params, design_params, "measured"), *_options(lag, convention, e_dynamics))
     phys = loop.equilibrium() if at is None else np.asarray(at, dtype=float)
     return _statespace(loop, phys, "open_loop")
 
 
 def open_loop_system(params, *, design_params=None, lag="corrected", convention="printed", e_dynamics="paper"):
     """The open loop as a ``control.NonlinearIOSystem`` (``updfcn(t, x, u, params)``, ``u = [dP_m]``)."""
-    loop = _Loop(None, _operating_point(params, design_params, "controller"), *_options(lag, convention, e_dynamics))
+    loop = _Loop(None, _operating_point(params, design_params, "measured"), *_options(lag, convention, e_dynamics))
     return _iosystem(loop, "open_loop")
 
 
 def open_loop_equilibrium(params, *, design_params=None, lag="corrected", convention="printed",
                           e_dynamics="paper", guess=None):
     """Physical equilibrium (rad, rad/s, pu, pu) of the open loop with the design's ``u_f0``, ``u_r0``."""
-    loop = _Loop(None, _operating_point(params, design_params, "controller"), *_options(lag, convention, e_dynamics))
+    loop = _Loop(None, _operating_point(params, design_params, "measured"), *_options(lag, convention, e_dynamics))
     return loop.equilibrium(guess)
 
 
-def closed_loop_equilibrium(controller, params, *, design_params=None, measurement="controller",
+def closed_loop_equilibrium(controller, params, *, design_params=None, measurement="measured",
                             lag="corrected", convention="printed", e_dynamics="paper", guess=None):
     """Physical equilibrium (rad, rad/s, pu, pu) of plant ``params`` under ``controller`` designed at ``design_params``.
 
@@ -313,7 +318,7 @@ def closed_loop_equilibrium(controller, params, *, design_params=None, measureme
     return loop.equilibrium(guess)
 
 
-def closed_loop_statespace(controller, params, *, design_params=None, measurement="controller",
+def closed_loop_statespace(controller, params, *, design_params=None, measurement="measured",
                            lag="corrected", convention="printed", e_dynamics="paper", at=None):
     """Exact linearisation of plant (1) under ``controller`` (see the module docstring).
 
@@ -325,7 +330,7 @@ def closed_loop_statespace(controller, params, *, design_params=None, measuremen
         The plant.
     design_params : PlantParameters, optional
         Parameters inside the controller's formulas (default ``params``).
-    measurement : {"controller", "plant"}
+    measurement : {"measured", "nominal"}
         Parameters of the state change ``x(phys)`` (:data:`MEASUREMENTS`).
     lag, convention, e_dynamics : str
         Model options; the law is :meth:`Controller.law` ``(lag, convention)``.
@@ -345,7 +350,7 @@ def closed_loop_statespace(controller, params, *, design_params=None, measuremen
     return _statespace(loop, phys, controller.name)
 
 
-def closed_loop_system(controller, params, *, design_params=None, measurement="controller",
+def closed_loop_system(controller, params, *, design_params=None, measurement="measured",
                        lag="corrected", convention="printed", e_dynamics="paper"):
     """The closed loop as a ``control.NonlinearIOSystem``.
 

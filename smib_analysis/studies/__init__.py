@@ -1,0 +1,1 @@
+"""Studies built on the model, the controllers and the analyses (each returns a results object)."""

@@ -1,0 +1,224 @@
+"""Operating-point and robustness sweeps of the closed-loop eigenvalues (linear analysis).
+
+Every controller is designed at the nominal parameters (its formulas keep the
+nominal ``P_m``, ``delta_e``, ``X_L``, ``H``, ``D``, ...); the plant's
+parameter moves.  When the plant differs from the design, the closed-loop
+equilibrium moves too: it is solved numerically (:func:`scipy.optimize.root` on
+the closed-loop right-hand side, exact Jacobian, continued from the previous
+sweep point) and the loop is linearised exactly there
+(:func:`smib_analysis.linear.closed_loop_statespace`).  The open loop keeps the
+nominal ``u_f0``, ``u_r0``.  A point without a nearby equilibrium is recorded
+with ``converged = False`` and NaN eigenvalues.
+
+Sweeps (:data:`SWEEPS`, parameter -> (default start, default stop, unit)):
+``P_m`` 0.2 -> 1.4 pu, ``X_L`` 0.2 -> 0.4 pu (one line of the pair out),
+``H`` 2 -> 10 s, ``D`` 0 -> 1 pu/(rad/s).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import SmibInputError, check_choice, check_real
+
+__all__ = ["SWEEPS", "SweepResult", "eigenvalue_sweep", "plot_sweep"]
+
+#: swept plant parameter -> (start, stop, unit)
+SWEEPS = {"P_m": (0.2, 1.4, "pu"), "X_L": (0.2, 0.4, "pu"), "H": (2.0, 10.0, "s"), "D": (0.0, 1.0, "pu/(rad/s)")}
+
+
+def _atomic_write(path, text):
+    path = os.fspath(path)
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=os.path.dirname(os.path.abspath(path)))
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Closed-loop eigenvalues along a plant-parameter sweep.
+
+    Attributes
+    ----------
+    parameter : str
+        The swept :class:`~smib_analysis.parameters.PlantParameters` field.
+    unit : str
+        Its unit.
+    values : ndarray (n,)
+        Plant values of ``parameter``.
+    systems : tuple of str
+        ``"open_loop"`` and the controller names.
+    eigenvalues : ndarray (n_sys, n, 4), complex (1/s)
+        Sorted by decreasing real part; NaN where ``converged`` is false.
+    equilibria : ndarray (n_sys, n, 4)
+        Physical equilibrium ``(delta, omega, E, B_L)`` (rad, rad/s, pu, pu).
+    converged : ndarray (n_sys, n), bool
+    metadata : dict
+        Nominal parameters, measurement model, model options.
+    """
+
+    parameter: str
+    unit: str
+    values: np.ndarray
+    systems: tuple
+    eigenvalues: np.ndarray
+    equilibria: np.ndarray
+    converged: np.ndarray
+    metadata: dict = field(default_factory=dict)
+
+    @property
+    def max_real(self) -> np.ndarray:
+        """Largest real part (1/s) per system and point, shape (n_sys, n)."""
+        return np.max(self.eigenvalues.real, axis=2)
+
+    def as_dict(self) -> dict:
+        """JSON-friendly form (complex as ``[re, im]``, NaN as ``None``)."""
+        def clean(a):
+            return [clean(v) for v in a] if isinstance(a, list) else (None if a != a else a)
+
+        ev = np.stack([self.eigenvalues.real, self.eigenvalues.imag], axis=-1)
+        return {"parameter": self.parameter, "unit": self.unit, "values": self.values.tolist(),
+                "systems": list(self.systems), "eigenvalues": clean(ev.tolist()),
+                "equilibria": clean(self.equilibria.tolist()), "converged": self.converged.tolist(),
+                "metadata": self.metadata}
+
+    def to_json(self, path) -> None:
+        """Write :meth:`as_dict` to ``path`` (atomically)."""
+        _atomic_write(path, json.dumps(self.as_dict(), indent=1))
+
+    def to_csv(self, path) -> None:
+        """One row per (system, point, eigenvalue): ``system, <parameter>, k, re, im, converged``."""
+        lines = [f"system,{self.parameter},k,re_per_s,im_rad_per_s,converged"]
+        for i, name in enumerate(self.systems):
+            for j, v in enumerate(self.values):
+                for k, lam in enumerate(self.eigenvalues[i, j]):
+                    lines.append(f"{name},{v!r},{k},{lam.real!r},{lam.imag!r},{bool(self.converged[i, j])}")
+        _atomic_write(path, "\n".join(lines) + "\n")
+
+
+def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, controllers=None,
+                     measurement="measured", lag="corrected", convention="printed", e_dynamics="paper",
+                     quiet=True) -> SweepResult:
+    """Closed-loop eigenvalues of every controller as one plant parameter moves.
+
+    Parameters
+    ----------
+    parameter : {"P_m", "X_L", "H", "D"}
+        Plant field to sweep (:data:`SWEEPS`).
+    values : array_like, optional
+        Plant values (unit of the parameter); default ``n`` points over the
+        range of :data:`SWEEPS`.
+    n : int
+        Number of default points.
+    nominal : PlantParameters, optional
+        Design parameters (default: the paper's).
+    controllers : sequence of Controller, optional
+        Default: one of each registry entry with its paper gains.
+    measurement, lag, convention, e_dynamics : str
+        As in :func:`smib_analysis.linear.closed_loop_statespace`.
+    quiet : bool
+        No progress messages on stderr when true.
+
+    Returns
+    -------
+    SweepResult
+    """
+    from .. import linear
+    from ..parameters import PlantParameters
+    from ..progress import Progress
+
+    check_choice("parameter", parameter, SWEEPS)
+    nominal = PlantParameters.paper() if nominal is None else nominal
+    if values is None:
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise SmibInputError("n", n, "an integer >= 1")
+        lo, hi, _ = SWEEPS[parameter]
+        values = np.linspace(lo, hi, n)
+    values = np.array([check_real(parameter, float(v)) for v in np.atleast_1d(values)])
+    plants = [nominal.replace(**{parameter: float(v)}) for v in values]  # validated there
+    if controllers is None:
+        from ..controllers import REGISTRY
+
+        controllers = [cls() for cls in REGISTRY.values()]
+    systems = ("open_loop",) + tuple(c.name for c in controllers)
+    ev = np.full((len(systems), len(values), 4), np.nan + 0j)
+    eq = np.full((len(systems), len(values), 4), np.nan)
+    ok = np.zeros((len(systems), len(values)), dtype=bool)
+    opts = dict(lag=lag, convention=convention, e_dynamics=e_dynamics)
+    # continue from the nominal point outwards
+    order = np.argsort(np.abs(values - getattr(nominal, parameter)), kind="stable")
+    with Progress(len(systems) * len(values), f"eigenvalue sweep over {parameter}", quiet) as prog:
+        for i, c in enumerate([None] + list(controllers)):
+            guess = None
+            for j in order:
+                try:
+                    if c is None:
+                        x = linear.open_loop_equilibrium(plants[j], design_params=nominal, guess=guess, **opts)
+                        sys = linear.open_loop_statespace(plants[j], design_params=nominal, at=x, **opts)
+                    else:
+                        x = linear.closed_loop_equilibrium(c, plants[j], design_params=nominal,
+                                                           measurement=measurement, guess=guess, **opts)
+                        sys = linear.closed_loop_statespace(c, plants[j], design_params=nominal,
+                                                            measurement=measurement, at=x, **opts)
+                except SmibInputError:
+                    prog.step()
+                    continue
+                lam = np.linalg.eigvals(sys.A)
+                ev[i, j] = lam[np.lexsort((-lam.imag, -lam.real))]
+                eq[i, j], ok[i, j], guess = x, True, x
+                prog.step()
+    meta = {"nominal": nominal.as_dict(), "measurement": measurement, **opts}
+    return SweepResult(parameter, SWEEPS[parameter][2], values, systems, ev, eq, ok, meta)
+
+
+#: line style per system (paper: solid backstepping-like, dashed I&I, dotted backstepping)
+_STYLES = {"backstepping_like": "-", "immersion_invariance": "--", "backstepping": ":",
+           "backstepping_consistent": ":", "open_loop": "-."}
+
+
+def plot_sweep(result: SweepResult, fig=None):
+    """Pole map (left) and least-damped real part vs the parameter (right).
+
+    Parameters
+    ----------
+    result : SweepResult
+    fig : matplotlib.figure.Figure, optional
+        Drawn into (two new axes); default: a new Figure (no pyplot state).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(10, 4.2)) if fig is None else fig
+    ax_map, ax_re = fig.subplots(1, 2)
+    for i, name in enumerate(result.systems):
+        ls = _STYLES.get(name, "-")
+        lam = result.eigenvalues[i]
+        line, = ax_re.plot(result.values, result.max_real[i], ls=ls, label=name)
+        for k in range(lam.shape[1]):
+            ax_map.plot(lam[:, k].real, lam[:, k].imag, ls=ls, color=line.get_color(), lw=1,
+                        marker=".", ms=3, label=name if k == 0 else None)
+    ax_map.axvline(0.0, color="k", lw=0.6)
+    ax_map.set_xlabel("Re $\\lambda$ (1/s)")
+    ax_map.set_ylabel("Im $\\lambda$ (rad/s)")
+    ax_map.set_title(f"closed-loop poles, {result.parameter} swept")
+    ax_map.legend(fontsize=7)
+    ax_re.axhline(0.0, color="k", lw=0.6)
+    ax_re.set_xlabel(f"plant {result.parameter} ({result.unit})")
+    ax_re.set_ylabel("max Re $\\lambda$ (1/s)")
+    ax_re.set_title("least-damped eigenvalue")
+    fig.tight_layout()
+    return fig
