@@ -1,0 +1,451 @@
+"""Event-driven nonlinear simulation of the SMIB + SVC plant under a registered controller.
+
+The plant is the physical model (1) with the corrected (stable) SVC lag, states
+``(delta (rad), omega (rad/s), E (pu), B_L (pu))``, right-hand side generated once
+by :func:`smib_analysis.codegen.compile_expressions` from
+:func:`smib_analysis.model.physical_rhs`.  In each scenario segment the network is
+the stage's Thevenin equivalent (:mod:`smib_analysis.network`): the parameter vector
+has ``X_L -> X_th``, ``V_inf -> V_th`` and the segment's ``P_m``.  Integration is
+piecewise between events with :func:`scipy.integrate.solve_ivp` (never across a
+discontinuity), restarted from the state reached at each event.
+
+Controllers come from the registry (:mod:`smib_analysis.controllers`); a law
+``fn(x, p, k) -> [v1, v2]`` gives ``u_f = T'_0 v1``, ``u_r = T_r v2`` with the
+controller's nominal ``T'_0``, ``T_r``.  ``controller=None`` or ``"open_loop"`` holds
+``u_f = u_f0`` and ``u_r = u_r0`` of the plant's equilibrium.
+
+Measurement models (:data:`MEASUREMENTS`, default ``"measured"``):
+
+``measured``
+    ``x3``, ``x4`` are the actual ``P_e``, ``P_svc`` of the actual network stage
+    (:func:`smib_analysis.network.excitation_power`); the law uses the nominal
+    parameters and the nominal ``P_m``.
+``nominal``
+    the controller rebuilds ``x3``, ``x4`` from ``(delta, E, B_L)`` with the pre-fault
+    network formulas (2) of its nominal parameters.
+``oracle``
+    the law's parameter vector has the actual stage's ``X_th``, ``V_th`` and the actual
+    ``P_m``; ``x`` is computed with that network (as in ``measured``).
+
+Terminal events: loss of synchronism (``delta`` leaves ``(eps, pi - eps)``,
+:data:`DELTA_MARGIN`; the laws' ``g31 ~ sin(delta)`` vanishes at the same place),
+the controller's singular set (``|x3|`` or ``|x3 + x4|`` below :data:`POWER_EPS`: the
+other denominators of (16) and (19), ``g42 ~ (x3 + x4)^2/x3``), a non-finite state or
+control.  The result says which, where and when; no traceback escapes.
+
+Default integrator: :data:`DEFAULT_METHOD` with ``rtol = 1e-8``, ``atol = 1e-10``
+(see the benchmark ``benchmarks/bench_simulate.py``).  The open-loop SVC pole
+``-1/T_r = -50`` 1/s makes the plant mildly stiff; the closed loops command
+``u_r/T_r`` and cancel it.  Measured on the paper's cases (2 cores, this machine):
+LSODA needs the fewest right-hand-side calls and switches to BDF only where needed.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from . import network
+from .errors import SmibInputError, check_choice, check_real
+from .parameters import PlantParameters
+from .results import SimulationResult
+from .scenarios import Scenario, get_case
+
+__all__ = [
+    "simulate", "Limits", "MEASUREMENTS", "DEFAULT_MEASUREMENT", "METHODS", "DEFAULT_METHOD",
+    "DEFAULT_RTOL", "DEFAULT_ATOL", "DEFAULT_DT_OUT", "DELTA_MARGIN", "POWER_EPS", "XEQ_RATIO",
+    "UF_CEILING_FACTOR", "BL_MAX_FACTOR", "OPEN_LOOP",
+]
+
+DEFAULT_RTOL = 1e-8
+DEFAULT_ATOL = 1e-10
+#: output grid step (s)
+DEFAULT_DT_OUT = 0.01
+METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF")
+DEFAULT_METHOD = "LSODA"
+#: loss-of-synchronism margin (rad): delta must stay in (DELTA_MARGIN, pi - DELTA_MARGIN)
+DELTA_MARGIN = 1e-3
+#: singular-set threshold on |x3| and |x3 + x4| (pu)
+POWER_EPS = 1e-6
+#: network-resonance threshold: the run stops when the transfer reactance
+#: X_1 + X_th - X_1 X_th (B_L - B_C) falls below XEQ_RATIO * (X_1 + X_th) (P_E 100x its no-SVC value)
+XEQ_RATIO = 1e-2
+#: default field-voltage ceiling: u_f,max = UF_CEILING_FACTOR * u_f0
+UF_CEILING_FACTOR = 5.0
+#: default TCR rating: B_L,max = BL_MAX_FACTOR * B_C
+BL_MAX_FACTOR = 2.0
+OPEN_LOOP = "open_loop"
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Actuator limits (off by default, as in the paper).
+
+    Attributes
+    ----------
+    uf_min, uf_max : float
+        Field-voltage bounds (pu), applied as saturation of the actual input.
+    bl_min, bl_max : float
+        TCR susceptance bounds (pu); ``B_L`` is held at a bound (``dB_L/dt = 0``
+        while it would leave).
+
+    :meth:`default` gives ``u_f in [0, 5 u_f0]`` (a non-reversing exciter with a
+    ceiling factor of 5, the high end of static exciters) and ``B_L in [0, 2 B_C]``
+    (TCR from blocked to a full-conduction rating twice the operating ``B_L = B_C``,
+    so the SVC can move ``+-B_C`` about the operating point).
+    """
+
+    uf_min: float
+    uf_max: float
+    bl_min: float
+    bl_max: float
+
+    def __post_init__(self):
+        for name in ("uf_min", "uf_max", "bl_min", "bl_max"):
+            object.__setattr__(self, name, check_real(f"limits.{name}", getattr(self, name)))
+        if not self.uf_min < self.uf_max:
+            raise SmibInputError("limits.uf_max", self.uf_max, f"> uf_min = {self.uf_min!r}")
+        if not self.bl_min < self.bl_max:
+            raise SmibInputError("limits.bl_max", self.bl_max, f"> bl_min = {self.bl_min!r}")
+
+    @classmethod
+    def default(cls, plant: PlantParameters) -> "Limits":
+        """The documented default bounds for ``plant`` (see the class docstring)."""
+        eq = plant.equilibrium()
+        return cls(0.0, UF_CEILING_FACTOR * eq.u_f, 0.0, BL_MAX_FACTOR * plant.B_C)
+
+
+# ------------------------------------------------------------ measurement models
+def _network_x(net_p: PlantParameters, st: network.Stage, de: float, ws: float):
+    x1c, xth, vth, bc = net_p.X1, st.X_th, st.V_th, net_p.B_C
+    d0 = x1c + xth
+
+    def xf(d, w, E, BL):
+        s = E * vth * math.sin(d)
+        x3 = s / d0
+        return (d - de, w - ws, x3, s / (d0 - x1c * xth * (BL - bc)) - x3)
+    return xf
+
+
+def _measured(ctrl_p, plant_p, seg):
+    return (_network_x(plant_p, seg.stage, ctrl_p.delta_e, ctrl_p.omega_s),
+            network.stage_parameter_vector(ctrl_p, network.prefault(ctrl_p)))
+
+
+def _nominal(ctrl_p, plant_p, seg):
+    pre = network.prefault(ctrl_p)
+    return (_network_x(ctrl_p, pre, ctrl_p.delta_e, ctrl_p.omega_s),
+            network.stage_parameter_vector(ctrl_p, pre))
+
+
+def _oracle(ctrl_p, plant_p, seg):
+    return (_network_x(plant_p, seg.stage, ctrl_p.delta_e, ctrl_p.omega_s),
+            network.stage_parameter_vector(ctrl_p, seg.stage, P_m=seg.pm_factor * plant_p.P_m))
+
+
+#: name -> ``setup(controller_params, plant_params, segment) -> (x_of_state, law_parameter_vector)``
+MEASUREMENTS = {"measured": _measured, "nominal": _nominal, "oracle": _oracle}
+DEFAULT_MEASUREMENT = "measured"
+
+
+@lru_cache(maxsize=None)
+def _plant_function():
+    from . import model
+    from . import symbols as S
+    from .codegen import compile_expressions
+    return compile_expressions(model.physical_rhs(), [S.PHYS, (S.u_f, S.u_r), S.PARAM_ORDER], "math")
+
+
+class _Stop(Exception):
+    def __init__(self, status, message):
+        super().__init__(message)
+        self.status, self.message = status, message
+
+
+def _resolve_controller(controller, gains):
+    if controller is None or controller == OPEN_LOOP:
+        return None
+    if isinstance(controller, str):
+        from .controllers import REGISTRY, get_controller
+        check_choice("controller", controller, (OPEN_LOOP, *REGISTRY))
+        return get_controller(controller, gains)
+    from .controllers import Controller
+    if not isinstance(controller, Controller):
+        raise SmibInputError("controller", controller, "a registered name, 'open_loop', None or a Controller")
+    return controller
+
+
+def _resolve_limits(limits, plant_p):
+    if limits is None or limits is False:
+        return None
+    if limits is True:
+        return Limits.default(plant_p)
+    if not isinstance(limits, Limits):
+        raise SmibInputError("limits", limits, "None, False, True or a Limits")
+    return limits
+
+
+def simulate(scenario, controller=None, params=None, *, plant_params=None,
+             measurement: str = DEFAULT_MEASUREMENT, limits=None, t_end=None,
+             rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
+             dt_out: float = DEFAULT_DT_OUT, method: str = DEFAULT_METHOD, gains=None) -> SimulationResult:
+    """Simulate ``scenario`` under ``controller``.
+
+    Parameters
+    ----------
+    scenario : Scenario or str
+        A :class:`~smib_analysis.scenarios.Scenario` or a paper case name ("1", "2").
+    controller : str, Controller or None
+        A registry name, a controller instance, or ``None`` / ``"open_loop"``.
+    params : PlantParameters, optional
+        The controller's nominal parameters (default: the paper's).
+    plant_params : PlantParameters, optional
+        The simulated plant (default: ``params``).  It starts at its own equilibrium.
+    measurement : {"measured", "nominal", "oracle"}
+        What the controller receives (:data:`MEASUREMENTS`).
+    limits : None, bool or Limits
+        Actuator limits; ``True`` = :meth:`Limits.default`, ``None``/``False`` = off.
+    t_end : float, optional
+        Horizon (s); default the scenario's.
+    rtol, atol : float
+        Integrator tolerances (atol in the states' units).
+    dt_out : float
+        Output grid step (s).
+    method : str
+        One of :data:`METHODS`.
+    gains : Gains, optional
+        Gains when ``controller`` is a name.
+
+    Returns
+    -------
+    SimulationResult
+        Never raises for a failed integration: see ``status`` and ``message``.
+    """
+    if isinstance(scenario, str):
+        scenario = get_case(scenario)
+    if not isinstance(scenario, Scenario):
+        raise SmibInputError("scenario", scenario, "a Scenario or a case name")
+    if t_end is not None:
+        scenario = scenario.with_t_end(check_real("t_end", t_end, lo=0.0))
+    ctrl_p = PlantParameters() if params is None else params
+    plant_p = ctrl_p if plant_params is None else plant_params
+    for name, p in (("params", ctrl_p), ("plant_params", plant_p)):
+        if not isinstance(p, PlantParameters):
+            raise SmibInputError(name, p, "a PlantParameters")
+    check_choice("measurement", measurement, MEASUREMENTS)
+    check_choice("method", method, METHODS)
+    rtol = check_real("rtol", rtol, lo=0.0, hi=1.0)
+    atol = check_real("atol", atol, lo=0.0)
+    dt_out = check_real("dt_out", dt_out, lo=0.0, hi=scenario.t_end, hi_open=False)
+    ctrl = _resolve_controller(controller, gains)
+    lim = _resolve_limits(limits, plant_p)
+    eq = plant_p.equilibrium()
+    if lim is not None and not (lim.uf_min <= eq.u_f <= lim.uf_max and lim.bl_min <= eq.B_L <= lim.bl_max):
+        raise SmibInputError("limits", asdict(lim), f"bounds containing the equilibrium u_f0 = {eq.u_f!r}, B_L0 = {eq.B_L!r}")
+
+    options = {
+        "scenario": scenario.name, "controller": OPEN_LOOP if ctrl is None else ctrl.name,
+        "label": "Open loop" if ctrl is None else ctrl.label,
+        "gains": {} if ctrl is None else asdict(ctrl.gains), "measurement": measurement,
+        "limits": None if lim is None else asdict(lim), "method": method, "rtol": rtol, "atol": atol,
+        "dt_out": dt_out, "t_end": scenario.t_end, "omega_s": plant_p.omega_s,
+        "params": ctrl_p.as_dict(), "plant_params": plant_p.as_dict(),
+    }
+    return _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options)
+
+
+def _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq):
+    """``(xf, control)``: measurement function and ``control(d, w, E, BL) -> (x, u_f_cmd, u_r)``."""
+    xf, pc = MEASUREMENTS[measurement](ctrl_p, plant_p, seg)
+    if ctrl is None:
+        uf0, ur0 = eq.u_f, eq.u_r
+
+        def control(d, w, E, BL):
+            return xf(d, w, E, BL), uf0, ur0
+        return xf, control
+    law, k = ctrl.law_function(), ctrl.gains.values()
+    T0, Tr = ctrl_p.T_d0, ctrl_p.T_r
+
+    def control(d, w, E, BL):
+        x = xf(d, w, E, BL)
+        try:
+            v1, v2 = law(x, pc, k)
+        except (ZeroDivisionError, ValueError, OverflowError) as exc:
+            raise _Stop("singular", f"controller law failed at x = {x}: {exc}") from None
+        uf, ur = T0 * v1, Tr * v2
+        if not (math.isfinite(uf) and math.isfinite(ur)):
+            raise _Stop("singular", f"controller returned a non-finite input at x = {x}")
+        return x, uf, ur
+    return xf, control
+
+
+def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options):
+    plant = _plant_function()
+    y = np.array(eq.physical, dtype=float)
+    grid = np.arange(0.0, scenario.t_end + 0.5 * dt_out, dt_out)
+    grid = grid[grid < scenario.t_end]
+    parts, seg_info = [], []
+    status, message, t_stop, nfev = "ok", "reached t_end", 0.0, 0
+    wall = time.perf_counter()
+    segs = scenario.segments(plant_p)
+    for iseg, seg in enumerate(segs):
+        pp = network.stage_parameter_vector(plant_p, seg.stage, P_m=seg.pm_factor * plant_p.P_m)
+        xf, control = _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq)
+        seg_info.append({"t0": seg.t0, "t1": seg.t1, "stage": seg.stage.name, "V_th": seg.stage.V_th,
+                         "X_th": seg.stage.X_th, "P_m": seg.pm_factor * plant_p.P_m,
+                         "location": seg.stage.location, "reactance": seg.stage.reactance})
+        rhs = _make_rhs(plant, control, pp, lim)
+        events = _make_events(xf, ctrl is not None, plant_p, seg.stage)
+        stop = _check_start(events, seg.t0, y)
+        sol = None
+        if stop is None:
+            try:
+                sol = solve_ivp(rhs, (seg.t0, seg.t1), y, method=method, rtol=rtol, atol=atol,
+                                dense_output=True, events=events)
+                nfev += sol.nfev
+                stop = _interpret(sol, events)
+            except _Stop as exc:
+                stop = (exc.status, exc.message, None)
+        if sol is not None and sol.t.size >= 2:
+            t_end_seg = float(sol.t[-1])
+            ts = np.concatenate(([seg.t0], grid[(grid > seg.t0) & (grid < t_end_seg)], [t_end_seg]))
+            ys = sol.sol(ts).T
+            ys[0], ys[-1] = sol.y[:, 0], sol.y[:, -1]
+            y = sol.y[:, -1].copy()
+        else:
+            t_end_seg, ts, ys = seg.t0, np.array([seg.t0]), y[None, :].copy()
+        parts.append(_sample(iseg, ts, ys, control, lim, plant_p, seg.stage))
+        t_stop = t_end_seg
+        if stop is not None:
+            status = stop[0]
+            message = (f"{stop[1]} in segment {iseg} (stage {seg.stage.name!r}, "
+                       f"{seg.t0:g} s to {seg.t1:g} s) at t = {t_end_seg:.6g} s")
+            break
+    out = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    options = dict(options, wall_time_s=time.perf_counter() - wall)
+    return SimulationResult(
+        t=out["t"], segment=out["segment"].astype(int), states=out["states"], x=out["x"],
+        u_f=out["u_f"], u_f_cmd=out["u_f_cmd"], u_r=out["u_r"], P_E=out["P_E"], P_e=out["P_e"],
+        P_svc=out["P_svc"], V_t=out["V_t"], segments=seg_info,
+        events=[e.as_dict() for e in scenario.events], options=options, status=status, message=message,
+        t_stop=t_stop, limit_time=_limit_time(out, lim),
+        equilibrium={"delta": eq.delta, "omega": eq.omega, "E": eq.E, "B_L": eq.B_L, "u_f": eq.u_f,
+                     "u_r": eq.u_r, "V_t": eq.V_t, "P_E": eq.P_E},
+        nfev=nfev)
+
+
+def _make_rhs(plant, control, pp, lim):
+    isfinite = math.isfinite
+    if lim is None:
+        def rhs(t, y):
+            d, w, E, BL = y
+            _, uf, ur = control(d, w, E, BL)
+            dy = plant((d, w, E, BL), (uf, ur), pp)
+            if not all(map(isfinite, dy)):
+                raise _Stop("failed", f"non-finite derivative at state {tuple(y)}")
+            return dy
+        return rhs
+    ulo, uhi, blo, bhi = lim.uf_min, lim.uf_max, lim.bl_min, lim.bl_max
+
+    def rhs_lim(t, y):
+        d, w, E, BL = y
+        BLe = min(max(BL, blo), bhi)
+        _, uf, ur = control(d, w, E, BLe)
+        dy = plant((d, w, E, BLe), (min(max(uf, ulo), uhi), ur), pp)
+        if (BL >= bhi and dy[3] > 0.0) or (BL <= blo and dy[3] < 0.0):
+            dy[3] = 0.0
+        if not all(map(isfinite, dy)):
+            raise _Stop("failed", f"non-finite derivative at state {tuple(y)}")
+        return dy
+    return rhs_lim
+
+
+_EVENT_REASONS = ("lost_synchronism", "lost_synchronism", "resonance", "singular")
+
+
+def _make_events(xf, closed_loop, plant_p, st):
+    def low(t, y):
+        return y[0] - DELTA_MARGIN
+
+    def high(t, y):
+        return (math.pi - DELTA_MARGIN) - y[0]
+
+    x1c, xth, bc = plant_p.X1, st.X_th, plant_p.B_C
+    xeq_min = XEQ_RATIO * (x1c + xth)
+
+    def resonance(t, y):
+        return (x1c + xth - x1c * xth * (y[3] - bc)) - xeq_min
+
+    def sing(t, y):
+        x = xf(*y)
+        return min(abs(x[2]), abs(x[2] + x[3])) - POWER_EPS
+
+    evs = [low, high, resonance] + ([sing] if closed_loop else [])
+    for e in evs:
+        e.terminal = True
+    return evs
+
+
+def _describe(i, y):
+    if i < 2:
+        return f"loss of synchronism: delta = {y[0]:.6g} rad left ({DELTA_MARGIN:g}, pi - {DELTA_MARGIN:g})"
+    if i == 2:
+        return (f"network resonance: X_1 + X_th - X_1 X_th (B_L - B_C) < {XEQ_RATIO:g} (X_1 + X_th) "
+                f"at B_L = {y[3]:.6g} pu")
+    return f"controller singular set reached: |x3| or |x3 + x4| < {POWER_EPS:g} pu"
+
+
+def _check_start(events, t0, y):
+    for i, ev in enumerate(events):
+        if ev(t0, y) <= 0.0:
+            return (_EVENT_REASONS[i], _describe(i, y), None)
+    return None
+
+
+def _interpret(sol, events):
+    if sol.status == -1:
+        return ("failed", f"integrator failed: {sol.message}", None)
+    if sol.status == 1:
+        for i, te in enumerate(sol.t_events):
+            if len(te):
+                return (_EVENT_REASONS[i], _describe(i, sol.y_events[i][0]), float(te[0]))
+    return None
+
+
+def _sample(iseg, ts, ys, control, lim, plant_p, st):
+    """Outputs on the samples: the controller's x and inputs, the actual stage's powers and V_t."""
+    n = len(ts)
+    xs = np.empty((n, 4))
+    ufc, ur = np.empty(n), np.empty(n)
+    BLe = ys[:, 3] if lim is None else np.clip(ys[:, 3], lim.bl_min, lim.bl_max)
+    for i in range(n):
+        try:
+            x, ufc[i], ur[i] = control(ys[i, 0], ys[i, 1], ys[i, 2], BLe[i])
+        except _Stop:
+            x, ufc[i], ur[i] = (math.nan,) * 4, math.nan, math.nan
+        xs[i] = x
+    uf = ufc if lim is None else np.clip(ufc, lim.uf_min, lim.uf_max)
+    d, E = ys[:, 0], ys[:, 2]
+    pE = network.electrical_power(plant_p, st, d, E, BLe)
+    pe = network.excitation_power(plant_p, st, d, E)
+    return {"t": ts, "segment": np.full(n, iseg), "states": ys, "x": xs, "u_f": uf, "u_f_cmd": ufc,
+            "u_r": ur, "P_E": pE, "P_e": pe, "P_svc": pE - pe,
+            "V_t": network.svc_bus_voltage(plant_p, st, d, E, BLe)}
+
+
+def _limit_time(out, lim):
+    """Seconds each limit was active, from the output samples (trapezoid on the indicator)."""
+    if lim is None:
+        return {}
+    t, seg = out["t"], out["segment"]
+    dt = np.diff(t) * (seg[1:] == seg[:-1])
+    bl = out["states"][:, 3]
+    tol = 1e-9 * max(1.0, abs(lim.bl_max))
+    flags = {"u_f_lower": out["u_f_cmd"] < lim.uf_min, "u_f_upper": out["u_f_cmd"] > lim.uf_max,
+             "B_L_lower": bl <= lim.bl_min + tol, "B_L_upper": bl >= lim.bl_max - tol}
+    return {k: float(np.sum(dt * 0.5 * (a[1:].astype(float) + a[:-1]))) for k, a in flags.items()}
