@@ -36,7 +36,7 @@ CONSISTENT, MISPRINT, AMBIGUOUS, INCONSISTENT = "consistent", "misprint", "ambig
 VERDICTS = (CONSISTENT, MISPRINT, AMBIGUOUS, INCONSISTENT)
 
 #: modules under smib_analysis.errata whose checks run, in order
-CHECK_MODULES: tuple[str, ...] = ("model_checks",)
+CHECK_MODULES: tuple[str, ...] = ("model_checks", "model_extra_checks")
 
 _CHECKS: list[Callable] = []
 
@@ -119,8 +119,11 @@ def registered_checks() -> tuple[Callable, ...]:
 _CACHE: dict[tuple, tuple] = {}
 
 
-def run_errata() -> list[ErratumRecord]:
-    """Run every registered check (cached per process); one record per printed item."""
+def run_errata(progress: Callable[[], None] | None = None) -> list[ErratumRecord]:
+    """Run every registered check (cached per process); one record per printed item.
+
+    ``progress`` (optional) is called once after each check that actually runs.
+    """
     checks = registered_checks()
     key = tuple(checks)
     if key not in _CACHE:
@@ -128,5 +131,7 @@ def run_errata() -> list[ErratumRecord]:
         for check in checks:
             res = check()
             out.extend(res if isinstance(res, (list, tuple)) else [res])
+            if progress is not None:
+                progress()
         _CACHE[key] = tuple(out)
     return list(_CACHE[key])

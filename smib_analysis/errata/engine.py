@@ -130,10 +130,15 @@ _FUNCS = {sp.sin: np.sin, sp.cos: np.cos, sp.tan: np.tan, sp.cot: lambda z: 1 / 
           sp.re: np.real, sp.im: np.imag, sp.sqrt: np.sqrt}
 
 
+_RELS = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal,
+         "==": np.equal, "!=": np.not_equal}
+
+
 def numeric_eval(expr, env: dict, memo: dict | None = None):
     """Value of ``expr`` on ``env`` (see :func:`sample_env`), as a float or ndarray.
 
     ``memo`` (a dict) caches sub-expression values between calls on the same ``env``.
+    Relationals and ``And``/``Or`` evaluate to boolean arrays.
     Raises ``KeyError`` naming a symbol missing from ``env``.
     """
     if memo is None:
@@ -179,6 +184,12 @@ def _ev(e, env, memo):
             val = bv ** int(ex) if int(ex) >= 0 else 1.0 / bv ** (-int(ex))
         else:
             val = bv ** _ev(ex, env, memo)
+    elif e.is_Relational:
+        lv, rv = _ev(e.lhs, env, memo), _ev(e.rhs, env, memo)
+        val = _RELS[e.rel_op](lv, rv)
+    elif isinstance(e, (sp.And, sp.Or)):
+        vals = [_ev(a, env, memo) for a in e.args]
+        val = np.logical_and.reduce(vals) if isinstance(e, sp.And) else np.logical_or.reduce(vals)
     elif e.func in _FUNCS:
         val = _FUNCS[e.func](*[_ev(a, env, memo) for a in e.args])
     else:

@@ -1,0 +1,79 @@
+"""``smib-analysis verify``: the derived model vs the paper's printed equations (errata), one row per item.
+
+JSON (``--json``): ``{"errata": [{"equation", "item", "printed", "derived", "verdict", "correction",
+"note", "residual", "details"}, ...]}`` (expressions as strings), plus ``"lyapunov"`` when
+:mod:`smib_analysis.lyapunov` provides ``lyapunov_checks()``.  Exit code 0 whenever the
+verification ran, whatever it found.
+"""
+
+from __future__ import annotations
+
+__all__ = ["register", "run", "collect"]
+
+
+def register(subparsers):
+    """Add the ``verify`` sub-command."""
+    p = subparsers.add_parser("verify", help="check the printed equations against the derivation (errata)",
+                              description=__doc__.splitlines()[0])
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
+    p.set_defaults(func=run)
+
+
+def _lyapunov():
+    """The optional ``lyapunov`` section (None when the module or function is absent)."""
+    try:
+        from .. import lyapunov
+    except ImportError:
+        return None
+    fn = getattr(lyapunov, "lyapunov_checks", None)
+    if fn is None:
+        return None
+    res = fn()
+    return [r.as_dict() if hasattr(r, "as_dict") else r for r in res]
+
+
+def collect(quiet: bool = True) -> dict:
+    """Run the errata checks (and the Lyapunov checks if available); JSON-ready dict."""
+    from ..errata import registered_checks, run_errata
+    from ..progress import Progress
+
+    checks = registered_checks()
+    with Progress(len(checks), "verify: errata checks", quiet=quiet) as prog:
+        records = run_errata(progress=prog.step)
+    out = {"errata": [r.as_dict() for r in records]}
+    lyap = _lyapunov()
+    if lyap is not None:
+        out["lyapunov"] = lyap
+    return out
+
+
+def _short(text, width):
+    text = "" if text is None else str(text)
+    return text if len(text) <= width else text[: width - 3] + "..."
+
+
+def _table(data: dict) -> str:
+    rows = data["errata"]
+    lines = [f"{'item':<24} {'verdict':<13} {'residual':>9}  note"]
+    for r in rows:
+        res = "" if r["residual"] is None else f"{r['residual']:.1e}"
+        lines.append(f"{r['item']:<24} {r['verdict']:<13} {res:>9}  {_short(r['note'], 100)}")
+        if r["correction"] is not None:
+            lines.append(f"{'':<24} {'correction:':<13} {'':>9}  {_short(r['correction'], 100)}")
+    counts = {}
+    for r in rows:
+        counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
+    lines.append("\n" + ", ".join(f"{v}: {n}" for v, n in sorted(counts.items())) + f" ({len(rows)} items)")
+    if "lyapunov" in data:
+        lines.append(f"lyapunov: {len(data['lyapunov'])} checks (see --json)")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    """Print the errata table (JSON with ``--json``); returns 0."""
+    import json
+
+    data = collect(quiet=getattr(args, "quiet", False) or args.json)
+    print(json.dumps(data, indent=1) if args.json else _table(data))
+    return 0
