@@ -160,26 +160,37 @@ def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, contro
     order = np.argsort(np.abs(values - getattr(nominal, parameter)), kind="stable")
     with Progress(len(systems) * len(values), f"eigenvalue sweep over {parameter}", quiet) as prog:
         for i, c in enumerate([None] + list(controllers)):
-            guess = None
             for j in order:
-                try:
-                    if c is None:
-                        x = linear.open_loop_equilibrium(plants[j], design_params=nominal, guess=guess, **opts)
-                        sys = linear.open_loop_statespace(plants[j], design_params=nominal, at=x, **opts)
-                    else:
-                        x = linear.closed_loop_equilibrium(c, plants[j], design_params=nominal,
-                                                           measurement=measurement, guess=guess, **opts)
-                        sys = linear.closed_loop_statespace(c, plants[j], design_params=nominal,
-                                                            measurement=measurement, at=x, **opts)
-                except SmibInputError:
-                    prog.step()
+                solved = np.flatnonzero(ok[i])
+                # continuation: start from the solved point nearest in value, then from the design point
+                guesses = [eq[i, solved[np.argmin(np.abs(values[solved] - values[j]))]]] if solved.size else []
+                x = _solve(linear, c, plants[j], nominal, measurement, opts, guesses + [None])
+                prog.step()
+                if x is None:
                     continue
+                if c is None:
+                    sys = linear.open_loop_statespace(plants[j], design_params=nominal, at=x, **opts)
+                else:
+                    sys = linear.closed_loop_statespace(c, plants[j], design_params=nominal,
+                                                        measurement=measurement, at=x, **opts)
                 lam = np.linalg.eigvals(sys.A)
                 ev[i, j] = lam[np.lexsort((-lam.imag, -lam.real))]
-                eq[i, j], ok[i, j], guess = x, True, x
-                prog.step()
+                eq[i, j], ok[i, j] = x, True
     meta = {"nominal": nominal.as_dict(), "measurement": measurement, **opts}
     return SweepResult(parameter, SWEEPS[parameter][2], values, systems, ev, eq, ok, meta)
+
+
+def _solve(linear, c, plant, nominal, measurement, opts, guesses):
+    """First equilibrium found from the guesses, or None."""
+    for guess in guesses:
+        try:
+            if c is None:
+                return linear.open_loop_equilibrium(plant, design_params=nominal, guess=guess, **opts)
+            return linear.closed_loop_equilibrium(c, plant, design_params=nominal, measurement=measurement,
+                                                  guess=guess, **opts)
+        except SmibInputError:
+            continue
+    return None
 
 
 #: line style per system (paper: solid backstepping-like, dashed I&I, dotted backstepping)

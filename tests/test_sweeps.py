@@ -1,0 +1,54 @@
+"""Eigenvalue sweeps (smib_analysis.studies.sweeps)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from smib_analysis.controllers import get_controller
+from smib_analysis.errors import SmibInputError
+from smib_analysis.studies.sweeps import eigenvalue_sweep, plot_sweep
+
+
+@pytest.fixture(scope="module")
+def pm_sweep():
+    ctrls = [get_controller(n) for n in ("backstepping_like", "lqr")]
+    return eigenvalue_sweep("P_m", [0.9, 1.0, 1.1], controllers=ctrls)
+
+
+def test_sweep_shapes_and_nominal_point(pm_sweep):
+    r = pm_sweep
+    assert r.systems == ("open_loop", "backstepping_like", "lqr")
+    assert r.eigenvalues.shape == (3, 3, 4) and r.converged.all()
+    # the nominal point keeps the design equilibrium delta_e
+    assert r.equilibria[1, 1, 0] == pytest.approx(r.metadata["nominal"]["delta_e"], abs=1e-10)
+    # an unknown P_m step moves the equilibrium angle but not law (16)'s eigenvalues
+    assert abs(r.equilibria[1, 2, 0] - r.equilibria[1, 0, 0]) > 0.1
+    assert np.max(np.abs(r.eigenvalues[1] - r.eigenvalues[1, 1])) < 1e-8
+    assert np.ptp(r.eigenvalues[2].real) > 1e-3  # the LQR poles do move
+
+
+def test_sweep_export_and_plot(pm_sweep, tmp_path):
+    pm_sweep.to_json(tmp_path / "s.json")
+    pm_sweep.to_csv(tmp_path / "s.csv")
+    data = json.loads((tmp_path / "s.json").read_text())
+    assert data["parameter"] == "P_m" and len(data["eigenvalues"][0]) == 3
+    assert len((tmp_path / "s.csv").read_text().splitlines()) == 1 + 3 * 3 * 4
+    fig = plot_sweep(pm_sweep)
+    ax_map, ax_re = fig.axes[:2]
+    assert "1/s" in ax_map.get_xlabel() and "pu" in ax_re.get_xlabel()
+
+
+def test_sweep_records_points_without_equilibrium():
+    r = eigenvalue_sweep("P_m", [1.0, 0.3], controllers=[get_controller("backstepping_like")])
+    # a -0.7 pu unknown step would need delta < 0 under law (16): no admissible equilibrium
+    assert r.converged[1].tolist() == [True, False] and np.isnan(r.eigenvalues[1, 1]).all()
+
+
+def test_sweep_rejects_bad_input():
+    with pytest.raises(SmibInputError):
+        eigenvalue_sweep("V_inf")
+    with pytest.raises(SmibInputError):
+        eigenvalue_sweep("X_L", [-0.1], controllers=[])
