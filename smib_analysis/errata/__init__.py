@@ -81,15 +81,20 @@ class ErratumRecord:
             raise ValueError(f"verdict = {self.verdict!r} is invalid: allowed one of {VERDICTS}")
 
     def as_dict(self) -> dict:
-        """JSON-ready dict; expressions become strings."""
+        """JSON-ready dict: ``printed``/``derived`` as strings, ``correction`` as a string (or a dict
+        reading -> string for ambiguities), ``details`` values as JSON scalars or strings."""
         return {
             "equation": self.equation, "item": self.item,
-            "printed": _text(self.printed), "derived": _text(self.derived),
+            "printed": _string(self.printed), "derived": _string(self.derived),
             "verdict": self.verdict, "correction": _text(self.correction),
             "note": self.note,
             "residual": None if self.residual is None else float(self.residual),
             "details": {k: _text(v) for k, v in self.details.items()},
         }
+
+
+def _string(value):
+    return None if value is None else str(value)
 
 
 def _text(value):
