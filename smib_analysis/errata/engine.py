@@ -14,6 +14,11 @@ Public API (stable; other check modules build on it)
     numerator reduced modulo ``s^2 + c^2 - 1``.
 :func:`compare`
     Both opinions for ``printed - derived``: a :class:`Comparison`.
+:func:`judge`
+    One :class:`~smib_analysis.errata.ErratumRecord` for a printed item vs a derived
+    expression (``consistent``, or ``misprint`` with the minimal correction, or
+    ``inconsistent``).  Symbols missing from the default environment (e.g. gains)
+    need ``env=sample_env(extra={sym: (lo, hi)})``.
 :func:`search_correction`
     The smallest edit of the printed expression (from a small grammar, see
     :func:`candidate_edits`) that makes it equal to the derived one.
