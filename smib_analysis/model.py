@@ -74,16 +74,25 @@ def network_solution(B_sh=S.B_L - S.B_C, X_1=_X1, X_2=S.X_L, V_inf=S.V):
         ``delta`` (rad) and ``E`` (pu).
     """
     j = sp.I
-    e = S.E * (sp.cos(S.delta) + j * sp.sin(S.delta))
+    # work with real symbols c = cos(delta), s = sin(delta) so that every step is rational
+    c, s = sp.symbols("_c _s", real=True)
+    e = S.E * (c + j * s)
     vm = sp.Symbol("V_m")
     # KCL at the SVC bus: (E - Vm)/(jX1) + (V - Vm)/(jX2) = j B_sh Vm
     vm_sol = sp.solve(sp.Eq((e - vm) / (j * X_1) + (V_inf - vm) / (j * X_2), j * B_sh * vm), vm)[0]
     current = (e - vm_sol) / (j * X_1)
-    p_e = sp.re(sp.expand_complex(e * sp.conjugate(current)))
-    i_d = -sp.im(sp.expand_complex(current * (sp.cos(S.delta) - j * sp.sin(S.delta))))
-    v2 = sp.expand_complex(vm_sol * sp.conjugate(vm_sol))
-    return {"P_E": sp.factor(sp.simplify(p_e)), "V_t2": sp.factor(sp.simplify(v2)),
-            "I_d": sp.factor(sp.simplify(i_d))}
+
+    def _real(z):
+        """Rational real expression in c, s, reduced with s^2 + c^2 = 1, back in delta."""
+        num, den = sp.fraction(sp.cancel(sp.expand_complex(z)))
+        num = sp.expand(sp.expand(num).subs(s ** 2, 1 - c ** 2))
+        out = sp.factor(sp.cancel(num / den))
+        return out.subs({c: sp.cos(S.delta), s: sp.sin(S.delta)})
+
+    p_e = _real(sp.re(sp.expand_complex(e * sp.conjugate(current))))
+    i_d = _real(-sp.im(sp.expand_complex(current * (c - j * s))))
+    v2 = _real(sp.expand_complex(vm_sol * sp.conjugate(vm_sol)))
+    return {"P_E": p_e, "V_t2": v2, "I_d": i_d}
 
 
 def transfer_reactance(convention: str = "printed"):
@@ -153,8 +162,8 @@ def inverse_map(convention: str = "printed"):
     sol = sol[0]
     d = S.x1 + S.delta_e
     return {S.delta: d, S.omega: S.x2 + S.omega_s,
-            S.E: sp.simplify(sol[S.E].subs(S.delta, d)),
-            S.B_L: sp.simplify(sol[S.B_L].subs(S.delta, d))}
+            S.E: sp.factor(sp.cancel(sol[S.E].subs(S.delta, d))),
+            S.B_L: sp.factor(sp.cancel(sol[S.B_L].subs(S.delta, d)))}
 
 
 @lru_cache(maxsize=None)
