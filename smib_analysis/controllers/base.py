@@ -18,7 +18,7 @@ import sympy as sp
 from .. import model
 from .. import symbols as S
 from ..codegen import compile_expressions
-from ..errors import check_real
+from ..errors import SmibInputError, check_real
 
 __all__ = ["Gains", "Controller", "design_model"]
 
@@ -76,7 +76,7 @@ class Controller(ABC):
         if gains is None:
             gains = self.gains_type()
         if not isinstance(gains, self.gains_type):
-            raise TypeError(f"{self.name}: gains must be {self.gains_type.__name__}, got {type(gains).__name__}")
+            raise SmibInputError("gains", gains, f"a {self.gains_type.__name__} for controller {self.name!r}")
         self.gains = gains
 
     def __repr__(self):
