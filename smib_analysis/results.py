@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .errors import SmibInputError
+
 __all__ = ["SimulationResult", "STATUSES", "atomic_write"]
 
 #: status -> meaning
@@ -37,7 +39,12 @@ def atomic_write(path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file in the same folder and :func:`os.replace`."""
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=folder)
+    if os.path.isdir(path) or not os.path.isdir(folder):
+        raise SmibInputError("output file", path, "a file path in an existing folder (not a folder)")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=folder)
+    except OSError as exc:
+        raise SmibInputError("output file", path, f"a writable location ({exc.strerror})") from None
     try:
         with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
             fh.write(text)
