@@ -19,7 +19,7 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("simulate", help="simulate Case 1/2 or a TOML scenario under a controller",
                               description=__doc__.splitlines()[0])
     src = p.add_mutually_exclusive_group()
-    src.add_argument("--case", default="1", help="paper case: 1 (temporary fault) or 2 (P_m +20 %%); default 1")
+    src.add_argument("--case", default=None, help="paper case: 1 (temporary fault) or 2 (P_m +20 %%); default 1")
     src.add_argument("--scenario", metavar="FILE.toml", help="user scenario file (see smib_analysis.scenarios)")
     p.add_argument("--controller", default="backstepping_like",
                    help="registered controller name or 'open_loop' (default backstepping_like)")
@@ -37,7 +37,7 @@ def run(args) -> int:
     from ..scenarios import get_case, load_scenario
     from ..simulate import simulate
 
-    scenario = load_scenario(args.scenario) if args.scenario else get_case(args.case)
+    scenario = load_scenario(args.scenario) if args.scenario else get_case("1" if args.case is None else args.case)
     res = simulate(scenario, args.controller, measurement=args.measurement,
                    limits=True if args.limits else None, t_end=args.t_end)
     if args.csv:
