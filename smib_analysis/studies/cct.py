@@ -1,0 +1,316 @@
+"""Critical clearing time (CCT) of every controller (and the open loop), by bisection on the clearing time.
+
+Scenario for a clearing time ``t_c`` (s): a bolted three-phase fault at the fraction
+``lambda`` of one line (:func:`smib_analysis.network.fault`) at ``t0`` = 0.5 s; the
+faulted line opened at ``t0 + t_c``; with reclosing, the line back (without the
+fault) :data:`RECLOSE_DELAY` = 0.5 s later.  The horizon is the last event plus
+:data:`SETTLE_TIME` s.
+
+Stability criterion (:func:`is_stable`), full model:
+
+* synchronism kept -- ``delta`` stays in ``(DELTA_MARGIN, pi - DELTA_MARGIN)``;
+* no other stop: reaching the controller's singular set (``|x3|`` or ``|x3 + x4|``
+  below ``POWER_EPS``: division by ~0 in the law), the network resonance (transfer
+  reactance below ``XEQ_RATIO (X_1 + X_th)``: ``P_E``, ``V_t`` unbounded) or an
+  integration failure count as **unstable** -- the closed loop cannot be continued
+  (thresholds of :mod:`smib_analysis.simulate`);
+* return: after the last event the state enters the band :data:`BAND` =
+  ``(0.01 rad, 0.01 rad/s, 0.01 pu, 0.01 pu)`` about the post-fault equilibrium
+  before the horizon.  The post-fault equilibrium is that of the post-fault network
+  (pre-fault network with reclosing, one line without) under the same controller,
+  found by root finding (:func:`~.common.closed_loop_equilibrium`); it must be
+  locally asymptotically stable (Jacobian eigenvalues), else every ``t_c`` is
+  unstable (CCT = 0, reason given).  The band is small against the distance to the
+  unstable equilibria, so a state inside it converges (local stability).
+
+Classical-model option (``classical=True``, open loop only): ``E`` and ``B_L`` held
+constant and ``D = 0`` -- the swing equation of the textbook equal-area analysis;
+with no damping nothing settles, so stability is synchronism kept to the horizon.
+
+Search: stability is assumed monotone in ``t_c`` (checked by the tests with a
+brute-force scan); ``[T_MIN, t_max]`` is bracketed first -- stable at ``t_max``:
+CCT >= ``t_max`` (``censored``); unstable at :data:`T_MIN`: CCT = 0 -- then bisected
+until the bracket is below ``tol`` (default 1 ms).  The CCT returned is the largest
+clearing time found stable (so the true CCT is in ``[cct, cct + tol)``).
+
+Runs use :func:`smib_analysis.fastsim.run_to_verdict` (DOPRI5, rtol 1e-7), which
+stops as soon as the verdict is known.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import SmibInputError, check_real
+from ..parameters import PlantParameters
+from ..scenarios import Event, Scenario
+from .common import DEFAULT_WORKERS, STABLE_MARGIN, closed_loop_equilibrium, local_max_real, parallel_map, write_table
+
+__all__ = ["critical_clearing_time", "is_stable", "cct_study", "CCTPoint", "CCTResult", "plot_cct", "cct_scenario",
+           "BAND", "RECLOSE_DELAY", "SETTLE_TIME", "T_FAULT", "T_MIN", "T_MAX", "TOL"]
+
+#: settling band about the post-fault equilibrium (rad, rad/s, pu, pu)
+BAND = (0.01, 0.01, 0.01, 0.01)
+#: reclosing delay after the line opens (s)
+RECLOSE_DELAY = 0.5
+#: horizon after the last event (s)
+SETTLE_TIME = 8.0
+#: fault instant (s), as in the paper's Case 1
+T_FAULT = 0.5
+#: shortest and longest clearing time searched (s)
+T_MIN = 1e-3
+T_MAX = 2.0
+#: bisection tolerance (s)
+TOL = 1e-3
+
+
+def cct_scenario(t_c, location=0.5, reclose=True, t0=T_FAULT, settle=SETTLE_TIME) -> Scenario:
+    """The fault / clear (/ reclose) scenario for clearing time ``t_c`` (s) after the fault at ``t0`` (s)."""
+    evs = [Event(t0, "fault", (("location", location), ("reactance", 0.0))), Event(t0 + t_c, "open_line")]
+    if reclose:
+        evs.append(Event(t0 + t_c + RECLOSE_DELAY, "reclose"))
+    return Scenario(f"cct t_c={t_c:g}", tuple(evs), evs[-1].t + settle, "critical-clearing-time run")
+
+
+@dataclass
+class _Setup:
+    ctrl: object
+    ctrl_p: PlantParameters
+    plant_p: PlantParameters
+    y0: np.ndarray
+    target: np.ndarray | None
+    reason: str
+    classical: bool
+    measurement: str
+
+
+def _setup(controller, location, P_m, reclose, params, measurement, classical):
+    from .. import network
+    from ..fastsim import resolve
+    ctrl = resolve(controller)
+    base = PlantParameters() if params is None else params
+    if P_m is not None:
+        base = base.replace(P_m=check_real("P_m", P_m, lo=0.0))
+    check_real("lambda", location, lo=0.0, hi=1.0, lo_open=False, hi_open=False)
+    if classical:
+        if ctrl is not None:
+            raise SmibInputError("classical", True, "only with the open loop (controller 'open_loop')")
+        plant = base.replace(D=0.0)
+        eq = plant.equilibrium()
+        return _Setup(None, plant, plant, np.array([eq.delta, 0.0, eq.E, eq.B_L]), None, "", True, measurement)
+    pre = closed_loop_equilibrium(ctrl, base, base, measurement=measurement)
+    if pre is None:
+        raise SmibInputError("operating point", {"P_m": base.P_m}, "one with a pre-fault closed-loop equilibrium")
+    y0 = pre[0]
+    post_stage = network.prefault(base) if reclose else network.line_open(base)
+    post = closed_loop_equilibrium(ctrl, base, base, post_stage, measurement=measurement, guess=y0)
+    reason = ""
+    if post is None:
+        reason = "no post-fault equilibrium with 0 < delta < pi"
+    elif local_max_real(post[1], post[0]) >= -STABLE_MARGIN:
+        reason = "post-fault equilibrium not locally stable"
+    target = None if post is None else post[0]
+    return _Setup(ctrl, base, base, y0, target, reason, False, measurement)
+
+
+def _verdict(s: _Setup, t_c, location, reclose, t0, settle):
+    from ..fastsim import run_to_verdict
+    sc = cct_scenario(t_c, location, reclose, t0, settle)
+    if s.classical:
+        r = run_to_verdict(sc, None, s.ctrl_p, s.plant_p, y0=s.y0, freeze=(2, 3))
+        return r.status == "ok", r.status
+    if s.reason:
+        return False, s.reason
+    r = run_to_verdict(sc, s.ctrl, s.ctrl_p, s.plant_p, measurement=s.measurement, y0=s.y0,
+                       band=BAND, target=s.target)
+    return r.status == "settled", ("not settled by the horizon" if r.status == "ok" else r.status)
+
+
+def is_stable(controller, t_c, *, location=0.5, P_m=None, reclose=True, params=None, measurement="measured",
+              classical=False, t0=T_FAULT, settle=SETTLE_TIME) -> tuple[bool, str]:
+    """``(stable, status)`` of one clearing time ``t_c`` (s) by the criterion of the module docstring."""
+    s = _setup(controller, location, P_m, reclose, params, measurement, classical)
+    return _verdict(s, check_real("t_c", t_c, lo=0.0), location, reclose, t0, settle)
+
+
+@dataclass
+class CCTPoint:
+    """One critical clearing time.
+
+    Attributes
+    ----------
+    controller : str
+    location : float
+        Fault location ``lambda`` (fraction of the line from the SVC bus).
+    P_m : float
+        Mechanical power (pu) of the operating point (plant and controller design).
+    reclose : bool
+    cct : float
+        Largest stable clearing time found (s); 0 if even :data:`T_MIN` is unstable.
+    censored : bool
+        True when ``t_max`` itself was stable (CCT >= ``t_max``).
+    reason : str
+        Why unstable at the bracket's upper end (the stop status), or why every ``t_c`` is unstable.
+    runs : int
+        Simulations used.
+    classical : bool
+    """
+
+    controller: str
+    location: float
+    P_m: float
+    reclose: bool
+    cct: float
+    censored: bool
+    reason: str
+    runs: int
+    classical: bool = False
+
+    def as_dict(self) -> dict:
+        """Plain-data form."""
+        return dict(self.__dict__)
+
+
+def critical_clearing_time(controller=None, *, location=0.5, P_m=None, reclose=True, params=None,
+                           measurement="measured", classical=False, t0=T_FAULT, t_max=T_MAX, tol=TOL,
+                           settle=SETTLE_TIME) -> CCTPoint:
+    """Critical clearing time (s) of ``controller`` (name, instance, or ``None``/"open_loop").
+
+    Parameters
+    ----------
+    location : float
+        Fault location ``lambda`` in [0, 1].
+    P_m : float, optional
+        Operating-point mechanical power (pu); default the parameters'.
+    reclose : bool
+        Reclose the line :data:`RECLOSE_DELAY` s after clearing.
+    params : PlantParameters, optional
+        Plant = controller design parameters (default: the paper's).
+    classical : bool
+        Constant ``E`` and ``B_L``, ``D = 0`` (open loop only): the equal-area model.
+    t0, t_max, tol, settle : float
+        Fault time, search upper end, bisection tolerance, horizon after the last event (s).
+    """
+    tol = check_real("tol", tol, lo=0.0)
+    t_max = check_real("t_max", t_max, lo=T_MIN)
+    s = _setup(controller, location, P_m, reclose, params, measurement, classical)
+    name = "open_loop" if s.ctrl is None else s.ctrl.name
+    pm = s.plant_p.P_m
+    ok, st = _verdict(s, t_max, location, reclose, t0, settle)
+    if ok:
+        return CCTPoint(name, location, pm, reclose, t_max, True, "stable at t_max", 1, classical)
+    reason = st
+    ok_lo, st_lo = _verdict(s, T_MIN, location, reclose, t0, settle)
+    runs = 2
+    if not ok_lo:
+        return CCTPoint(name, location, pm, reclose, 0.0, False, st_lo, runs, classical)
+    lo, hi = T_MIN, t_max
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        ok, st = _verdict(s, mid, location, reclose, t0, settle)
+        runs += 1
+        if ok:
+            lo = mid
+        else:
+            hi, reason = mid, st
+    return CCTPoint(name, location, pm, reclose, lo, False, reason, runs, classical)
+
+
+@dataclass
+class CCTResult:
+    """A table of critical clearing times (see :class:`CCTPoint`), with CSV/JSON export.
+
+    Attributes
+    ----------
+    points : list of CCTPoint
+    meta : dict
+        Criterion, band (rad, rad/s, pu, pu), tolerance (s), fault time (s), reclose delay (s), wall time (s).
+    """
+
+    points: list
+    meta: dict = field(default_factory=dict)
+
+    def rows(self) -> list[dict]:
+        """One dict per point."""
+        return [p.as_dict() for p in self.points]
+
+    def select(self, **match) -> list:
+        """Points whose attributes equal ``match`` (e.g. ``controller="lqr", reclose=True``)."""
+        return [p for p in self.points if all(getattr(p, k) == v for k, v in match.items())]
+
+    def to_csv(self, path=None) -> str:
+        """CSV (one row per point; times in s, P_m in pu); written atomically to ``path``."""
+        return write_table(self.rows(), path, "csv")
+
+    def to_json(self, path=None) -> str:
+        """JSON ``{"meta", "rows"}``; written atomically to ``path``."""
+        return write_table(self.rows(), path, "json", self.meta)
+
+
+def _job(job):
+    controller, configs = job
+    return [critical_clearing_time(controller, **cfg) for cfg in configs]
+
+
+def cct_study(controllers=None, *, locations=(0.5,), pms=(None,), reclose=(True, False), params=None,
+              measurement="measured", tol=TOL, t_max=T_MAX, workers=DEFAULT_WORKERS, quiet=True) -> CCTResult:
+    """CCT for every controller (default: the registry and the open loop) over locations, ``P_m`` and reclosing.
+
+    Work is split by controller (each process compiles a controller's right-hand
+    side once) over ``workers`` processes, with a progress bar unless ``quiet``.
+    """
+    import time
+    from ..controllers import available_controllers
+    from ..progress import Progress
+    names = ["open_loop", *available_controllers()] if controllers is None else list(controllers)
+    configs = [dict(location=lam, P_m=pm, reclose=rc, params=params, measurement=measurement, tol=tol, t_max=t_max)
+               for lam in locations for pm in pms for rc in reclose]
+    chunks = max(1, math.ceil(2 * workers / max(1, len(names)))) if len(configs) > 1 else 1
+    jobs = [(n, configs[i::chunks]) for n in names for i in range(chunks) if configs[i::chunks]]
+    t = time.perf_counter()
+    with Progress(len(names) * len(configs), "CCT", quiet) as prog:
+        parts = parallel_map(_job, jobs, workers=workers, progress=prog)
+    pts = [p for part in parts for p in part]
+    order = {n: i for i, n in enumerate(names)}
+    pts.sort(key=lambda p: (order[p.controller], p.location, p.P_m, not p.reclose))
+    meta = {"criterion": "synchronism kept, no singular/resonance stop, enters BAND about the post-fault "
+                         "equilibrium before the horizon", "band": BAND, "tol_s": tol, "t_fault_s": T_FAULT,
+            "reclose_delay_s": RECLOSE_DELAY, "settle_s": SETTLE_TIME, "t_max_s": t_max,
+            "measurement": measurement, "wall_time_s": time.perf_counter() - t}
+    return CCTResult(pts, meta)
+
+
+def plot_cct(result: CCTResult, fig=None, x="location"):
+    """CCT (s) against ``x`` ("location": lambda, or "P_m": pu) per controller; bars when there is one value.
+
+    Returns the :class:`matplotlib.figure.Figure` (explicit Figure/Axes, no pyplot state).
+    """
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(7, 4)) if fig is None else fig
+    ax = fig.add_subplot(1, 1, 1)
+    styles = {"backstepping_like": "-", "immersion_invariance": "--", "backstepping": ":"}
+    names = list(dict.fromkeys(p.controller for p in result.points))
+    xs = sorted({getattr(p, x) for p in result.points})
+    for rc in sorted({p.reclose for p in result.points}, reverse=True):
+        for n in names:
+            pts = sorted(result.select(controller=n, reclose=rc), key=lambda p: getattr(p, x))
+            if not pts:
+                continue
+            if len(xs) > 1:
+                ax.plot([getattr(p, x) for p in pts], [p.cct for p in pts], styles.get(n, "-."), marker="o",
+                        label=f"{n} ({'reclose' if rc else 'no reclose'})")
+    if len(xs) <= 1:
+        labels = [f"{p.controller}\n{'R' if p.reclose else 'NR'}" for p in result.points]
+        ax.bar(range(len(result.points)), [p.cct for p in result.points])
+        ax.set_xticks(range(len(result.points)), labels, rotation=60, fontsize=7)
+        ax.set_xlabel("controller (R: reclosing, NR: no reclosing)")
+    else:
+        ax.set_xlabel("fault location λ (fraction of line)" if x == "location" else "P_m (pu)")
+        ax.legend(fontsize=7)
+    ax.set_ylabel("critical clearing time (s)")
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return fig
