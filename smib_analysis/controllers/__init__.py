@@ -9,15 +9,21 @@ from __future__ import annotations
 
 from ..errors import check_choice
 from .backstepping_like import BacksteppingLike, BacksteppingLikeGains
+from .backstepping import Backstepping, BacksteppingConsistent, BacksteppingGains
 from .base import Controller, Gains
+from .immersion_invariance import IIGains, ImmersionInvariance
 from .linear import Conventional, LinearisedBacksteppingLike, Lqr
 
 __all__ = ["REGISTRY", "get_controller", "available_controllers", "Controller", "Gains",
-           "BacksteppingLike", "BacksteppingLikeGains"]
+           "BacksteppingLike", "BacksteppingLikeGains", "Backstepping", "BacksteppingConsistent",
+           "BacksteppingGains", "ImmersionInvariance", "IIGains"]
 
 #: registry key -> controller class (call with optional gains)
 REGISTRY: dict[str, type[Controller]] = {
     BacksteppingLike.name: BacksteppingLike,
+    Backstepping.name: Backstepping,
+    BacksteppingConsistent.name: BacksteppingConsistent,
+    ImmersionInvariance.name: ImmersionInvariance,
     LinearisedBacksteppingLike.name: LinearisedBacksteppingLike,
     Lqr.name: Lqr,
     Conventional.name: Conventional,

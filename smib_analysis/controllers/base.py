@@ -20,7 +20,7 @@ from .. import symbols as S
 from ..codegen import compile_expressions
 from ..errors import SmibInputError, check_real
 
-__all__ = ["Gains", "Controller", "design_model"]
+__all__ = ["Gains", "Controller", "design_model", "generic_model", "GENERIC_SYMBOLS", "closed_loop_rate"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,6 +49,31 @@ class Gains:
 def design_model(lag: str = "corrected", convention: str = "printed"):
     """``(f, g)`` of (3) that a controller is designed on (derived, see :func:`smib_analysis.model.derived_fg`)."""
     return model.derived_fg(lag, convention)
+
+
+#: opaque symbols ``F3, F4, G31, G41, G42`` of :func:`generic_model`
+GENERIC_SYMBOLS: tuple[sp.Symbol, ...] = sp.symbols("F3 F4 G31 G41 G42", real=True)
+
+
+def generic_model():
+    """``(f, g)`` with the structure of (6) but opaque ``f3, f4, g31, g41, g42``.
+
+    ``f = [x2, (P_m - D x2 - x3 - x4)/M, F3, F4]``, ``g = [[0, 0], [0, 0], [G31, 0], [G41, G42]]``.
+    An identity that holds on this model holds for every plant of the form (6)
+    (in particular for the derived and the printed ``f, g``), wherever
+    ``G31 != 0`` and ``G42 != 0``.  Exact zero tests on it are fast because the
+    large derived ``f4`` never has to be simplified.
+    """
+    F3, F4, G31, G41, G42 = GENERIC_SYMBOLS
+    f = sp.ImmutableMatrix([S.x2, (S.P_m - S.D * S.x2 - S.x3 - S.x4) / S.M, F3, F4])
+    g = sp.ImmutableMatrix([[0, 0], [0, 0], [G31, 0], [G41, G42]])
+    return f, g
+
+
+def closed_loop_rate(expr, f, g, u) -> sp.Expr:
+    """``d expr/dt = grad(expr) . (f + g u)`` along ``dx/dt = f(x) + g(x) u`` (units of expr per s)."""
+    xdot = sp.Matrix(f) + sp.Matrix(g) * sp.Matrix(u)
+    return sum(sp.diff(expr, xi) * xdot[i] for i, xi in enumerate(S.X))
 
 
 class Controller(ABC):
@@ -104,6 +129,11 @@ class Controller(ABC):
     def lyapunov_rate_claim(self) -> sp.Expr | None:
         """The closed-loop ``dV/dt`` the design claims (``None`` if it claims none)."""
         return None
+
+    def lyapunov_rate(self, lag: str = "corrected", convention: str = "printed") -> sp.Expr:
+        """The actual closed-loop ``dV/dt = grad V . (f + g u)`` on the derived model (unsimplified)."""
+        f, g = design_model(lag, convention)
+        return closed_loop_rate(self.lyapunov(), f, g, self.law(lag, convention))
 
     # ------------------------------------------------------------- numeric
     @cached_property
