@@ -250,7 +250,7 @@ def scenario_from_dict(data: dict, source: str = "scenario") -> Scenario:
     if "scenario" not in data:
         raise SmibInputError(f"{source}: section", "[scenario]", "present (missing section)")
     if "event" not in data:
-        raise SmibInputError(f"{source}: section", "[[event]]", "present (missing section; write event = [] for none)")
+        raise SmibInputError(f"{source}: section", "[[event]]", "present (missing section; for none write event = [] before [scenario])")
     head = data["scenario"]
     if not isinstance(head, dict):
         raise SmibInputError("scenario", head, "a table")

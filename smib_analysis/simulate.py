@@ -33,11 +33,17 @@ the controller's singular set (``|x3|`` or ``|x3 + x4|`` below :data:`POWER_EPS`
 other denominators of (16) and (19), ``g42 ~ (x3 + x4)^2/x3``), a non-finite state or
 control.  The result says which, where and when; no traceback escapes.
 
-Default integrator: :data:`DEFAULT_METHOD` with ``rtol = 1e-8``, ``atol = 1e-10``
-(see the benchmark ``benchmarks/bench_simulate.py``).  The open-loop SVC pole
-``-1/T_r = -50`` 1/s makes the plant mildly stiff; the closed loops command
-``u_r/T_r`` and cancel it.  Measured on the paper's cases (2 cores, this machine):
-LSODA needs the fewest right-hand-side calls and switches to BDF only where needed.
+Default integrator: :data:`DEFAULT_METHOD` = LSODA (Adams/BDF with automatic stiffness
+switching) with ``rtol = 1e-8``, ``atol = 1e-10``.  The speed is integrated as
+``omega - omega_s`` (rad/s): with the absolute ``omega ~ 377`` rad/s the relative
+tolerance alone would allow ``rtol * omega_s = 4e-6`` rad/s of error.  The open-loop SVC
+pole ``-1/T_r = -50`` 1/s makes the plant mildly stiff: at rest an explicit method takes
+steps far outside its stability region and lets round-off grow to the tolerance (DOP853:
+drift 7e-8 in 10 s at x_e; LSODA: 1e-10).  Measured on this machine against an
+independent fixed-step RK4 (h = 1.25e-4 s, converged to 1e-13) for open-loop Case 1 up to
+3 s: global state error LSODA 3e-8, DOP853 1e-8; Radau and BDF were 2-4 times slower.
+A paper case takes about 20-60 ms per controller after warm-up (``benchmarks/bench_simulate.py``;
+the machine was shared while measuring).
 """
 
 from __future__ import annotations
@@ -66,7 +72,7 @@ DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-10
 #: output grid step (s)
 DEFAULT_DT_OUT = 0.01
-METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF")
+METHODS = ("LSODA", "DOP853", "RK45", "Radau", "BDF")
 DEFAULT_METHOD = "LSODA"
 #: loss-of-synchronism margin (rad): delta must stay in (DELTA_MARGIN, pi - DELTA_MARGIN)
 DELTA_MARGIN = 1e-3
@@ -193,7 +199,8 @@ def _resolve_limits(limits, plant_p):
 def simulate(scenario, controller=None, params=None, *, plant_params=None,
              measurement: str = DEFAULT_MEASUREMENT, limits=None, t_end=None,
              rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
-             dt_out: float = DEFAULT_DT_OUT, method: str = DEFAULT_METHOD, gains=None) -> SimulationResult:
+             dt_out: float = DEFAULT_DT_OUT, method: str = DEFAULT_METHOD, max_step: float = math.inf,
+             gains=None) -> SimulationResult:
     """Simulate ``scenario`` under ``controller``.
 
     Parameters
@@ -218,6 +225,8 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
         Output grid step (s).
     method : str
         One of :data:`METHODS`.
+    max_step : float
+        Largest integrator step (s); default unbounded.
     gains : Gains, optional
         Gains when ``controller`` is a name.
 
@@ -241,6 +250,7 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
     check_choice("method", method, METHODS)
     rtol = check_real("rtol", rtol, lo=0.0, hi=1.0)
     atol = check_real("atol", atol, lo=0.0)
+    max_step = math.inf if max_step == math.inf else check_real("max_step", max_step, lo=0.0)
     dt_out = check_real("dt_out", dt_out, lo=0.0, hi=scenario.t_end, hi_open=False)
     ctrl = _resolve_controller(controller, gains)
     lim = _resolve_limits(limits, plant_p)
@@ -253,10 +263,11 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
         "label": "Open loop" if ctrl is None else ctrl.label,
         "gains": {} if ctrl is None else asdict(ctrl.gains), "measurement": measurement,
         "limits": None if lim is None else asdict(lim), "method": method, "rtol": rtol, "atol": atol,
-        "dt_out": dt_out, "t_end": scenario.t_end, "omega_s": plant_p.omega_s,
+        "dt_out": dt_out, "max_step": max_step, "t_end": scenario.t_end, "omega_s": plant_p.omega_s,
         "params": ctrl_p.as_dict(), "plant_params": plant_p.as_dict(),
     }
-    return _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options)
+    return _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options,
+                max_step)
 
 
 def _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq):
@@ -284,9 +295,11 @@ def _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq):
     return xf, control
 
 
-def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options):
+def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options,
+         max_step=np.inf):
     plant = _plant_function()
-    y = np.array(eq.physical, dtype=float)
+    ws = plant_p.omega_s  # omega is integrated as omega - omega_s (see the module docstring)
+    y = np.array([eq.delta, 0.0, eq.E, eq.B_L])
     grid = np.arange(0.0, scenario.t_end + 0.5 * dt_out, dt_out)
     grid = grid[grid < scenario.t_end]
     parts, seg_info = [], []
@@ -299,14 +312,14 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
         seg_info.append({"t0": seg.t0, "t1": seg.t1, "stage": seg.stage.name, "V_th": seg.stage.V_th,
                          "X_th": seg.stage.X_th, "P_m": seg.pm_factor * plant_p.P_m,
                          "location": seg.stage.location, "reactance": seg.stage.reactance})
-        rhs = _make_rhs(plant, control, pp, lim)
-        events = _make_events(xf, ctrl is not None, plant_p, seg.stage)
+        rhs = _make_rhs(plant, control, pp, lim, ws)
+        events = _make_events(xf, ctrl is not None, plant_p, seg.stage, ws)
         stop = _check_start(events, seg.t0, y)
         sol = None
         if stop is None:
             try:
                 sol = solve_ivp(rhs, (seg.t0, seg.t1), y, method=method, rtol=rtol, atol=atol,
-                                dense_output=True, events=events)
+                                dense_output=True, events=events, max_step=max_step)
                 nfev += sol.nfev
                 stop = _interpret(sol, events)
             except _Stop as exc:
@@ -319,6 +332,8 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
             y = sol.y[:, -1].copy()
         else:
             t_end_seg, ts, ys = seg.t0, np.array([seg.t0]), y[None, :].copy()
+        ys = ys.copy()
+        ys[:, 1] += ws
         parts.append(_sample(iseg, ts, ys, control, lim, plant_p, seg.stage))
         t_stop = t_end_seg
         if stop is not None:
@@ -339,11 +354,12 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
         nfev=nfev)
 
 
-def _make_rhs(plant, control, pp, lim):
+def _make_rhs(plant, control, pp, lim, ws):
     isfinite = math.isfinite
     if lim is None:
         def rhs(t, y):
-            d, w, E, BL = y
+            d, dw, E, BL = y
+            w = dw + ws
             _, uf, ur = control(d, w, E, BL)
             dy = plant((d, w, E, BL), (uf, ur), pp)
             if not all(map(isfinite, dy)):
@@ -353,7 +369,8 @@ def _make_rhs(plant, control, pp, lim):
     ulo, uhi, blo, bhi = lim.uf_min, lim.uf_max, lim.bl_min, lim.bl_max
 
     def rhs_lim(t, y):
-        d, w, E, BL = y
+        d, dw, E, BL = y
+        w = dw + ws
         BLe = min(max(BL, blo), bhi)
         _, uf, ur = control(d, w, E, BLe)
         dy = plant((d, w, E, BLe), (min(max(uf, ulo), uhi), ur), pp)
@@ -368,7 +385,7 @@ def _make_rhs(plant, control, pp, lim):
 _EVENT_REASONS = ("lost_synchronism", "lost_synchronism", "resonance", "singular")
 
 
-def _make_events(xf, closed_loop, plant_p, st):
+def _make_events(xf, closed_loop, plant_p, st, ws):
     def low(t, y):
         return y[0] - DELTA_MARGIN
 
@@ -382,7 +399,7 @@ def _make_events(xf, closed_loop, plant_p, st):
         return (x1c + xth - x1c * xth * (y[3] - bc)) - xeq_min
 
     def sing(t, y):
-        x = xf(*y)
+        x = xf(y[0], y[1] + ws, y[2], y[3])
         return min(abs(x[2]), abs(x[2] + x[3])) - POWER_EPS
 
     evs = [low, high, resonance] + ([sing] if closed_loop else [])
@@ -430,6 +447,8 @@ def _sample(iseg, ts, ys, control, lim, plant_p, st):
             x, ufc[i], ur[i] = (math.nan,) * 4, math.nan, math.nan
         xs[i] = x
     uf = ufc if lim is None else np.clip(ufc, lim.uf_min, lim.uf_max)
+    if lim is not None:  # the held state: excursions past a bound are O(atol) integration error
+        ys[:, 3] = BLe
     d, E = ys[:, 0], ys[:, 2]
     pE = network.electrical_power(plant_p, st, d, E, BLe)
     pe = network.excitation_power(plant_p, st, d, E)

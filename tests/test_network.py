@@ -1,0 +1,110 @@
+"""Network stages: Thevenin equivalents against full nodal solutions with every bus."""
+
+import math
+
+import numpy as np
+import pytest
+
+from smib_analysis import PlantParameters, SmibInputError
+from smib_analysis import network as N
+
+P = PlantParameters()
+
+
+def full_nodal(p, lam, xf, delta, E, B_L, faulted=True):
+    """Solve the whole faulted network (buses m, F unknown; EMF and infinite bus as sources).
+
+    Hand-written complex nodal equations, independent of network.thevenin.
+    Returns (P_E, V_t).
+    """
+    X1, Xl, B_sh = p.X1, 2 * p.X_L, B_L - p.B_C
+    e = E * np.exp(1j * delta)
+    V = p.V_inf + 0j
+    a, c = lam * Xl, (1 - lam) * Xl
+    if xf == 0.0:  # F is at ground: V_F = 0 known, m sees a shunt a to ground
+        Y = np.array([[1 / (1j * X1) + 1 / (1j * Xl) + 1 / (1j * a) + 1j * B_sh]])
+        I = np.array([e / (1j * X1) + V / (1j * Xl)])
+        vm = np.linalg.solve(Y, I)[0]
+    else:
+        ym = 1 / (1j * X1) + 1 / (1j * Xl) + 1 / (1j * a) + 1j * B_sh
+        yF = 1 / (1j * a) + 1 / (1j * c) + 1 / (1j * xf)
+        Y = np.array([[ym, -1 / (1j * a)], [-1 / (1j * a), yF]])
+        I = np.array([e / (1j * X1) + V / (1j * Xl), V / (1j * c)])
+        vm = np.linalg.solve(Y, I)[0]
+    ig = (e - vm) / (1j * X1)
+    return (e * np.conj(ig)).real, abs(vm)
+
+
+@pytest.mark.parametrize("lam", [0.1, 0.25, 0.5, 0.8, 0.95])
+@pytest.mark.parametrize("xf", [0.0, 0.05, 0.3])
+def test_fault_thevenin_matches_full_nodal_solution(lam, xf):
+    st = N.fault(P, lam, xf)
+    rng = np.random.default_rng(int(lam * 100 + xf * 1000))
+    for _ in range(5):
+        d, E, BL = rng.uniform(0.1, 3.0), rng.uniform(0.5, 2.0), rng.uniform(0.0, 0.8)
+        pe_ref, vt_ref = full_nodal(P, lam, xf, d, E, BL)
+        assert N.electrical_power(P, st, d, E, BL) == pytest.approx(pe_ref, rel=1e-12, abs=1e-13)
+        assert N.svc_bus_voltage(P, st, d, E, BL) == pytest.approx(vt_ref, rel=1e-12, abs=1e-13)
+
+
+def test_midline_bolted_fault_hand_values():
+    # hand reduction: SVC bus -> 0.2 to ground (half the faulted line) parallel 0.4 to V
+    st = N.fault(P, 0.5, 0.0)
+    assert st.V_th == pytest.approx(0.2 / 0.6, rel=1e-14)
+    assert st.X_th == pytest.approx(0.2 * 0.4 / 0.6, rel=1e-14)
+
+
+def test_fault_at_svc_bus_and_at_infinite_bus():
+    st0 = N.fault(P, 0.0, 0.0)
+    assert st0.V_th == 0.0 and st0.X_th == 0.0
+    assert N.electrical_power(P, st0, 0.5, 1.0, 0.3) == 0.0
+    assert N.svc_bus_voltage(P, st0, 0.5, 1.0, 0.3) == 0.0
+    st0f = N.fault(P, 0.0, 0.1)  # shunt 0.1 at the SVC bus, lines 0.2 to V
+    assert st0f.V_th == pytest.approx(0.1 / 0.3) and st0f.X_th == pytest.approx(0.02 / 0.3)
+    st1 = N.fault(P, 1.0, 0.0)
+    assert (st1.V_th, st1.X_th) == pytest.approx((P.V_inf, P.X_L))
+
+
+def test_prefault_line_open_reclosed():
+    assert (N.prefault(P).V_th, N.prefault(P).X_th) == pytest.approx((1.0, 0.2))
+    assert (N.reclosed(P).V_th, N.reclosed(P).X_th) == pytest.approx((1.0, 0.2))
+    assert (N.line_open(P).V_th, N.line_open(P).X_th) == pytest.approx((1.0, 0.4))
+
+
+def test_prefault_powers_match_model_and_equilibrium():
+    from smib_analysis import model, symbols as S
+    from smib_analysis.codegen import compile_expressions
+    st, eq = N.prefault(P), P.equilibrium()
+    assert N.electrical_power(P, st, eq.delta, eq.E, eq.B_L) == pytest.approx(P.P_m, rel=1e-12)
+    assert N.svc_bus_voltage(P, st, eq.delta, eq.E, eq.B_L) == pytest.approx(eq.V_t, rel=1e-12)
+    xm = compile_expressions(model.state_map(), [S.PHYS, S.PARAM_ORDER], "math")
+    for d, E, BL in [(0.3, 1.1, 0.1), (1.2, 0.9, 0.6)]:
+        x = xm((d, 377.0, E, BL), S.parameter_vector(P))
+        assert N.excitation_power(P, st, d, E) == pytest.approx(x[2], rel=1e-12)
+        assert N.svc_power(P, st, d, E, BL) == pytest.approx(x[3], rel=1e-12, abs=1e-14)
+
+
+def test_stage_vector_gives_stage_power_in_generated_plant():
+    from smib_analysis import model, symbols as S
+    from smib_analysis.codegen import compile_expressions
+    f = compile_expressions(model.physical_rhs(), [S.PHYS, (S.u_f, S.u_r), S.PARAM_ORDER], "math")
+    for st in (N.fault(P, 0.5), N.fault(P, 0.3, 0.1), N.line_open(P), N.fault(P, 0.0)):
+        d, w, E, BL = 0.7, P.omega_s, 1.2, 0.4
+        dy = f((d, w, E, BL), (1.0, 0.0), N.stage_parameter_vector(P, st, P_m=1.1))
+        assert dy[1] == pytest.approx((1.1 - N.electrical_power(P, st, d, E, BL)) / P.M, rel=1e-12)
+        # dE/dt with the stage's I_d = (E - V_th cos d)/(X1 + X_th)
+        i_d = (E - st.V_th * math.cos(d)) / (P.X1 + st.X_th)
+        assert dy[2] == pytest.approx((-E - (P.X_d - P.X_d_prime) * i_d + 1.0) / P.T_d0, rel=1e-12)
+
+
+@pytest.mark.parametrize("kw", [{"location": 1.5}, {"location": -0.1}, {"location": float("nan")},
+                                {"location": "0.5"}, {"reactance": -0.1}, {"reactance": float("inf")}])
+def test_bad_fault_options_raise_named_error(kw):
+    with pytest.raises(SmibInputError) as err:
+        N.fault(P, **kw)
+    assert list(kw)[0] in str(err.value)
+
+
+def test_unknown_stage_name():
+    with pytest.raises(SmibInputError, match="stage"):
+        N.stage("postfault", P)
