@@ -47,7 +47,8 @@ import numpy as np
 from ..errors import SmibInputError, check_real
 from ..parameters import PlantParameters
 from ..scenarios import Event, Scenario
-from .common import DEFAULT_WORKERS, STABLE_MARGIN, closed_loop_equilibrium, local_max_real, parallel_map, write_table
+from .common import (DEFAULT_WORKERS, STABLE_MARGIN, closed_loop_equilibrium, local_max_real, parallel_map, warm,
+                     write_table)
 
 __all__ = ["critical_clearing_time", "is_stable", "cct_study", "CCTPoint", "CCTResult", "plot_cct", "cct_scenario",
            "BAND", "RECLOSE_DELAY", "SETTLE_TIME", "T_FAULT", "T_MIN", "T_MAX", "TOL"]

@@ -22,7 +22,7 @@ from .. import fused, network
 from ..results import _clean, atomic_write
 
 __all__ = ["closed_loop_equilibrium", "local_max_real", "parallel_map", "write_table", "EQ_TOL", "STABLE_MARGIN",
-           "DEFAULT_WORKERS"]
+           "DEFAULT_WORKERS", "warm"]
 
 #: residual tolerance of an equilibrium (max |f|, in the state derivatives' units)
 EQ_TOL = 1e-9
@@ -84,6 +84,18 @@ def local_max_real(f, y, h=1e-6) -> float:
         e[j] = h * max(1.0, abs(y[j]))
         J[:, j] = (f(y + e) - f(y - e)) / (2 * e[j])
     return float(np.max(np.linalg.eigvals(J).real))
+
+
+def warm(controllers, measurement="measured") -> None:
+    """Compile the fused right-hand sides (math and numpy) of ``controllers`` (names) in this process.
+
+    Called before :func:`parallel_map` forks, so every worker inherits the compiled code once.
+    """
+    from ..fastsim import resolve
+    for name in controllers:
+        ctrl = resolve(name)
+        for mod in ("math", "numpy"):
+            fused.closed_loop_function(ctrl, measurement, mod)
 
 
 def parallel_map(fn, jobs, *, workers=DEFAULT_WORKERS, progress=None):
