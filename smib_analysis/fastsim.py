@@ -453,13 +453,16 @@ def simulate_scalar(scenario, ctrl, ctrl_p, plant_p, *, measurement="measured", 
 
 
 def run_to_verdict(scenario, ctrl, ctrl_p, plant_p, *, measurement="measured", y0=None, u0=None,
-                   rtol=1e-7, atol=1e-9, band=None, target=None, freeze=None, max_steps=200000) -> ScalarResult:
+                   rtol=1e-7, atol=1e-9, band=None, target=None, freeze=None, max_steps=200000,
+                   delta_low=DELTA_MARGIN) -> ScalarResult:
     """Integrate until a stop, ``settled`` or ``t_end`` with DOPRI5 (Fortran, :class:`scipy.integrate.ode`).
 
     The stop tests of :func:`integrate_batch` (same statuses, same thresholds) run
     after every accepted step through the integrator's ``solout`` callback, so a
     run ends as soon as its verdict is known.  No output grid.  Parameters as
-    :func:`simulate_scalar`.
+    :func:`simulate_scalar`; ``delta_low`` (rad) replaces the lower synchronism bound
+    ``DELTA_MARGIN`` (the classical model of :mod:`smib_analysis.studies.cct` uses
+    ``-pi + DELTA_MARGIN``: an undamped back swing below 0 is not a pole slip).
     """
     from scipy.integrate import ode
     fn, y, k, segs = _setup(scenario, ctrl, plant_p, measurement, y0, u0)
@@ -467,7 +470,7 @@ def run_to_verdict(scenario, ctrl, ctrl_p, plant_p, *, measurement="measured", y
     closed = ctrl is not None
     nfev = [0]
     state = {"status": None}
-    lo, hi = DELTA_MARGIN, math.pi - DELTA_MARGIN
+    lo, hi = delta_low, math.pi - DELTA_MARGIN
     t_stop = 0.0
     for iseg, sgm in enumerate(segs):
         pp = network.stage_parameter_vector(plant_p, sgm.stage, P_m=sgm.pm_factor * plant_p.P_m)

@@ -25,7 +25,9 @@ Stability criterion (:func:`is_stable`), full model:
 
 Classical-model option (``classical=True``, open loop only): ``E`` and ``B_L`` held
 constant and ``D = 0`` -- the swing equation of the textbook equal-area analysis;
-with no damping nothing settles, so stability is synchronism kept to the horizon.
+with no damping nothing settles, so stability is synchronism kept to the horizon,
+judged on ``-pi + DELTA_MARGIN < delta < pi - DELTA_MARGIN`` (an undamped back swing
+below 0 is not a pole slip; with the full model's damping the window is ``(0, pi)``).
 
 Search: stability is assumed monotone in ``t_c`` (checked by the tests with a
 brute-force scan); ``[T_MIN, t_max]`` is bracketed first -- stable at ``t_max``:
@@ -45,6 +47,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import SmibInputError, check_real
+from ..simulate import DELTA_MARGIN
 from ..parameters import PlantParameters
 from ..scenarios import Event, Scenario
 from .common import (DEFAULT_WORKERS, STABLE_MARGIN, closed_loop_equilibrium, local_max_real, parallel_map, warm,
@@ -58,7 +61,7 @@ BAND = (0.01, 0.01, 0.01, 0.01)
 #: reclosing delay after the line opens (s)
 RECLOSE_DELAY = 0.5
 #: horizon after the last event (s)
-SETTLE_TIME = 8.0
+SETTLE_TIME = 20.0
 #: fault instant (s), as in the paper's Case 1
 T_FAULT = 0.5
 #: shortest and longest clearing time searched (s)
@@ -121,7 +124,7 @@ def _verdict(s: _Setup, t_c, location, reclose, t0, settle):
     from ..fastsim import run_to_verdict
     sc = cct_scenario(t_c, location, reclose, t0, settle)
     if s.classical:
-        r = run_to_verdict(sc, None, s.ctrl_p, s.plant_p, y0=s.y0, freeze=(2, 3))
+        r = run_to_verdict(sc, None, s.ctrl_p, s.plant_p, y0=s.y0, freeze=(2, 3), delta_low=-math.pi + DELTA_MARGIN)
         return r.status == "ok", r.status
     if s.reason:
         return False, s.reason
