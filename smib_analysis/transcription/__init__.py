@@ -30,7 +30,7 @@ __all__ = ["PrintedItem", "PRINTED", "TRANSCRIPTION_MODULES", "REFS", "printed_i
            "load_printed"]
 
 #: modules under smib_analysis.transcription that contribute items, in order
-TRANSCRIPTION_MODULES: tuple[str, ...] = ("model_eqs",)
+TRANSCRIPTION_MODULES: tuple[str, ...] = ("model_eqs", "section3", "appendix")
 
 #: placeholder symbols for printed cross references (resolved by the checks)
 REFS: dict[str, sp.Symbol] = {name: sp.Symbol(sym, real=True) for name, sym in {
