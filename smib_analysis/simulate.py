@@ -65,7 +65,7 @@ from .scenarios import Scenario, get_case
 __all__ = [
     "simulate", "Limits", "MEASUREMENTS", "DEFAULT_MEASUREMENT", "METHODS", "DEFAULT_METHOD",
     "DEFAULT_RTOL", "DEFAULT_ATOL", "DEFAULT_DT_OUT", "DELTA_MARGIN", "POWER_EPS", "XEQ_RATIO",
-    "UF_CEILING_FACTOR", "BL_MAX_FACTOR", "OPEN_LOOP",
+    "UF_CEILING_FACTOR", "BL_MAX_FACTOR", "OPEN_LOOP", "MAX_NFEV",
 ]
 
 DEFAULT_RTOL = 1e-8
@@ -81,6 +81,9 @@ POWER_EPS = 1e-6
 #: network-resonance threshold: the run stops when the transfer reactance
 #: X_1 + X_th - X_1 X_th (B_L - B_C) falls below XEQ_RATIO * (X_1 + X_th) (P_E 100x its no-SVC value)
 XEQ_RATIO = 1e-2
+#: budget of right-hand-side evaluations per simulation (a paper case needs ~500-5000);
+#: exceeding it stops the run with status "failed" (the integrator is crawling)
+MAX_NFEV = 200_000
 #: default field-voltage ceiling: u_f,max = UF_CEILING_FACTOR * u_f0
 UF_CEILING_FACTOR = 5.0
 #: default TCR rating: B_L,max = BL_MAX_FACTOR * B_C
@@ -298,6 +301,7 @@ def _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq):
 def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options,
          max_step=np.inf):
     plant = _plant_function()
+    counter = [0]
     ws = plant_p.omega_s  # omega is integrated as omega - omega_s (see the module docstring)
     y = np.array([eq.delta, 0.0, eq.E, eq.B_L])
     grid = np.arange(0.0, scenario.t_end + 0.5 * dt_out, dt_out)
@@ -312,7 +316,7 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
         seg_info.append({"t0": seg.t0, "t1": seg.t1, "stage": seg.stage.name, "V_th": seg.stage.V_th,
                          "X_th": seg.stage.X_th, "P_m": seg.pm_factor * plant_p.P_m,
                          "location": seg.stage.location, "reactance": seg.stage.reactance})
-        rhs = _make_rhs(plant, control, pp, lim, ws)
+        rhs = _make_rhs(plant, control, pp, lim, ws, counter)
         events = _make_events(xf, ctrl is not None, plant_p, seg.stage, ws)
         stop = _check_start(events, seg.t0, y)
         sol = None
@@ -320,10 +324,11 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
             try:
                 sol = solve_ivp(rhs, (seg.t0, seg.t1), y, method=method, rtol=rtol, atol=atol,
                                 dense_output=True, events=events, max_step=max_step)
-                nfev += sol.nfev
                 stop = _interpret(sol, events)
-            except _Stop as exc:
-                stop = (exc.status, exc.message, None)
+            except _Stop as exc:  # raised inside a step: the segment's samples end at its start
+                stop = (exc.status, exc.message, rhs.last_t[0])
+            except (ValueError, ArithmeticError) as exc:  # e.g. SciPy's event root finding on a blown-up state
+                stop = ("failed", f"integrator failed: {type(exc).__name__}: {exc}", rhs.last_t[0])
         if sol is not None and sol.t.size >= 2:
             t_end_seg = float(sol.t[-1])
             ts = np.concatenate(([seg.t0], grid[(grid > seg.t0) & (grid < t_end_seg)], [t_end_seg]))
@@ -337,9 +342,11 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
         parts.append(_sample(iseg, ts, ys, control, lim, plant_p, seg.stage))
         t_stop = t_end_seg
         if stop is not None:
+            if sol is None and stop[2] is not None:  # stopped inside the integrator: when it happened
+                t_stop = stop[2]
             status = stop[0]
             message = (f"{stop[1]} in segment {iseg} (stage {seg.stage.name!r}, "
-                       f"{seg.t0:g} s to {seg.t1:g} s) at t = {t_end_seg:.6g} s")
+                       f"{seg.t0:g} s to {seg.t1:g} s) at t = {t_stop:.6g} s")
             break
     out = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     options = dict(options, wall_time_s=time.perf_counter() - wall)
@@ -351,34 +358,47 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
         t_stop=t_stop, limit_time=_limit_time(out, lim),
         equilibrium={"delta": eq.delta, "omega": eq.omega, "E": eq.E, "B_L": eq.B_L, "u_f": eq.u_f,
                      "u_r": eq.u_r, "V_t": eq.V_t, "P_E": eq.P_E},
-        nfev=nfev)
+        nfev=counter[0])
 
 
-def _make_rhs(plant, control, pp, lim, ws):
+def _make_rhs(plant, control, pp, lim, ws, counter):
     isfinite = math.isfinite
+
+    def spend():
+        counter[0] += 1
+        if counter[0] > MAX_NFEV:
+            raise _Stop("failed", f"more than MAX_NFEV = {MAX_NFEV} right-hand-side evaluations "
+                                  "(the integrator is crawling: stiff or near-singular trajectory)")
+    last_t = [math.nan]  # time of the latest call, reported when the integration stops inside a step
     if lim is None:
         def rhs(t, y):
             d, dw, E, BL = y
+            last_t[0] = t
             w = dw + ws
+            spend()
             _, uf, ur = control(d, w, E, BL)
             dy = plant((d, w, E, BL), (uf, ur), pp)
             if not all(map(isfinite, dy)):
-                raise _Stop("failed", f"non-finite derivative at state {tuple(y)}")
+                raise _Stop("failed", f"non-finite derivative at state {tuple(map(float, y))}")
             return dy
+        rhs.last_t = last_t
         return rhs
     ulo, uhi, blo, bhi = lim.uf_min, lim.uf_max, lim.bl_min, lim.bl_max
 
     def rhs_lim(t, y):
         d, dw, E, BL = y
         w = dw + ws
+        last_t[0] = t
+        spend()
         BLe = min(max(BL, blo), bhi)
         _, uf, ur = control(d, w, E, BLe)
         dy = plant((d, w, E, BLe), (min(max(uf, ulo), uhi), ur), pp)
         if (BL >= bhi and dy[3] > 0.0) or (BL <= blo and dy[3] < 0.0):
             dy[3] = 0.0
         if not all(map(isfinite, dy)):
-            raise _Stop("failed", f"non-finite derivative at state {tuple(y)}")
+            raise _Stop("failed", f"non-finite derivative at state {tuple(map(float, y))}")
         return dy
+    rhs_lim.last_t = last_t
     return rhs_lim
 
 
@@ -435,17 +455,26 @@ def _interpret(sol, events):
 
 
 def _sample(iseg, ts, ys, control, lim, plant_p, st):
-    """Outputs on the samples: the controller's x and inputs, the actual stage's powers and V_t."""
+    """Outputs on the samples: the controller's x and inputs, the actual stage's powers and V_t.
+
+    Samples where the state is not finite or the law is undefined (the singular set) are dropped,
+    so that no returned array holds NaN or inf; the result's message says where the run stopped.
+    """
     n = len(ts)
     xs = np.empty((n, 4))
     ufc, ur = np.empty(n), np.empty(n)
+    keep = np.isfinite(ys).all(axis=1)
     BLe = ys[:, 3] if lim is None else np.clip(ys[:, 3], lim.bl_min, lim.bl_max)
-    for i in range(n):
+    for i in np.flatnonzero(keep):
         try:
             x, ufc[i], ur[i] = control(ys[i, 0], ys[i, 1], ys[i, 2], BLe[i])
         except _Stop:
-            x, ufc[i], ur[i] = (math.nan,) * 4, math.nan, math.nan
+            keep[i] = False
+            continue
         xs[i] = x
+        keep[i] = math.isfinite(ufc[i]) and math.isfinite(ur[i]) and all(map(math.isfinite, x))
+    if not keep.all():
+        ts, ys, xs, ufc, ur, BLe, n = ts[keep], ys[keep], xs[keep], ufc[keep], ur[keep], BLe[keep], int(keep.sum())
     uf = ufc if lim is None else np.clip(ufc, lim.uf_min, lim.uf_max)
     if lim is not None:  # the held state: excursions past a bound are O(atol) integration error
         ys[:, 3] = BLe
