@@ -9,10 +9,11 @@ The paper's two cases (Section 4), registry :data:`CASES`:
 ``"2"`` mechanical power increase
     ``P_m`` raised by 20 % (``Delta P_m = 0.2 P_m``) from 0.5 s to 2.5 s.
 
-Default horizon :data:`DEFAULT_T_END` = 10 s: every registered closed loop
-(eigenvalues of law (16) at ``c = 10`` have real parts <= -1.1 1/s) and the open loop
-of the paper's plant settle well inside it after the last event (2.5 s); the
-studies can ask for more.
+Default horizon :data:`DEFAULT_T_END` = 10 s: the slowest closed-loop eigenvalue of law
+(16) at ``c1 = c2 = c3 = 10`` is -1.35 1/s, so 7.5 s after the last paper event (2.5 s) its
+mode has decayed by e^-10; measured, delta settles into the 2 % band 4-5.5 s after the
+first event (Case 1, oracle and nominal measurement; Case 2) and the open loop within
+the horizon too.  Studies can ask for more.
 
 Event kinds (:data:`EVENT_KINDS`, each with its allowed keys):
 
