@@ -36,7 +36,7 @@ CONSISTENT, MISPRINT, AMBIGUOUS, INCONSISTENT = "consistent", "misprint", "ambig
 VERDICTS = (CONSISTENT, MISPRINT, AMBIGUOUS, INCONSISTENT)
 
 #: modules under smib_analysis.errata whose checks run, in order
-CHECK_MODULES: tuple[str, ...] = ("model_checks", "model_extra_checks")
+CHECK_MODULES: tuple[str, ...] = ("model_checks", "model_extra_checks", "section3_checks", "appendix_checks")
 
 _CHECKS: list[Callable] = []
 
