@@ -1,0 +1,275 @@
+"""The report's options: defaults, strict TOML loading and the ``config.toml`` written beside the report.
+
+A report configuration file is a TOML table with only these keys (every one optional)::
+
+    title = "smib-analysis report"
+    tr_reading = "second"          # which printed T_r: "second" (0.02 s) or "first" (0.2 s)
+    t_end = 10.0                   # simulation horizon (s)
+    dt_out = 0.01                  # output grid of the simulations (s)
+    cases = ["1", "2"]             # the paper's cases to simulate
+    controllers = "all"            # or a list of registry names: the metrics / linear-vs-nonlinear set
+    paper_controllers = "all"      # or a list: the Figures 3-6 set ("all" = the registered ones of
+                                   # backstepping_like, immersion_invariance, backstepping)
+    measurement = "measured"       # the default measurement model (smib_analysis.simulate.MEASUREMENTS)
+    compare_measurements = "all"   # or a list: the other measurement models shown
+    limits = "default"             # "default" (Limits.default), "off", or a table
+                                   # {uf_min = .., uf_max = .., bl_min = .., bl_max = ..} (pu)
+    sweeps = true                  # operating-point sweeps of the small-signal section
+    workers = 2                    # processes for the simulations (1 = in-process)
+    method = "LSODA"               # integrator (smib_analysis.simulate.METHODS)
+    fallback_method = "RK45"       # re-run with this one if a run exceeds run_budget ("none": no guard)
+    run_budget = 30.0              # wall-clock seconds per simulation before the fallback
+
+    [versions]                     # optional, informational: written by the report, ignored on input
+
+Nothing is evaluated: every value is checked as a number, a boolean or a
+choice from a registry, and an unknown key or bad value raises
+:class:`~smib_analysis.errors.SmibInputError` naming it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+from dataclasses import dataclass, field, fields, replace
+
+from ..errors import SmibInputError, check_choice, check_real
+
+__all__ = ["ReportConfig", "load_config", "config_from_dict", "to_toml", "PAPER_CONTROLLERS",
+           "LIMIT_KEYS", "library_versions"]
+
+#: the three controllers of the paper's Figures 3-6, in the captions' order of line styles
+PAPER_CONTROLLERS = ("backstepping_like", "immersion_invariance", "backstepping")
+#: keys of a custom limits table (pu)
+LIMIT_KEYS = ("uf_min", "uf_max", "bl_min", "bl_max")
+_CASES = ("1", "2")
+
+
+def _registry_names():
+    from ..controllers import available_controllers
+
+    return available_controllers()
+
+
+def _measurements():
+    from ..simulate import DEFAULT_MEASUREMENT, MEASUREMENTS
+
+    return tuple(MEASUREMENTS), DEFAULT_MEASUREMENT
+
+
+def _default_measurement():
+    return _measurements()[1]
+
+
+@dataclass(frozen=True)
+class ReportConfig:
+    """Options of one report (see the module docstring for each key and its unit).
+
+    ``controllers=None``, ``paper_controllers=None`` (the registered ones of
+    :data:`PAPER_CONTROLLERS`) and ``compare_measurements=None`` mean "all"; use
+    :meth:`resolved` to get explicit tuples.
+    """
+
+    title: str = "smib-analysis report"
+    tr_reading: str = "second"
+    t_end: float = 10.0
+    dt_out: float = 0.01
+    cases: tuple = _CASES
+    controllers: tuple | None = None
+    paper_controllers: tuple | None = None
+    measurement: str = field(default_factory=_default_measurement)
+    compare_measurements: tuple | None = None
+    limits: object = "default"
+    sweeps: bool = True
+    workers: int = 2
+    method: str = "LSODA"
+    fallback_method: str | None = "RK45"
+    run_budget: float = 30.0
+
+    def __post_init__(self):
+        from ..parameters import TR_READINGS
+
+        if not isinstance(self.title, str):
+            raise SmibInputError("title", self.title, "a string")
+        check_choice("tr_reading", self.tr_reading, TR_READINGS)
+        object.__setattr__(self, "t_end", check_real("t_end", self.t_end, lo=2.5))
+        object.__setattr__(self, "dt_out", check_real("dt_out", self.dt_out, lo=0.0, hi=0.1, hi_open=False))
+        object.__setattr__(self, "cases", _names("cases", self.cases, _CASES, allow_all=False))
+        names = _registry_names()
+        object.__setattr__(self, "controllers", _names("controllers", self.controllers, names))
+        object.__setattr__(self, "paper_controllers",
+                           _names("paper_controllers", self.paper_controllers, names, allow_empty=True))
+        models, _ = _measurements()
+        check_choice("measurement", self.measurement, models)
+        object.__setattr__(self, "compare_measurements",
+                           _names("compare_measurements", self.compare_measurements, models, allow_empty=True))
+        object.__setattr__(self, "limits", _limits(self.limits))
+        if not isinstance(self.sweeps, bool):
+            raise SmibInputError("sweeps", self.sweeps, "true or false")
+        from ..simulate import METHODS
+
+        check_choice("method", self.method, METHODS)
+        if self.fallback_method is not None and self.fallback_method != "none":
+            check_choice("fallback_method", self.fallback_method, METHODS)
+        else:
+            object.__setattr__(self, "fallback_method", None)
+        object.__setattr__(self, "run_budget", check_real("run_budget", self.run_budget, lo=0.0))
+        if isinstance(self.workers, bool) or not isinstance(self.workers, int) or not 1 <= self.workers <= 64:
+            raise SmibInputError("workers", self.workers, "an integer in [1, 64]")
+
+    def resolved(self) -> "ReportConfig":
+        """A copy with "all" replaced by the explicit registry / measurement lists."""
+        ctrls = self.controllers if self.controllers is not None else _registry_names()
+        comp = self.compare_measurements
+        if comp is None:
+            comp = tuple(m for m in _measurements()[0] if m != self.measurement)
+        comp = tuple(m for m in comp if m != self.measurement)
+        paper = self.paper_controllers
+        if paper is None:
+            paper = tuple(c for c in PAPER_CONTROLLERS if c in _registry_names())
+        return replace(self, controllers=tuple(ctrls), paper_controllers=tuple(paper), compare_measurements=comp)
+
+    def as_dict(self) -> dict:
+        """Plain data (``None`` for "all")."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        for k in ("cases", "controllers", "paper_controllers", "compare_measurements"):
+            if out[k] is not None:
+                out[k] = list(out[k])
+        if isinstance(out["limits"], dict):
+            out["limits"] = dict(out["limits"])
+        return out
+
+
+def _names(field_name, value, allowed, allow_all=True, allow_empty=False):
+    if value is None or (allow_all and value == "all"):
+        if not allow_all:
+            raise SmibInputError(field_name, value, "a list of " + ", ".join(map(repr, allowed)))
+        return None
+    if isinstance(value, str) or not isinstance(value, (list, tuple)):
+        raise SmibInputError(field_name, value, ('"all" or ' if allow_all else "") + "a list of "
+                             + ", ".join(map(repr, allowed)))
+    out = []
+    for i, v in enumerate(value):
+        check_choice(f"{field_name}[{i}]", v, allowed)
+        if v in out:
+            raise SmibInputError(f"{field_name}[{i}]", v, "each name once")
+        out.append(v)
+    if not out and not allow_empty:
+        raise SmibInputError(field_name, value, "a non-empty list")
+    return tuple(out)
+
+
+def _limits(value):
+    if value in ("default", "off"):
+        return value
+    if not isinstance(value, dict):
+        raise SmibInputError("limits", value, '"default", "off" or a table with ' + ", ".join(LIMIT_KEYS))
+    for k in value:
+        if k not in LIMIT_KEYS:
+            raise SmibInputError("limits: key", k, "one of " + ", ".join(LIMIT_KEYS))
+    for k in LIMIT_KEYS:
+        if k not in value:
+            raise SmibInputError(f"limits.{k}", None, "present (missing key)")
+    lim = {k: check_real(f"limits.{k}", value[k]) for k in LIMIT_KEYS}
+    for lo, hi in (("uf_min", "uf_max"), ("bl_min", "bl_max")):
+        if not lim[lo] < lim[hi]:
+            raise SmibInputError(f"limits.{hi}", lim[hi], f"> limits.{lo} = {lim[lo]!r}")
+    return lim
+
+
+_KEYS = {f.name for f in fields(ReportConfig)}
+
+
+def config_from_dict(data: dict, source: str = "config") -> ReportConfig:
+    """Build a :class:`ReportConfig` from parsed TOML (unknown keys refused)."""
+    if not isinstance(data, dict):
+        raise SmibInputError(source, type(data).__name__, "a table")
+    data = dict(data)
+    versions = data.pop("versions", {})
+    if not isinstance(versions, dict):
+        raise SmibInputError(f"{source}: versions", versions, "a table (informational; ignored)")
+    for k in data:
+        if k not in _KEYS:
+            raise SmibInputError(f"{source}: key", k, "one of " + ", ".join(sorted(_KEYS | {"versions"})))
+    return ReportConfig(**data)
+
+
+def _toml():
+    if sys.version_info >= (3, 11):
+        import tomllib
+        return tomllib
+    import tomli  # pragma: no cover - Python 3.10
+    return tomli
+
+
+def load_config(path) -> ReportConfig:
+    """Read a report configuration TOML file (see the module docstring).
+
+    Raises
+    ------
+    SmibInputError
+        Unreadable file, invalid TOML, unknown key or bad value.
+    """
+    toml = _toml()
+    try:
+        with open(path, "rb") as fh:
+            data = toml.load(fh)
+    except OSError as exc:
+        raise SmibInputError("config file", os.fspath(path), f"a readable file ({exc.strerror})") from None
+    except toml.TOMLDecodeError as exc:
+        raise SmibInputError("config file", os.fspath(path), f"valid TOML ({exc})") from None
+    return config_from_dict(data, source=os.fspath(path))
+
+
+# ------------------------------------------------------------------ writing TOML
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            return "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf")
+        return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + "}"
+    raise TypeError(f"cannot write {type(v).__name__} as TOML")
+
+
+def library_versions() -> dict[str, str]:
+    """Versions of python, the package and the numerical libraries used."""
+    import control
+    import matplotlib
+    import numpy
+    import scipy
+    import sympy
+
+    from .. import __version__
+
+    return {"python": sys.version.split()[0], "smib_analysis": __version__, "numpy": numpy.__version__,
+            "scipy": scipy.__version__, "sympy": sympy.__version__, "control": control.__version__,
+            "matplotlib": matplotlib.__version__}
+
+
+def to_toml(config: ReportConfig, versions: dict | None = None) -> str:
+    """TOML text of ``config`` (loadable by :func:`load_config`) and a ``[versions]`` table.
+
+    :func:`load_config` accepts the ``[versions]`` table and ignores it (it records
+    what built the report; it is not an option).
+    """
+    lines = ["# Options used to build this report (smib-analysis report --config config.toml rebuilds it)."]
+    for k, v in config.as_dict().items():
+        if v is None:
+            v = "none" if k == "fallback_method" else "all"
+        lines.append(f"{k} = {_toml_value(v)}")
+    if versions:
+        lines.append("")
+        lines.append("[versions]")
+        for k, v in versions.items():
+            lines.append(f"{k} = {_toml_value(str(v))}")
+    return "\n".join(lines) + "\n"

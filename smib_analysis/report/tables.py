@@ -1,0 +1,238 @@
+"""Tables of the report: one :class:`Table` type rendered as Markdown, HTML, CSV and JSON.
+
+Builders here only *arrange* numbers that were computed elsewhere (parameters,
+equilibria, errata records, Lyapunov checks, modal results, metrics); they never
+compute physics.  Cells are kept as python values; formatting happens on output
+(:func:`fmt`: 5 significant digits, complex numbers as ``a ± bj``).
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import io
+import json
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Table", "fmt", "parameters_table", "equilibrium_table", "errata_table", "modal_table",
+           "participation_table", "metrics_table", "claims_table"]
+
+
+def fmt(v, digits: int = 5) -> str:
+    """Human-readable cell text: floats to ``digits`` significant digits, ``inf``, ``nan``, bools, complex."""
+    if v is None:
+        return "–"
+    if isinstance(v, (bool, np.bool_)):
+        return "yes" if v else "no"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (complex, np.complexfloating)):
+        z = complex(v)
+        if abs(z.imag) < 1e-12 * max(1.0, abs(z)):
+            return fmt(z.real, digits)
+        sign = "+" if z.imag >= 0 else "−"
+        return f"{fmt(z.real, digits)} {sign} {fmt(abs(z.imag), digits)}j"
+    if isinstance(v, (float, np.floating)):
+        x = float(v)
+        if math.isnan(x):
+            return "nan"
+        if math.isinf(x):
+            return "∞" if x > 0 else "−∞"
+        if x == 0:
+            return "0"
+        s = f"{x:.{digits}g}"
+        return s.replace("-", "−") if s.startswith("-") else s
+    return str(v)
+
+
+def _plain(v):
+    """JSON/CSV value: numbers stay numbers (non-finite -> string), the rest text."""
+    if v is None or isinstance(v, (bool, str)):
+        return v
+    if isinstance(v, np.bool_):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (complex, np.complexfloating)):
+        return [_plain(complex(v).real), _plain(complex(v).imag)]
+    if isinstance(v, (float, np.floating)):
+        x = float(v)
+        return x if math.isfinite(x) else str(x)
+    return str(v)
+
+
+@dataclass(frozen=True)
+class Table:
+    """A titled table.
+
+    Attributes
+    ----------
+    key : str
+        File stem of its CSV/JSON export under ``data/`` (unique in a report).
+    title : str
+    columns : tuple of str
+        Header (units in brackets).
+    rows : tuple of tuple
+        Python values (floats, complex, bools, strings).
+    note : str
+        Shown under the table (criteria, definitions).
+    code_columns : tuple of str
+        Columns shown as code (expressions).
+    """
+
+    key: str
+    title: str
+    columns: tuple
+    rows: tuple
+    note: str = ""
+    code_columns: tuple = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "columns", tuple(self.columns))
+        object.__setattr__(self, "rows", tuple(tuple(r) for r in self.rows))
+        for i, r in enumerate(self.rows):
+            if len(r) != len(self.columns):
+                raise ValueError(f"table {self.key}: row {i} has {len(r)} cells for {len(self.columns)} columns")
+
+    def column(self, name: str) -> list:
+        """The values of one column."""
+        j = self.columns.index(name)
+        return [r[j] for r in self.rows]
+
+    def to_markdown(self) -> str:
+        """GitHub-flavoured Markdown (title in bold, note in italics)."""
+        def cell(c, v):
+            t = fmt(v).replace("|", "\\|").replace("\n", " ")
+            return f"`{t}`" if c in self.code_columns and t != "–" else t
+
+        out = [f"**{self.title}**", "", "| " + " | ".join(self.columns) + " |",
+               "| " + " | ".join("---" for _ in self.columns) + " |"]
+        out += ["| " + " | ".join(cell(c, v) for c, v in zip(self.columns, r)) + " |" for r in self.rows]
+        if self.note:
+            out += ["", f"*{self.note}*"]
+        return "\n".join(out) + "\n"
+
+    def to_html(self) -> str:
+        """An HTML ``<table>`` with caption and note."""
+        def cell(c, v):
+            t = html.escape(fmt(v))
+            cls = ' class="num"' if isinstance(v, (int, float, complex, np.number)) and not isinstance(v, bool) else ""
+            return f"<td{cls}><code>{t}</code></td>" if c in self.code_columns else f"<td{cls}>{t}</td>"
+
+        head = "".join(f"<th>{html.escape(c)}</th>" for c in self.columns)
+        body = "\n".join("<tr>" + "".join(cell(c, v) for c, v in zip(self.columns, r)) + "</tr>" for r in self.rows)
+        note = f'<p class="note">{html.escape(self.note)}</p>' if self.note else ""
+        return (f'<table id="{html.escape(self.key)}"><caption>{html.escape(self.title)}</caption>\n'
+                f"<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody></table>\n{note}\n")
+
+    def to_csv(self) -> str:
+        """CSV with a header row (full precision; complex as ``re+imj``)."""
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(self.columns)
+        for r in self.rows:
+            w.writerow([repr(float(v)) if isinstance(v, (float, np.floating)) else
+                        (str(complex(v)) if isinstance(v, (complex, np.complexfloating)) else
+                         ("" if v is None else str(v))) for v in r])
+        return buf.getvalue()
+
+    def as_dict(self) -> dict:
+        """``{"title", "columns", "rows", "note"}`` (JSON-ready)."""
+        return {"key": self.key, "title": self.title, "columns": list(self.columns),
+                "rows": [[_plain(v) for v in r] for r in self.rows], "note": self.note}
+
+    def to_json(self) -> str:
+        """JSON text of :meth:`as_dict`."""
+        return json.dumps(self.as_dict(), indent=1, allow_nan=False)
+
+
+# ------------------------------------------------------------------ builders
+def parameters_table(params_by_reading: dict) -> Table:
+    """Plant parameters for each ``T_r`` reading (``{reading: PlantParameters}``), one column per reading."""
+    readings = list(params_by_reading)
+    dicts = {r: p.as_dict() for r, p in params_by_reading.items()}
+    names = list(dicts[readings[0]])
+    units = {"f": "Hz", "D": "pu/(rad/s)", "H": "s", "T_d0": "s", "T_r": "s", "V_inf": "pu", "X_d": "pu",
+             "X_d_prime": "pu", "X_T": "pu", "X_L": "pu", "delta_e": "rad", "P_m": "pu", "B_L0": "pu",
+             "B_C": "pu"}
+    rows = [(n, units.get(n, ""), *[dicts[r][n] for r in readings]) for n in names]
+    first = params_by_reading[readings[0]]
+    derived = [("omega_s", "rad/s", "omega_s"), ("M = 2H/omega_s", "s²/rad", "M"), ("X'_dΣ", "pu", "X_dS_prime"),
+               ("X_dΣ", "pu", "X_dS"), ("X1 = X'_d + X_T", "pu", "X1"), ("X2 = X_L", "pu", "X2"),
+               ("a", "1/s", "a"), ("b", "pu/s", "b")]
+    rows += [(lab, u, *[getattr(params_by_reading[r], attr) for r in readings]) for lab, u, attr in derived]
+    del first
+    return Table("parameters", "Plant parameters (Section 4) for both readings of the printed T_r",
+                 ("parameter", "unit", *[f"T_r reading '{r}'" for r in readings]), rows,
+                 note="Section 4 prints T_r twice (0.2 s and 0.02 s); both readings are kept as named options.")
+
+
+def equilibrium_table(eq_by_reading: dict, stated: dict) -> Table:
+    """Equilibrium quantities computed for each reading beside the values the paper *states*.
+
+    Parameters
+    ----------
+    eq_by_reading : dict
+        ``{reading: Equilibrium}`` (computed).
+    stated : dict
+        ``{field: value}`` printed in the paper (shown only in the "stated" column).
+    """
+    readings = list(eq_by_reading)
+    fields_ = [("delta", "rad"), ("omega", "rad/s"), ("E", "pu"), ("B_L", "pu"), ("u_f", "pu"), ("u_r", "pu"),
+               ("P_e", "pu"), ("P_svc", "pu"), ("P_E", "pu"), ("V_t", "pu")]
+    rows = [(f, u, stated.get(f), *[getattr(eq_by_reading[r], f) for r in readings]) for f, u in fields_]
+    return Table("equilibrium", "Operating equilibrium x_e: stated by the paper vs computed",
+                 ("quantity", "unit", "paper (stated)", *[f"computed, T_r '{r}'" for r in readings]), rows,
+                 note="'paper (stated)' is what Section 4 prints; every other column is computed from model (1)-(2).")
+
+
+def errata_table(records) -> Table:
+    """One row per checked printed item (:class:`smib_analysis.errata.ErratumRecord`)."""
+    rows = []
+    for r in records:
+        d = r.as_dict()
+        corr = d["correction"]
+        if isinstance(corr, dict):
+            corr = "; ".join(f"{k}: {v}" for k, v in corr.items())
+        rows.append((d["equation"], d["item"], d["verdict"], d["printed"], corr if corr is not None else "–",
+                     d["derived"], d["residual"], d["note"]))
+    return Table("errata", "Errata: every checked equation, printed vs derived",
+                 ("eq.", "item", "verdict", "printed", "corrected printed form", "derived", "residual", "note"),
+                 rows, note="Verdicts from smib_analysis.errata.run_errata(): exact symbolic zero test plus a "
+                 "numeric second opinion; 'residual' is the relative numeric residual printed vs derived.",
+                 code_columns=("printed", "corrected printed form", "derived"))
+
+
+def modal_table(name: str, label: str, modal) -> Table:
+    """Eigenvalues, damping and dominant state of every mode of one linear model (:class:`ModalResult`)."""
+    rows = [(m.label, m.eigenvalue, m.wn, m.zeta, m.frequency_hz, m.dominant_state) for m in modal.modes]
+    return Table(f"modes_{name}", f"Modes of the linearisation at x_e: {label}",
+                 ("mode", "eigenvalue (1/s)", "ω_n (rad/s)", "ζ (-)", "f_d (Hz)", "dominant state"), rows)
+
+
+def participation_table(name: str, label: str, modal) -> Table:
+    """Magnitude-normalised participation factors ``[state, mode]`` of one linear model."""
+    cols = [fmt(modal.eigenvalues[m.indices[0]] if modal.eigenvalues[m.indices[0]].imag >= 0
+                else np.conj(modal.eigenvalues[m.indices[0]]), 4) for m in modal.modes]
+    rows = [(s, *[float(modal.participation[k, m.indices[0]]) for m in modal.modes])
+            for k, s in enumerate(modal.states)]
+    return Table(f"participation_{name}", f"Participation factors: {label}", ("state", *[f"λ = {c}" for c in cols]),
+                 rows, note="p_ki = |φ_ki ψ_ik| / Σ_k |φ_ki ψ_ik| (each column sums to 1).")
+
+
+def metrics_table(key: str, title: str, metrics_by_controller: dict, columns: list, labels: dict,
+                  note: str = "") -> Table:
+    """One row per controller with the metric ``columns`` (``[(metric key, header)]``)."""
+    rows = [(labels.get(c, c), c, *[m.get(k) for k, _ in columns]) for c, m in metrics_by_controller.items()]
+    return Table(key, title, ("controller", "registry name", *[h for _, h in columns]), rows, note=note)
+
+
+def claims_table(ledger) -> Table:
+    """The claims ledger (:func:`smib_analysis.report.claims.evaluate_claims` output)."""
+    rows = [(c.key, c.source, c.quote, c.criterion, c.verdict, c.evidence) for c in ledger]
+    return Table("claims", "Claims ledger", ("claim", "source", "the paper says", "criterion", "verdict", "evidence"),
+                 rows, note="Verdicts are computed from the metrics (smib_analysis.report.claims); "
+                 "'depends on X' means the verdict changes across option X.")
