@@ -209,8 +209,11 @@ def _singular_set(name, f, g):
                                "(pole at x3 = 0)", g[3, 1], g42_form))
     from .parameters import PlantParameters
     de = PlantParameters().delta_e
+    from .transcription import PRINTED
+    d_printed = PRINTED["Sec. 2 D"].expr
     out.append({"controller": name, "claim": "x_e (x1 = 0) lies in the printed region D = {0 < x1 < pi/2}",
-                "holds": bool(0 < 0 < np.pi / 2), "residual": "x1 = 0 is on the boundary of the open interval"})
+                "holds": bool(d_printed.subs(S.x1, 0)),
+                "residual": f"{d_printed} at x1 = 0: x1 = 0 is on the boundary of the open interval"})
     lo, hi = de, np.pi / 2 + de   # range of x1 + delta_e on the printed D
     out.append({"controller": name, "claim": "g31 != 0 on the printed D (x1 + delta_e in (delta_e, pi/2 + delta_e)"
                                              " within (0, pi))",
