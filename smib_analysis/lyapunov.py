@@ -55,6 +55,13 @@ _SC = {sp.sin(_th): _s, sp.cos(_th): _c, sp.sin(2 * _th): 2 * _s * _c, sp.cot(_t
        sp.tan(_th): _s / _c}
 
 
+def _as_expr(value) -> sp.Expr:
+    """A SymPy expression for an expression or a Python number (never parses strings)."""
+    if isinstance(value, (int, float)):
+        return sp.Integer(value) if isinstance(value, int) else sp.Float(value)
+    return value
+
+
 def exact_zero(expr) -> sp.Expr:
     """``expr`` with ``sin/cos(x1 + delta_e) -> s, c``, cancelled: 0 iff identically 0.
 
@@ -63,7 +70,7 @@ def exact_zero(expr) -> sp.Expr:
     and the test is much faster); only a nonzero result is re-tested with the
     aggregates replaced by their definitions.
     """
-    e = sp.sympify(expr)
+    e = _as_expr(expr)
     r = sp.cancel(e.xreplace(_SC))
     if r != 0 and r.free_symbols & set(S.DEFINITIONS):
         r = sp.cancel(S.expand_definitions(e).xreplace(_SC))
@@ -98,8 +105,8 @@ def numeric_residual(lhs, rhs=0, n: int = 12, seed: int = 1) -> float:
     is replaced by ``Delta``.
     """
     back = {ii.ROOT: sp.sqrt(ii._delta_sq())}
-    lhs = S.expand_definitions(sp.sympify(lhs).xreplace(back))
-    rhs = S.expand_definitions(sp.sympify(rhs).xreplace(back))
+    lhs = S.expand_definitions(_as_expr(lhs).xreplace(back))
+    rhs = S.expand_definitions(_as_expr(rhs).xreplace(back))
     known = set(S.X) | set(S.PARAM_ORDER)
     extra = tuple(sorted((lhs.free_symbols | rhs.free_symbols) - known, key=str))
     fn = compile_expressions([lhs, rhs], [S.X, S.PARAM_ORDER, extra], "math")
@@ -122,7 +129,7 @@ def _identity(controller, claim, lhs, rhs=0, exact=True, **num):
     """A claim ``lhs == rhs``: exact zero test (if ``exact``) and numeric second opinion."""
     rel = numeric_residual(lhs, rhs, **num)
     if exact:
-        diff = exact_zero(sp.sympify(lhs) - sp.sympify(rhs))
+        diff = exact_zero(_as_expr(lhs) - _as_expr(rhs))
         ok = diff == 0 and rel < NUMERIC_TOL
         residual = "0" if ok else (_short(sp.factor(diff)) if diff != 0 else f"numeric {rel:.3e}")
     else:
@@ -141,7 +148,7 @@ def printed_fg():
     bl = {S.B_L: PRINTED["(5) B_L"].expr}
 
     def res(e):
-        return S.expand_definitions(sp.sympify(e).xreplace(defs).xreplace(bl))
+        return S.expand_definitions(_as_expr(e).xreplace(defs).xreplace(bl))
     f = [PRINTED["(4) f1"].expr, PRINTED["(4) f2"].expr, PRINTED["(4) f3"].expr, PRINTED["(4) f4"].expr]
     g = [[0, 0], [0, 0], [PRINTED["(4) g31"].expr, 0], [PRINTED["(4) g41"].expr, PRINTED["(4) g42"].expr]]
     return (sp.ImmutableMatrix([res(e) for e in f]),
