@@ -21,20 +21,14 @@ def register(subparsers):
 
 
 def _lyapunov():
-    """The optional ``lyapunov`` section (None when the module or function is absent)."""
-    try:
-        from .. import lyapunov
-    except ImportError:
-        return None
-    fn = getattr(lyapunov, "lyapunov_checks", None)
-    if fn is None:
-        return None
-    res = fn()
-    return [r.as_dict() if hasattr(r, "as_dict") else r for r in res]
+    """The ``lyapunov`` section: :func:`smib_analysis.lyapunov.lyapunov_checks` as dicts."""
+    from ..lyapunov import lyapunov_checks
+
+    return [r.as_dict() if hasattr(r, "as_dict") else r for r in lyapunov_checks()]
 
 
 def collect(quiet: bool = True) -> dict:
-    """Run the errata checks (and the Lyapunov checks if available); JSON-ready dict."""
+    """Run the errata checks and the Lyapunov checks; JSON-ready dict."""
     from ..errata import registered_checks, run_errata
     from ..progress import Progress
 
@@ -42,9 +36,7 @@ def collect(quiet: bool = True) -> dict:
     with Progress(len(checks), "verify: errata checks", quiet=quiet) as prog:
         records = run_errata(progress=prog.step)
     out = {"errata": [r.as_dict() for r in records]}
-    lyap = _lyapunov()
-    if lyap is not None:
-        out["lyapunov"] = lyap
+    out["lyapunov"] = _lyapunov()
     return out
 
 
