@@ -19,7 +19,7 @@ Rendering (:mod:`.build`) only reads the result.
 from __future__ import annotations
 
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 
 from ..progress import Progress
@@ -80,10 +80,11 @@ def _simulate_job(job):
     """Worker: one simulation (top-level so that it pickles).
 
     The run gets ``budget`` seconds of wall time (``signal.setitimer``, POSIX main
-    thread only); past it, it is re-run with ``fallback`` (another
-    :data:`smib_analysis.simulate.METHODS` entry).  The method actually used is in
-    ``result.options["method"]``; ``result.options["fallback_from"]`` names the one
-    abandoned.
+    thread only); past it, or when the integrator reports ``status == "failed"``, it
+    is re-run with ``fallback`` (another :data:`smib_analysis.simulate.METHODS`
+    entry), whose result is kept unless it fails too.  The method actually used is
+    in ``result.options["method"]``; ``result.options["fallback_from"]`` says why the
+    first was abandoned.
     """
     import signal
     import threading
@@ -96,32 +97,53 @@ def _simulate_job(job):
     kw = dict(measurement=measurement, limits=lim, t_end=t_end, dt_out=dt_out)
     p = PlantParameters.paper(tr_reading)
     guard = hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
-    if not guard or fallback is None:
+    if fallback is None:
         return simulate(case, ctrl, p, method=method, **kw)
-    old = signal.signal(signal.SIGALRM, _alarm)
-    try:
-        signal.setitimer(signal.ITIMER_REAL, budget)
+    why = None
+    if guard:
+        old = signal.signal(signal.SIGALRM, _alarm)
         try:
-            return simulate(case, ctrl, p, method=method, **kw)
-        except _Budget:
-            pass
+            signal.setitimer(signal.ITIMER_REAL, budget)
+            try:
+                r = simulate(case, ctrl, p, method=method, **kw)
+            except _Budget:
+                r, why = None, f"{method} exceeded {budget} s"
+            finally:
+                signal.setitimer(signal.ITIMER_REAL, 0)
         finally:
-            signal.setitimer(signal.ITIMER_REAL, 0)
-    finally:
-        signal.signal(signal.SIGALRM, old)
-    r = simulate(case, ctrl, p, method=fallback, **kw)
-    r.options["fallback_from"] = f"{method} (exceeded {budget} s)"
-    return r
+            signal.signal(signal.SIGALRM, old)
+    else:
+        r = simulate(case, ctrl, p, method=method, **kw)
+    if r is not None and r.status == "failed" and fallback != method:
+        why = f"{method} failed ({r.message})"
+    if why is None:
+        return r
+    r2 = simulate(case, ctrl, p, method=fallback, **kw)
+    if r is not None and r2.status == "failed":
+        return r
+    r2.options["fallback_from"] = why
+    return r2
+
+
+def _simulate_group(jobs):
+    """Worker: several simulations of one controller (its law is compiled once per process)."""
+    return [_simulate_job(j) for j in jobs]
 
 
 def _run_jobs(jobs, workers, quiet):
+    """Run ``jobs``; with ``workers > 1``, one task per controller (compiled once in its process)."""
     results = [None] * len(jobs)
+    groups: dict[str, list[int]] = {}
+    for i, j in enumerate(jobs):
+        groups.setdefault(j[1], []).append(i)
     with Progress(len(jobs), "simulations", quiet) as prog:
-        if workers > 1 and len(jobs) > 1:
+        if workers > 1 and len(groups) > 1:
             with ProcessPoolExecutor(max_workers=workers) as pool:
-                for i, r in enumerate(pool.map(_simulate_job, jobs)):
-                    results[i] = r
-                    prog.step()
+                futs = {pool.submit(_simulate_group, [jobs[i] for i in idx]): idx for idx in groups.values()}
+                for fut in as_completed(futs):
+                    for i, r in zip(futs[fut], fut.result()):
+                        results[i] = r
+                    prog.step(len(futs[fut]))
         else:
             for i, job in enumerate(jobs):
                 results[i] = _simulate_job(job)
@@ -217,7 +239,7 @@ def compute(config, quiet: bool = False) -> ReportData:
             data.sims.setdefault(vname, {}).setdefault(case, {})[n] = r
             data.metrics.setdefault(vname, {}).setdefault(case, {})[n] = E.run_metrics(r)
             if "fallback_from" in r.options:
-                data.notes.append(f"{vname}, case {case}, {n}: integrator {r.options['fallback_from']}; "
+                data.notes.append(f"{vname}, case {case}, {n}: {r.options['fallback_from']}; "
                                   f"re-run with {r.options['method']}")
 
     with _Timer(data, "claims"):

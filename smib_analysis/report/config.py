@@ -17,7 +17,8 @@ A report configuration file is a TOML table with only these keys (every one opti
     sweeps = true                  # operating-point sweeps of the small-signal section
     workers = 2                    # processes for the simulations (1 = in-process)
     method = "LSODA"               # integrator (smib_analysis.simulate.METHODS)
-    fallback_method = "RK45"       # re-run with this one if a run exceeds run_budget ("none": no guard)
+    fallback_method = "RK45"       # re-run with this one if a run exceeds run_budget or the
+                                   # integrator fails ("none": no fallback)
     run_budget = 30.0              # wall-clock seconds per simulation before the fallback
 
     [versions]                     # optional, informational: written by the report, ignored on input
