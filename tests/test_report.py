@@ -1,0 +1,202 @@
+"""The report: configuration, atomic folder replacement, a full (reduced) build, interruption safety."""
+
+import os
+import re
+
+import pytest
+
+from smib_analysis import SmibInputError
+from smib_analysis.controllers import available_controllers
+from smib_analysis.report import build as B
+from smib_analysis.report import sections as S
+from smib_analysis.report.config import ReportConfig, config_from_dict, load_config, to_toml
+
+SECTION_KEYS = ("summary", "model", "parameters", "errata", "lyapunov", "small-signal", "figures", "variants",
+                "linear-vs-nonlinear", "metrics", "claims", "reproducibility")
+
+
+# ------------------------------------------------------------------ config
+@pytest.mark.parametrize("data", [
+    {"t_end_s": 5.0},                       # unknown key
+    {"t_end": "10"},                        # not a number
+    {"t_end": 1.0},                         # before the last event of case 2
+    {"cases": ["3"]},
+    {"cases": "1"},
+    {"controllers": ["no_such_law"]},
+    {"controllers": ["lqr", "lqr"]},
+    {"measurement": "psychic"},
+    {"limits": {"uf_min": 0.0, "uf_max": 5.0, "bl_min": 0.0}},
+    {"limits": {"uf_min": 1.0, "uf_max": 0.5, "bl_min": 0.0, "bl_max": 1.0}},
+    {"limits": "sometimes"},
+    {"workers": 0},
+    {"sweeps": "yes"},
+    {"tr_reading": "third"},
+    {"method": "Euler"},
+])
+def test_bad_config_raises_input_error(data):
+    with pytest.raises(SmibInputError):
+        config_from_dict(data)
+
+
+def test_config_round_trips_through_config_toml(tmp_path):
+    cfg = ReportConfig(t_end=4.0, cases=("2",), limits={"uf_min": 0.0, "uf_max": 6.0, "bl_min": 0.0,
+                                                        "bl_max": 0.6}).resolved()
+    path = tmp_path / "config.toml"
+    path.write_text(to_toml(cfg, {"python": "3.x"}))
+    assert load_config(path).resolved() == cfg
+
+
+def test_unreadable_or_invalid_toml(tmp_path):
+    with pytest.raises(SmibInputError):
+        load_config(tmp_path / "missing.toml")
+    p = tmp_path / "bad.toml"
+    p.write_text("t_end = = 3")
+    with pytest.raises(SmibInputError):
+        load_config(p)
+
+
+def test_cli_bad_config_exits_2(tmp_path, capsys):
+    from smib_analysis.cli import main
+
+    p = tmp_path / "c.toml"
+    p.write_text('colour = "blue"\n')
+    assert main(["report", "--config", str(p), "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert "colour" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()
+
+
+# ------------------------------------------------------------------ atomic folder
+def test_replace_folder_keeps_old_until_new_in_place(tmp_path):
+    target = tmp_path / "rep"
+    target.mkdir()
+    (target / "a.txt").write_text("old")
+    new = tmp_path / "new"
+    new.mkdir()
+    (new / "a.txt").write_text("new")
+    B.replace_folder(str(new), str(target))
+    assert (target / "a.txt").read_text() == "new"
+    assert sorted(os.listdir(tmp_path)) == ["rep"]
+
+
+# ------------------------------------------------------------------ full build (reduced)
+_SMALL = dict(t_end=4.0, compare_measurements=("nominal",), sweeps=False, workers=2)
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reports") / "default"
+    info = B.build_report(ReportConfig(**_SMALL), out, quiet=True)
+    return info
+
+
+@pytest.mark.slow
+def test_every_section_present(built):
+    html = open(os.path.join(built.folder, "index.html"), encoding="utf-8").read()
+    md = open(os.path.join(built.folder, "report.md"), encoding="utf-8").read()
+    for key in SECTION_KEYS:
+        assert f'<section id="{key}">' in html
+        assert f'<a id="{key}"></a>' in md
+    for name in ("config.toml", "report.md", "index.html", "figures", "data"):
+        assert os.path.exists(os.path.join(built.folder, name))
+
+
+@pytest.mark.slow
+def test_every_referenced_file_exists(built):
+    html = open(os.path.join(built.folder, "index.html"), encoding="utf-8").read()
+    refs = set(re.findall(r'(?:src|href)="((?:figures|data)/[^"]+)"', html))
+    assert any(r.endswith(".png") for r in refs) and any(r.endswith(".svg") for r in refs)
+    missing = [r for r in refs if not os.path.isfile(os.path.join(built.folder, r))]
+    assert not missing
+    md = open(os.path.join(built.folder, "report.md"), encoding="utf-8").read()
+    md_refs = set(re.findall(r"\]\(((?:figures|data)/[^)]+)\)", md))
+    assert not [r for r in md_refs if not os.path.isfile(os.path.join(built.folder, r))]
+    # Figures 3-6 for both cases, in PNG and SVG
+    for case in ("1", "2"):
+        for kind in ("states", "power_voltage"):
+            for ext in ("png", "svg"):
+                assert f"figures/default_case{case}_{kind}.{ext}" in refs
+
+
+@pytest.mark.slow
+def test_controller_tables_name_every_registered_controller(built):
+    doc_tables = {t["key"]: t for t in _tables(built.folder)}
+    names = set(available_controllers())
+    for key in ("controllers", "small_signal_summary", "metrics_default_case1", "metrics_default_case2",
+                "metrics_measurement-nominal_case1"):
+        t = doc_tables[key]
+        col = t["columns"].index("registry name")
+        assert names <= {r[col] for r in t["rows"]}, key
+
+
+def _tables(folder):
+    import json
+
+    out = []
+    for f in os.listdir(os.path.join(folder, "data")):
+        if f.endswith(".json") and not f.startswith(("simulations", "claims.json", "sweep_")):
+            d = json.load(open(os.path.join(folder, "data", f), encoding="utf-8"))
+            if isinstance(d, dict) and "columns" in d:
+                out.append(d)
+    return out
+
+
+@pytest.mark.slow
+def test_config_toml_has_options_and_versions(built):
+    import tomllib
+
+    d = tomllib.loads(open(os.path.join(built.folder, "config.toml"), encoding="utf-8").read())
+    assert d["t_end"] == 4.0 and d["compare_measurements"] == ["nominal"]
+    assert set(d["versions"]) >= {"python", "numpy", "scipy", "sympy", "control", "matplotlib", "smib_analysis"}
+    assert d["controllers"] == list(available_controllers())
+
+
+@pytest.mark.slow
+def test_stated_values_only_in_stated_column(built):
+    t = {t["key"]: t for t in _tables(built.folder)}["equilibrium"]
+    vt = [r for r in t["rows"] if r[0] == "V_t"][0]
+    stated, computed = vt[2], vt[3]
+    assert stated == 0.9897 and computed != 0.9897 and abs(computed - 0.9897) < 5e-5
+
+
+@pytest.mark.slow
+def test_traces_of_plotted_runs_exported(built):
+    data = os.listdir(os.path.join(built.folder, "data"))
+    for n in built.data.config.paper_controllers:
+        for case in ("1", "2"):
+            assert f"trace_default_case{case}_{n}.csv" in data
+            assert f"trace_measurement-nominal_case{case}_{n}.csv" in data
+
+
+@pytest.mark.slow
+def test_interrupted_build_leaves_previous_report_untouched(built, monkeypatch, tmp_path):
+    target = built.folder
+    before = {f: open(os.path.join(target, f), "rb").read() for f in ("index.html", "report.md", "config.toml")}
+    listing = sorted(os.listdir(os.path.dirname(target)))
+    monkeypatch.setattr(B._compute, "compute", lambda cfg, quiet=False: built.data)
+
+    def boom(doc, ctx):
+        raise KeyboardInterrupt("interrupted half-way")
+
+    secs = list(S.SECTIONS)
+    secs[len(secs) // 2] = boom
+    monkeypatch.setattr(S, "SECTIONS", tuple(secs))
+    with pytest.raises(KeyboardInterrupt):
+        B.build_report(built.data.config, target, quiet=True)
+    after = {f: open(os.path.join(target, f), "rb").read() for f in before}
+    assert after == before
+    assert sorted(os.listdir(os.path.dirname(target))) == listing   # no temporary folder left behind
+
+
+@pytest.mark.slow
+def test_rebuild_replaces_the_report(built, monkeypatch):
+    import dataclasses
+
+    monkeypatch.setattr(B._compute, "compute", lambda cfg, quiet=False: built.data)
+    cfg = dataclasses.replace(built.data.config, title="second build")
+    built.data.config = cfg
+    try:
+        B.build_report(cfg, built.folder, quiet=True)
+    finally:
+        built.data.config = dataclasses.replace(cfg, title=ReportConfig().title)
+    assert "<title>second build</title>" in open(os.path.join(built.folder, "index.html"), encoding="utf-8").read()
+    assert sorted(os.listdir(os.path.dirname(built.folder))) == [os.path.basename(built.folder)]
