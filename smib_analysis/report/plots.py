@@ -10,6 +10,7 @@ through the Agg / SVG canvases.
 from __future__ import annotations
 
 import os
+import textwrap
 
 import numpy as np
 
@@ -62,7 +63,7 @@ def _label(name, result):
 
 def _plot_signals(results: dict, panels, title, ncols):
     nrows = -(-len(panels) // ncols)
-    fig, axes = _figure(nrows, ncols, (6.4 * ncols / 2 + 1.8 * (ncols == 1), 2.5 * nrows + 0.6))
+    fig, axes = _figure(nrows, ncols, (8.0 if ncols == 2 else 7.0, 2.5 * nrows + 1.0))
     first = None
     for k, (ylabel, getter) in enumerate(panels):
         ax = axes[k // ncols][k % ncols]
@@ -76,9 +77,10 @@ def _plot_signals(results: dict, panels, title, ncols):
     for ax in axes[-1]:
         ax.set_xlabel("time t (s)")
     handles, labels = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncols=min(3, max(1, len(labels))), fontsize=8,
+    ncol = 1 if max(map(len, labels), default=0) > 45 else 2 if max(map(len, labels), default=0) > 25 else 3
+    fig.legend(handles, labels, loc="outside lower center", ncols=min(ncol, max(1, len(labels))), fontsize=8,
                frameon=False)
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(textwrap.fill(title, 95), fontsize=10)
     return fig
 
 
