@@ -54,6 +54,8 @@ def draw_plants(n: int, seed: int = 0, spread: float = DEFAULT_SPREAD, nominal=N
     n = int(check_real("n", n, lo=0.0))
     spread = check_real("spread", spread, lo=0.0, hi=1.0, lo_open=False, hi_open=True)
     nom = PlantParameters() if nominal is None else nominal
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise SmibInputError("seed", seed, "a non-negative integer")
     rng = np.random.default_rng(seed)
     out = []
     while len(out) < n:
