@@ -26,6 +26,7 @@ import tempfile
 import time
 from dataclasses import dataclass
 
+from ..errors import SmibInputError
 from ..progress import Progress
 from . import compute as _compute
 from . import sections as _sections
@@ -118,7 +119,11 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     cfg = (config if config is not None else ReportConfig()).resolved()
     target = os.path.abspath(os.fspath(out))
     parent = os.path.dirname(target)
-    os.makedirs(parent, exist_ok=True)
+    try:  # fail before the long computation if the output folder cannot be written
+        os.makedirs(parent, exist_ok=True)
+        tempfile.TemporaryDirectory(prefix=".write-test-", dir=parent).cleanup()
+    except OSError as exc:
+        raise SmibInputError("out", os.fspath(out), f"a folder that can be created and written ({exc.strerror})") from None
     data = _compute.compute(cfg, quiet)
     tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.tmp-", dir=parent)
     try:
