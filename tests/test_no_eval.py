@@ -159,6 +159,10 @@ CLI_STRING_ARGS = [
     ["simulate", "--scenario"],
     ["simulate", "--t-end"],
     ["linear", "--tr-reading"],
+    ["cct", "--controller"],
+    ["sweep", "--study"],
+    ["sweep", "--controller"],
+    ["report", "--config"],
 ]
 
 
