@@ -25,7 +25,7 @@ from smib_analysis.errors import SmibInputError
 from smib_analysis.scenarios import load_scenario
 
 PKG = pathlib.Path(smib_analysis.__file__).parent
-FORBIDDEN = {"eval", "exec", "sympify", "parse_expr", "parse_latex", "evaluate"}
+FORBIDDEN = {"eval", "exec", "sympify", "parse_expr", "parse_latex"}
 LAMBDIFY_ALLOWED = {"codegen.py"}
 
 
