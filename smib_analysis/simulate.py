@@ -33,6 +33,13 @@ the controller's singular set (``|x3|`` or ``|x3 + x4|`` below :data:`POWER_EPS`
 other denominators of (16) and (19), ``g42 ~ (x3 + x4)^2/x3``), a non-finite state or
 control.  The result says which, where and when; no traceback escapes.
 
+Actuator limits (:class:`~smib_analysis.saturation.Limits`, off by default) make the right-hand
+side piecewise smooth (``u_f`` clipped, ``B_L`` held at a bound); the integration is
+restarted at every limit switch located by events (:class:`~smib_analysis.saturation.Hybrid`),
+so no step crosses a kink or a jump.  Integrating across them made LSODA crawl past
+:data:`MAX_NFEV` in 5 of the 14 limited paper runs; with the restarts each takes a few
+thousand evaluations.  ``limit_time`` is the exact time spent in each limit mode (s).
+
 Default integrator: :data:`DEFAULT_METHOD` = LSODA (Adams/BDF with automatic stiffness
 switching) with ``rtol = 1e-8``, ``atol = 1e-10``.  The speed is integrated as
 ``omega - omega_s`` (rad/s): with the absolute ``omega ~ 377`` rad/s the relative
@@ -50,7 +57,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from functools import lru_cache
 
 import numpy as np
@@ -60,12 +67,14 @@ from . import network
 from .errors import SmibInputError, check_choice, check_real
 from .parameters import PlantParameters
 from .results import SimulationResult
+from .saturation import (BL_MAX_FACTOR, MAX_LIMIT_SWITCHES, UF_CEILING_FACTOR, Hybrid, Limits,
+                         limit_time_of_modes)
 from .scenarios import Scenario, get_case
 
 __all__ = [
     "simulate", "Limits", "MEASUREMENTS", "DEFAULT_MEASUREMENT", "METHODS", "DEFAULT_METHOD",
     "DEFAULT_RTOL", "DEFAULT_ATOL", "DEFAULT_DT_OUT", "DELTA_MARGIN", "POWER_EPS", "XEQ_RATIO",
-    "UF_CEILING_FACTOR", "BL_MAX_FACTOR", "OPEN_LOOP", "MAX_NFEV",
+    "UF_CEILING_FACTOR", "BL_MAX_FACTOR", "OPEN_LOOP", "MAX_NFEV", "MAX_LIMIT_SWITCHES",
 ]
 
 DEFAULT_RTOL = 1e-8
@@ -84,49 +93,7 @@ XEQ_RATIO = 1e-2
 #: budget of right-hand-side evaluations per simulation (a paper case needs ~500-5000);
 #: exceeding it stops the run with status "failed" (the integrator is crawling)
 MAX_NFEV = 200_000
-#: default field-voltage ceiling: u_f,max = UF_CEILING_FACTOR * u_f0
-UF_CEILING_FACTOR = 5.0
-#: default TCR rating: B_L,max = BL_MAX_FACTOR * B_C
-BL_MAX_FACTOR = 2.0
 OPEN_LOOP = "open_loop"
-
-
-@dataclass(frozen=True)
-class Limits:
-    """Actuator limits (off by default, as in the paper).
-
-    Attributes
-    ----------
-    uf_min, uf_max : float
-        Field-voltage bounds (pu), applied as saturation of the actual input.
-    bl_min, bl_max : float
-        TCR susceptance bounds (pu); ``B_L`` is held at a bound (``dB_L/dt = 0``
-        while it would leave).
-
-    :meth:`default` gives ``u_f in [0, 5 u_f0]`` (a non-reversing exciter with a
-    ceiling factor of 5, the high end of static exciters) and ``B_L in [0, 2 B_C]``
-    (TCR from blocked to a full-conduction rating twice the operating ``B_L = B_C``,
-    so the SVC can move ``+-B_C`` about the operating point).
-    """
-
-    uf_min: float
-    uf_max: float
-    bl_min: float
-    bl_max: float
-
-    def __post_init__(self):
-        for name in ("uf_min", "uf_max", "bl_min", "bl_max"):
-            object.__setattr__(self, name, check_real(f"limits.{name}", getattr(self, name)))
-        if not self.uf_min < self.uf_max:
-            raise SmibInputError("limits.uf_max", self.uf_max, f"> uf_min = {self.uf_min!r}")
-        if not self.bl_min < self.bl_max:
-            raise SmibInputError("limits.bl_max", self.bl_max, f"> bl_min = {self.bl_min!r}")
-
-    @classmethod
-    def default(cls, plant: PlantParameters) -> "Limits":
-        """The documented default bounds for ``plant`` (see the class docstring)."""
-        eq = plant.equilibrium()
-        return cls(0.0, UF_CEILING_FACTOR * eq.u_f, 0.0, BL_MAX_FACTOR * plant.B_C)
 
 
 # ------------------------------------------------------------ measurement models
@@ -301,14 +268,15 @@ def _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq):
 def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options,
          max_step=np.inf):
     plant = _plant_function()
-    counter = [0]
+    counter = [0, 0]  # right-hand-side evaluations, limit switches
     ws = plant_p.omega_s  # omega is integrated as omega - omega_s (see the module docstring)
     y = np.array([eq.delta, 0.0, eq.E, eq.B_L])
     grid = np.arange(0.0, scenario.t_end + 0.5 * dt_out, dt_out)
     grid = grid[grid < scenario.t_end]
-    parts, seg_info = [], []
-    status, message, t_stop, nfev = "ok", "reached t_end", 0.0, 0
+    parts, seg_info, modes = [], [], []
+    status, message, t_stop = "ok", "reached t_end", 0.0
     wall = time.perf_counter()
+    solver_kw = dict(method=method, rtol=rtol, atol=atol, max_step=max_step)
     segs = scenario.segments(plant_p)
     for iseg, seg in enumerate(segs):
         pp = network.stage_parameter_vector(plant_p, seg.stage, P_m=seg.pm_factor * plant_p.P_m)
@@ -316,25 +284,17 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
         seg_info.append({"t0": seg.t0, "t1": seg.t1, "stage": seg.stage.name, "V_th": seg.stage.V_th,
                          "X_th": seg.stage.X_th, "P_m": seg.pm_factor * plant_p.P_m,
                          "location": seg.stage.location, "reactance": seg.stage.reactance})
-        rhs = _make_rhs(plant, control, pp, lim, ws, counter)
         events = _make_events(xf, ctrl is not None, plant_p, seg.stage, ws)
         stop = _check_start(events, seg.t0, y)
-        sol = None
+        pieces = []
         if stop is None:
-            try:
-                sol = solve_ivp(rhs, (seg.t0, seg.t1), y, method=method, rtol=rtol, atol=atol,
-                                dense_output=True, events=events, max_step=max_step)
-                stop = _interpret(sol, events)
-            except _Stop as exc:  # raised inside a step: the segment's samples end at its start
-                stop = (exc.status, exc.message, rhs.last_t[0])
-            except (ValueError, ArithmeticError) as exc:  # e.g. SciPy's event root finding on a blown-up state
-                stop = ("failed", f"integrator failed: {type(exc).__name__}: {exc}", rhs.last_t[0])
-        if sol is not None and sol.t.size >= 2:
-            t_end_seg = float(sol.t[-1])
+            pieces, stop = _integrate(plant, control, pp, lim, ws, counter, events, seg, y, solver_kw)
+        if pieces:
+            t_end_seg = pieces[-1][1]
             ts = np.concatenate(([seg.t0], grid[(grid > seg.t0) & (grid < t_end_seg)], [t_end_seg]))
-            ys = sol.sol(ts).T
-            ys[0], ys[-1] = sol.y[:, 0], sol.y[:, -1]
-            y = sol.y[:, -1].copy()
+            ys = _evaluate_pieces(pieces, ts)
+            y = np.array(pieces[-1][4], float)
+            modes += [(p[0], p[1], p[5]) for p in pieces]
         else:
             t_end_seg, ts, ys = seg.t0, np.array([seg.t0]), y[None, :].copy()
         ys = ys.copy()
@@ -342,7 +302,7 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
         parts.append(_sample(iseg, ts, ys, control, lim, plant_p, seg.stage))
         t_stop = t_end_seg
         if stop is not None:
-            if sol is None and stop[2] is not None:  # stopped inside the integrator: when it happened
+            if stop[2] is not None:  # when it happened (inside a step, or the event time)
                 t_stop = stop[2]
             status = stop[0]
             message = (f"{stop[1]} in segment {iseg} (stage {seg.stage.name!r}, "
@@ -350,56 +310,97 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
             break
     out = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     options = dict(options, wall_time_s=time.perf_counter() - wall)
+    if lim is not None:
+        options["limit_switches"] = counter[1]
     return SimulationResult(
         t=out["t"], segment=out["segment"].astype(int), states=out["states"], x=out["x"],
         u_f=out["u_f"], u_f_cmd=out["u_f_cmd"], u_r=out["u_r"], P_E=out["P_E"], P_e=out["P_e"],
         P_svc=out["P_svc"], V_t=out["V_t"], segments=seg_info,
         events=[e.as_dict() for e in scenario.events], options=options, status=status, message=message,
-        t_stop=t_stop, limit_time=_limit_time(out, lim),
+        t_stop=t_stop, limit_time={} if lim is None else limit_time_of_modes(modes),
         equilibrium={"delta": eq.delta, "omega": eq.omega, "E": eq.E, "B_L": eq.B_L, "u_f": eq.u_f,
                      "u_r": eq.u_r, "V_t": eq.V_t, "P_E": eq.P_E},
         nfev=counter[0])
 
 
-def _make_rhs(plant, control, pp, lim, ws, counter):
+def _integrate(plant, control, pp, lim, ws, counter, events, seg, y, solver_kw):
+    """Integrate one scenario segment; returns ``(pieces, stop)``.
+
+    ``pieces``: ``[(t_a, t_b, dense solution, y_a, y_b, limit mode)]``, one per solve_ivp
+    call (one without limits; with limits one per actuator mode of
+    :class:`smib_analysis.saturation.Hybrid`, restarted at every switch so that no step
+    crosses a kink or jump of the right-hand side).  ``stop`` is ``None`` or
+    ``(status, message, t)``.
+    """
+    last_t = [math.nan]  # time of the latest call, reported when the integration stops inside a step
     isfinite = math.isfinite
 
-    def spend():
+    def before(t, y_):
+        last_t[0] = t
         counter[0] += 1
         if counter[0] > MAX_NFEV:
             raise _Stop("failed", f"more than MAX_NFEV = {MAX_NFEV} right-hand-side evaluations "
                                   "(the integrator is crawling: stiff or near-singular trajectory)")
-    last_t = [math.nan]  # time of the latest call, reported when the integration stops inside a step
-    if lim is None:
-        def rhs(t, y):
-            d, dw, E, BL = y
-            last_t[0] = t
-            w = dw + ws
-            spend()
-            _, uf, ur = control(d, w, E, BL)
-            dy = plant((d, w, E, BL), (uf, ur), pp)
-            if not all(map(isfinite, dy)):
-                raise _Stop("failed", f"non-finite derivative at state {tuple(map(float, y))}")
-            return dy
-        rhs.last_t = last_t
-        return rhs
-    ulo, uhi, blo, bhi = lim.uf_min, lim.uf_max, lim.bl_min, lim.bl_max
 
-    def rhs_lim(t, y):
+    def after(dy, y_):
+        if not all(map(isfinite, dy)):
+            raise _Stop("failed", f"non-finite derivative at state {tuple(map(float, y_))}")
+
+    hybrid = None if lim is None else Hybrid(lim, plant, control, pp, ws)
+    t, pieces = seg.t0, []
+    try:
+        if hybrid is None:
+            mode, switching = None, []
+            rhs = _make_rhs(plant, control, pp, ws, before, after)
+        else:
+            mode, y = hybrid.initial_mode(y)
+        while True:
+            if hybrid is not None:
+                switching = hybrid.events(mode)
+                rhs = hybrid.rhs(mode, before, after)
+            sol = solve_ivp(rhs, (t, seg.t1), y, dense_output=True, events=events + switching, **solver_kw)
+            if sol.t.size >= 2:
+                pieces.append((float(sol.t[0]), float(sol.t[-1]), sol.sol, sol.y[:, 0].copy(),
+                               sol.y[:, -1].copy(), mode))
+            stop = _interpret(sol, events)
+            if stop is not None or sol.status != 1:
+                return pieces, stop
+            fired = [i for i, te in enumerate(sol.t_events[len(events):]) if len(te)]
+            counter[1] += 1
+            if counter[1] > MAX_LIMIT_SWITCHES:
+                return pieces, ("failed", f"more than MAX_LIMIT_SWITCHES = {MAX_LIMIT_SWITCHES} actuator-limit "
+                                          "switches (chattering at a bound)", float(sol.t[-1]))
+            t = float(sol.t[-1])
+            mode, y = hybrid.switch(switching[fired[0]], sol.y[:, -1])
+    except _Stop as exc:  # raised inside a step: the samples end where the last piece ended
+        return pieces, (exc.status, exc.message, last_t[0])
+    except (ValueError, ArithmeticError) as exc:  # e.g. SciPy's event root finding on a blown-up state
+        return pieces, ("failed", f"integrator failed: {type(exc).__name__}: {exc}", last_t[0])
+
+
+def _evaluate_pieces(pieces, ts):
+    """States at the times ``ts`` from the pieces' dense output (exact states at the piece ends)."""
+    ys = np.empty((len(ts), 4))
+    for ta, tb, sol, ya, yb, _ in pieces:
+        sel = (ts >= ta) & (ts <= tb)
+        if sel.any():
+            ys[sel] = sol(ts[sel]).T
+        ys[ts == ta] = ya
+        ys[ts == tb] = yb
+    return ys
+
+
+def _make_rhs(plant, control, pp, ws, before, after):
+    """Right-hand side without limits (``before`` / ``after``: the evaluation budget and finiteness checks)."""
+    def rhs(t, y):
+        before(t, y)
         d, dw, E, BL = y
         w = dw + ws
-        last_t[0] = t
-        spend()
-        BLe = min(max(BL, blo), bhi)
-        _, uf, ur = control(d, w, E, BLe)
-        dy = plant((d, w, E, BLe), (min(max(uf, ulo), uhi), ur), pp)
-        if (BL >= bhi and dy[3] > 0.0) or (BL <= blo and dy[3] < 0.0):
-            dy[3] = 0.0
-        if not all(map(isfinite, dy)):
-            raise _Stop("failed", f"non-finite derivative at state {tuple(map(float, y))}")
+        _, uf, ur = control(d, w, E, BL)
+        dy = plant((d, w, E, BL), (uf, ur), pp)
+        after(dy, y)
         return dy
-    rhs_lim.last_t = last_t
-    return rhs_lim
+    return rhs
 
 
 _EVENT_REASONS = ("lost_synchronism", "lost_synchronism", "resonance", "singular")
@@ -448,7 +449,7 @@ def _interpret(sol, events):
     if sol.status == -1:
         return ("failed", f"integrator failed: {sol.message}", None)
     if sol.status == 1:
-        for i, te in enumerate(sol.t_events):
+        for i, te in enumerate(sol.t_events[:len(events)]):  # the stopping events (not limit switches)
             if len(te):
                 return (_EVENT_REASONS[i], _describe(i, sol.y_events[i][0]), float(te[0]))
     return None
@@ -484,16 +485,3 @@ def _sample(iseg, ts, ys, control, lim, plant_p, st):
     return {"t": ts, "segment": np.full(n, iseg), "states": ys, "x": xs, "u_f": uf, "u_f_cmd": ufc,
             "u_r": ur, "P_E": pE, "P_e": pe, "P_svc": pE - pe,
             "V_t": network.svc_bus_voltage(plant_p, st, d, E, BLe)}
-
-
-def _limit_time(out, lim):
-    """Seconds each limit was active, from the output samples (trapezoid on the indicator)."""
-    if lim is None:
-        return {}
-    t, seg = out["t"], out["segment"]
-    dt = np.diff(t) * (seg[1:] == seg[:-1])
-    bl = out["states"][:, 3]
-    tol = 1e-9 * max(1.0, abs(lim.bl_max))
-    flags = {"u_f_lower": out["u_f_cmd"] < lim.uf_min, "u_f_upper": out["u_f_cmd"] > lim.uf_max,
-             "B_L_lower": bl <= lim.bl_min + tol, "B_L_upper": bl >= lim.bl_max - tol}
-    return {k: float(np.sum(dt * 0.5 * (a[1:].astype(float) + a[:-1]))) for k, a in flags.items()}
