@@ -18,31 +18,17 @@ Sweeps (:data:`SWEEPS`, parameter -> (default start, default stop, unit)):
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import SmibInputError, check_choice, check_real
+from ..results import atomic_write
 
 __all__ = ["SWEEPS", "SweepResult", "eigenvalue_sweep", "plot_sweep"]
 
 #: swept plant parameter -> (start, stop, unit)
 SWEEPS = {"P_m": (0.2, 1.4, "pu"), "X_L": (0.2, 0.4, "pu"), "H": (2.0, 10.0, "s"), "D": (0.0, 1.0, "pu/(rad/s)")}
-
-
-def _atomic_write(path, text):
-    path = os.fspath(path)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=os.path.dirname(os.path.abspath(path)))
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 @dataclass(frozen=True)
@@ -95,7 +81,7 @@ class SweepResult:
 
     def to_json(self, path) -> None:
         """Write :meth:`as_dict` to ``path`` (atomically)."""
-        _atomic_write(path, json.dumps(self.as_dict(), indent=1))
+        atomic_write(path, json.dumps(self.as_dict(), indent=1))
 
     def to_csv(self, path) -> None:
         """One row per (system, point, eigenvalue): ``system, <parameter>, k, re, im, converged``."""
@@ -104,7 +90,7 @@ class SweepResult:
             for j, v in enumerate(self.values):
                 for k, lam in enumerate(self.eigenvalues[i, j]):
                     lines.append(f"{name},{v!r},{k},{lam.real!r},{lam.imag!r},{bool(self.converged[i, j])}")
-        _atomic_write(path, "\n".join(lines) + "\n")
+        atomic_write(path, "\n".join(lines) + "\n")
 
 
 def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, controllers=None,
