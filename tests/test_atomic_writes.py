@@ -93,8 +93,14 @@ def test_sweep_export_is_atomic(tmp_path, monkeypatch):
     def boom(src, dst):
         raise Boom()
     monkeypatch.setattr(os, "replace", boom)
+    import numpy as np
+    res = sweeps.SweepResult(parameter="P_m", unit="pu", values=np.array([1.0]), systems=("open_loop",),
+                             eigenvalues=np.full((1, 1, 4), -1.0 + 0j), equilibria=np.zeros((1, 1, 4)),
+                             converged=np.ones((1, 1), bool))
     with pytest.raises(Boom):
-        sweeps._atomic_write(path, "{}")
+        res.to_json(path)
+    with pytest.raises(Boom):
+        res.to_csv(path)
     assert path.read_text() == "previous" and _listing(tmp_path) == ["s.json"]
 
 
