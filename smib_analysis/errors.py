@@ -44,8 +44,8 @@ def check_real(field: str, value: object, *, lo: float | None = None,
     lo_open, hi_open : bool
         Whether the bound itself is excluded (default: open interval).
     """
-    lo_s = "-inf" if lo is None else repr(lo)
-    hi_s = "inf" if hi is None else repr(hi)
+    lo_s = "-inf" if lo is None else repr(float(lo))
+    hi_s = "inf" if hi is None else repr(float(hi))
     rng = f"a finite real in {'(' if lo_open else '['}{lo_s}, {hi_s}{')' if hi_open else ']'}"
     if isinstance(value, bool) or not isinstance(value, Real):
         raise SmibInputError(field, value, rng)

@@ -85,6 +85,9 @@ METHODS = ("LSODA", "DOP853", "RK45", "Radau", "BDF")
 DEFAULT_METHOD = "LSODA"
 #: loss-of-synchronism margin (rad): delta must stay in (DELTA_MARGIN, pi - DELTA_MARGIN)
 DELTA_MARGIN = 1e-3
+#: smallest relative tolerance accepted: SciPy's own floor ``100 * eps`` (it clips smaller values silently)
+MIN_RTOL = float(100 * np.finfo(float).eps)
+
 #: singular-set threshold on |x3| and |x3 + x4| (pu)
 POWER_EPS = 1e-6
 #: network-resonance threshold: the run stops when the transfer reactance
@@ -190,7 +193,8 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
     t_end : float, optional
         Horizon (s); default the scenario's.
     rtol, atol : float
-        Integrator tolerances (atol in the states' units).
+        Integrator tolerances (atol in the states' units).  ``rtol`` must be at least
+        :data:`MIN_RTOL` (SciPy would otherwise raise it silently to that floor).
     dt_out : float
         Output grid step (s).
     method : str
@@ -218,7 +222,7 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
             raise SmibInputError(name, p, "a PlantParameters")
     check_choice("measurement", measurement, MEASUREMENTS)
     check_choice("method", method, METHODS)
-    rtol = check_real("rtol", rtol, lo=0.0, hi=1.0)
+    rtol = check_real("rtol", rtol, lo=MIN_RTOL, hi=1.0, lo_open=False)
     atol = check_real("atol", atol, lo=0.0)
     max_step = math.inf if max_step == math.inf else check_real("max_step", max_step, lo=0.0)
     dt_out = check_real("dt_out", dt_out, lo=0.0, hi=scenario.t_end, hi_open=False)

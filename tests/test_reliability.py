@@ -17,6 +17,7 @@ import smib_analysis.simulate as sim
 from smib_analysis import model
 from smib_analysis import symbols as S
 from smib_analysis.controllers import REGISTRY, get_controller
+from smib_analysis.errors import SmibInputError
 from smib_analysis.parameters import PlantParameters
 from smib_analysis.scenarios import Event, Scenario, get_case
 
@@ -144,8 +145,15 @@ def test_finite_time_blow_up_is_reported_near_the_blow_up_time(monkeypatch, meth
 
 @pytest.mark.parametrize("method", ["LSODA", "RK45"])
 def test_absurd_tolerance_runs_without_traceback(method):
-    """rtol, atol far below machine precision: the integrator copes (SciPy floors rtol) or reports failure."""
+    """atol far below machine precision with the tightest accepted rtol: the integrator copes or reports failure."""
     r = sim.simulate(Scenario("step", (Event(0.1, "set_pm", (("factor", 1.2),)),), 0.3), "backstepping_like",
-                     rtol=1e-18, atol=1e-20, method=method)
+                     rtol=sim.MIN_RTOL, atol=1e-20, method=method)
     assert r.status in ("ok", "failed"), r.message
     assert_all_finite(r)
+
+
+def test_rtol_below_scipy_floor_is_refused_not_clipped():
+    """SciPy would raise rtol = 1e-18 to 2.2e-14 without saying so: refuse it instead."""
+    with pytest.raises(SmibInputError, match="rtol"):
+        sim.simulate(Scenario("step", (Event(0.1, "set_pm", (("factor", 1.2),)),), 0.3), "backstepping_like",
+                     rtol=1e-18)
