@@ -17,7 +17,9 @@ accepted step a lane stops with a status (:data:`STATUS_NAMES`):
 ``lost_synchronism``  ``delta`` left ``(DELTA_MARGIN, pi - DELTA_MARGIN)``;
 ``resonance``         the transfer reactance fell below ``XEQ_RATIO (X_1 + X_th)``;
 ``singular``          closed loop only: ``|x3|`` or ``|x3 + x4|`` below ``POWER_EPS``;
-``failed``            a non-finite state, or the step size underflowed;
+``failed``            a non-finite state, the step size underflowed, or the lane used more
+                      than ``max_steps`` step attempts (:data:`MAX_STEPS`: it is crawling, as
+                      ``simulate``'s ``MAX_NFEV`` budget);
 ``settled``           (only when a band is given) after the lane's last event the
                       state is within ``band`` of ``target`` componentwise;
 ``ok``                reached ``t_end``.
@@ -41,14 +43,17 @@ import numpy as np
 from scipy.integrate import RK45, solve_ivp
 
 from . import fused, network
-from .simulate import DELTA_MARGIN, POWER_EPS, XEQ_RATIO
+from .simulate import DELTA_MARGIN, MAX_NFEV, POWER_EPS, XEQ_RATIO
 
 __all__ = ["integrate_batch", "BatchResult", "STATUS_NAMES", "lanes_for", "simulate_batch", "simulate_scalar",
-           "ScalarResult", "resolve", "run_to_verdict"]
+           "ScalarResult", "resolve", "run_to_verdict", "MAX_STEPS"]
 
 #: status code -> name (codes are stored in :attr:`BatchResult.status`)
 STATUS_NAMES = ("ok", "settled", "lost_synchronism", "resonance", "singular", "failed")
 _OK, _SETTLED, _LOST, _RES, _SING, _FAIL = range(6)
+#: step attempts per lane before it stops with status "failed": 7 evaluations each, so the budget
+#: matches simulate's MAX_NFEV right-hand-side evaluations (a lane that needs more is crawling)
+MAX_STEPS = MAX_NFEV // 7
 _RUN = -1
 _A, _B, _C, _E, _P = RK45.A, RK45.B, RK45.C, RK45.E, RK45.P
 _IX = {s: i for i, s in enumerate(__import__("smib_analysis.symbols", fromlist=["PARAM_ORDER"]).PARAM_ORDER)}
@@ -99,7 +104,7 @@ def _eval(fn, y, pp, pc, k):
 
 
 def integrate_batch(fn, y0, events, pp, pc, k, t_end, *, rtol=1e-8, atol=1e-10, grid=None, closed=True,
-                    band=None, target=None, max_step=math.inf, h0=1e-3) -> BatchResult:
+                    band=None, target=None, max_step=math.inf, h0=1e-3, max_steps=MAX_STEPS) -> BatchResult:
     """Integrate ``n`` lanes of the fused right-hand side ``fn`` (see the module docstring).
 
     Parameters
@@ -126,6 +131,8 @@ def integrate_batch(fn, y0, events, pp, pc, k, t_end, *, rtol=1e-8, atol=1e-10, 
         Settling band (rad, rad/s, pu, pu) and the lanes' targets.
     max_step, h0 : float
         Largest and initial step (s).
+    max_steps : int
+        Step attempts per lane before it stops with status ``failed`` (crawling).
     """
     y = np.array(y0, float).copy()
     n, m = y.shape[0], np.shape(events)[1]
@@ -139,6 +146,7 @@ def integrate_batch(fn, y0, events, pp, pc, k, t_end, *, rtol=1e-8, atol=1e-10, 
     G = None if grid is None else np.asarray(grid, float)
     samples = None if G is None else np.full((n, G.size, 4), np.nan)
     gnext = np.zeros(n, int)
+    steps = np.zeros(n, int)
     if G is not None:
         at0 = G <= 0.0
         samples[:, at0] = y[:, None, :]
@@ -204,7 +212,8 @@ def integrate_batch(fn, y0, events, pp, pc, k, t_end, *, rtol=1e-8, atol=1e-10, 
                     seg[sw] += 1
                     F[sw] = _eval(fn, y[sw], pp[sw, seg[sw]], pc[sw, seg[sw]], k[sw])[0]
                     nfev += sw.size
-            rej = act[bad | (~ok & (h[act] < 1e-14 * np.maximum(1.0, t[act])))]
+            steps[act] += 1
+            rej = act[bad | (~ok & (h[act] < 1e-14 * np.maximum(1.0, t[act]))) | (steps[act] > max_steps)]
             status[rej] = _FAIL
             act = act[status[act] == _RUN]
     return BatchResult(status=status, t_stop=t, y=y, grid=G, samples=samples, nfev=int(nfev))
