@@ -79,7 +79,7 @@ def test_replace_folder_keeps_old_until_new_in_place(tmp_path):
 
 
 # ------------------------------------------------------------------ full build (reduced)
-_SMALL = dict(t_end=4.0, compare_measurements=("nominal",), sweeps=False, workers=2)
+_SMALL = dict(t_end=4.0, compare_measurements=("nominal",), sweeps=False, studies=False, workers=2)
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,8 @@ Layout of a report folder::
     figures/        every figure as PNG and SVG
     data/           every table (CSV + JSON), every plotted trace (CSV),
                     simulations.json (options, status, metrics of every run),
-                    claims.json, sweep_<parameter>.json
+                    claims.json, sweep_<parameter>.json, study_<name>.csv/.json (per-point
+                    data of the studies)
     config.toml     the exact options and the library versions
 """
 
@@ -94,6 +95,9 @@ def _write_data(folder, data, doc, traces):
                              "metrics": data.metrics[vname][case][n]})
     files.append(_write(folder, "data/simulations.json", _json({"variants": data.variants, "runs": runs})))
     files.append(_write(folder, "data/claims.json", _json([c.as_dict() for c in data.claims])))
+    for name, res in (getattr(data, "studies", None) or {}).items():
+        files.append(_write(folder, f"data/study_{name}.csv", res.to_csv()))
+        files.append(_write(folder, f"data/study_{name}.json", res.to_json()))
     for par, sw in data.sweeps.items():
         files.append(_write(folder, f"data/sweep_{par}.json", json.dumps(sw.as_dict(), indent=1, default=str)))
     return files

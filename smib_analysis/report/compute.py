@@ -11,7 +11,10 @@ Steps (each timed, progress on stderr unless ``quiet``):
 5. simulations: every variant (default options; each other measurement model;
    actuator limits) x case x controller (:func:`smib_analysis.simulate.simulate`),
    in parallel processes when ``workers > 1``;
-6. metrics, evidence and the claims ledger.
+6. studies (when ``config.studies``): critical clearing time, robustness to plant error and
+   region-of-attraction slices (:func:`smib_analysis.studies.summary.summary`) for
+   ``config.studies_controllers``;
+7. metrics, evidence and the claims ledger.
 
 Rendering (:mod:`.build`) only reads the result.
 """
@@ -25,11 +28,12 @@ from dataclasses import dataclass, field
 from ..progress import Progress
 from . import claims as C
 from . import evidence as E
+from .study_claims import STUDY_CLAIMS, study_evidence
 
 __all__ = ["ReportData", "compute", "variants_of", "STEPS"]
 
 #: names of the timed steps, in order
-STEPS = ("parameters", "errata", "lyapunov", "linear", "sweeps", "simulations", "claims")
+STEPS = ("parameters", "errata", "lyapunov", "linear", "sweeps", "simulations", "studies", "claims")
 
 
 @dataclass
@@ -48,6 +52,7 @@ class ReportData:
     modal: dict = field(default_factory=dict)
     modal_by_reading: dict = field(default_factory=dict)
     sweeps: dict = field(default_factory=dict)
+    studies: dict = field(default_factory=dict)
     variants: dict = field(default_factory=dict)
     sims: dict = field(default_factory=dict)
     metrics: dict = field(default_factory=dict)
@@ -242,6 +247,14 @@ def compute(config, quiet: bool = False) -> ReportData:
                 data.notes.append(f"{vname}, case {case}, {n}: {r.options['fallback_from']}; "
                                   f"re-run with {r.options['method']}")
 
+    with _Timer(data, "studies"):
+        if config.studies:
+            from ..studies.summary import summary
+
+            with Progress(0, "studies (CCT, robustness, region of attraction)", quiet):
+                data.studies = summary(quick=True, quiet=quiet, controllers=list(config.studies_controllers),
+                                       n_draws=config.studies_draws, grid=config.studies_grid)
+
     with _Timer(data, "claims"):
         lin = {n: E.linear_summary(m) for n, m in data.modal.items()}
         eq = data.equilibria[config.tr_reading]
@@ -249,5 +262,8 @@ def compute(config, quiet: bool = False) -> ReportData:
         for vname in data.variants:
             data.evidence[vname] = E.variant_evidence(data.metrics[vname], data.sims[vname], lin,
                                                       data.lyapunov_evidence, data.complexity, eq_d)
-        data.claims = C.evaluate_claims(data.evidence, {k: v["option"] for k, v in data.variants.items()})
+        if data.studies:  # the studies run with the default options only
+            data.evidence["default"]["studies"] = study_evidence(data.studies)
+        data.claims = C.evaluate_claims(data.evidence, {k: v["option"] for k, v in data.variants.items()},
+                                        claims=C.CLAIMS + STUDY_CLAIMS)
     return data

@@ -15,6 +15,12 @@ A report configuration file is a TOML table with only these keys (every one opti
     limits = "default"             # "default" (Limits.default), "off", or a table
                                    # {uf_min = .., uf_max = .., bl_min = .., bl_max = ..} (pu)
     sweeps = true                  # operating-point sweeps of the small-signal section
+    studies = true                 # the studies section: critical clearing time, robustness, regions
+                                   # of attraction (smib_analysis.studies.summary)
+    studies_controllers = "all"    # or a list of registry names / "open_loop" ("all" = the open loop
+                                   # and the paper_controllers)
+    studies_draws = 6              # robustness: plants drawn (integer, 1-1000)
+    studies_grid = 5               # region of attraction: grid points per axis (integer, 2-101)
     workers = 2                    # processes for the simulations (1 = in-process)
     method = "LSODA"               # integrator (smib_analysis.simulate.METHODS)
     fallback_method = "RK45"       # re-run with this one if a run exceeds run_budget or the
@@ -68,7 +74,8 @@ class ReportConfig:
     """Options of one report (see the module docstring for each key and its unit).
 
     ``controllers=None``, ``paper_controllers=None`` (the registered ones of
-    :data:`PAPER_CONTROLLERS`) and ``compare_measurements=None`` mean "all"; use
+    :data:`PAPER_CONTROLLERS`), ``compare_measurements=None`` and ``studies_controllers=None``
+    (the open loop and the paper controllers) mean "all"; use
     :meth:`resolved` to get explicit tuples.
     """
 
@@ -83,6 +90,10 @@ class ReportConfig:
     compare_measurements: tuple | None = None
     limits: object = "default"
     sweeps: bool = True
+    studies: bool = True
+    studies_controllers: tuple | None = None
+    studies_draws: int = 6
+    studies_grid: int = 5
     workers: int = 2
     method: str = "LSODA"
     fallback_method: str | None = "RK45"
@@ -108,6 +119,12 @@ class ReportConfig:
         object.__setattr__(self, "limits", _limits(self.limits))
         if not isinstance(self.sweeps, bool):
             raise SmibInputError("sweeps", self.sweeps, "true or false")
+        if not isinstance(self.studies, bool):
+            raise SmibInputError("studies", self.studies, "true or false")
+        object.__setattr__(self, "studies_controllers",
+                           _names("studies_controllers", self.studies_controllers, ("open_loop", *names)))
+        _integer("studies_draws", self.studies_draws, 1, 1000)
+        _integer("studies_grid", self.studies_grid, 2, 101)
         from ..simulate import METHODS
 
         check_choice("method", self.method, METHODS)
@@ -129,12 +146,16 @@ class ReportConfig:
         paper = self.paper_controllers
         if paper is None:
             paper = tuple(c for c in PAPER_CONTROLLERS if c in _registry_names())
-        return replace(self, controllers=tuple(ctrls), paper_controllers=tuple(paper), compare_measurements=comp)
+        studies = self.studies_controllers
+        if studies is None:
+            studies = ("open_loop", *paper)
+        return replace(self, controllers=tuple(ctrls), paper_controllers=tuple(paper), compare_measurements=comp,
+                       studies_controllers=tuple(studies))
 
     def as_dict(self) -> dict:
         """Plain data (``None`` for "all")."""
         out = {f.name: getattr(self, f.name) for f in fields(self)}
-        for k in ("cases", "controllers", "paper_controllers", "compare_measurements"):
+        for k in ("cases", "controllers", "paper_controllers", "compare_measurements", "studies_controllers"):
             if out[k] is not None:
                 out[k] = list(out[k])
         if isinstance(out["limits"], dict):
@@ -159,6 +180,12 @@ def _names(field_name, value, allowed, allow_all=True, allow_empty=False):
     if not out and not allow_empty:
         raise SmibInputError(field_name, value, "a non-empty list")
     return tuple(out)
+
+
+def _integer(field_name, value, lo, hi):
+    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+        raise SmibInputError(field_name, value, f"an integer in [{lo}, {hi}]")
+    return value
 
 
 def _limits(value):

@@ -253,6 +253,69 @@ def _sec_metrics(doc, ctx):
                               ("controller", "status", "message"), msgs))
 
 
+def _sec_studies(doc, ctx):
+    d = ctx.data
+    s = doc.section("studies", "Studies: critical clearing time, robustness, regions of attraction")
+    if not d.studies:
+        s.p("The studies are off in this report's options (`studies = false`).")
+        return
+    cfg = ctx.cfg
+    lab = ctx.label
+    cct, rob, reg = d.studies["cct"], d.studies["robustness"], d.studies["region"]
+    s.p("Beyond the paper (smib_analysis.studies, default measurement model, no actuator limits), for "
+        + ", ".join(lab(n) for n in cfg.studies_controllers) + ". Sizes: "
+        f"{rob.meta.get('n')} robustness draws, a {len(reg.delta0)} × {len(reg.omega0)} region grid "
+        "(`studies_draws`, `studies_grid`); the per-point data are under `data/study_*.csv` / `.json`.")
+    s.p(f"Critical clearing time: bolted three-phase fault at mid-line (λ = 0.5) at {cct.meta.get('t_fault_s')} s, "
+        f"the line opened after t_c, reclosed {cct.meta.get('reclose_delay_s')} s later (or not); stable = "
+        f"{cct.meta.get('criterion')}; bisection to {cct.meta.get('tol_s')} s on [0.001, {cct.meta.get('t_max_s')}] s "
+        "(smib_analysis.studies.cct). 'censored' means stable at the upper end: CCT ≥ t_max.")
+    by = {}
+    for p_ in cct.points:
+        by.setdefault(p_.controller, {})[p_.reclose] = p_
+
+    def cell(p_):
+        if p_ is None:
+            return None
+        return f"≥ {p_.cct:g}" if p_.censored else float(p_.cct)
+    rows = [(lab(n), n, cell(v.get(True)), cell(v.get(False)),
+             "; ".join(f"{'reclose' if rc else 'no reclose'}: {v[rc].reason}" for rc in (True, False) if rc in v))
+            for n, v in by.items()]
+    s.add(T.Table("study_cct_summary", "Critical clearing time per controller (s)",
+                  ("controller", "registry name", "CCT with reclosing (s)", "CCT without reclosing (s)",
+                   "status beyond the CCT"), rows,
+                  note="CCT = largest clearing time found stable; the true CCT lies in [CCT, CCT + tolerance). "
+                       "A CCT of 0 means even t_c = 0.001 s is unstable (the reason is given)."))
+    ctx.figure(s, _study_plot("cct", cct), "study_cct", "Critical clearing time per controller (R: reclosing, "
+               "NR: no reclosing).")
+    s.p(f"Robustness: {rob.meta.get('n')} plants with " + ", ".join(rob.meta.get("drawn", ())) +
+        f" each scaled by an independent uniform factor in [1 ± {rob.meta.get('spread')}] (seed "
+        f"{rob.meta.get('seed')}); the controllers keep the nominal design. Stable = the paper case runs to its end "
+        "and finishes within the band of its pre-fault closed-loop equilibrium (smib_analysis.studies.robustness).")
+    fr = rob.fraction_stable()
+    s.add(T.Table("study_robustness_summary", "Fraction of drawn plants kept stable, per controller and case",
+                  ("controller", "registry name", *[f"case {k} (-)" for k in rob.cases]),
+                  [(lab(c), c, *[fr[c][k] for k in rob.cases]) for c in rob.controllers]))
+    ctx.figure(s, _study_plot("robustness", rob), "study_robustness",
+               "Robustness: stable fraction per controller and case; spread of the peak |δ − δ0| in Case 1.")
+    s.p(f"Regions of attraction: initial (δ0, ω0 − ω_s) on a {len(reg.delta0)} × {len(reg.omega0)} grid over "
+        f"δ0 ∈ [{reg.delta0[0]:g}, {reg.delta0[-1]:g}] rad, ω0 − ω_s ∈ [{reg.omega0[0]:g}, {reg.omega0[-1]:g}] "
+        "rad/s, E and B_L at the closed-loop equilibrium, healthy network; converged = enters the band about the "
+        f"equilibrium within {reg.meta.get('t_end_s')} s (smib_analysis.studies.region).")
+    area = reg.area_fraction()
+    s.add(T.Table("study_region_summary", "Region of attraction: fraction of the grid that converges",
+                  ("controller", "registry name", "area fraction (-)", "grid points"),
+                  [(lab(c), c, area[c], int(reg.converged[c].size)) for c in reg.converged]))
+    ctx.figure(s, _study_plot("region", reg), "study_region",
+               "Region-of-attraction slices: converged initial conditions (dark), equilibrium (+).")
+
+
+def _study_plot(name, result):
+    from ..studies.summary import PLOTS
+
+    return PLOTS[name](result)
+
+
 def _sec_claims(doc, ctx):
     d = ctx.data
     s = doc.section("claims", "Claims ledger")
@@ -280,7 +343,7 @@ def _sec_repro(doc, ctx):
 
 
 SECTIONS = (_sec_summary, _sec_model, _sec_parameters, _sec_errata, _sec_lyapunov, _sec_linear, _sec_figures,
-            _sec_linear_vs_nonlinear, _sec_metrics, _sec_claims, _sec_repro)
+            _sec_linear_vs_nonlinear, _sec_metrics, _sec_studies, _sec_claims, _sec_repro)
 
 
 def make_document(data, folder, progress=None):

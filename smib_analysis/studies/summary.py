@@ -10,16 +10,19 @@ from __future__ import annotations
 __all__ = ["summary", "PLOTS"]
 
 
-def summary(quick: bool = True, quiet: bool = True, controllers=None) -> dict:
+def summary(quick: bool = True, quiet: bool = True, controllers=None, *, n_draws=None, grid=None) -> dict:
     """Run the CCT (reclosing and not, lambda = 0.5), robustness and region studies.
 
-    ``quick``: 40 draws and a 21 x 21 grid (else 500 draws, 41 x 41).  Returns
+    ``quick``: 40 draws and a 21 x 21 grid (else 500 draws, 41 x 41); ``n_draws`` and
+    ``grid`` (points per axis) override them.  Returns
     ``{"cct": CCTResult, "robustness": RobustnessResult, "region": RegionResult}``.
     """
     from .cct import cct_study
     from .region import region_study
     from .robustness import robustness_study
     n, g = (40, 21) if quick else (500, 41)
+    n = n if n_draws is None else int(n_draws)
+    g = g if grid is None else int(grid)
     return {"cct": cct_study(controllers, quiet=quiet),
             "robustness": robustness_study(controllers, n=n, seed=0, quiet=quiet),
             "region": region_study(controllers, n_delta=g, n_omega=g, quiet=quiet)}

@@ -1,0 +1,82 @@
+"""The report's studies section: config keys, a small build with the studies, the CCT claim flips with its evidence."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+
+from smib_analysis.errors import SmibInputError
+from smib_analysis.report import build as B
+from smib_analysis.report.claims import evaluate_claims
+from smib_analysis.report.config import ReportConfig, config_from_dict, to_toml
+from smib_analysis.report.study_claims import STUDY_CLAIMS, c_enhances_transient_stability
+
+
+@pytest.mark.parametrize("data", [{"studies": "yes"}, {"studies_draws": 0}, {"studies_draws": 2.5},
+                                  {"studies_grid": 1}, {"studies_grid": True}, {"studies_controllers": ["nope"]},
+                                  {"studies_controllers": "open_loop"}])
+def test_bad_studies_options_raise_input_error(data):
+    with pytest.raises(SmibInputError):
+        config_from_dict(data)
+
+
+def test_studies_controllers_default_is_open_loop_and_paper_set():
+    cfg = ReportConfig().resolved()
+    assert cfg.studies_controllers == ("open_loop", *cfg.paper_controllers)
+    assert "studies = true" in to_toml(ReportConfig())
+
+
+def _ev(p, o, p_cens=False, o_cens=False, tol=1e-3):
+    cct = {"backstepping_like": {k: (p, p_cens, "lost_synchronism") for k in ("reclose", "no_reclose")},
+           "open_loop": {k: (o, o_cens, "lost_synchronism") for k in ("reclose", "no_reclose")}}
+    return {"studies": {"cct": cct, "cct_tol": tol}}
+
+
+def test_enhanced_transient_stability_claim_flips_with_the_ccts():
+    assert c_enhances_transient_stability(_ev(0.30, 0.20))[1] is True
+    assert c_enhances_transient_stability(_ev(0.20, 0.30))[1] is False
+    assert c_enhances_transient_stability(_ev(0.2005, 0.20))[1] is False  # within the bisection tolerance
+    assert c_enhances_transient_stability(_ev(2.0, 0.5, p_cens=True))[1] is True
+    assert c_enhances_transient_stability(_ev(0.5, 2.0, o_cens=True))[1] is False
+    ledger = evaluate_claims({"default": _ev(2.0, 2.0, True, True)}, claims=STUDY_CLAIMS)
+    assert ledger[0].verdict == "not evaluated"  # both censored: cannot compare
+    assert evaluate_claims({"default": {}}, claims=STUDY_CLAIMS)[0].verdict == "not evaluated"
+    flips = {evaluate_claims({"default": _ev(p, 0.25)}, claims=STUDY_CLAIMS)[0].verdict for p in (0.1, 0.4)}
+    assert flips == {"supported", "not supported"}
+
+
+@pytest.mark.slow
+def test_small_build_has_the_studies_section(tmp_path):
+    cfg = ReportConfig(t_end=3.0, cases=("2",), controllers=("backstepping_like",),
+                       paper_controllers=("backstepping_like",), compare_measurements=(), limits="off",
+                       sweeps=False, studies_controllers=("open_loop", "backstepping_like"), studies_draws=2,
+                       studies_grid=3, workers=1)
+    info = B.build_report(cfg, tmp_path / "r", quiet=True)
+    folder = info.folder
+    md = open(os.path.join(folder, "report.md"), encoding="utf-8").read()
+    html = open(os.path.join(folder, "index.html"), encoding="utf-8").read()
+    assert '<section id="studies">' in html and '<a id="studies"></a>' in md
+    for stem in ("study_cct", "study_robustness", "study_region"):
+        for ext in ("png", "svg"):
+            assert os.path.isfile(os.path.join(folder, "figures", f"{stem}.{ext}"))
+        for ext in ("csv", "json"):
+            assert os.path.isfile(os.path.join(folder, "data", f"{stem}.{ext}"))
+            assert os.path.isfile(os.path.join(folder, "data", f"{stem}_summary.{ext}"))
+    cct = json.load(open(os.path.join(folder, "data", "study_cct_summary.json")))
+    names = [r[1] for r in cct["rows"]]
+    assert names == ["open_loop", "backstepping_like"]
+    # the table shows what the study computed (independent read of the per-point data)
+    pts = json.load(open(os.path.join(folder, "data", "study_cct.json")))["rows"]
+    ol = [p for p in pts if p["controller"] == "open_loop" and p["reclose"]][0]
+    row = [r for r in cct["rows"] if r[1] == "open_loop"][0]
+    assert (row[2] == f"≥ {ol['cct']:g}") if ol["censored"] else row[2] == pytest.approx(ol["cct"])
+    rob = json.load(open(os.path.join(folder, "data", "study_robustness_summary.json")))
+    draws = json.load(open(os.path.join(folder, "data", "study_robustness.json")))["rows"]
+    for r in rob["rows"]:
+        mine = [d["stable"] for d in draws if d["controller"] == r[1] and d["case"] == "1"]
+        assert r[2] == pytest.approx(sum(mine) / len(mine))
+    claims = json.load(open(os.path.join(folder, "data", "claims.json")))
+    assert any(c["key"] == "abstract_enhance_transient" and c["verdict"] != "not evaluated" for c in claims)
+    assert "studies" in info.data.timings
