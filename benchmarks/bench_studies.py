@@ -21,6 +21,7 @@ import statistics
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 import sympy as sp
@@ -56,11 +57,15 @@ def naive_baseline(ctrl, case, p):
     pc = network.stage_parameter_vector(p, network.prefault(p))
 
     def run():
+        # the baseline has no stop tests: on runs that the package stops (resonance, singular set) it
+        # integrates on into overflow, so its RuntimeWarnings are silenced here
         yy = list(y)
-        for sg in get_case(case).segments(p):
-            pp = network.stage_parameter_vector(p, sg.stage, P_m=sg.pm_factor * p.P_m)
-            sol = solve_ivp(lambda t, x: f(x, pp, pc, k), (sg.t0, sg.t1), yy, max_step=1e-3)
-            yy = sol.y[:, -1]
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            for sg in get_case(case).segments(p):
+                pp = network.stage_parameter_vector(p, sg.stage, P_m=sg.pm_factor * p.P_m)
+                sol = solve_ivp(lambda t, x: f(x, pp, pc, k), (sg.t0, sg.t1), yy, max_step=1e-3)
+                yy = sol.y[:, -1]
         return yy
     return run
 
