@@ -18,8 +18,10 @@ RK45 and ``max_step = 1 ms``.  This script is the only place besides
 import argparse
 import os
 import statistics
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 import warnings
 
@@ -110,7 +112,9 @@ def main():
     for pt in res.points:
         print(f"   {pt.controller:30s} {pt.cct:.3f} s{' (censored)' if pt.censored else ''}  [{pt.reason}]")
     exe = os.path.join(os.path.dirname(sys.executable), "smib-analysis")
-    for label, cmd in (("verify", [exe, "verify"]), ("report", [exe, "report"])):
+    out_dir = tempfile.mkdtemp(prefix="bench-report-")  # never overwrite the committed reports/default
+    for label, cmd in (("verify", [exe, "verify", "--quiet"]),
+                       ("report", [exe, "report", "--quiet", "--out", os.path.join(out_dir, "report")])):
         help_ = subprocess.run([exe, "--help"], capture_output=True, text=True).stdout
         if cmd[1] not in help_:
             print(f"\n4. cold `smib-analysis {cmd[1]}`: skipped (command not registered yet)")
@@ -118,6 +122,7 @@ def main():
         t = time.perf_counter()
         out = subprocess.run(cmd, capture_output=True, text=True)
         print(f"\n4. cold `smib-analysis {cmd[1]}`: {time.perf_counter() - t:.1f} s (exit {out.returncode})")
+    shutil.rmtree(out_dir, ignore_errors=True)
 
 
 if __name__ == "__main__":
