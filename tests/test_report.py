@@ -101,6 +101,14 @@ def test_every_section_present(built):
 
 
 @pytest.mark.slow
+def test_report_folder_is_readable_like_any_folder(built):
+    """The temporary build folder is private (mkdtemp); the installed report must follow the umask."""
+    umask = os.umask(0)
+    os.umask(umask)
+    assert os.stat(built.folder).st_mode & 0o777 == 0o777 & ~umask
+
+
+@pytest.mark.slow
 def test_every_referenced_file_exists(built):
     html = open(os.path.join(built.folder, "index.html"), encoding="utf-8").read()
     refs = set(re.findall(r'(?:src|href)="((?:figures|data)/[^"]+)"', html))

@@ -130,6 +130,10 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
         raise SmibInputError("out", os.fspath(out), f"a folder that can be created and written ({exc.strerror})") from None
     data = _compute.compute(cfg, quiet)
     tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.tmp-", dir=parent)
+    # mkdtemp makes the folder private (0700); a report is a normal folder (0777 less the umask)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)
     try:
         with Progress(len(_sections.SECTIONS) + 1, "rendering", quiet) as prog:
             t1 = time.perf_counter()
