@@ -50,11 +50,11 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 from dataclasses import dataclass
 
 from . import network
 from .errors import SmibInputError, check_choice, check_real
+from .tomlio import read_toml
 
 __all__ = [
     "Event", "Segment", "Scenario", "EVENT_KINDS", "CASES", "DEFAULT_T_END",
@@ -283,14 +283,6 @@ def scenario_from_dict(data: dict, source: str = "scenario") -> Scenario:
     return Scenario(name, tuple(events), t_end, desc)
 
 
-def _toml():
-    if sys.version_info >= (3, 11):
-        import tomllib
-        return tomllib
-    import tomli  # pragma: no cover - Python 3.10
-    return tomli
-
-
 def load_scenario(path) -> Scenario:
     """Read a scenario TOML file (see the module docstring for the format).
 
@@ -299,12 +291,5 @@ def load_scenario(path) -> Scenario:
     SmibInputError
         For an unreadable file, invalid TOML or any invalid value (naming the field).
     """
-    toml = _toml()
-    try:
-        with open(path, "rb") as fh:
-            data = toml.load(fh)
-    except OSError as exc:
-        raise SmibInputError("scenario file", str(path), f"a readable file ({exc.strerror})") from None
-    except toml.TOMLDecodeError as exc:
-        raise SmibInputError("scenario file", str(path), f"valid TOML ({exc})") from None
+    data = read_toml(path, "scenario file")
     return scenario_from_dict(data, source=str(path))

@@ -150,9 +150,9 @@ def _tables(folder):
 
 @pytest.mark.slow
 def test_config_toml_has_options_and_versions(built):
-    import tomllib
+    from smib_analysis.tomlio import loads
 
-    d = tomllib.loads(open(os.path.join(built.folder, "config.toml"), encoding="utf-8").read())
+    d = loads(open(os.path.join(built.folder, "config.toml"), encoding="utf-8").read())
     assert d["t_end"] == 4.0 and d["compare_measurements"] == ["nominal"]
     assert set(d["versions"]) >= {"python", "numpy", "scipy", "sympy", "control", "matplotlib", "smib_analysis"}
     assert d["controllers"] == list(available_controllers())

@@ -42,6 +42,7 @@ import sys
 from dataclasses import dataclass, field, fields, replace
 
 from ..errors import SmibInputError, check_choice, check_real
+from ..tomlio import read_toml
 
 __all__ = ["ReportConfig", "load_config", "config_from_dict", "to_toml", "PAPER_CONTROLLERS",
            "LIMIT_KEYS", "library_versions"]
@@ -223,14 +224,6 @@ def config_from_dict(data: dict, source: str = "config") -> ReportConfig:
     return ReportConfig(**data)
 
 
-def _toml():
-    if sys.version_info >= (3, 11):
-        import tomllib
-        return tomllib
-    import tomli  # pragma: no cover - Python 3.10
-    return tomli
-
-
 def load_config(path) -> ReportConfig:
     """Read a report configuration TOML file (see the module docstring).
 
@@ -239,14 +232,7 @@ def load_config(path) -> ReportConfig:
     SmibInputError
         Unreadable file, invalid TOML, unknown key or bad value.
     """
-    toml = _toml()
-    try:
-        with open(path, "rb") as fh:
-            data = toml.load(fh)
-    except OSError as exc:
-        raise SmibInputError("config file", os.fspath(path), f"a readable file ({exc.strerror})") from None
-    except toml.TOMLDecodeError as exc:
-        raise SmibInputError("config file", os.fspath(path), f"valid TOML ({exc})") from None
+    data = read_toml(path, "config file")
     return config_from_dict(data, source=os.fspath(path))
 
 
