@@ -161,7 +161,11 @@ def fig_sweep(sweep, labels: dict | None = None):
     for i, name in enumerate(sweep.systems):
         st = style(name)
         ax_re.plot(sweep.values, np.max(lam[i].real, axis=1), marker=".", label=labels.get(name, name), **st)
-        ax_z.plot(sweep.values, np.nanmin(zeta[i], axis=1), marker=".", **st)
+        # least damping per point; NaN where the sweep found no equilibrium (no all-NaN warning)
+        least = np.full(zeta.shape[1], np.nan)
+        found = ~np.all(np.isnan(zeta[i]), axis=1)
+        least[found] = np.nanmin(zeta[i][found], axis=1)
+        ax_z.plot(sweep.values, least, marker=".", **st)
     ax_re.axhline(0.0, color="k", linewidth=0.6)
     ax_re.set_yscale("symlog", linthresh=1.0)
     ax_re.set_ylabel("max Re λ (1/s)")
