@@ -30,8 +30,9 @@ Measurement models (:data:`MEASUREMENTS`, default ``"measured"``):
 Terminal events: loss of synchronism (``delta`` leaves ``(eps, pi - eps)``,
 :data:`DELTA_MARGIN`; the laws' ``g31 ~ sin(delta)`` vanishes at the same place),
 the controller's singular set (``|x3|`` or ``|x3 + x4|`` below :data:`POWER_EPS`: the
-other denominators of (16) and (19), ``g42 ~ (x3 + x4)^2/x3``), a non-finite state or
-control.  The result says which, where and when; no traceback escapes.
+other denominators of (16) and (19), ``g42 ~ (x3 + x4)^2/x3``; and any divisor a law
+declares in ``Controller.singular_denominators`` falling below :data:`LAW_SINGULAR_RATIO`
+of its value at ``x_e``), a non-finite state or control.  The result says which, where and when; no traceback escapes.
 
 Actuator limits (:class:`~smib_analysis.saturation.Limits`, off by default) make the right-hand
 side piecewise smooth (``u_f`` clipped, ``B_L`` held at a bound); the integration is
@@ -64,6 +65,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from . import network
+from . import symbols as S
 from .errors import SmibInputError, check_choice, check_real
 from .parameters import PlantParameters
 from .results import SimulationResult
@@ -90,6 +92,9 @@ MIN_RTOL = float(100 * np.finfo(float).eps)
 
 #: singular-set threshold on |x3| and |x3 + x4| (pu)
 POWER_EPS = 1e-6
+#: a law's declared extra divisors (Controller.singular_denominators) must keep at least this
+#: fraction of their magnitude at x_e; below it the run stops with status "singular"
+LAW_SINGULAR_RATIO = 1e-2
 #: network-resonance threshold: the run stops when the transfer reactance
 #: X_1 + X_th - X_1 X_th (B_L - B_C) falls below XEQ_RATIO * (X_1 + X_th) (P_E 100x its no-SVC value)
 XEQ_RATIO = 1e-2
@@ -135,7 +140,6 @@ DEFAULT_MEASUREMENT = "measured"
 @lru_cache(maxsize=None)
 def _plant_function():
     from . import model
-    from . import symbols as S
     from .codegen import compile_expressions
     return compile_expressions(model.physical_rhs(), [S.PHYS, (S.u_f, S.u_r), S.PARAM_ORDER], "math")
 
@@ -245,14 +249,15 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
 
 
 def _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq):
-    """``(xf, control)``: measurement function and ``control(d, w, E, BL) -> (x, u_f_cmd, u_r)``."""
+    """``(xf, control, margin)``: measurement, ``control(d, w, E, BL) -> (x, u_f_cmd, u_r)`` and
+    ``margin(x) -> (value, description)`` of the law's declared divisors (``None`` if it declares none)."""
     xf, pc = MEASUREMENTS[measurement](ctrl_p, plant_p, seg)
     if ctrl is None:
         uf0, ur0 = eq.u_f, eq.u_r
 
         def control(d, w, E, BL):
             return xf(d, w, E, BL), uf0, ur0
-        return xf, control
+        return xf, control, None
     law, k = ctrl.law_function(), ctrl.gains.values()
     T0, Tr = ctrl_p.T_d0, ctrl_p.T_r
 
@@ -266,7 +271,26 @@ def _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq):
         if not (math.isfinite(uf) and math.isfinite(ur)):
             raise _Stop("singular", f"controller returned a non-finite input at x = {x}")
         return x, uf, ur
-    return xf, control
+    return xf, control, _law_margin(ctrl, ctrl_p, pc, k)
+
+
+def _law_margin(ctrl, ctrl_p, pc, k):
+    """Smallest ``|d_i(x)| / |d_i(x_e)|`` over the law's declared divisors, minus :data:`LAW_SINGULAR_RATIO`."""
+    dens = ctrl.denominator_function()
+    if dens is None:
+        return None
+    names = [n for n, _ in ctrl.singular_denominators()]
+    scale = [abs(v) for v in dens(ctrl_p.equilibrium().x, S.parameter_vector(ctrl_p), k)]
+
+    def margin(x):
+        try:
+            vals = dens(x, pc, k)
+        except (ZeroDivisionError, ValueError, OverflowError):
+            return -1.0, names[0]
+        ratios = [abs(v) / s if s > 0 else math.inf for v, s in zip(vals, scale)]
+        i = min(range(len(ratios)), key=ratios.__getitem__)
+        return ratios[i] - LAW_SINGULAR_RATIO, names[i]
+    return margin
 
 
 def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options,
@@ -284,11 +308,11 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
     segs = scenario.segments(plant_p)
     for iseg, seg in enumerate(segs):
         pp = network.stage_parameter_vector(plant_p, seg.stage, P_m=seg.pm_factor * plant_p.P_m)
-        xf, control = _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq)
+        xf, control, margin = _make_control(ctrl, ctrl_p, plant_p, seg, measurement, eq)
         seg_info.append({"t0": seg.t0, "t1": seg.t1, "stage": seg.stage.name, "V_th": seg.stage.V_th,
                          "X_th": seg.stage.X_th, "P_m": seg.pm_factor * plant_p.P_m,
                          "location": seg.stage.location, "reactance": seg.stage.reactance})
-        events = _make_events(xf, ctrl is not None, plant_p, seg.stage, ws)
+        events = _make_events(xf, ctrl is not None, plant_p, seg.stage, ws, margin)
         stop = _check_start(events, seg.t0, y)
         pieces = []
         if stop is None:
@@ -407,10 +431,10 @@ def _make_rhs(plant, control, pp, ws, before, after):
     return rhs
 
 
-_EVENT_REASONS = ("lost_synchronism", "lost_synchronism", "resonance", "singular")
+_EVENT_REASONS = ("lost_synchronism", "lost_synchronism", "resonance", "singular", "singular")
 
 
-def _make_events(xf, closed_loop, plant_p, st, ws):
+def _make_events(xf, closed_loop, plant_p, st, ws, margin=None):
     def low(t, y):
         return y[0] - DELTA_MARGIN
 
@@ -427,13 +451,20 @@ def _make_events(xf, closed_loop, plant_p, st, ws):
         x = xf(y[0], y[1] + ws, y[2], y[3])
         return min(abs(x[2]), abs(x[2] + x[3])) - POWER_EPS
 
-    evs = [low, high, resonance] + ([sing] if closed_loop else [])
+    def law_sing(t, y):
+        return margin(xf(y[0], y[1] + ws, y[2], y[3]))[0]
+
+    law_sing.describe = lambda y: margin(xf(y[0], y[1] + ws, y[2], y[3]))[1]
+    evs = [low, high, resonance] + ([sing] if closed_loop else []) + ([law_sing] if margin else [])
     for e in evs:
         e.terminal = True
     return evs
 
 
-def _describe(i, y):
+def _describe(events, i, y):
+    if hasattr(events[i], "describe"):  # a divisor the law declared (Controller.singular_denominators)
+        return (f"controller singular set reached: {events[i].describe(y)} fell below "
+                f"{LAW_SINGULAR_RATIO:g} of its value at x_e")
     if i < 2:
         return f"loss of synchronism: delta = {y[0]:.6g} rad left ({DELTA_MARGIN:g}, pi - {DELTA_MARGIN:g})"
     if i == 2:
@@ -445,7 +476,7 @@ def _describe(i, y):
 def _check_start(events, t0, y):
     for i, ev in enumerate(events):
         if ev(t0, y) <= 0.0:
-            return (_EVENT_REASONS[i], _describe(i, y), None)
+            return (_EVENT_REASONS[i], _describe(events, i, y), None)
     return None
 
 
@@ -455,7 +486,7 @@ def _interpret(sol, events):
     if sol.status == 1:
         for i, te in enumerate(sol.t_events[:len(events)]):  # the stopping events (not limit switches)
             if len(te):
-                return (_EVENT_REASONS[i], _describe(i, sol.y_events[i][0]), float(te[0]))
+                return (_EVENT_REASONS[i], _describe(events, i, sol.y_events[i][0]), float(te[0]))
     return None
 
 

@@ -157,3 +157,24 @@ def test_rtol_below_scipy_floor_is_refused_not_clipped():
     with pytest.raises(SmibInputError, match="rtol"):
         sim.simulate(Scenario("step", (Event(0.1, "set_pm", (("factor", 1.2),)),), 0.3), "backstepping_like",
                      rtol=1e-18)
+
+
+# ------------------------------------------------------------------ declared divisors of a law
+def test_ii_finite_escape_stops_as_singular_not_as_a_crawl():
+    """Case 1, oracle: the I&I law's divisor dV_t/dx3|s tends to 0 while x3 runs off (u_f ~ 1e5 pu).
+
+    Without the declared-divisor event the run ends 'failed' (evaluation budget) at ~1.0786 s."""
+    r = sim.simulate("1", "immersion_invariance", measurement="oracle")
+    assert r.status == "singular", r.message
+    assert "dV_t/dx3" in r.message and "line_open" in r.message
+    assert 1.0 < r.t_stop < 1.0786
+    assert_all_finite(r)
+
+
+def test_laws_without_extra_divisors_declare_none():
+    assert get_controller("backstepping_like").denominator_function() is None
+    ii = get_controller("immersion_invariance")
+    (name, _), = ii.singular_denominators()
+    p = PlantParameters()
+    val = ii.denominator_function()(p.equilibrium().x, S.parameter_vector(p), ii.gains.values())[0]
+    assert "dV_t/dx3" in name and val < 0  # negative on D (controllers/immersion_invariance.py)

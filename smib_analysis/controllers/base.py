@@ -126,6 +126,27 @@ class Controller(ABC):
     def lyapunov(self) -> sp.Expr:
         """The Lyapunov function ``V(x)`` (symbolic, in x, parameters and gains)."""
 
+    def singular_denominators(self) -> tuple[tuple[str, sp.Expr], ...]:
+        """Divisors of the law, beyond ``g31`` and ``g42``, that must stay away from zero.
+
+        Returns ``(description, expression in x, parameters, gains)`` pairs; the
+        simulation stops with status ``"singular"`` when one of them falls below
+        a fraction of its value at ``x_e`` (:data:`smib_analysis.simulate.LAW_SINGULAR_RATIO`).
+        Default: none (``g31`` and ``g42`` are guarded for every law through ``|x3|``, ``|x3 + x4|``).
+        """
+        return ()
+
+    @cached_property
+    def _numeric_denominators(self):
+        dens = [e for _, e in self.singular_denominators()]
+        if not dens:
+            return None
+        return compile_expressions(dens, [S.X, S.PARAM_ORDER, self.gain_symbols], "math")
+
+    def denominator_function(self):
+        """Compiled ``fn(x, p, k) -> list`` of :meth:`singular_denominators`, or ``None`` when there are none."""
+        return self._numeric_denominators
+
     def lyapunov_rate_claim(self) -> sp.Expr | None:
         """The closed-loop ``dV/dt`` the design claims (``None`` if it claims none)."""
         return None

@@ -65,7 +65,7 @@ from functools import lru_cache
 import sympy as sp
 
 from .. import symbols as S
-from .base import Controller, Gains
+from .base import Controller, Gains, design_model
 
 __all__ = ["IIGains", "ImmersionInvariance", "LABEL", "terminal_voltage", "terminal_voltage_eq",
            "off_manifold", "cascade_matrix", "lyapunov_matrix", "law_parts", "ROOT"]
@@ -189,6 +189,15 @@ class ImmersionInvariance(Controller):
         parts = law_parts(f, g)
         back = {ROOT: sp.sqrt(_delta_sq())}
         return sp.ImmutableMatrix([S.expand_definitions(parts[k].xreplace(back)) for k in ("v1", "v2")])
+
+    def singular_denominators(self):
+        """``dV_t/dx3`` at fixed ``x3 + x4`` (pu/pu), the divisor of the desired ``dx3/dt``.
+
+        It tends to zero as ``x3 -> inf`` at fixed ``x3 + x4`` (a finite escape of ``x``
+        while ``zeta`` stays bounded), which is where this law breaks down.
+        """
+        d = law_parts(*design_model())["dvt_x3_at_s"].xreplace({ROOT: sp.sqrt(_delta_sq())})
+        return (("dV_t/dx3 at fixed x3 + x4", S.expand_definitions(d)),)
 
     def lyapunov(self):
         z1, z2 = off_manifold()
