@@ -44,7 +44,7 @@ import dataclasses
 import sympy as sp
 
 from .. import symbols as S
-from .base import Controller, Gains
+from .base import Controller, Gains, x2_dot
 
 __all__ = ["BacksteppingGains", "Backstepping", "BacksteppingConsistent",
            "VIRTUAL_CONTROLS", "errors", "derive_law", "law_19", "actual_rate", "actual_error_dynamics"]
@@ -61,11 +61,6 @@ class BacksteppingGains(Gains):
 
 
 _c1, _c2, _c3, _c4 = BacksteppingGains.symbols()
-
-
-def _x2dot():
-    """``dx2/dt`` of (6) (rad/s^2)."""
-    return (S.P_m - S.D * S.x2 - S.x3 - S.x4) / S.M
 
 
 def _virtual(scale):
@@ -112,7 +107,7 @@ def _solve_affine(lhs, rhs, v):
 def law_19(f, g) -> sp.ImmutableMatrix:
     """Law (19) exactly as printed, on the model functions ``f, g`` (pu/s)."""
     e1, e2, e3, e4 = errors("printed")
-    x2d = _x2dot()
+    x2d = x2_dot()
     v1 = (e2 / S.M - f[2] + (S.M + _c1 * _c2 / 2) * S.x2 + (_c2 / 2 - S.D) * x2d - _c3 * e3) / g[2, 0]
     v2 = (e2 / S.M - f[3] - g[3, 0] * v1 + (_c2 / 2 + _c1 * S.M) * x2d + _c1 * _c2 * S.x2 / 2
           - _c4 * e4) / g[3, 1]

@@ -13,7 +13,7 @@ import dataclasses
 import sympy as sp
 
 from .. import symbols as S
-from .base import Controller, Gains
+from .base import Controller, Gains, x2_dot
 
 __all__ = ["BacksteppingLikeGains", "BacksteppingLike", "pq", "pq_tilde"]
 
@@ -30,11 +30,6 @@ class BacksteppingLikeGains(Gains):
 _c1, _c2, _c3 = BacksteppingLikeGains.symbols()
 
 
-def _x2dot():
-    """``dx2/dt = (P_m - D x2 - x3 - x4)/M`` (rad/s^2), row 2 of (6)."""
-    return (S.P_m - S.D * S.x2 - S.x3 - S.x4) / S.M
-
-
 def pq():
     """``(P, Q)`` of (12) (rad/s^2)."""
     common = (_c1 + 1) * S.x1 / 2 + (_c1 + 1 - S.D / S.M) * S.x2 / 2
@@ -44,7 +39,7 @@ def pq():
 def pq_tilde():
     """``(P~, Q~)`` of (14) (rad/s^3)."""
     P, Q = pq()
-    common = _c1 * S.x1 + (_c1 + 3) * S.x2 / 2 + (_c1 + 1 - S.D / S.M) * _x2dot() / 2
+    common = _c1 * S.x1 + (_c1 + 3) * S.x2 / 2 + (_c1 + 1 - S.D / S.M) * x2_dot() / 2
     return _c2 * P + common, _c3 * Q + common
 
 

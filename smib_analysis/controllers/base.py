@@ -20,7 +20,8 @@ from .. import symbols as S
 from ..codegen import compile_expressions
 from ..errors import SmibInputError, check_real
 
-__all__ = ["Gains", "Controller", "design_model", "generic_model", "GENERIC_SYMBOLS", "closed_loop_rate"]
+__all__ = ["Gains", "Controller", "design_model", "generic_model", "GENERIC_SYMBOLS", "closed_loop_rate",
+           "x2_dot"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,6 +56,11 @@ def design_model(lag: str = "corrected", convention: str = "printed"):
 GENERIC_SYMBOLS: tuple[sp.Symbol, ...] = sp.symbols("F3 F4 G31 G41 G42", real=True)
 
 
+def x2_dot() -> sp.Expr:
+    """``dx2/dt = (P_m - D x2 - x3 - x4)/M`` (rad/s^2), row 2 of (6), shared by every design."""
+    return (S.P_m - S.D * S.x2 - S.x3 - S.x4) / S.M
+
+
 def generic_model():
     """``(f, g)`` with the structure of (6) but opaque ``f3, f4, g31, g41, g42``.
 
@@ -65,7 +71,7 @@ def generic_model():
     large derived ``f4`` never has to be simplified.
     """
     F3, F4, G31, G41, G42 = GENERIC_SYMBOLS
-    f = sp.ImmutableMatrix([S.x2, (S.P_m - S.D * S.x2 - S.x3 - S.x4) / S.M, F3, F4])
+    f = sp.ImmutableMatrix([S.x2, x2_dot(), F3, F4])
     g = sp.ImmutableMatrix([[0, 0], [0, 0], [G31, 0], [G41, G42]])
     return f, g
 

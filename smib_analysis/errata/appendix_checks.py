@@ -18,7 +18,7 @@ import sympy as sp
 from .. import symbols as S
 from ..controllers import backstepping as bs
 from ..controllers import get_controller
-from ..controllers.base import closed_loop_rate
+from ..controllers.base import closed_loop_rate, x2_dot
 from ..transcription import PRINTED, REFS
 from ..transcription.appendix import C, E, F42, T00, P_ee, P_svce, V1, V2
 from . import MISPRINT, ErratumRecord, register_check
@@ -42,7 +42,7 @@ def env_app():
 
 def ref_model():
     """``(f, g)`` of (6) with ``f3, f4, g31, g41, g42`` the REFS symbols."""
-    f = sp.ImmutableMatrix([S.x2, (S.P_m - S.D * S.x2 - S.x3 - S.x4) / S.M, R["f3"], R["f4"]])
+    f = sp.ImmutableMatrix([S.x2, x2_dot(), R["f3"], R["f4"]])
     g = sp.ImmutableMatrix([[0, 0], [0, 0], [R["g31"], 0], [R["g41"], R["g42"]]])
     return f, g
 
@@ -56,7 +56,7 @@ def _res(extra=None):
     """Resolve printed items: e_i(x), V1, V2 of the Appendix, dx2/dt of (6), and ``extra``."""
     e1, e2 = E[:2]
     out = {**e_of_x(), V1: e1 ** 2 / 2, V2: e1 ** 2 / 2 + e2 ** 2 / 2,
-           R["xdot2"]: (S.P_m - S.D * S.x2 - S.x3 - S.x4) / S.M}
+           R["xdot2"]: x2_dot()}
     out.update(extra or {})
     return out
 

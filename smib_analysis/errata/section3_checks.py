@@ -23,6 +23,7 @@ from functools import lru_cache
 import sympy as sp
 
 from .. import symbols as S
+from ..controllers.base import x2_dot
 from ..transcription import PRINTED, REFS
 from ..transcription.section3 import C, C_PRINTED, CAL
 from . import MISPRINT, ErratumRecord, register_check
@@ -69,7 +70,7 @@ def derived_rates() -> dict:
 
 
 def _plant_x2():
-    return {R["xdot2"]: (S.P_m - S.D * S.x2 - S.x3 - S.x4) / S.M}
+    return {R["xdot2"]: x2_dot()}
 
 
 def _pq_values():
