@@ -95,20 +95,17 @@ class Hybrid:
     Parameters
     ----------
     lim : Limits
-    plant : callable
-        ``plant((delta, omega, E, B_L), (u_f, u_r), p) -> [ddelta, domega, dE, dB_L]`` (model (1)).
     control : callable
-        ``control(delta, omega, E, B_L) -> (x, u_f_cmd, u_r)`` (pu).
-    pp : tuple
-        The stage's plant parameter vector.
-    ws : float
-        ``omega_s`` (rad/s); the state's second entry is ``omega - omega_s``.
+        ``control(y) -> (u_f_cmd, u_r)`` (pu) at the integrated state
+        ``y = (delta (rad), omega - omega_s (rad/s), E (pu), B_L (pu))``.
+    plant : callable
+        ``plant(y, (u_f, u_r)) -> dy/dt`` (model (1)).
 
     A mode is a pair ``(u_f mode, B_L mode)`` of :data:`FREE`, :data:`LOWER`, :data:`UPPER`.
     """
 
-    def __init__(self, lim: Limits, plant, control, pp, ws: float):
-        self.lim, self.plant, self.control, self.pp, self.ws = lim, plant, control, pp, ws
+    def __init__(self, lim: Limits, control, plant):
+        self.lim, self.control, self.plant = lim, control, plant
         self._key, self._val = None, None
 
     def _bl(self, BL, mb):
@@ -117,31 +114,30 @@ class Hybrid:
     def _uf(self, ufc, mu):
         return ufc if mu == FREE else (self.lim.uf_max if mu == UPPER else self.lim.uf_min)
 
+    def held(self, y, mode):
+        """``y`` with ``B_L`` replaced by its bound when ``mode`` holds it."""
+        return (y[0], y[1], y[2], self._bl(y[3], mode[1]))
+
     def evaluate(self, y, mode):
         """``(u_f_cmd (pu), free dB_L/dt (pu/s))`` at state ``y`` in ``mode`` (one-entry cache for the events)."""
         key = (tuple(y), mode)
         if key != self._key:
-            d, dw, E, BL = y
-            BLm = self._bl(BL, mode[1])
-            w = dw + self.ws
-            _, ufc, ur = self.control(d, w, E, BLm)
-            dy = self.plant((d, w, E, BLm), (self._uf(ufc, mode[0]), ur), self.pp)
+            ym = self.held(y, mode)
+            ufc, ur = self.control(ym)
+            dy = self.plant(ym, (self._uf(ufc, mode[0]), ur))
             self._key, self._val = key, (ufc, dy[3])
         return self._val
 
     def rhs(self, mode, before, after):
         """Right-hand side ``f(t, y)`` of ``mode``; ``before(t, y)`` and ``after(dy, y)`` are the caller's hooks."""
         mu, mb = mode
-        plant, control, pp, ws = self.plant, self.control, self.pp, self.ws
-        bl, uf = self._bl, self._uf
+        plant, control, held, uf = self.plant, self.control, self.held, self._uf
 
         def f(t, y):
             before(t, y)
-            d, dw, E, BL = y
-            BLm = bl(BL, mb)
-            w = dw + ws
-            _, ufc, ur = control(d, w, E, BLm)
-            dy = plant((d, w, E, BLm), (uf(ufc, mu), ur), pp)
+            ym = held(y, mode)
+            ufc, ur = control(ym)
+            dy = list(plant(ym, (uf(ufc, mu), ur)))
             if mb != FREE:
                 dy[3] = 0.0
             after(dy, y)

@@ -1,0 +1,198 @@
+"""The two engines behind one entry point, :func:`integrate`, and their one result type.
+
+``engine="events"`` (:mod:`.events`)
+    one lane at a time with :func:`scipy.integrate.solve_ivp`: stops, limit switches and
+    settling located exactly by root finding; actuator limits supported.  The default.
+``engine="batch"`` (:mod:`.batch`)
+    every lane in one vectorised Dormand-Prince integration (NumPy): for sweeps of many
+    plants, initial states or scenarios; stops detected at the end of the step that
+    crosses them; no actuator limits.
+
+Both take a :class:`~smib_analysis.closedloop.ClosedLoop` and return a
+:class:`~.result.SimulationResult` with one lane per (scenario, plant, initial state).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from ..closedloop import ClosedLoop
+from ..errors import SmibInputError, check_choice, check_real
+from ..parameters import PlantParameters
+from ..scenarios import Scenario, get_case
+from .batch import MAX_STEPS, run_batch
+from .events import DEFAULT_METHOD, MAX_NFEV, METHODS, run_lane
+from .result import COLUMNS, STATE_COLUMNS, SimulationResult, stack
+from .sampling import assemble_lane, dense_samples
+
+__all__ = ["integrate", "ENGINES", "SimulationResult", "METHODS", "DEFAULT_METHOD", "DEFAULT_RTOL",
+           "DEFAULT_ATOL", "DEFAULT_DT_OUT", "MIN_RTOL", "MAX_NFEV", "MAX_STEPS", "COLUMNS", "STATE_COLUMNS",
+           "output_grid"]
+
+ENGINES = ("events", "batch")
+DEFAULT_RTOL = 1e-8
+DEFAULT_ATOL = 1e-10
+#: output grid step (s)
+DEFAULT_DT_OUT = 0.01
+#: smallest relative tolerance accepted: SciPy's own floor ``100 * eps`` (it clips smaller values silently)
+MIN_RTOL = float(100 * np.finfo(float).eps)
+
+
+def output_grid(t_end: float, dt_out: float) -> np.ndarray:
+    """The uniform output times ``0, dt_out, 2 dt_out, ... < t_end`` (s); ``t_end`` itself is a segment end."""
+    g = np.arange(0.0, t_end + 0.5 * dt_out, dt_out)
+    return g[g < t_end]
+
+
+def _scenarios(scenarios):
+    if isinstance(scenarios, (str, Scenario)):
+        scenarios = [scenarios]
+    out = []
+    for sc in scenarios:
+        sc = get_case(sc) if isinstance(sc, str) else sc
+        if not isinstance(sc, Scenario):
+            raise SmibInputError("scenario", sc, "a Scenario or a case name")
+        out.append(sc)
+    if not out:
+        raise SmibInputError("scenarios", scenarios, "at least one scenario")
+    return out
+
+
+def _lanes(loop, scenarios, plants, y0):
+    sc = _scenarios(scenarios)
+    if plants is None or isinstance(plants, PlantParameters):
+        pl = [loop.plant_params if plants is None else plants]
+    else:
+        pl = list(plants)
+        for p in pl:
+            if not isinstance(p, PlantParameters):
+                raise SmibInputError("plants", p, "PlantParameters")
+    n = max(len(sc), len(pl))
+    for name, seq in (("scenarios", sc), ("plants", pl)):
+        if len(seq) not in (1, n):
+            raise SmibInputError(name, len(seq), f"1 or {n} (one per lane)")
+    sc, pl = sc * (n // len(sc)), pl * (n // len(pl))
+    if y0 is None:
+        eqs = {}
+        ys = []
+        for p in pl:
+            if p not in eqs:
+                eqs[p] = loop.with_plant(p).equilibrium()
+            ys.append(eqs[p])
+    else:
+        arr = np.asarray(y0, float)
+        if arr.shape == (4,):
+            arr = np.tile(arr, (n, 1))
+        if arr.shape != (n, 4) or not np.all(np.isfinite(arr)):
+            raise SmibInputError("y0", np.shape(y0), f"finite values of shape (4,) or ({n}, 4)")
+        ys = list(arr)
+    return list(zip(sc, pl, ys))
+
+
+def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=None, y0=None, t_end=None,
+              dt_out=DEFAULT_DT_OUT, outputs: bool = True, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
+              method: str = DEFAULT_METHOD, max_step: float = math.inf, band=None, target=None, delta_low=None,
+              freeze=None, wall_budget=None, max_nfev: int = MAX_NFEV) -> SimulationResult:
+    """Simulate the lanes ``zip(scenarios, plants, y0)`` of ``loop`` with one engine.
+
+    Parameters
+    ----------
+    loop : ClosedLoop
+    scenarios : Scenario, case name, or a sequence of them
+        One per lane (a single one is used for every lane).
+    engine : {"events", "batch"}
+        :data:`ENGINES` (see the module docstring).
+    plants : PlantParameters or sequence, optional
+        One plant per lane (default: ``loop.plant_params``); the law keeps ``loop.ctrl_params``.
+    y0 : array (4,) or (L, 4), optional
+        Initial ``(delta (rad), omega - omega_s (rad/s), E (pu), B_L (pu))``; default each
+        lane's closed-loop equilibrium (:meth:`ClosedLoop.equilibrium`).
+    t_end : float, optional
+        Horizon (s) for every lane; default each scenario's.
+    dt_out : float or None
+        Output grid step (s); ``None`` samples only segment ends (events) or the stop (batch).
+    outputs : bool
+        Compute ``x``, the inputs, ``P_E``, ``P_e``, ``P_svc``, ``V_t`` (:data:`COLUMNS`), or only
+        the states (:data:`STATE_COLUMNS`).
+    rtol, atol : float
+        Tolerances (atol in the states' units); ``rtol >= MIN_RTOL``.
+    method : str
+        Events engine: one of :data:`METHODS` (the batch engine is Dormand-Prince 5(4)).
+    max_step : float
+        Largest step (s).
+    band, target : arrays (4,) and (4,) or (L, 4), optional
+        Stop with status ``settled`` once, after a lane's last event, ``|y - target| <= band``
+        (rad, rad/s, pu, pu); ``target`` in the coordinates of ``y0``.
+    delta_low : float, optional
+        Lower synchronism bound (rad); default ``DELTA_MARGIN``.
+    freeze : sequence of int, optional
+        Events engine: state indices held constant (``(2, 3)``: the classical model).
+    wall_budget : float, optional
+        Wall-clock seconds for the whole call; lanes still running then stop with ``failed``.
+    max_nfev : int
+        Events engine: right-hand-side evaluations per lane before it stops with ``failed``.
+
+    Returns
+    -------
+    SimulationResult
+        One lane per (scenario, plant, initial state).  Never raises for a failed
+        integration: see each lane's ``status`` and ``message``.
+    """
+    if not isinstance(loop, ClosedLoop):
+        raise SmibInputError("loop", loop, "a ClosedLoop")
+    check_choice("engine", engine, ENGINES)
+    rtol = check_real("rtol", rtol, lo=MIN_RTOL, hi=1.0, lo_open=False)
+    atol = check_real("atol", atol, lo=0.0)
+    max_step = math.inf if max_step == math.inf else check_real("max_step", max_step, lo=0.0)
+    if engine == "events":
+        check_choice("method", method, METHODS)
+    elif loop.limits is not None:
+        raise SmibInputError("engine", engine, "'events' for a loop with actuator limits (their switches are located)")
+    if t_end is not None:
+        t_end = check_real("t_end", t_end, lo=0.0)
+        scenarios = [sc.with_t_end(t_end) for sc in _scenarios(scenarios)]
+    lanes = _lanes(loop, scenarios, plants, y0)
+    horizon = max(sc.t_end for sc, _, _ in lanes)
+    grid = None
+    if dt_out is not None:
+        dt_out = check_real("dt_out", dt_out, lo=0.0, hi=horizon, hi_open=False)
+        grid = output_grid(horizon, dt_out)
+    if band is not None:
+        band = np.asarray(band, float)
+        if band.shape != (4,) or not np.all(band > 0):
+            raise SmibInputError("band", band.tolist(), "four positive numbers (rad, rad/s, pu, pu)")
+        if target is None:
+            target = np.array([y0 for _, _, y0 in lanes])
+        target = np.broadcast_to(np.asarray(target, float), (len(lanes), 4))
+    wall = time.perf_counter()
+    parts = []
+    if engine == "events":
+        deadline = None if wall_budget is None else wall + wall_budget
+        for i, (sc, pl, y) in enumerate(lanes):
+            left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+            raw = run_lane(loop, sc, pl, y, grid=grid, rtol=rtol, atol=atol, method=method, max_step=max_step,
+                           band=band, target=None if band is None else target[i], delta_low=delta_low,
+                           freeze=freeze or (), max_nfev=max_nfev, wall_budget=left)
+            ts, segidx, ys = dense_samples(raw["pieces"], None if grid is None else grid[grid < sc.t_end],
+                                           raw["segments"])
+            modes = [(p[1], p[2], p[5]) for p in raw["pieces"] if p[5] is not None]
+            parts.append(assemble_lane(loop, pl, raw["segments"], ts, segidx, ys, y_end=raw["y_end"],
+                                       t_stop=raw["t_stop"], status=raw["status"], message=raw["message"],
+                                       nfev=raw["nfev"], scenario=sc, y0=y, modes=modes, outputs=outputs))
+    else:
+        if freeze:
+            raise SmibInputError("freeze", freeze, "only with engine='events'")
+        raws = run_batch(loop, lanes, grid=grid, rtol=rtol, atol=atol, max_step=max_step, band=band,
+                         target=target, delta_low=delta_low, wall_budget=wall_budget)
+        for r in raws:
+            parts.append(assemble_lane(loop, r["plant"], r["segments"], r["ts"], r["segidx"], r["ys"],
+                                       y_end=r["y_end"], t_stop=r["t_stop"], status=r["status"],
+                                       message=r["message"], nfev=r["nfev"], scenario=r["scenario"], y0=r["y0"],
+                                       outputs=outputs))
+    options = dict(loop.describe(), engine=engine, method=method if engine == "events" else "DOPRI5-lanes",
+                   rtol=rtol, atol=atol, dt_out=dt_out, max_step=max_step, t_end=horizon,
+                   wall_time_s=time.perf_counter() - wall)
+    return stack(parts, COLUMNS if outputs else STATE_COLUMNS, options)
