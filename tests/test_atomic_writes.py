@@ -64,7 +64,7 @@ def test_simulation_exports_go_through_atomic_write(tmp_path, monkeypatch):
         path = tmp_path / f"r.{ext}"
         path.write_text("previous")
         calls = []
-        import smib_analysis.results as R
+        import smib_analysis.engines.result as R
         real = R.atomic_write
 
         def spy(p, text, real=real):

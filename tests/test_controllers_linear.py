@@ -10,6 +10,7 @@ from smib_analysis import linear as L
 from smib_analysis import model
 from smib_analysis import symbols as S
 from smib_analysis.controllers import get_controller
+from smib_analysis.controllers.linear import plant_x_linearisation
 from smib_analysis.parameters import PlantParameters
 
 NOMINAL = PlantParameters.paper()
@@ -58,7 +59,7 @@ def test_lqr_gain_solves_the_riccati_equation():
 
     c = get_controller("lqr")
     f, g = model.derived_fg()
-    A, B, _ = L.plant_x_linearisation(f, g, NOMINAL)
+    A, B, _ = plant_x_linearisation(f, g, NOMINAL)
     Q, R = c.weights()
     P = scipy.linalg.solve_continuous_are(A, B, Q, R)
     assert np.allclose(c.feedback_matrix(f, g), np.linalg.solve(R, B.T @ P), rtol=1e-8, atol=1e-10)

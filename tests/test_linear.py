@@ -184,7 +184,30 @@ def test_bad_options_raise_input_errors():
     with pytest.raises(SmibInputError):
         L.open_loop_statespace(NOMINAL, lag="nope")
     with pytest.raises(SmibInputError):
-        L.closed_loop_statespace(get_controller("lqr"), NOMINAL, measurement="oracle")
+        L.closed_loop_statespace(get_controller("lqr"), NOMINAL, measurement="psychic")
+
+
+@pytest.mark.parametrize("measurement", ["measured", "nominal", "oracle"])
+@pytest.mark.parametrize("name", ["backstepping_like", "immersion_invariance", "lqr"])
+def test_every_measurement_model_linearises_exactly_off_design(name, measurement):
+    """A, B, C of each measurement model agree with central differences of the NonlinearIOSystem."""
+    plant = NOMINAL.replace(X_L=0.25, P_m=1.05)
+    kw = dict(design_params=NOMINAL, measurement=measurement)
+    c = get_controller(name)
+    x = L.closed_loop_equilibrium(c, plant, **kw)
+    ss = L.closed_loop_statespace(c, plant, at=x, **kw)
+    num = _central(L.closed_loop_system(c, plant, **kw), x, 1e-5)
+    for m, ref in zip("ABC", num):
+        assert _rel(np.asarray(getattr(ss, m)), ref) < 1e-6, m
+
+
+def test_oracle_law_sees_the_pm_step_and_measured_does_not():
+    """Only under oracle does dP_m enter the law: B differs beyond the plant's 1/M on omega."""
+    c = get_controller("backstepping_like")
+    b_meas = np.asarray(L.closed_loop_statespace(c, NOMINAL).B).ravel()
+    b_orc = np.asarray(L.closed_loop_statespace(c, NOMINAL, measurement="oracle").B).ravel()
+    assert np.allclose(b_meas, [0, 1 / NOMINAL.M, 0, 0], rtol=1e-12, atol=0)
+    assert np.max(np.abs(b_orc - b_meas)) > 1e-3
 
 
 def test_cli_linear_json(capsys):

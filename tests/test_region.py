@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from smib_analysis import fastsim
+from smib_analysis.closedloop import ClosedLoop
+from smib_analysis.engines import integrate
 from smib_analysis.parameters import PlantParameters
 from smib_analysis.scenarios import Scenario
 from smib_analysis.studies import region as G
@@ -19,13 +20,12 @@ def test_small_grid_open_loop():
     assert c[0, 0]            # the equilibrium itself
     assert not c[2, 2]        # delta0 = 3 rad and +30 rad/s: pole slip
     # each verdict agrees with an independent scalar (LSODA, event-located) run
+    loop = ClosedLoop(None, ctrl_params=p)
     for i, w in enumerate(res.omega0):
         for j, d in enumerate(res.delta0):
-            r = fastsim.simulate_scalar(Scenario("r", (), 10.0), None, p, p, y0=[d, w, eq.E, eq.B_L],
-                                        band=BAND, target=[eq.delta, 0.0, eq.E, eq.B_L])
-            tgt = np.array([eq.delta, 0.0, eq.E, eq.B_L])
-            inside = r.status == "ok" and bool(np.all(np.abs(r.y - tgt) <= BAND))  # started inside the band
-            assert (r.status == "settled" or inside) == bool(c[i, j]), (d, w, r.status)
+            r = integrate(loop, Scenario("r", (), 10.0), y0=[d, w, eq.E, eq.B_L], dt_out=None,
+                          band=BAND, target=[eq.delta, 0.0, eq.E, eq.B_L])
+            assert (r.status == "settled") == bool(c[i, j]), (d, w, r.status)
 
 
 def test_export(tmp_path):

@@ -3,17 +3,20 @@
 Singular sets of the derived model (3)-(6): ``g31 = V sin(x1 + delta_e)/X'_dSigma`` vanishes at
 ``sin(delta) = 0``; ``g42 = X_L (X'_d + X_T) (x3 + x4)^2 / (x3 X'_dSigma)`` vanishes at
 ``x3 + x4 = 0`` (and is unbounded at ``x3 = 0``).  :mod:`smib_analysis.simulate` stops at
-``delta`` within :data:`~smib_analysis.simulate.DELTA_MARGIN` of 0 or pi (``lost_synchronism``)
-and at ``|x3|`` or ``|x3 + x4|`` below :data:`~smib_analysis.simulate.POWER_EPS` (``singular``).
+``delta`` within :data:`~smib_analysis.closedloop.DELTA_MARGIN` of 0 or pi (``lost_synchronism``)
+and at ``|x3|`` or ``|x3 + x4|`` below :data:`~smib_analysis.closedloop.POWER_EPS` (``singular``).
 """
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 import sympy as sp
 
+import smib_analysis.closedloop as CL
 import smib_analysis.simulate as sim
+from smib_analysis.closedloop import ClosedLoop
 from smib_analysis import model
 from smib_analysis import symbols as S
 from smib_analysis.controllers import REGISTRY, get_controller
@@ -70,14 +73,14 @@ def test_bolted_fault_at_the_svc_bus_stops_at_the_singular_set(name):
     r = sim.simulate(BOLTED_AT_SVC_BUS, name, measurement="measured")
     assert r.status == "singular", r.message
     assert r.t_stop == pytest.approx(0.5)
-    assert "singular set" in r.message and f"{sim.POWER_EPS:g}" in r.message and "'fault'" in r.message
+    assert "singular set" in r.message and f"{CL.POWER_EPS:g}" in r.message and "'fault'" in r.message
     assert_all_finite(r)
 
 
 def test_close_in_fault_drives_delta_to_pi_and_stops_with_lost_synchronism():
     r = sim.simulate(CLOSE_IN, "backstepping_like", measurement="measured")
     assert r.status == "lost_synchronism", r.message
-    assert r.states[-1, 0] == pytest.approx(math.pi - sim.DELTA_MARGIN, abs=1e-6)
+    assert r.states[-1, 0] == pytest.approx(math.pi - CL.DELTA_MARGIN, abs=1e-6)
     assert "loss of synchronism" in r.message and "'fault'" in r.message
     assert 0.5 < r.t_stop < 3.0 and f"{r.t_stop:.6g}" in r.message
     assert_all_finite(r)
@@ -91,9 +94,14 @@ def test_open_loop_has_no_controller_singular_event():
 
 # -------------------------------------------------------------- solver failures
 def _patched_plant(monkeypatch, wrap):
-    orig = sim._plant_function()
-    fn = wrap(orig)
-    monkeypatch.setattr(sim, "_plant_function", lambda: fn)
+    """Replace the open loop's compiled right-hand side ``rhs(y, pp, pc, k)`` by ``wrap(rhs)``."""
+    kernel = ClosedLoop(None).kernel
+    orig = kernel.compiled("math")
+    patched = dataclasses.replace(orig, rhs=wrap(orig.rhs))
+    real = type(kernel).compiled
+    monkeypatch.setattr(type(kernel), "compiled",
+                        lambda self, backend="math": patched if self is kernel and backend == "math"
+                        else real(self, backend))
 
 
 def _delta_crossing(level):
@@ -111,9 +119,9 @@ def test_nan_derivative_is_reported_with_stage_time_and_reason(monkeypatch, meth
     assert 0.5 < t_cross < 1.0  # during the fault
 
     def wrap(orig):
-        def plant(y, u, p):
-            return [math.nan] * 4 if y[0] > level else orig(y, u, p)
-        return plant
+        def rhs(y, pp, pc, k):
+            return [math.nan] * 4 if y[0] > level else orig(y, pp, pc, k)
+        return rhs
     _patched_plant(monkeypatch, wrap)
     r = sim.simulate(get_case("1", t_end=3.0), None, method=method)
     assert r.status == "failed"
@@ -129,13 +137,14 @@ def test_finite_time_blow_up_is_reported_near_the_blow_up_time(monkeypatch, meth
     t_star = 1.0 / (100.0 * P.equilibrium().E)
 
     def wrap(orig):
-        def plant(y, u, p):
-            dy = list(orig(y, u, p))
+        def rhs(y, pp, pc, k):
+            dy = list(orig(y, pp, pc, k))
             dy[2] = 100.0 * min(y[2], 1e150) ** 2
             return dy
-        return plant
+        return rhs
+    y0 = ClosedLoop(None).equilibrium()  # before the patch: the patched plant has no equilibrium
     _patched_plant(monkeypatch, wrap)
-    r = sim.simulate(Scenario("quiet", (), 1.0), None, method=method)
+    r = sim.simulate(Scenario("quiet", (), 1.0), None, method=method, y0=y0)
     assert r.status == "failed"
     assert "'prefault'" in r.message
     assert "integrator failed" in r.message or "non-finite" in r.message

@@ -27,7 +27,7 @@ def test_case1_with_limits_finishes_without_crawling_and_respects_bounds(name):
     assert (r.u_f_cmd > LIM.uf_max).any() or (r.u_f_cmd < LIM.uf_min).any()
     assert r.limit_time["u_f_upper"] + r.limit_time["u_f_lower"] > 0.0
     assert r.limit_time["B_L_upper"] + r.limit_time["B_L_lower"] > 0.0
-    assert r.options["limit_switches"] > 0
+    assert r.limit_switches > 0
     # limit-active time from the mode timeline = time the samples show the command outside the range
     dt = np.diff(r.t)
     for key, flag in (("u_f_upper", r.u_f_cmd > LIM.uf_max), ("u_f_lower", r.u_f_cmd < LIM.uf_min),

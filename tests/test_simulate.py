@@ -9,7 +9,7 @@ import pytest
 from smib_analysis import PlantParameters, SmibInputError
 from smib_analysis.controllers import REGISTRY
 from smib_analysis.metrics import result_metrics
-from smib_analysis.results import STATUSES
+from smib_analysis.closedloop import STATUSES, ClosedLoop
 from smib_analysis.scenarios import Event, Scenario, get_case
 from smib_analysis.simulate import MEASUREMENTS, Limits, simulate
 
@@ -106,10 +106,11 @@ def test_every_case_controller_measurement_reports_synchronism(case, name, measu
 
 
 def test_case2_measured_equals_nominal_without_network_change():
-    # no network change in Case 2: the measured P_e, P_svc are the pre-fault formulas (2)
+    # no network change in Case 2: the measured P_e, P_svc are the pre-fault formulas (2); the two
+    # compiled kernels differ only in round-off (their parameters come from different vectors)
     a = simulate("2", "backstepping_like", measurement="measured")
     b = simulate("2", "backstepping_like", measurement="nominal")
-    assert np.array_equal(a.t, b.t) and np.abs(a.states - b.states).max() < 1e-12
+    assert np.array_equal(a.t, b.t) and np.abs(a.states - b.states).max() < 1e-8
 
 
 def test_long_fault_loses_synchronism_open_loop():
@@ -151,7 +152,12 @@ def test_limits_must_contain_equilibrium():
 def test_plant_differs_from_controller_parameters():
     plant = P.replace(X_L=0.25, delta_e=0.55)
     r = simulate("2", "backstepping_like", plant_params=plant)
-    assert r.states[0] == pytest.approx(np.array(plant.equilibrium().physical))
+    # the run starts at rest: the closed loop's equilibrium, not the plant's own operating point
+    # (the law regulates delta to its nominal delta_e)
+    loop = ClosedLoop("backstepping_like", ctrl_params=P, plant_params=plant)
+    y0 = r.states[0] - [0.0, plant.omega_s, 0.0, 0.0]
+    assert np.max(np.abs(loop.rhs(y0))) < 1e-9
+    assert abs(r.states[0][0] - plant.delta_e) > 0.01
     assert r.status in STATUSES and r.options["plant_params"]["X_L"] == 0.25
 
 

@@ -44,11 +44,11 @@ def run(args) -> int:
         res.to_csv(args.csv)
     m = result_metrics(res)
     if args.json:
-        from ..results import _clean
+        from ..jsonsafe import clean
         out = {"case": scenario.name, "controller": res.options["controller"],
                "measurement": res.options["measurement"], "limits": res.options["limits"],
                "status": res.status, "message": res.message, "metrics": m}
-        print(json.dumps(_clean(out), allow_nan=False))
+        print(json.dumps(clean(out), allow_nan=False))
         return 0
     print(f"case {scenario.name} | {res.options['label']} | measurement {args.measurement}"
           f"{' | limits' if args.limits else ''}")

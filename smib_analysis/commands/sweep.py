@@ -30,7 +30,7 @@ def run(args) -> int:
     """Run the study and print its summary; returns 0."""
     from ..controllers import available_controllers
     from ..errors import check_choice, check_real
-    from ..results import _clean
+    from ..jsonsafe import clean
     check_choice("study", args.study, ("robustness", "region"))
     check_real("n", args.n, lo=0.0)
     for n in args.controller or ():
@@ -47,7 +47,7 @@ def run(args) -> int:
     if args.csv:
         res.to_csv(args.csv)
     if args.json:
-        print(json.dumps(_clean(summary), allow_nan=False))
+        print(json.dumps(clean(summary), allow_nan=False))
         return 0
     key = "fraction_stable" if args.study == "robustness" else "area_fraction"
     for c, v in summary[key].items():

@@ -38,7 +38,7 @@ from .backstepping_like import BacksteppingLike, BacksteppingLikeGains
 from .base import Controller, Gains, design_model
 
 __all__ = ["LinearisedBacksteppingLike", "LqrGains", "Lqr", "ConventionalGains", "Conventional",
-           "equilibrium_input", "terminal_voltage_x"]
+           "equilibrium_input", "terminal_voltage_x", "plant_x_linearisation"]
 
 _PROVENANCE = "linear comparison design (not in the paper)"
 _XE = {S.x1: 0, S.x2: 0, S.x3: S.P_m, S.x4: 0}
@@ -67,6 +67,38 @@ def terminal_voltage_x() -> sp.Expr:
     return model.svc_bus_voltage("printed").xreplace(inv)
 
 
+def plant_x_linearisation(f, g, params):
+    """Open-loop linearisation in the paper states ``x`` at ``x_e`` with input ``v = [u_f/T'_0, u_r/T_r]``.
+
+    Parameters
+    ----------
+    f, g : sympy matrices
+        ``f(x)`` (4x1) and ``g(x)`` (4x2) of (3).
+    params : PlantParameters
+        Numeric parameters.
+
+    Returns
+    -------
+    A : ndarray (4, 4), B : ndarray (4, 2), v_e : ndarray (2,)
+        ``dx/dt ~ A (x - x_e) + B (v - v_e)``; ``v_e`` (pu/s) holds ``x_e``.
+    """
+    v = sp.Matrix([S.v1, S.v2])
+    rhs = sp.Matrix(f) + sp.Matrix(g) * v
+    xe = {S.x1: 0, S.x2: 0, S.x3: S.P_m, S.x4: 0}
+    ve1 = -f[2] / g[2, 0]
+    ve2 = (-f[3] - g[3, 0] * ve1) / g[3, 1]
+    vals = S.parameter_values(params)
+    ve = [float(e.xreplace(xe).xreplace(S.DEFINITIONS).xreplace(vals)) for e in (ve1, ve2)]
+    at = dict(xe)
+    at.update({S.v1: ve[0], S.v2: ve[1]})
+
+    def num(m):
+        return np.array(m.xreplace(at).xreplace(S.DEFINITIONS).xreplace(vals), dtype=float)
+
+    return num(rhs.jacobian(sp.Matrix(S.X))), num(sp.Matrix(g)), np.array(ve)
+
+
+
 class _LinearDesign(Controller):
     """Shared parts: design parameters and the local Lyapunov function."""
 
@@ -85,8 +117,6 @@ class _LinearDesign(Controller):
 
     def closed_loop_x_matrix(self, lag: str = "corrected", convention: str = "printed") -> np.ndarray:
         """``A_cl = A + B dv/dx`` (1/s) of the x-coordinate linearisation at the design parameters."""
-        from ..linear import plant_x_linearisation
-
         f, g = design_model(lag, convention)
         A, B, _ = plant_x_linearisation(f, g, self.design_parameters)
         law = self.law(lag, convention)
@@ -161,8 +191,6 @@ class Lqr(_LinearDesign):
     def feedback_matrix(self, f, g) -> np.ndarray:
         """``K`` (2x4) of ``v = v_e - K (x - x_e)`` from :func:`control.lqr`."""
         import control
-
-        from ..linear import plant_x_linearisation
 
         A, B, _ = plant_x_linearisation(f, g, self.design_parameters)
         K, _, _ = control.lqr(A, B, *self.weights())

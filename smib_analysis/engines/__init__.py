@@ -70,7 +70,8 @@ def _lanes(loop, scenarios, plants, y0):
         for p in pl:
             if not isinstance(p, PlantParameters):
                 raise SmibInputError("plants", p, "PlantParameters")
-    n = max(len(sc), len(pl))
+    arr = None if y0 is None else np.asarray(y0, float)
+    n = max(len(sc), len(pl), arr.shape[0] if arr is not None and arr.ndim == 2 else 1)
     for name, seq in (("scenarios", sc), ("plants", pl)):
         if len(seq) not in (1, n):
             raise SmibInputError(name, len(seq), f"1 or {n} (one per lane)")
@@ -83,7 +84,6 @@ def _lanes(loop, scenarios, plants, y0):
                 eqs[p] = loop.with_plant(p).equilibrium()
             ys.append(eqs[p])
     else:
-        arr = np.asarray(y0, float)
         if arr.shape == (4,):
             arr = np.tile(arr, (n, 1))
         if arr.shape != (n, 4) or not np.all(np.isfinite(arr)):
@@ -181,7 +181,8 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
             modes = [(p[1], p[2], p[5]) for p in raw["pieces"] if p[5] is not None]
             parts.append(assemble_lane(loop, pl, raw["segments"], ts, segidx, ys, y_end=raw["y_end"],
                                        t_stop=raw["t_stop"], status=raw["status"], message=raw["message"],
-                                       nfev=raw["nfev"], scenario=sc, y0=y, modes=modes, outputs=outputs))
+                                       nfev=raw["nfev"], scenario=sc, y0=y, modes=modes, switches=raw["switches"],
+                                       outputs=outputs))
     else:
         if freeze:
             raise SmibInputError("freeze", freeze, "only with engine='events'")

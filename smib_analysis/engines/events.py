@@ -81,8 +81,19 @@ def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, method=DEFAULT_METH
     y = np.array(y0, float)
     counter = {"nfev": 0, "switches": 0}
     deadline = None if wall_budget is None else time.perf_counter() + wall_budget
-    pieces, stop, t_stop = [], None, 0.0
     frozen = tuple(freeze or ())
+    with np.errstate(all="ignore"):  # numpy-scalar overflow / division: caught as non-finite values instead
+        pieces, stop, t_stop, y = _segments(f, k, guards, segs, lim, y, band, target, frozen, counter, max_nfev,
+                                            deadline, loop.closed, dict(method=method, rtol=rtol, atol=atol,
+                                                                        max_step=max_step))
+    status, message = ("ok", "reached t_end") if stop is None else stop
+    return {"pieces": pieces, "segments": segs, "grid": grid, "y_end": y, "t_stop": t_stop, "status": status,
+            "message": message, "nfev": counter["nfev"], "switches": counter["switches"]}
+
+
+def _segments(f, k, guards, segs, lim, y, band, target, frozen, counter, max_nfev, deadline, closed, solver_kw):
+    """Integrate segment after segment until a stop; returns ``(pieces, stop, t_stop, y)``."""
+    pieces, stop, t_stop = [], None, 0.0
     for iseg, (seg, pp, pc) in enumerate(segs):
         settle = band is not None and iseg == len(segs) - 1
         events, labels = _events(f, pp, pc, k, guards, band if settle else None, target)
@@ -91,8 +102,7 @@ def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, method=DEFAULT_METH
             pieces.append((iseg, seg.t0, seg.t0, None, y.copy(), None))
         else:
             new, stop = _integrate(f, pp, pc, k, lim, events, labels, seg, y, frozen, counter, max_nfev,
-                                   deadline, loop.closed, dict(method=method, rtol=rtol, atol=atol,
-                                                                max_step=max_step))
+                                   deadline, closed, solver_kw)
             pieces += [(iseg,) + p for p in new]
             if new:
                 y = np.array(new[-1][3], float)
@@ -105,9 +115,7 @@ def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, method=DEFAULT_METH
             stop = (stop[0], f"{stop[1]} in segment {iseg} (stage {seg.stage.name!r}, {seg.t0:g} s to "
                              f"{seg.t1:g} s) at t = {t_stop:.6g} s")
             break
-    status, message = ("ok", "reached t_end") if stop is None else stop
-    return {"pieces": pieces, "segments": segs, "grid": grid, "y_end": y, "t_stop": t_stop, "status": status,
-            "message": message, "nfev": counter["nfev"], "switches": counter["switches"]}
+    return pieces, stop, t_stop, y
 
 
 def _events(f, pp, pc, k, guards, band, target):

@@ -34,8 +34,8 @@ COLUMNS = ("t", "segment", "delta", "omega", "E", "B_L", "x1", "x2", "x3", "x4",
 #: the columns of a result sampled without outputs
 STATE_COLUMNS = COLUMNS[:6]
 
-_LANE_FIELDS = ("status", "message", "t_stop", "nfev", "segments", "events", "limit_time", "equilibrium",
-                "scenario")
+_LANE_FIELDS = ("status", "message", "t_stop", "nfev", "segments", "events", "limit_time", "limit_switches",
+                "equilibrium", "scenario")
 
 
 class SimulationResult:
@@ -61,6 +61,8 @@ class SimulationResult:
         and its scenario's events.
     limit_time : list (L) of dict
         Seconds each actuator limit was active (empty when limits are off).
+    limit_switches : sequence of int (L,)
+        Actuator-limit mode switches located (0 when limits are off).
     equilibrium : list (L) of dict
         The plant's pre-event operating point of each lane (``delta``, ``omega``, ``E``, ``B_L``,
         ``u_f``, ``u_r``, ``V_t``, ``P_E``).
@@ -71,13 +73,14 @@ class SimulationResult:
     """
 
     def __init__(self, data, n_samples, columns, *, status, message, t_stop, final, nfev, segments, events,
-                 limit_time, equilibrium, scenario, options):
+                 limit_time, limit_switches, equilibrium, scenario, options):
         self.data = np.asarray(data, float)
         self.n_samples = np.asarray(n_samples, int)
         self.columns_names = tuple(columns)
         self._lanes = {"status": np.asarray(status, dtype=object), "message": np.asarray(message, dtype=object),
                        "t_stop": np.asarray(t_stop, float), "nfev": np.asarray(nfev, int),
                        "segments": list(segments), "events": list(events), "limit_time": list(limit_time),
+                       "limit_switches": np.asarray(limit_switches, int),
                        "equilibrium": list(equilibrium), "scenario": list(scenario)}
         self.final = np.asarray(final, float).reshape(-1, 4)
         self.options = options
@@ -121,6 +124,7 @@ class SimulationResult:
     segments = property(lambda self: self._lane_value("segments"), doc="Constant-network intervals.")
     events = property(lambda self: self._lane_value("events"), doc="The scenario's events.")
     limit_time = property(lambda self: self._lane_value("limit_time"), doc="Seconds each limit was active.")
+    limit_switches = property(lambda self: self._lane_value("limit_switches"), doc="Limit switches located.")
     equilibrium = property(lambda self: self._lane_value("equilibrium"), doc="Pre-event operating point.")
     scenario = property(lambda self: self._lane_value("scenario"), doc="Scenario name.")
 
@@ -193,7 +197,7 @@ class SimulationResult:
             return clean({"options": self.options, "lanes": [ln.as_dict(signals) for ln in self]})
         out = {"status": self.status, "message": self.message, "t_stop": self.t_stop,
                "synchronism": self.synchronism, "options": self.options, "events": self.events,
-               "segments": self.segments, "limit_time": self.limit_time,
+               "segments": self.segments, "limit_time": self.limit_time, "limit_switches": self.limit_switches,
                "equilibrium": self.equilibrium, "nfev": self.nfev}
         if signals:
             out["signals"] = self.columns()

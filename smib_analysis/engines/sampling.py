@@ -51,7 +51,7 @@ def dense_samples(pieces, grid, segs):
 
 
 def assemble_lane(loop, plant, segs, ts, segidx, ys, *, y_end, t_stop, status, message, nfev, scenario,
-                  y0, modes=(), outputs=True) -> dict:
+                  y0, modes=(), switches=0, outputs=True) -> dict:
     """One lane of :func:`smib_analysis.engines.result.stack` from integrated states ``ys`` (deviation speed).
 
     Parameters
@@ -93,7 +93,8 @@ def assemble_lane(loop, plant, segs, ts, segidx, ys, *, y_end, t_stop, status, m
     final[1] += ws
     return {"data": block[keep], "final": final, "status": status, "message": message, "t_stop": float(t_stop),
             "nfev": int(nfev), "segments": seg_info, "events": [e.as_dict() for e in scenario.events],
-            "limit_time": {} if lim is None else limit_time_of_modes(modes), "equilibrium": eq,
+            "limit_time": {} if lim is None else limit_time_of_modes(modes), "limit_switches": int(switches),
+            "equilibrium": eq,
             "scenario": scenario.name}
 
 

@@ -50,9 +50,9 @@ class BuildInfo:
 
 
 def _json(obj) -> str:
-    from ..results import _clean
+    from ..jsonsafe import clean
 
-    return json.dumps(_clean(obj), indent=1, allow_nan=False, default=str)
+    return json.dumps(clean(obj), indent=1, allow_nan=False, default=str)
 
 
 def _write(folder, rel, text):

@@ -35,8 +35,9 @@ CCT >= ``t_max`` (``censored``); unstable at :data:`T_MIN`: CCT = 0 -- then bise
 until the bracket is below ``tol`` (default 1 ms).  The CCT returned is the largest
 clearing time found stable (so the true CCT is in ``[cct, cct + tol)``).
 
-Runs use :func:`smib_analysis.fastsim.run_to_verdict` (DOPRI5, rtol 1e-7), which
-stops as soon as the verdict is known.
+Runs use the event-located engine (:func:`smib_analysis.engines.integrate`, :data:`RUN_METHOD`,
+``rtol`` :data:`RUN_RTOL`), which stops as soon as the verdict is known (a stop test, or the
+settling band entered after the last event).
 """
 
 from __future__ import annotations
@@ -46,15 +47,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import network
+from ..closedloop import DELTA_MARGIN, ClosedLoop
+from ..engines import integrate
 from ..errors import SmibInputError, check_real
-from ..simulate import DELTA_MARGIN
 from ..parameters import PlantParameters
 from ..scenarios import Event, Scenario
-from .common import (DEFAULT_WORKERS, STABLE_MARGIN, closed_loop_equilibrium, local_max_real, parallel_map, warm,
-                     write_table)
+from .common import DEFAULT_WORKERS, STABLE_MARGIN, loops_for, parallel_map, warm, write_table
 
 __all__ = ["critical_clearing_time", "is_stable", "cct_study", "CCTPoint", "CCTResult", "plot_cct", "cct_scenario",
-           "BAND", "RECLOSE_DELAY", "SETTLE_TIME", "T_FAULT", "T_MIN", "T_MAX", "TOL"]
+           "BAND", "RECLOSE_DELAY", "SETTLE_TIME", "T_FAULT", "T_MIN", "T_MAX", "TOL", "RUN_METHOD", "RUN_RTOL", "RUN_ATOL"]
 
 #: settling band about the post-fault equilibrium (rad, rad/s, pu, pu)
 BAND = (0.01, 0.01, 0.01, 0.01)
@@ -69,6 +71,10 @@ T_MIN = 1e-3
 T_MAX = 2.0
 #: bisection tolerance (s)
 TOL = 1e-3
+#: integrator of the verdict runs: explicit Dormand-Prince 5(4) at rtol 1e-7, atol 1e-9 (states' units)
+RUN_METHOD = "RK45"
+RUN_RTOL = 1e-7
+RUN_ATOL = 1e-9
 
 
 def cct_scenario(t_c, location=0.5, reclose=True, t0=T_FAULT, settle=SETTLE_TIME) -> Scenario:
@@ -81,55 +87,46 @@ def cct_scenario(t_c, location=0.5, reclose=True, t0=T_FAULT, settle=SETTLE_TIME
 
 @dataclass
 class _Setup:
-    ctrl: object
-    ctrl_p: PlantParameters
-    plant_p: PlantParameters
+    loop: ClosedLoop
     y0: np.ndarray
     target: np.ndarray | None
     reason: str
     classical: bool
-    measurement: str
 
 
 def _setup(controller, location, P_m, reclose, params, measurement, classical):
-    from .. import network
-    from ..fastsim import resolve
-    ctrl = resolve(controller)
     base = PlantParameters() if params is None else params
     if P_m is not None:
         base = base.replace(P_m=check_real("P_m", P_m, lo=0.0))
     check_real("lambda", location, lo=0.0, hi=1.0, lo_open=False, hi_open=False)
     if classical:
-        if ctrl is not None:
+        loop = ClosedLoop(controller, measurement, base.replace(D=0.0))
+        if loop.closed:
             raise SmibInputError("classical", True, "only with the open loop (controller 'open_loop')")
-        plant = base.replace(D=0.0)
-        eq = plant.equilibrium()
-        return _Setup(None, plant, plant, np.array([eq.delta, 0.0, eq.E, eq.B_L]), None, "", True, measurement)
-    pre = closed_loop_equilibrium(ctrl, base, base, measurement=measurement)
+        return _Setup(loop, loop.equilibrium(), None, "", True)
+    loop = ClosedLoop(controller, measurement, base)
+    pre = loop.find_equilibrium()
     if pre is None:
         raise SmibInputError("operating point", {"P_m": base.P_m}, "one with a pre-fault closed-loop equilibrium")
-    y0 = pre[0]
     post_stage = network.prefault(base) if reclose else network.line_open(base)
-    post = closed_loop_equilibrium(ctrl, base, base, post_stage, measurement=measurement, guess=y0)
+    post = loop.find_equilibrium(post_stage, guess=pre)
     reason = ""
     if post is None:
         reason = "no post-fault equilibrium with 0 < delta < pi"
-    elif local_max_real(post[1], post[0]) >= -STABLE_MARGIN:
+    elif loop.max_real_eigenvalue(post, post_stage) >= -STABLE_MARGIN:
         reason = "post-fault equilibrium not locally stable"
-    target = None if post is None else post[0]
-    return _Setup(ctrl, base, base, y0, target, reason, False, measurement)
+    return _Setup(loop, pre, post, reason, False)
 
 
 def _verdict(s: _Setup, t_c, location, reclose, t0, settle):
-    from ..fastsim import run_to_verdict
     sc = cct_scenario(t_c, location, reclose, t0, settle)
+    kw = dict(y0=s.y0, dt_out=None, outputs=False, method=RUN_METHOD, rtol=RUN_RTOL, atol=RUN_ATOL)
     if s.classical:
-        r = run_to_verdict(sc, None, s.ctrl_p, s.plant_p, y0=s.y0, freeze=(2, 3), delta_low=-math.pi + DELTA_MARGIN)
+        r = integrate(s.loop, sc, freeze=(2, 3), delta_low=-math.pi + DELTA_MARGIN, **kw)
         return r.status == "ok", r.status
     if s.reason:
         return False, s.reason
-    r = run_to_verdict(sc, s.ctrl, s.ctrl_p, s.plant_p, measurement=s.measurement, y0=s.y0,
-                       band=BAND, target=s.target)
+    r = integrate(s.loop, sc, band=BAND, target=s.target, **kw)
     return r.status == "settled", ("not settled by the horizon" if r.status == "ok" else r.status)
 
 
@@ -201,8 +198,8 @@ def critical_clearing_time(controller=None, *, location=0.5, P_m=None, reclose=T
     tol = check_real("tol", tol, lo=0.0)
     t_max = check_real("t_max", t_max, lo=T_MIN)
     s = _setup(controller, location, P_m, reclose, params, measurement, classical)
-    name = "open_loop" if s.ctrl is None else s.ctrl.name
-    pm = s.plant_p.P_m
+    name = s.loop.name
+    pm = s.loop.plant_params.P_m
     ok, st = _verdict(s, t_max, location, reclose, t0, settle)
     if ok:
         return CCTPoint(name, location, pm, reclose, t_max, True, "stable at t_max", 1, classical)
@@ -274,6 +271,7 @@ def cct_study(controllers=None, *, locations=(0.5,), pms=(None,), reclose=(True,
                for lam in locations for pm in pms for rc in reclose]
     chunks = max(1, math.ceil(2 * workers / max(1, len(names)))) if len(configs) > 1 else 1
     jobs = [(n, configs[i::chunks]) for n in names for i in range(chunks) if configs[i::chunks]]
+    warm(loops_for(names, measurement, params).values(), backends=("math",))
     t = time.perf_counter()
     with Progress(len(names) * len(configs), "CCT", quiet) as prog:
         parts = parallel_map(_job, jobs, workers=workers, progress=prog)

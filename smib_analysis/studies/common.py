@@ -1,10 +1,8 @@
-"""Shared pieces of the nonlinear studies: closed-loop equilibria, local stability, parallel map, export.
+"""Shared pieces of the nonlinear studies: loops, local stability margin, parallel map, export.
 
-Equilibria are found on the fused right-hand side (:mod:`smib_analysis.fused`)
-with :func:`scipy.optimize.root` (hybrid method, numeric Jacobian) from a
-guess, and accepted only with ``0 < delta < pi`` and a residual below
-:data:`EQ_TOL`; local asymptotic stability is judged by the eigenvalues of a
-central-difference Jacobian (largest real part below :data:`STABLE_MARGIN`).
+Equilibria, Jacobians and stop tests come from :class:`~smib_analysis.closedloop.ClosedLoop`;
+local asymptotic stability is judged by the eigenvalues of the loop's exact Jacobian
+(largest real part below ``-STABLE_MARGIN``).
 """
 
 from __future__ import annotations
@@ -16,86 +14,31 @@ import json
 import math
 import multiprocessing
 
-import numpy as np
+from ..closedloop import ClosedLoop
+from ..jsonsafe import clean
+from ..results import atomic_write
 
-from .. import fused, network
-from ..results import _clean, atomic_write
+__all__ = ["parallel_map", "write_table", "STABLE_MARGIN", "DEFAULT_WORKERS", "warm", "loops_for"]
 
-__all__ = ["closed_loop_equilibrium", "local_max_real", "parallel_map", "write_table", "EQ_TOL", "STABLE_MARGIN",
-           "DEFAULT_WORKERS", "warm"]
-
-#: residual tolerance of an equilibrium (max |f|, in the state derivatives' units)
-EQ_TOL = 1e-9
 #: an equilibrium is locally asymptotically stable when max Re(eig) < -STABLE_MARGIN (1/s)
 STABLE_MARGIN = 1e-6
 #: worker processes of the sweeps (this project's machine has 2 cores)
 DEFAULT_WORKERS = 2
 
 
-def _fun(ctrl, measurement, pp, pc, k):
-    fn = fused.closed_loop_function(ctrl, measurement, "math")
-
-    def f(y):
-        try:
-            return np.array(fn(y, pp, pc, k)[:4], float)
-        except (ZeroDivisionError, ValueError, OverflowError):
-            return np.full(4, 1e6)
-    return f
+def loops_for(names, measurement="measured", params=None) -> dict:
+    """``{name: ClosedLoop}`` for controller names (or ``"open_loop"``) at the nominal ``params``."""
+    return {n: ClosedLoop(n, measurement, params) for n in names}
 
 
-def closed_loop_equilibrium(ctrl, ctrl_p, plant_p, stage=None, *, measurement="measured", guess=None, u0=None,
-                            P_m=None):
-    """Equilibrium ``(delta (rad), 0, E (pu), B_L (pu))`` of ``plant_p`` in ``stage`` under ``ctrl``, or ``None``.
-
-    Parameters
-    ----------
-    ctrl : Controller or None
-        ``None``: open loop with ``u0`` (default the plant's equilibrium ``(u_f0, u_r0)``, pu).
-    ctrl_p, plant_p : PlantParameters
-        Controller's nominal parameters, the plant.
-    stage : network.Stage, optional
-        Network (default: the plant's pre-fault network).
-    guess : sequence of 4 floats, optional
-        Starting point (default: the plant's own equilibrium).
-    """
-    from scipy.optimize import root
-    st = network.prefault(plant_p) if stage is None else stage
-    pp = network.stage_parameter_vector(plant_p, st, P_m=P_m)
-    if measurement == "oracle":
-        pc = network.stage_parameter_vector(ctrl_p, st, P_m=plant_p.P_m if P_m is None else P_m)
-    else:
-        pc = network.stage_parameter_vector(ctrl_p, network.prefault(ctrl_p))
-    eq = plant_p.equilibrium()
-    k = ctrl.gains.values() if ctrl is not None else (tuple(u0) if u0 is not None else (eq.u_f, eq.u_r))
-    f = _fun(ctrl, measurement, pp, pc, k)
-    y0 = np.array([eq.delta, 0.0, eq.E, eq.B_L] if guess is None else guess, float)
-    sol = root(f, y0, method="hybr", tol=1e-13)
-    y = sol.x
-    if not (np.all(np.isfinite(y)) and 0.0 < y[0] < math.pi and np.max(np.abs(f(y))) < EQ_TOL):
-        return None
-    return y, f
-
-
-def local_max_real(f, y, h=1e-6) -> float:
-    """Largest real part (1/s) of the eigenvalues of the central-difference Jacobian of ``f`` at ``y``."""
-    J = np.empty((4, 4))
-    for j in range(4):
-        e = np.zeros(4)
-        e[j] = h * max(1.0, abs(y[j]))
-        J[:, j] = (f(y + e) - f(y - e)) / (2 * e[j])
-    return float(np.max(np.linalg.eigvals(J).real))
-
-
-def warm(controllers, measurement="measured") -> None:
-    """Compile the fused right-hand sides (math and numpy) of ``controllers`` (names) in this process.
+def warm(loops, backends=("math", "numpy")) -> None:
+    """Compile the kernels of ``loops`` (ClosedLoop objects) in this process.
 
     Called before :func:`parallel_map` forks, so every worker inherits the compiled code once.
     """
-    from ..fastsim import resolve
-    for name in controllers:
-        ctrl = resolve(name)
-        for mod in ("math", "numpy"):
-            fused.closed_loop_function(ctrl, measurement, mod)
+    for loop in loops:
+        for b in backends:
+            loop.functions(b)
 
 
 def parallel_map(fn, jobs, *, workers=DEFAULT_WORKERS, progress=None):
@@ -103,11 +46,13 @@ def parallel_map(fn, jobs, *, workers=DEFAULT_WORKERS, progress=None):
 
     ``fn`` must be a module-level function (picklable).  ``progress`` (a
     :class:`~smib_analysis.progress.Progress`) is stepped by the size of each
-    finished job (``len(job[-1])`` when the last item is a list, else 1).
+    finished job (its ``size`` attribute, or ``len(job[-1])`` when the last item is a list, else 1).
     """
     jobs = list(jobs)
 
     def size(job):
+        if hasattr(job, "size"):
+            return job.size
         return len(job[-1]) if isinstance(job, tuple) and isinstance(job[-1], list) else 1
     if workers <= 1 or len(jobs) <= 1:
         out = []
@@ -131,7 +76,7 @@ def parallel_map(fn, jobs, *, workers=DEFAULT_WORKERS, progress=None):
 def write_table(rows: list[dict], path=None, fmt="csv", meta=None) -> str:
     """Rows as CSV (header = keys of the first row) or JSON ``{"meta", "rows"}``; atomic write to ``path``."""
     if fmt == "json":
-        text = json.dumps(_clean({"meta": meta or {}, "rows": rows}), allow_nan=False, indent=1)
+        text = json.dumps(clean({"meta": meta or {}, "rows": rows}), allow_nan=False, indent=1)
     else:
         buf = io.StringIO()
         keys = list(rows[0]) if rows else []

@@ -1,11 +1,11 @@
 """Slices of the region of attraction in ``(delta_0, omega_0 - omega_s)`` for each controller.
 
 Grid: ``delta_0`` (rad) and ``omega_0 - omega_s`` (rad/s) on a rectangular grid, ``E`` and
-``B_L`` at the pre-fault closed-loop equilibrium (:func:`~.common.closed_loop_equilibrium`);
+``B_L`` at the pre-fault closed-loop equilibrium (:meth:`ClosedLoop.find_equilibrium`);
 healthy pre-fault network, nominal ``P_m``, no events, horizon ``t_end`` (default 10 s).
 Converged: the state enters :data:`~.cct.BAND` about the equilibrium before ``t_end``
 with no stop (synchronism, singular set, resonance, failure); all grid points of a
-controller are lanes of one vectorised integration (:func:`smib_analysis.fastsim.integrate_batch`),
+controller are lanes of one vectorised integration (:func:`smib_analysis.engines.integrate`, ``engine="batch"``),
 split over the worker processes.
 """
 
@@ -16,10 +16,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..closedloop import ClosedLoop
+from ..engines import integrate
 from ..parameters import PlantParameters
 from ..scenarios import Scenario
 from .cct import BAND
-from .common import DEFAULT_WORKERS, closed_loop_equilibrium, parallel_map, warm, write_table
+from .common import DEFAULT_WORKERS, loops_for, parallel_map, warm, write_table
 
 __all__ = ["region_study", "RegionResult", "plot_region", "DEFAULT_DELTA_RANGE", "DEFAULT_OMEGA_RANGE"]
 
@@ -71,14 +73,13 @@ class RegionResult:
 
 
 def _job(job):
-    from .. import fastsim
+    """Worker: one batched integration of grid points ``pts`` from the loop's equilibrium ``eq``."""
     name, params, pts, t_end, eq = job
-    ctrl = fastsim.resolve(name)
+    loop = ClosedLoop(name, "measured", params)
     y0 = np.array([[d, w, eq[2], eq[3]] for d, w in pts])
-    sc = Scenario("region", (), t_end)
-    res = fastsim.simulate_batch([sc] * len(pts), ctrl, params, y0=y0, band=np.asarray(BAND),
-                                 target=np.tile(eq, (len(pts), 1)))
-    return name, [fastsim.STATUS_NAMES[s] for s in res.status]
+    res = integrate(loop, Scenario("region", (), t_end), engine="batch", y0=y0, dt_out=None, outputs=False,
+                    band=np.asarray(BAND), target=eq)
+    return name, [str(s) for s in np.atleast_1d(res.status)]
 
 
 def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAULT_DELTA_RANGE,
@@ -87,7 +88,6 @@ def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAUL
     """Region-of-attraction slices (see the module docstring) for ``controllers`` (default: open loop + registry)."""
     from ..controllers import available_controllers
     from ..errors import check_real
-    from ..fastsim import resolve
     from ..progress import Progress
     names = ["open_loop", *available_controllers()] if controllers is None else list(controllers)
     p = PlantParameters() if params is None else params
@@ -96,15 +96,16 @@ def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAUL
     w0 = np.linspace(*omega_range, nw)
     pts = [(d, w) for w in w0 for d in d0]
     t = time.perf_counter()
-    warm(names)
+    loops = loops_for(names, params=p)
+    warm(loops.values())
     eqs, jobs = {}, []
-    for c in names:
-        e = closed_loop_equilibrium(resolve(c), p, p)
-        eqs[c] = None if e is None else e[0]
+    for c, loop in loops.items():
+        e = loop.find_equilibrium()
+        eqs[c] = e
         if e is not None:
             for i in range(max(1, workers)):
                 if pts[i::workers]:
-                    jobs.append((c, p, pts[i::workers], float(t_end), e[0]))
+                    jobs.append((c, p, pts[i::workers], float(t_end), e))
     with Progress(len(pts) * len(names), "region", quiet) as prog:
         parts = parallel_map(_job, jobs, workers=workers, progress=prog)
     conv, stat = {}, {}

@@ -9,20 +9,20 @@ are uniform on the box restricted to ``X_d > X'_d``).  The other parameters
 
 Initial state: the pre-fault steady state a real system would sit at -- the
 closed-loop equilibrium of the drawn plant under the controller designed at the
-nominal parameters (:func:`~.common.closed_loop_equilibrium`, root finding from the
+nominal parameters (:meth:`ClosedLoop.find_equilibrium`, root finding from the
 plant's own equilibrium).  The open loop holds the *nominal* ``(u_f0, u_r0)`` (the
 exciter set point is the nominal one), so its equilibrium also moves.  A draw with
 no such equilibrium in ``0 < delta < pi`` counts as unstable ("no equilibrium").
 
 Verdict per draw and case (paper Case 1 and Case 2, 10 s): stable when the run
 reaches ``t_end`` with no stop (synchronism, singular set, resonance, failure; see
-:mod:`smib_analysis.fastsim`) and ends within :data:`~.cct.BAND` of the initial
+:mod:`smib_analysis.closedloop`) and ends within :data:`~.cct.BAND` of the initial
 equilibrium (both cases end on the pre-fault network and ``P_m``).  Metrics on the
 0.01 s grid: largest ``|delta - delta_0|`` (rad), largest ``|omega - omega_s|`` (rad/s),
 the 2 % settling time of ``delta`` (s, :func:`smib_analysis.metrics.settling_time`).
 
 All draws of one controller and case run as lanes of one vectorised integration
-(:func:`smib_analysis.fastsim.integrate_batch`), split over the worker processes.
+(:func:`smib_analysis.engines.integrate` with ``engine="batch"``), split over the worker processes.
 """
 
 from __future__ import annotations
@@ -33,10 +33,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..closedloop import ClosedLoop
+from ..engines import integrate
 from ..errors import SmibInputError, check_real
 from ..parameters import PlantParameters
+from ..scenarios import get_case
 from .cct import BAND
-from .common import DEFAULT_WORKERS, closed_loop_equilibrium, parallel_map, warm, write_table
+from .common import DEFAULT_WORKERS, loops_for, parallel_map, warm, write_table
 
 __all__ = ["draw_plants", "robustness_study", "RobustnessResult", "plot_robustness", "DRAWN", "CASES",
            "DEFAULT_SPREAD"]
@@ -118,44 +121,54 @@ class RobustnessResult:
         return write_table(self.rows(), path, "json", dict(self.meta, fraction_stable=self.fraction_stable()))
 
 
-def _job(job):
-    from .. import fastsim
+@dataclass(frozen=True)
+class _Chunk:
+    """One task: the draws ``index`` of one controller and case (parameters only, no compiled code)."""
+
+    controller: str
+    case: str
+    nominal: PlantParameters
+    plants: tuple
+    index: tuple
+    measurement: str = "measured"
+
+    @property
+    def size(self) -> int:
+        """Scenarios in the task (for the progress count)."""
+        return len(self.index)
+
+
+def _job(chunk: _Chunk):
+    """Worker: equilibria and one batched integration of the chunk's draws."""
     from ..metrics import settling_time
-    from ..scenarios import get_case
-    name, case, nominal, plants, idx = job
-    ctrl = fastsim.resolve(name)
-    eqn = nominal.equilibrium()
-    u0 = None if ctrl is not None else (eqn.u_f, eqn.u_r)
-    n = len(idx)
+    loop = ClosedLoop(chunk.controller, chunk.measurement, chunk.nominal)
+    n = len(chunk.index)
     stable = np.zeros(n, bool)
     status = ["no equilibrium"] * n
     mets = {m: np.full(n, np.nan) for m in _METRICS}
-    return _finish(name, case, nominal, plants, idx, ctrl, u0, stable, status, mets, fastsim, settling_time, get_case)
-
-
-def _finish(name, case, nominal, plants, idx, ctrl, u0, stable, status, mets, fastsim, settling_time, get_case):
     lanes, y0 = [], []
-    for j, i in enumerate(idx):
-        e = closed_loop_equilibrium(ctrl, nominal, plants[i], u0=u0)
+    for j, i in enumerate(chunk.index):
+        e = loop.with_plant(chunk.plants[i]).find_equilibrium()
         if e is not None:
             lanes.append(j)
-            y0.append(e[0])
+            y0.append(e)
     if lanes:
-        sc = get_case(case)
-        res = fastsim.simulate_batch([sc] * len(lanes), ctrl, nominal, [plants[idx[j]] for j in lanes],
-                                     y0=np.array(y0), dt_out=0.01, u0=u0)
+        plants = [chunk.plants[chunk.index[j]] for j in lanes]
+        res = integrate(loop, get_case(chunk.case), engine="batch", plants=plants, y0=np.array(y0), dt_out=0.01,
+                        outputs=False)
         band = np.asarray(BAND)
         for q, j in enumerate(lanes):
-            st = fastsim.STATUS_NAMES[res.status[q]]
-            good = st == "ok" and bool(np.all(np.abs(res.y[q] - y0[q]) <= band))
+            ln = res.lane(q)
+            st = ln.status
+            dev = ln.final - (y0[q] + [0.0, plants[q].omega_s, 0.0, 0.0])
+            good = st == "ok" and bool(np.all(np.abs(dev) <= band))
             status[j] = st if st != "ok" or good else "not settled"
             stable[j] = good
             if good:
-                s = res.samples[q]
-                mets["delta_dev_max"][j] = float(np.max(np.abs(s[:, 0] - y0[q][0])))
-                mets["omega_dev_max"][j] = float(np.max(np.abs(s[:, 1])))
-                mets["settling_time_delta"][j] = settling_time(res.grid, s[:, 0], 0.02, t0=0.5)
-    return name, case, idx, stable, status, mets
+                mets["delta_dev_max"][j] = float(np.max(np.abs(ln.delta - y0[q][0])))
+                mets["omega_dev_max"][j] = float(np.max(np.abs(ln.speed_deviation)))
+                mets["settling_time_delta"][j] = settling_time(ln.t, ln.delta, 0.02, t0=0.5)
+    return chunk, stable, status, mets
 
 
 def robustness_study(controllers=None, *, n=100, seed=0, spread=DEFAULT_SPREAD, cases=CASES, nominal=None,
@@ -183,22 +196,23 @@ def robustness_study(controllers=None, *, n=100, seed=0, spread=DEFAULT_SPREAD, 
     plants = draw_plants(n, seed, spread, nom)
     factors = np.array([[getattr(p, d) / getattr(nom, d) for d in DRAWN] for p in plants]).reshape(len(plants), -1)
     chunks = max(1, int(workers))
-    jobs = [(c, str(k), nom, plants, list(range(n))[i::chunks]) for c in names for k in cases for i in range(chunks)
-            if list(range(n))[i::chunks]]
+    jobs = [_Chunk(c, str(k), nom, tuple(plants), tuple(range(n))[i::chunks]) for c in names for k in cases
+            for i in range(chunks) if tuple(range(n))[i::chunks]]
     t = time.perf_counter()
-    warm(names)
+    warm(loops_for(names, params=nom).values())
     with Progress(n * len(names) * len(cases), "robustness", quiet) as prog:
         parts = parallel_map(_job, jobs, workers=workers, progress=prog)
     wall = time.perf_counter() - t
     stable = {(c, str(k)): np.zeros(n, bool) for c in names for k in cases}
     status = {(c, str(k)): [""] * n for c in names for k in cases}
     mets = {(c, str(k)): {m: np.full(n, np.nan) for m in _METRICS} for c in names for k in cases}
-    for name, case, idx, st, sts, ms in parts:
-        for j, i in enumerate(idx):
-            stable[(name, case)][i] = st[j]
-            status[(name, case)][i] = sts[j]
+    for chunk, st, sts, ms in parts:
+        key = (chunk.controller, chunk.case)
+        for j, i in enumerate(chunk.index):
+            stable[key][i] = st[j]
+            status[key][i] = sts[j]
             for m in _METRICS:
-                mets[(name, case)][m][i] = ms[m][j]
+                mets[key][m][i] = ms[m][j]
     nsc = n * len(names) * len(cases)
     meta = {"seed": seed, "spread": spread, "n": n, "drawn": DRAWN, "distribution": "uniform factors",
             "wall_time_s": wall, "scenarios": nsc, "scenarios_per_s": nsc / wall if wall > 0 else math.inf}
