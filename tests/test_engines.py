@@ -1,0 +1,83 @@
+"""The two engines agree on every registered closed loop, both paper cases and every measurement model.
+
+The event-located engine (LSODA, stops located by root finding) and the batched engine (vectorised
+Dormand-Prince lanes, stops detected at step ends) are independent integrators of the same compiled
+closed loop: their statuses must be the same, their final states (runs that reach t_end) equal to the
+integration error, their stop times (runs that stop early) equal to within the batch's last step, and
+their largest delta equal to within the sampling.
+"""
+
+import numpy as np
+import pytest
+
+from smib_analysis.closedloop import MEASUREMENTS, ClosedLoop
+from smib_analysis.controllers import available_controllers
+from smib_analysis.engines import integrate
+from smib_analysis.errors import SmibInputError
+from smib_analysis.scenarios import Event, Scenario, get_case
+
+LOOPS = ("open_loop", *available_controllers())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("measurement", sorted(MEASUREMENTS))
+@pytest.mark.parametrize("case", ["1", "2"])
+@pytest.mark.parametrize("name", LOOPS)
+def test_batch_and_event_engines_agree(name, case, measurement):
+    loop = ClosedLoop(name, measurement)
+    ev = integrate(loop, case, engine="events", dt_out=0.01, outputs=False)
+    ba = integrate(loop, case, engine="batch", dt_out=0.01, outputs=False)
+    assert ev.status == ba.status, (ev.message, ba.message)
+    if ev.status == "ok":
+        np.testing.assert_allclose(ba.final, ev.final, atol=2e-6)
+        assert abs(ba.delta.max() - ev.delta.max()) < 1e-6
+    else:
+        assert abs(ba.t_stop - ev.t_stop) < 0.02, (ev.message, ba.message)
+        assert abs(ba.delta.max() - ev.delta.max()) < 2e-2
+
+
+def test_a_lane_does_not_depend_on_the_other_lanes():
+    loop = ClosedLoop("backstepping_like")
+    sc = [get_case("2"), Scenario("f", (Event(0.5, "fault"), Event(0.6, "open_line")), 5.0)]
+    both = integrate(loop, sc, engine="batch", dt_out=0.05, outputs=False)
+    for i in range(2):
+        one = integrate(loop, sc[i], engine="batch", dt_out=0.05, outputs=False)
+        assert one.status == both.lane(i).status
+        np.testing.assert_array_equal(one.states, both.lane(i).states)
+
+
+def test_result_has_a_lane_axis_and_squeezes_for_one_lane():
+    loop = ClosedLoop("lqr")
+    one = integrate(loop, "2", t_end=3.0)
+    assert one.n_lanes == 1 and one.t.ndim == 1 and isinstance(one.status, str)
+    many = integrate(loop, ["2", "1"], t_end=3.0, engine="events")
+    assert many.n_lanes == 2 and many.t.ndim == 2 and list(many.status) == [one.status, many.lane(1).status]
+    np.testing.assert_array_equal(many.lane(0).states, one.states)
+    assert np.isnan(many.t[0, many.n_samples[0]:]).all()  # padded after its own samples
+    assert [ln.scenario for ln in many] == ["2", "1"]
+    assert "lane" in many.to_csv().splitlines()[0]
+
+
+def test_settled_stops_the_lane_inside_the_band_after_the_last_event():
+    loop = ClosedLoop("backstepping_like")
+    band = (1e-3, 1e-3, 1e-3, 1e-3)
+    y0 = loop.equilibrium()
+    for engine in ("events", "batch"):
+        r = integrate(loop, "2", engine=engine, band=band, target=y0, dt_out=None)
+        assert r.status == "settled" and 2.5 < r.t_stop < 10.0
+        assert np.all(np.abs(r.final[0] - (y0 + [0, loop.plant_params.omega_s, 0, 0])) <= np.array(band) + 1e-12)
+
+
+def test_batch_engine_refuses_limits_and_freeze():
+    with pytest.raises(SmibInputError, match="engine"):
+        integrate(ClosedLoop("backstepping_like", limits=True), "1", engine="batch")
+    with pytest.raises(SmibInputError, match="freeze"):
+        integrate(ClosedLoop(None), "1", engine="batch", freeze=(2, 3))
+
+
+def test_lane_count_mismatch_is_an_input_error():
+    loop = ClosedLoop(None)
+    with pytest.raises(SmibInputError, match="one per lane"):
+        integrate(loop, ["1", "2"], y0=np.zeros((3, 4)) + loop.equilibrium())
+    with pytest.raises(SmibInputError, match="y0"):
+        integrate(loop, "1", y0=[0.5, 0.0, 1.0])
