@@ -54,7 +54,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable
 
-__all__ = ["Claim", "ClaimResult", "CLAIMS", "evaluate_claims", "TOL_FINAL", "GREATLY", "ALMOST_IDENTICAL",
+__all__ = ["Claim", "ClaimResult", "CLAIMS", "evaluate_claims", "MissingEvidence", "TOL_FINAL", "GREATLY", "ALMOST_IDENTICAL",
            "SLIGHTLY_DIFFER", "QUICK", "STATED_VT", "VT_ROUND", "PROPOSED", "II", "BS", "VERDICTS"]
 
 #: final-offset tolerance (rad, rad/s or pu) for "returns to the pre-fault state"
@@ -77,7 +77,7 @@ _FINAL_KEYS = (("delta", "delta_final_offset", "rad"), ("ω−ω_s", "omega_fina
                ("E", "e_final_offset", "pu"), ("B_L", "bl_final_offset", "pu"))
 
 
-class _Missing(Exception):
+class MissingEvidence(Exception):
     """Evidence a claim needs is absent."""
 
 
@@ -95,7 +95,7 @@ class Claim:
     criterion : str
         The quantitative test applied.
     check : callable
-        ``check(evidence) -> (text, holds)``; raises ``_Missing`` (caught) for absent evidence.
+        ``check(evidence) -> (text, holds)``; raises ``MissingEvidence`` (caught) for absent evidence.
     """
 
     key: str
@@ -128,13 +128,13 @@ def _m(ev, case, ctrl):
     try:
         return ev["cases"][case][ctrl]
     except (KeyError, TypeError):
-        raise _Missing(f"case {case} / {ctrl}") from None
+        raise MissingEvidence(f"case {case} / {ctrl}") from None
 
 
 def _v(ev, case, ctrl, key):
     m = _m(ev, case, ctrl)
     if key not in m:
-        raise _Missing(f"{key} of case {case} / {ctrl}")
+        raise MissingEvidence(f"{key} of case {case} / {ctrl}")
     return m[key]
 
 
@@ -162,7 +162,7 @@ def _need_cases(ev, wanted):
     have = _cases(ev)
     for c in wanted:
         if c not in have:
-            raise _Missing(f"case {c}")
+            raise MissingEvidence(f"case {c}")
     return wanted
 
 
@@ -202,16 +202,16 @@ def _linear(ev, ctrl, key):
     try:
         return float(ev["linear"][ctrl][key])
     except (KeyError, TypeError):
-        raise _Missing(f"linear {key} of {ctrl}") from None
+        raise MissingEvidence(f"linear {key} of {ctrl}") from None
 
 
 def _lyap(ev, ctrl, key="rate_claim_holds"):
     try:
         v = ev["lyapunov"][ctrl][key]
     except (KeyError, TypeError):
-        raise _Missing(f"Lyapunov check {key} of {ctrl}") from None
+        raise MissingEvidence(f"Lyapunov check {key} of {ctrl}") from None
     if v is None:
-        raise _Missing(f"Lyapunov check {key} of {ctrl}")
+        raise MissingEvidence(f"Lyapunov check {key} of {ctrl}")
     return bool(v)
 
 
@@ -219,7 +219,7 @@ def _similar(ev, case, thr):
     try:
         s = ev["similarity"][case]
     except (KeyError, TypeError):
-        raise _Missing(f"similarity of case {case}") from None
+        raise MissingEvidence(f"similarity of case {case}") from None
     sig = ", ".join(f"{k} {v:.3g}" for k, v in s["signals"].items())
     return f"case {case}: relative distance {PROPOSED} vs {II}: {sig} (max {s['max']:.3g} vs ≤ {thr})", \
         s["max"] <= thr
@@ -252,7 +252,7 @@ def c_simpler(ev):
     try:
         n = {c: int(ev["complexity"][c]) for c in (PROPOSED, II, BS)}
     except (KeyError, TypeError):
-        raise _Missing("law complexity of the three controllers") from None
+        raise MissingEvidence("law complexity of the three controllers") from None
     return (", ".join(f"{c}: {v} operations" for c, v in n.items()),
             n[PROPOSED] < n[II] and n[PROPOSED] < n[BS])
 
@@ -404,7 +404,7 @@ def c_stated_vt(ev):
     try:
         vt = float(ev["equilibrium"]["V_t"])
     except (KeyError, TypeError):
-        raise _Missing("equilibrium V_t") from None
+        raise MissingEvidence("equilibrium V_t") from None
     return f"computed V_t0 = {vt:.6f} pu, stated {STATED_VT} pu", abs(vt - STATED_VT) <= VT_ROUND
 
 
@@ -517,7 +517,7 @@ def _run(claim, ev):
     try:
         text, holds = claim.check(ev)
         return text, bool(holds)
-    except _Missing as exc:
+    except MissingEvidence as exc:
         return f"missing evidence: {exc}", None
 
 

@@ -19,7 +19,7 @@ Evidence (added to the default variant only: the studies use the default options
 
 from __future__ import annotations
 
-from .claims import PROPOSED, Claim, _Missing
+from .claims import PROPOSED, Claim, MissingEvidence
 
 __all__ = ["STUDY_CLAIMS", "study_evidence", "c_enhances_transient_stability"]
 
@@ -41,7 +41,7 @@ def _cct(ev, ctrl, key):
     try:
         return ev["studies"]["cct"][ctrl][key]
     except (KeyError, TypeError):
-        raise _Missing(f"critical clearing time of {ctrl} ({key.replace('_', ' ')})") from None
+        raise MissingEvidence(f"critical clearing time of {ctrl} ({key.replace('_', ' ')})") from None
 
 
 def _fmt(c):
@@ -56,7 +56,7 @@ def c_enhances_transient_stability(ev):
     for key in ("reclose", "no_reclose"):
         p, o = _cct(ev, PROPOSED, key), _cct(ev, "open_loop", key)
         if p[1] and o[1]:
-            raise _Missing(f"a finite CCT ({key.replace('_', ' ')}: both censored at {p[0]:g} s)")
+            raise MissingEvidence(f"a finite CCT ({key.replace('_', ' ')}: both censored at {p[0]:g} s)")
         ok = p[1] or (not o[1] and p[0] >= o[0] + tol)
         holds = holds and ok
         parts.append(f"{key.replace('_', ' ')}: CCT {PROPOSED} {_fmt(p)}"
