@@ -105,7 +105,10 @@ assert code == 0
 # %%
 # The files shipped in ``examples/scenarios``
 # -------------------------------------------
-here = Path(__file__).resolve().parent
+try:
+    here = Path(__file__).resolve().parent
+except NameError:  # sphinx-gallery runs the examples from their own folder, without __file__
+    here = Path.cwd()
 for shipped in sorted((here / "scenarios").glob("*.toml")):
     sc = load_scenario(shipped)
     print(f"{shipped.name:16s} {len(sc.events)} events, t_end {sc.t_end:g} s: {sc.description}")
