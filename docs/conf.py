@@ -54,7 +54,7 @@ sphinx_gallery_conf = {
     "gallery_dirs": "auto_examples",
     "filename_pattern": r"/plot_",   # every plot_*.py is executed
     "image_scrapers": ("matplotlib", "gallery_figures.scrape_figures"),
-    "within_subsection_order": "FileNameSortKey",
+    "within_subsection_order": "gallery_order.ExampleOrder",
     "abort_on_example_error": True,
     "download_all_examples": False,
     "remove_config_comments": True,
