@@ -27,7 +27,7 @@ import pytest
 
 from smib_analysis import __version__
 from smib_analysis.cli import main as cli_main
-from smib_analysis.results import STATUSES
+from smib_analysis.closedloop import STATUSES
 from smib_analysis.scenarios import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
