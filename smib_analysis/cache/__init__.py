@@ -1,0 +1,316 @@
+"""A persistent, content-addressed cache of expensive results, shared by every process of one user.
+
+What it is for: the symbolic model (:mod:`smib_analysis.model`) and, through the same
+API, generated closed-loop code and verification results.  A value is stored once under
+a key made of a *namespace* and the *parts that change the result*, and read back by any
+later process.  Nothing here imports SymPy, NumPy or SciPy.
+
+Folder
+    ``$SMIB_ANALYSIS_CACHE_DIR`` when set (``~`` expanded, made absolute), else
+    ``platformdirs.user_cache_dir("smib-analysis")`` (Linux ``~/.cache/smib-analysis``,
+    macOS ``~/Library/Caches/smib-analysis``, Windows ``%LOCALAPPDATA%\\smib-analysis\\Cache``).
+    Layout: ``<folder>/.smib-analysis-cache`` (the marker: the package writes and deletes
+    only in a folder that has it), ``<folder>/<namespace>/<env>/<sha256 of the key>.bin``,
+    ``<env>`` being 16 hex digits of :func:`fingerprint`.
+On / off
+    On by default.  Off with ``SMIB_ANALYSIS_NO_CACHE=1`` (also ``true``/``yes``/``on``), with
+    :func:`set_enabled` ``(False)`` or the CLI flag ``--no-cache``.  A folder that cannot be
+    created or written, or that other users may write to (POSIX: owned by someone else or
+    world-writable; a pickle is only as trustworthy as its folder), turns the cache off
+    for the process with one ``logging`` debug line on ``smib_analysis.cache``, never an error.
+Keys
+    ``namespace`` (``[a-z0-9][a-z0-9_.-]*``) and ``key_parts``: str, int, float, bool, None,
+    bytes, lists/tuples (alike), dicts with str keys, dataclass instances (by fields),
+    SymPy objects (by ``srepr``).  Always added: the codec, the versions of the
+    distributions named in ``versions``, and :func:`fingerprint`: package version, sha256
+    of every file of the package's source tree (once per process, a few ms), SymPy
+    version, Python version.  Editing any package file therefore starts fresh entries.
+Entries
+    A header with the lengths and the sha256 of key + payload, the full key (compared on
+    read), the payload (:mod:`smib_analysis.cache.disk`).  Writes go to a temporary file
+    in the same folder, moved in place by :func:`os.replace` (atomic): concurrent writers of
+    one key leave one complete entry.  A truncated, altered, unreadable or undecodable
+    entry, or a directory in its place, is a miss: deleted when possible, then recomputed.
+    No fsync: a crash can lose an entry, never make a bad one a hit.
+Size
+    Small: the symbolic model is 6 entries (9 kB) after one command, 13 (20 kB) after
+    ``verify``, per fingerprint.  Entries of other fingerprints (older versions or
+    checkouts) stay until :func:`clear` ``(stale_only=True)`` (``smib-analysis cache clear
+    --stale``); :func:`info` gives entries and bytes per namespace, current and stale.
+
+Caching a new result (for developers)::
+
+    from smib_analysis import cache
+
+    @functools.lru_cache(maxsize=None)       # optional: one object per process
+    @cache.persistent("closedloop")          # key: qualified name + bound arguments
+    def generated_source(controller: str, measurement: str = "measured") -> str: ...
+
+    rows = cache.get_or_compute("verify", {"what": "errata"}, compute, codec="json",
+                                versions=("numpy", "scipy"))
+
+Codecs (:data:`CODECS`): ``"pickle"`` (default; SymPy expressions, dataclasses),
+``"json"`` (the value is returned as JSON gives it back, hit or miss, cache on or off),
+``"text"`` (str, e.g. generated source code), ``"bytes"``.  A value the codec cannot
+encode is a programming error and raises (when the cache is on).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import hashlib
+import inspect
+import os
+from pathlib import Path
+from typing import Any, Callable
+
+from . import disk as _disk
+from .disk import MARKER, MISS
+from .keys import CODECS, NAMESPACE_RE, canonical, check_namespace, env_digest, fingerprint, make_key
+
+__all__ = ["CODECS", "MISS", "MARKER", "ENV_DIR", "ENV_OFF", "CacheInfo", "cache_dir", "enabled", "set_enabled",
+           "fingerprint", "key_digest", "load", "store", "get_or_compute", "persistent", "info", "clear",
+           "stats"]
+
+#: environment variable naming the cache folder
+ENV_DIR = "SMIB_ANALYSIS_CACHE_DIR"
+#: environment variable that turns the cache off (``1``, ``true``, ``yes``, ``on``)
+ENV_OFF = "SMIB_ANALYSIS_NO_CACHE"
+_TRUE = {"1", "true", "yes", "on"}
+_state = {"enabled": None}  # None: follow ENV_OFF; True/False: set by set_enabled
+
+
+def cache_dir() -> Path:
+    """The cache folder (absolute; not created): ``$SMIB_ANALYSIS_CACHE_DIR`` or the user cache folder."""
+    env = os.environ.get(ENV_DIR, "").strip()
+    if env:
+        return Path(os.path.abspath(os.path.expanduser(env)))
+    from platformdirs import user_cache_dir  # only when needed: platformdirs costs import time
+
+    return Path(user_cache_dir("smib-analysis", appauthor=False))
+
+
+def set_enabled(flag: bool | None, *, environ: bool = False) -> None:
+    """Turn the cache on or off for this process (``None``: follow ``SMIB_ANALYSIS_NO_CACHE`` again).
+
+    Parameters
+    ----------
+    flag : bool or None
+        ``False`` off, ``True`` on (even when ``SMIB_ANALYSIS_NO_CACHE`` is set).
+    environ : bool
+        Also set (``flag=False``) or remove (otherwise) ``SMIB_ANALYSIS_NO_CACHE`` in
+        :data:`os.environ`, so that worker processes started later by spawn or
+        forkserver follow too (forked workers inherit the process flag anyway).
+    """
+    _state["enabled"] = None if flag is None else bool(flag)
+    if environ:
+        if flag is False:
+            os.environ[ENV_OFF] = "1"
+        else:
+            os.environ.pop(ENV_OFF, None)
+
+
+def _off_reason() -> str:
+    if _state["enabled"] is False:
+        return "turned off (set_enabled(False) or --no-cache)"
+    if _state["enabled"] is None and os.environ.get(ENV_OFF, "").strip().lower() in _TRUE:
+        return f"turned off ({ENV_OFF}={os.environ[ENV_OFF]})"
+    return ""
+
+
+def enabled() -> bool:
+    """``True`` unless turned off (a folder found unusable also turns it off, see :func:`info`)."""
+    return not _off_reason()
+
+
+def key_digest(namespace: str, key_parts, *, codec: str = "pickle", versions=()) -> str:
+    """The sha256 (hex) of the full key: the entry is the file ``<digest>.bin``."""
+    return hashlib.sha256(make_key(namespace, key_parts, codec, versions)).hexdigest()
+
+
+def _path(namespace: str, key: bytes) -> Path | None:
+    """The entry's file, or None when the cache is off or the folder unusable."""
+    if not enabled():
+        return None
+    folder = cache_dir()
+    if _disk.prepare(folder):
+        return None
+    return _disk.entry_path(folder, namespace, env_digest(), key)
+
+
+def load(namespace: str, key_parts, *, codec: str = "pickle", versions=()):
+    """The stored value, or :data:`MISS` (no entry, a bad entry, the cache off)."""
+    key = make_key(namespace, key_parts, codec, versions)
+    path = _path(namespace, key)
+    value = MISS if path is None else _disk.read_entry(path, key, CODECS[codec][1])
+    _disk.STATS["misses" if value is MISS else "hits"] += 1
+    return value
+
+
+def store(namespace: str, key_parts, value, *, codec: str = "pickle", versions=()) -> bool:
+    """Store ``value``; ``True`` when written (``False``: the cache off or the folder not writable)."""
+    key = make_key(namespace, key_parts, codec, versions)
+    path = _path(namespace, key)
+    return path is not None and _disk.write_entry(path, key, CODECS[codec][0](value))
+
+
+def get_or_compute(namespace: str, key_parts, compute: Callable[[], Any], *, codec: str = "pickle",
+                   versions=()) -> Any:
+    """The stored value of the key, or ``compute()`` (then stored).
+
+    Parameters
+    ----------
+    namespace : str
+        Group of entries (``"model"``, ``"closedloop"``, ...); a folder name.
+    key_parts : key data
+        Everything besides :func:`fingerprint` that changes the result (module notes).
+    compute : callable
+        ``compute() -> value``; its exceptions propagate and nothing is stored.
+    codec : {"pickle", "json", "text", "bytes"}
+        How the value is stored (:data:`CODECS`).
+    versions : iterable of str
+        Distributions whose versions also key the entry, e.g. ``("numpy", "scipy")``.
+
+    Returns
+    -------
+    object
+        Equal to ``compute()`` (``"json"``: as JSON gives it back).
+    """
+    key = make_key(namespace, key_parts, codec, versions)
+    encode, decode = CODECS[codec]
+    path = _path(namespace, key)
+    value = MISS if path is None else _disk.read_entry(path, key, decode)
+    if value is not MISS:
+        _disk.STATS["hits"] += 1
+        return value
+    _disk.STATS["misses"] += 1
+    value = compute()
+    if path is None and codec != "json":
+        return value
+    payload = encode(value)
+    if path is not None:
+        _disk.write_entry(path, key, payload)
+    return decode(payload) if codec == "json" else value
+
+
+def persistent(namespace: str, *, key: Callable[..., Any] | None = None, codec: str = "pickle",
+               versions=()) -> Callable:
+    """Decorator: cache a function's results on disk through :func:`get_or_compute`.
+
+    The key parts are the function's qualified name and either its bound arguments
+    (defaults applied: ``f()`` and ``f("corrected")`` share an entry) or, with ``key``,
+    ``key(*args, **kwargs)``.  Arguments that cannot be key parts (see the module notes)
+    make the call uncached (one debug line), so that the function judges a bad value
+    itself.  The undecorated function is ``wrapper.__wrapped__``.
+    """
+    def decorate(fn):
+        name = f"{fn.__module__}.{fn.__qualname__}"
+        signature = inspect.signature(fn)
+
+        @functools.wraps(fn)
+        def wrapper(*args, **kwargs):
+            if key is None:
+                bound = signature.bind(*args, **kwargs)
+                bound.apply_defaults()
+                parts = {"function": name, "arguments": dict(bound.arguments)}
+            else:
+                parts = {"function": name, "key": key(*args, **kwargs)}
+            try:
+                canonical(parts)
+            except TypeError as exc:  # e.g. a bad user value: let the function itself judge it, uncached
+                _disk.debug_once("key:" + name, f"smib-analysis cache: {name} called uncached: {exc}")
+                return fn(*args, **kwargs)
+            return get_or_compute(namespace, parts, lambda: fn(*args, **kwargs), codec=codec, versions=versions)
+        return wrapper
+    return decorate
+
+
+@dataclasses.dataclass(frozen=True)
+class CacheInfo:
+    """What :func:`info` reports (sizes in bytes).
+
+    ``namespaces`` maps each namespace to ``{"entries", "bytes", "stale_entries",
+    "stale_bytes"}``; stale entries were written under another :func:`fingerprint`.
+    ``entries``/``bytes`` are totals, stale included; ``marker``: the folder has the marker.
+    """
+
+    folder: str
+    enabled: bool
+    reason: str
+    marker: bool
+    namespaces: dict
+    entries: int
+    bytes: int
+
+    def as_dict(self) -> dict:
+        """Plain dict (JSON-ready)."""
+        return dataclasses.asdict(self)
+
+
+def info() -> CacheInfo:
+    """Folder, on/off (and why off), entries and bytes per namespace; writes nothing."""
+    folder = cache_dir()
+    reason = _off_reason() or _disk.recorded_reason(folder)
+    if not reason and folder.is_dir():
+        reason = _disk.check_folder(folder) or ("" if os.access(folder, os.W_OK) else f"{folder} is not writable")
+    spaces: dict[str, dict[str, int]] = {}
+    for ns, stale, path in _disk.scan(folder, NAMESPACE_RE, env_digest()) if folder.is_dir() else ():
+        try:
+            size = path.stat().st_size
+        except OSError:
+            continue
+        if _disk.ENTRY_RE.match(path.name):
+            row = spaces.setdefault(ns, {"entries": 0, "bytes": 0, "stale_entries": 0, "stale_bytes": 0})
+            row["stale_entries" if stale else "entries"] += 1
+            row["stale_bytes" if stale else "bytes"] += size
+    total = sum(r["entries"] + r["stale_entries"] for r in spaces.values())
+    size = sum(r["bytes"] + r["stale_bytes"] for r in spaces.values())
+    return CacheInfo(str(folder), not reason, reason, (folder / MARKER).is_file(), spaces, total, size)
+
+
+def clear(namespace: str | None = None, *, stale_only: bool = False) -> tuple[int, int]:
+    """Delete the package's entries (and leftover temporary files), nothing else.
+
+    Only a folder holding the marker is touched, and there only files named like an
+    entry or a temporary file under ``<namespace>/<env>/``; folders left empty go too.
+
+    Parameters
+    ----------
+    namespace : str, optional
+        Only this namespace (default: all).
+    stale_only : bool
+        Only entries written under another :func:`fingerprint`.
+
+    Returns
+    -------
+    (int, int)
+        Entries deleted, and their bytes.
+    """
+    if namespace is not None:
+        check_namespace(namespace)
+    folder = cache_dir()
+    if not folder.is_dir():
+        return 0, 0
+    count = size = 0
+    for _ns, stale, path in list(_disk.scan(folder, NAMESPACE_RE, env_digest(), namespace)):
+        if stale_only and not stale:
+            continue
+        try:
+            n = path.stat().st_size
+            os.unlink(path)
+        except OSError:
+            continue
+        if _disk.ENTRY_RE.match(path.name):
+            count, size = count + 1, size + n
+        for empty in (path.parent, path.parent.parent):
+            try:
+                os.rmdir(empty)  # only succeeds when empty
+            except OSError:
+                pass
+    return count, size
+
+
+def stats() -> dict[str, int]:
+    """Counters of this process: ``hits``, ``misses``, ``writes``, ``corrupt``, ``write_errors``."""
+    return dict(_disk.STATS)

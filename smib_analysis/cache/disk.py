@@ -1,0 +1,191 @@
+"""On-disk layer of the persistent cache: the folder, the entry format, atomic writes, the scan.
+
+Entry file ``<folder>/<namespace>/<env>/<sha256(key)>.bin``::
+
+    MAGIC (11 bytes) | len(key) u32 | len(payload) u64 | sha256(key + payload) (32 bytes) | key | payload
+
+Every failure of the file system here is reported as a value (a reason string, ``False``,
+or a miss), never raised: the caller then simply computes.  See :mod:`smib_analysis.cache`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+import re
+import struct
+from pathlib import Path
+
+__all__ = ["MARKER", "MISS", "STATS", "ENTRY_RE", "check_folder", "prepare", "entry_path", "read_entry",
+           "write_entry", "scan", "atomic_write", "forget_folders", "recorded_reason",
+           "debug_once"]
+
+#: name of the marker file that identifies a folder the package writes into
+MARKER = ".smib-analysis-cache"
+#: returned on a miss (no entry, a bad entry, the cache off)
+MISS = object()
+#: counters of this process (see :func:`smib_analysis.cache.stats`)
+STATS = {"hits": 0, "misses": 0, "writes": 0, "corrupt": 0, "write_errors": 0}
+
+_MAGIC = b"SMIBCACHE1\n"
+_HEAD = struct.Struct(">IQ32s")
+ENTRY_RE = re.compile(r"[0-9a-f]{64}\.bin\Z")
+_TEMP_RE = re.compile(r"\.[0-9a-f]{64}\.\d+\.[0-9a-f]{8}\.tmp\Z")
+_ENV_RE = re.compile(r"[0-9a-f]{16}\Z")
+_MARKER_TEXT = (b"This folder holds the smib-analysis cache; `smib-analysis cache clear` deletes "
+                b"only the entries the package wrote (<namespace>/<env>/<sha256>.bin).\n")
+_log = logging.getLogger("smib_analysis.cache")
+_folders: dict[str, str] = {}  # folder -> "" (usable) or why not, decided once per process
+_logged: set[str] = set()
+
+
+def debug_once(tag: str, message: str) -> None:
+    """Log ``message`` at debug level, once per process per ``tag``."""
+    if tag not in _logged:
+        _logged.add(tag)
+        _log.debug(message)
+
+
+def recorded_reason(folder: Path) -> str:
+    """Why :func:`prepare` found ``folder`` unusable in this process (``""``: usable or not tried)."""
+    return _folders.get(str(folder), "")
+
+
+def forget_folders() -> None:
+    """Forget which folders were found usable (they are checked again on next use)."""
+    _folders.clear()
+
+
+def atomic_write(path: Path, data: bytes) -> None:
+    """Write ``data`` to a new temporary file next to ``path`` and move it over ``path`` (OSError on failure)."""
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.{os.urandom(4).hex()}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o600)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def check_folder(folder: Path) -> str:
+    """``""`` when the existing ``folder`` may hold the cache, else why not (POSIX: owner and o+w)."""
+    st = folder.stat()
+    if hasattr(os, "getuid") and (st.st_uid != os.getuid() or st.st_mode & 0o002):
+        return f"{folder} is writable by other users or not owned by this user"
+    return ""
+
+
+def _write_marker(folder: Path) -> None:
+    if not (folder / MARKER).is_file():
+        atomic_write(folder / MARKER, _MARKER_TEXT)
+
+
+def prepare(folder: Path) -> str:
+    """Create ``folder`` and its marker (once per process); ``""`` when usable, else why not.
+
+    A folder that is not usable is logged once (debug) and the cache stays off for it.
+    """
+    key = str(folder)
+    if key in _folders:
+        return _folders[key]
+    try:
+        folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+        reason = check_folder(folder)
+        if not reason:
+            _write_marker(folder)
+    except OSError as exc:
+        reason = f"{folder} is not usable: {exc}"
+    if reason:
+        debug_once("folder:" + key, f"smib-analysis cache off for this process: {reason}")
+    _folders[key] = reason
+    return reason
+
+
+def entry_path(folder: Path, namespace: str, env: str, key: bytes) -> Path:
+    """The file of the entry with this key."""
+    return folder / namespace / env / (hashlib.sha256(key).hexdigest() + ".bin")
+
+
+def _discard(path: Path, why: str) -> None:
+    STATS["corrupt"] += 1
+    debug_once("corrupt:" + str(path.parent), f"smib-analysis cache: ignoring a bad entry ({why}): {path}")
+    try:
+        if path.is_dir():
+            os.rmdir(path)  # only when empty: never delete what is not an entry
+        else:
+            os.unlink(path)
+    except OSError:
+        pass
+
+
+def read_entry(path: Path, key: bytes, decode) -> object:
+    """The decoded payload of the entry at ``path``, or :data:`MISS` (a bad entry is deleted)."""
+    try:
+        with open(path, "rb") as fh:
+            blob = fh.read()
+    except FileNotFoundError:
+        return MISS
+    except OSError as exc:  # a directory, no permission, an I/O error
+        _discard(path, f"unreadable: {exc.__class__.__name__}")
+        return MISS
+    start = len(_MAGIC) + _HEAD.size
+    if len(blob) < start or not blob.startswith(_MAGIC):
+        _discard(path, "bad header")
+        return MISS
+    klen, plen, digest = _HEAD.unpack_from(blob, len(_MAGIC))
+    body = blob[start:]
+    if len(body) != klen + plen or hashlib.sha256(body).digest() != digest or body[:klen] != key:
+        _discard(path, "wrong length, checksum or key")
+        return MISS
+    try:
+        return decode(body[klen:])
+    except Exception as exc:  # noqa: BLE001 - whatever fails to decode is recomputed, never trusted
+        _discard(path, f"cannot decode: {exc.__class__.__name__}")
+        return MISS
+
+
+def write_entry(path: Path, key: bytes, payload: bytes) -> bool:
+    """Write the entry atomically; ``False`` (and one debug line per folder) when the folder refuses."""
+    body = key + payload
+    blob = _MAGIC + _HEAD.pack(len(key), len(payload), hashlib.sha256(body).digest()) + body
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
+        _write_marker(path.parents[2])  # again, in case the folder was deleted since prepare()
+        atomic_write(path, blob)
+    except OSError as exc:
+        STATS["write_errors"] += 1
+        debug_once("write:" + str(path.parent), f"smib-analysis cache: cannot write {path.parent}: {exc}")
+        return False
+    STATS["writes"] += 1
+    return True
+
+
+def _listdir(folder: Path) -> list[str]:
+    try:
+        return sorted(os.listdir(folder))
+    except OSError:
+        return []
+
+
+def scan(folder: Path, namespace_re: re.Pattern, current_env: str, namespace: str | None = None):
+    """Yield ``(namespace, stale, path)`` for each file the package wrote (entries and temporary files).
+
+    Nothing is yielded unless ``folder`` holds the marker; only ``<namespace>/<env>/`` files
+    named like an entry or a temporary file count.  ``stale``: written under another env.
+    """
+    if not (folder / MARKER).is_file():
+        return
+    for ns in _listdir(folder):
+        if not namespace_re.match(ns) or namespace not in (None, ns):
+            continue
+        for env in (e for e in _listdir(folder / ns) if _ENV_RE.match(e)):
+            for name in _listdir(folder / ns / env):
+                path = folder / ns / env / name
+                if (ENTRY_RE.match(name) or _TEMP_RE.match(name)) and path.is_file():
+                    yield ns, env != current_env, path

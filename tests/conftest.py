@@ -1,0 +1,30 @@
+"""Test-session set-up: the persistent cache lives in a fresh temporary folder, never the user's.
+
+``SMIB_ANALYSIS_CACHE_DIR`` is set (overriding any value of the user's) before any test
+module is imported, for the whole session and every subprocess a test starts.  Under
+pytest-xdist the controller creates the folder and its workers inherit it (they see
+``_SMIB_TEST_CACHE_OWNER`` and keep it), so the workers share one cold cache per session.
+The controller deletes the folder at the end.
+"""
+
+import os
+import shutil
+import tempfile
+
+_OWNER = "_SMIB_TEST_CACHE_OWNER"
+_created = []
+
+
+def pytest_configure(config):
+    if os.environ.get(_OWNER) and os.path.isdir(os.environ.get("SMIB_ANALYSIS_CACHE_DIR", "")):
+        return  # an xdist worker: keep the controller's folder
+    folder = tempfile.mkdtemp(prefix="smib-analysis-test-cache-")
+    os.environ["SMIB_ANALYSIS_CACHE_DIR"] = folder
+    os.environ[_OWNER] = str(os.getpid())
+    os.environ.pop("SMIB_ANALYSIS_NO_CACHE", None)
+    _created.append(folder)
+
+
+def pytest_unconfigure(config):
+    while _created:
+        shutil.rmtree(_created.pop(), ignore_errors=True)
