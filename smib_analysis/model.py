@@ -34,6 +34,7 @@ from functools import lru_cache
 import sympy as sp
 
 from . import symbols as S
+from .cache import persistent
 from .errors import check_choice
 
 __all__ = [
@@ -54,6 +55,7 @@ _XdS = S.X_d + S.X_T + S.X_L    # X_dSigma
 
 
 @lru_cache(maxsize=None)
+@persistent("model")
 def network_solution(B_sh=S.B_L - S.B_C, X_1=_X1, X_2=S.X_L, V_inf=S.V):
     """Solve the network by nodal analysis at the SVC bus.
 
@@ -114,6 +116,7 @@ def svc_bus_voltage(convention: str = "printed"):
 
 
 @lru_cache(maxsize=None)
+@persistent("model")
 def physical_rhs(lag: str = "corrected", convention: str = "printed", e_dynamics: str = "paper"):
     """Right-hand side of the physical model (1).
 
@@ -141,6 +144,7 @@ def physical_rhs(lag: str = "corrected", convention: str = "printed", e_dynamics
 
 
 @lru_cache(maxsize=None)
+@persistent("model")
 def state_map(convention: str = "printed"):
     """The change of variables (2): ``x(delta, omega, E, B_L)``.
 
@@ -153,6 +157,7 @@ def state_map(convention: str = "printed"):
 
 
 @lru_cache(maxsize=None)
+@persistent("model")
 def inverse_map(convention: str = "printed"):
     """Inverse of (2): ``{delta, omega, E, B_L}`` as functions of ``x`` (valid for sin(delta) != 0, x3 + x4 != 0)."""
     xm = state_map(convention)
@@ -167,6 +172,7 @@ def inverse_map(convention: str = "printed"):
 
 
 @lru_cache(maxsize=None)
+@persistent("model")
 def x_dynamics(lag: str = "corrected", convention: str = "printed", e_dynamics: str = "paper"):
     """``dx/dt`` by the chain rule, as a function of ``x``, ``u_f``, ``u_r`` (units as in (2), per s)."""
     xm = state_map(convention)
@@ -179,6 +185,7 @@ def x_dynamics(lag: str = "corrected", convention: str = "printed", e_dynamics: 
 
 
 @lru_cache(maxsize=None)
+@persistent("model")
 def derived_fg(lag: str = "corrected", convention: str = "printed", e_dynamics: str = "paper"):
     """``f(x)`` and ``g(x)`` of (3) with ``u = [u_f/T'_0, u_r/T_r]``.
 
