@@ -31,6 +31,10 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for name in COMMAND_MODULES:
         importlib.import_module(f"{__package__}.commands.{name}").register(sub)
+    no_cache = {"action": "store_true", "help": "do not read or write the persistent cache (smib_analysis.cache)"}
+    parser.add_argument("--no-cache", **no_cache)
+    for command in sub.choices.values():  # also accepted after the command name
+        command.add_argument("--no-cache", **no_cache, default=argparse.SUPPRESS)
     return parser
 
 
@@ -38,6 +42,8 @@ def main(argv=None) -> int:
     """Run the CLI; returns the exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    if args.no_cache:
+        importlib.import_module(f"{__package__}.cache").set_enabled(False, environ=True)
     try:
         return int(args.func(args) or 0)
     except SmibInputError as exc:

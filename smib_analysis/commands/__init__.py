@@ -6,4 +6,5 @@ which adds its parser and sets ``func=run``.  Modules import heavy code inside
 """
 
 #: module names under smib_analysis.commands, in the order shown by --help
-COMMAND_MODULES: tuple[str, ...] = ("simulate", "linear", "verify", "cct", "sweep", "report")
+COMMAND_MODULES: tuple[str, ...] = ("simulate", "linear", "verify", "cct", "sweep", "report",
+                                     "cache")

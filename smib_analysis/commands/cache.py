@@ -1,0 +1,68 @@
+"""``smib-analysis cache``: show (``info``, the default) or empty (``clear``) the persistent cache of derivations.
+
+``info --json`` prints ``{"folder", "enabled", "reason", "marker", "namespaces": {name: {"entries",
+"bytes", "stale_entries", "stale_bytes"}}, "entries", "bytes"}`` (sizes in bytes; stale entries were
+written by another version or checkout).  ``clear`` deletes only the entries the package wrote
+(``--namespace NS`` one namespace, ``--stale`` only stale entries) and prints what it removed.
+See :mod:`smib_analysis.cache` for the folder, the keys and ``SMIB_ANALYSIS_CACHE_DIR``.
+"""
+
+from __future__ import annotations
+
+__all__ = ["register", "run", "ACTIONS"]
+
+
+def register(subparsers) -> None:
+    """Add the ``cache`` sub-command with its ``info`` and ``clear`` actions."""
+    p = subparsers.add_parser("cache", help="show or clear the persistent cache of symbolic derivations",
+                              description=__doc__.splitlines()[0])
+    actions = p.add_subparsers(dest="action", metavar="ACTION", parser_class=type(p))
+    pi = actions.add_parser("info", help="folder, entries and bytes per namespace")
+    pi.add_argument("--json", action="store_true", help="print JSON")
+    pc = actions.add_parser("clear", help="delete the entries the package wrote (nothing else)")
+    pc.add_argument("--namespace", default=None, help="only this namespace (e.g. model)")
+    pc.add_argument("--stale", action="store_true", help="only entries of other versions or checkouts")
+    p.set_defaults(func=run, action="info", json=False)  # plain `smib-analysis cache`: info
+
+
+def _size(n: int) -> str:
+    return f"{n} B" if n < 1000 else f"{n / 1000:.1f} kB" if n < 1e6 else f"{n / 1e6:.1f} MB"
+
+
+def _info_table(d: dict) -> str:
+    state = "on" if d["enabled"] else f"off: {d['reason']}"
+    lines = [f"cache folder: {d['folder']} ({state})",
+             f"{'namespace':<16} {'entries':>8} {'size':>10} {'stale':>6} {'stale size':>11}"]
+    for ns, r in sorted(d["namespaces"].items()):
+        lines.append(f"{ns:<16} {r['entries']:>8} {_size(r['bytes']):>10} {r['stale_entries']:>6} "
+                     f"{_size(r['stale_bytes']):>11}")
+    lines.append(f"total: {d['entries']} entries, {_size(d['bytes'])}")
+    return "\n".join(lines)
+
+
+def _info(args) -> int:
+    import json
+
+    from ..cache import info
+
+    d = info().as_dict()
+    print(json.dumps(d, indent=1) if args.json else _info_table(d))
+    return 0
+
+
+def _clear(args) -> int:
+    from ..cache import cache_dir, clear
+
+    n, size = clear(args.namespace, stale_only=args.stale)
+    what = " stale" if args.stale else ""
+    print(f"removed {n}{what} entries ({_size(size)}) from {cache_dir()}")
+    return 0
+
+
+#: action name -> handler
+ACTIONS = {"info": _info, "clear": _clear}
+
+
+def run(args) -> int:
+    """Run ``cache info`` or ``cache clear``; returns 0."""
+    return ACTIONS[args.action](args)
