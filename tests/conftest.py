@@ -4,12 +4,18 @@
 module is imported, for the whole session and every subprocess a test starts.  Under
 pytest-xdist the controller creates the folder and its workers inherit it (they see
 ``_SMIB_TEST_CACHE_OWNER`` and keep it), so the workers share one cold cache per session.
-The controller deletes the folder at the end.
+The controller deletes the folder at the end.  ``SMIB_ANALYSIS_NO_CACHE`` is removed, so
+that the suite always runs with the cache on.  Fixture ``cache_folder``: a folder of one test.
 """
 
 import os
 import shutil
 import tempfile
+
+import pytest
+
+from smib_analysis import cache
+from smib_analysis.cache import disk
 
 _OWNER = "_SMIB_TEST_CACHE_OWNER"
 _created = []
@@ -28,3 +34,16 @@ def pytest_configure(config):
 def pytest_unconfigure(config):
     while _created:
         shutil.rmtree(_created.pop(), ignore_errors=True)
+
+
+@pytest.fixture
+def cache_folder(tmp_path, monkeypatch):
+    """A fresh, not yet created cache folder for one test; the cache on, its per-process state reset."""
+    root = tmp_path / "cache"
+    monkeypatch.setenv(cache.ENV_DIR, str(root))
+    monkeypatch.delenv(cache.ENV_OFF, raising=False)
+    cache.set_enabled(None)
+    disk.forget_folders()
+    yield root
+    cache.set_enabled(None)
+    disk.forget_folders()

@@ -1,40 +1,24 @@
-"""The persistent cache (smib_analysis.cache): hits, keys, bad entries, bad folders, concurrency, clear, CLI, model.
+"""The persistent cache (smib_analysis.cache): hits, keys, fingerprint, bad entries, bad folders, concurrency.
 
-Every test works in its own folder (``SMIB_ANALYSIS_CACHE_DIR`` = a tmp folder; the session
-folder of tests/conftest.py is never the user's).  Expected values are built independently
-of the cache: file counts and sizes from ``os``, values from the compute function itself,
-the model from a process with the cache turned off.
+Every test works in its own folder (fixture ``cache_folder`` of tests/conftest.py: a tmp folder
+as ``SMIB_ANALYSIS_CACHE_DIR``; the session folder of tests/conftest.py is never the user's).
+Expected values are built independently of the cache: file counts from ``os``, values from the
+compute function itself, the source digest by its definition.
 """
 
 import hashlib
-import json
 import logging
 import multiprocessing
 import os
 import pathlib
 import shutil
-import subprocess
 import sys
-from fractions import Fraction
 
 import pytest
 
 from smib_analysis import cache
 from smib_analysis.cache import disk, keys
-from smib_analysis.cli import main
 from smib_analysis.errors import SmibInputError
-
-
-@pytest.fixture
-def folder(tmp_path, monkeypatch):
-    root = tmp_path / "cache"
-    monkeypatch.setenv(cache.ENV_DIR, str(root))
-    monkeypatch.delenv(cache.ENV_OFF, raising=False)
-    cache.set_enabled(None)
-    disk.forget_folders()
-    yield root
-    cache.set_enabled(None)
-    disk.forget_folders()
 
 
 class Counter:
@@ -57,21 +41,21 @@ VALUES = {"pickle": {"a": (1, 2.5), "b": [None, "x"]}, "json": {"a": [1, 2.5], "
 
 
 @pytest.mark.parametrize("codec", sorted(VALUES))
-def test_second_call_is_a_hit_equal_to_the_computed_value(folder, codec):
+def test_second_call_is_a_hit_equal_to_the_computed_value(cache_folder, codec):
     c = Counter(VALUES[codec])
     first = cache.get_or_compute("t", {"case": 1}, c, codec=codec)
     second = cache.get_or_compute("t", {"case": 1}, c, codec=codec)
     assert c.calls == 1 and first == second == VALUES[codec]
-    assert len(_entries(folder)) == 1 and (folder / cache.MARKER).is_file()
+    assert len(_entries(cache_folder)) == 1 and (cache_folder / cache.MARKER).is_file()
 
 
-def test_json_gives_the_json_shape_hit_or_miss(folder):
+def test_json_gives_the_json_shape_hit_or_miss(cache_folder):
     miss = cache.get_or_compute("t", "k", lambda: {"t": (1, 2)}, codec="json")
     hit = cache.get_or_compute("t", "k", lambda: 1 / 0, codec="json")
     assert miss == hit == {"t": [1, 2]}
 
 
-def test_key_parts_decide_the_entry(folder):
+def test_key_parts_decide_the_entry(cache_folder):
     c = Counter(1)
     cache.get_or_compute("t", {"a": 1, "b": (2, 3)}, c)
     cache.get_or_compute("t", {"b": [2, 3], "a": 1}, c)  # dict order and tuple/list do not matter
@@ -81,7 +65,7 @@ def test_key_parts_decide_the_entry(folder):
     cache.get_or_compute("other", {"a": 1, "b": (2, 3)}, c)
     cache.get_or_compute("t", {"a": 1, "b": (2, 3)}, c, codec="json")
     cache.get_or_compute("t", {"a": 1, "b": (2, 3)}, c, versions=("pytest",))
-    assert c.calls == 7 and len(_entries(folder)) == 7
+    assert c.calls == 7 and len(_entries(cache_folder)) == 7
 
 
 def test_sympy_and_dataclass_key_parts():
@@ -100,7 +84,7 @@ def test_sympy_and_dataclass_key_parts():
         keys.canonical({1: "int key"})
 
 
-def test_bad_namespace_or_codec_is_refused(folder):
+def test_bad_namespace_or_codec_is_refused(cache_folder):
     for ns in ("", "Model", "../x", "a/b", ".hidden", 3):
         with pytest.raises(SmibInputError):
             cache.get_or_compute(ns, "k", lambda: 1)
@@ -141,7 +125,7 @@ def test_source_digest_follows_edits_not_bytecode(tmp_path):
     assert keys.source_digest(copy) != d0
 
 
-def test_another_fingerprint_misses_and_shows_as_stale(folder, monkeypatch):
+def test_another_fingerprint_misses_and_shows_as_stale(cache_folder, monkeypatch):
     c = Counter("v")
     cache.get_or_compute("t", "k", c)
     real = keys.fingerprint()
@@ -194,12 +178,12 @@ DAMAGE = {"truncated": _truncate, "payload byte flipped": _flip_payload, "header
 
 
 @pytest.mark.parametrize("damage", sorted(DAMAGE))
-def test_a_bad_entry_is_recomputed_never_trusted(folder, damage):
+def test_a_bad_entry_is_recomputed_never_trusted(cache_folder, damage):
     if damage == "unreadable" and (not hasattr(os, "geteuid") or os.geteuid() == 0):
         pytest.skip("root reads a mode-0 file; no POSIX modes")
     c = Counter({"value": list(range(50)), "text": "a" * 300})
     cache.get_or_compute("t", "k", c)
-    [entry] = _entries(folder)
+    [entry] = _entries(cache_folder)
     DAMAGE[damage](entry)
     before = cache.stats()["corrupt"]
     assert cache.get_or_compute("t", "k", c) == c.value and c.calls == 2
@@ -208,16 +192,37 @@ def test_a_bad_entry_is_recomputed_never_trusted(folder, damage):
     assert cache.load("t", "k") == c.value
 
 
-def test_a_valid_entry_under_the_wrong_name_or_undecodable_is_a_miss(folder):
+def test_a_valid_entry_under_the_wrong_name_or_undecodable_is_a_miss(cache_folder):
     cache.get_or_compute("t", "a", lambda: "A")
     cache.get_or_compute("t", "b", lambda: "B")
-    pa = folder / "t" / keys.env_digest() / (cache.key_digest("t", "a") + ".bin")
-    pb = folder / "t" / keys.env_digest() / (cache.key_digest("t", "b") + ".bin")
+    pa = cache_folder / "t" / keys.env_digest() / (cache.key_digest("t", "a") + ".bin")
+    pb = cache_folder / "t" / keys.env_digest() / (cache.key_digest("t", "b") + ".bin")
     shutil.copy(pb, pa)  # a complete entry with a good checksum, of another key
     assert cache.get_or_compute("t", "a", lambda: "A2") == "A2"
     key = keys.make_key("t", "c", "pickle")
-    assert disk.write_entry(disk.entry_path(folder, "t", keys.env_digest(), key), key, b"not a pickle")
+    assert disk.write_entry(disk.entry_path(cache_folder, "t", keys.env_digest(), key), key, b"not a pickle")
     assert cache.get_or_compute("t", "c", lambda: "C") == "C" and cache.load("t", "c") == "C"
+
+
+def test_an_unreadable_source_tree_keeps_the_cache_off(cache_folder, monkeypatch):
+    def refuse(root):
+        raise PermissionError(13, "Permission denied", str(root))
+
+    monkeypatch.setattr(keys, "source_digest", refuse)
+    keys.fingerprint.cache_clear()
+    try:
+        c = Counter(1)
+        assert [cache.get_or_compute("t", "k", c) for _ in range(2)] == [1, 1] and c.calls == 2
+        assert not cache.enabled() and _entries(cache_folder) == [] and "source" in cache.info().reason
+    finally:
+        keys.fingerprint.cache_clear()
+
+
+def test_without_platformdirs_the_folder_is_the_xdg_one(monkeypatch, tmp_path):
+    monkeypatch.delenv(cache.ENV_DIR, raising=False)
+    monkeypatch.setitem(sys.modules, "platformdirs", None)  # import fails
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert cache.cache_dir() == tmp_path / "smib-analysis"
 
 
 # ------------------------------------------------------------------ bad folders
@@ -238,7 +243,7 @@ def test_a_folder_that_cannot_be_created_turns_the_cache_off(tmp_path, monkeypat
     disk.forget_folders()
 
 
-def test_a_folder_that_refuses_writes_just_recomputes(folder, monkeypatch, caplog):
+def test_a_folder_that_refuses_writes_just_recomputes(cache_folder, monkeypatch, caplog):
     def refuse(src, dst):
         raise PermissionError(13, "Permission denied", str(dst))
 
@@ -247,14 +252,14 @@ def test_a_folder_that_refuses_writes_just_recomputes(folder, monkeypatch, caplo
     c = Counter([1, 2])
     with caplog.at_level(logging.DEBUG, logger="smib_analysis.cache"):
         assert [cache.get_or_compute("t", "k", c) for _ in range(3)] == [[1, 2]] * 3
-    assert c.calls == 3 and cache.stats()["write_errors"] >= 3 and _no_temporaries(folder)
+    assert c.calls == 3 and cache.stats()["write_errors"] >= 3 and _no_temporaries(cache_folder)
     assert len([r for r in caplog.records if "cannot write" in r.getMessage()]) == 1
 
 
 @pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() == 0, reason="root writes into a read-only folder")
-def test_a_read_only_folder_just_recomputes(folder):
+def test_a_read_only_cache_folder_just_recomputes(cache_folder):
     cache.get_or_compute("t", "warm", lambda: 0)
-    for p in [folder, *folder.rglob("*")]:
+    for p in [cache_folder, *cache_folder.rglob("*")]:
         if p.is_dir():
             p.chmod(0o500)
     try:
@@ -262,19 +267,19 @@ def test_a_read_only_folder_just_recomputes(folder):
         assert [cache.get_or_compute("t", "k", c) for _ in range(2)] == [5, 5] and c.calls == 2
         assert cache.get_or_compute("t", "warm", lambda: 1) == 0  # reads still hit
     finally:
-        for p in [folder, *folder.rglob("*")]:
+        for p in [cache_folder, *cache_folder.rglob("*")]:
             if p.is_dir():
                 p.chmod(0o700)
 
 
 @pytest.mark.skipif(not hasattr(os, "getuid"), reason="POSIX permissions")
-def test_a_world_writable_folder_is_not_used(folder):
-    folder.mkdir(mode=0o700)
-    folder.chmod(0o777)
+def test_a_world_writable_cache_folder_is_not_used(cache_folder):
+    cache_folder.mkdir(mode=0o700)
+    cache_folder.chmod(0o777)
     c = Counter(1)
     cache.get_or_compute("t", "k", c)
     cache.get_or_compute("t", "k", c)
-    assert c.calls == 2 and _entries(folder) == [] and "other users" in cache.info().reason
+    assert c.calls == 2 and _entries(cache_folder) == [] and "other users" in cache.info().reason
 
 
 # ------------------------------------------------------------------ concurrency
@@ -300,10 +305,10 @@ def _hammer(root, i, rounds, queue):
 
 
 @pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods(), reason="needs fork")
-def test_concurrent_writers_of_one_key_leave_one_complete_entry(folder):
+def test_concurrent_writers_of_one_key_leave_one_complete_entry(cache_folder):
     ctx = multiprocessing.get_context("fork")
     queue = ctx.Queue()
-    procs = [ctx.Process(target=_hammer, args=(str(folder), i, 40, queue)) for i in range(4)]
+    procs = [ctx.Process(target=_hammer, args=(str(cache_folder), i, 40, queue)) for i in range(4)]
     for p in procs:
         p.start()
     results = [queue.get(timeout=120) for _ in procs]
@@ -311,138 +316,6 @@ def test_concurrent_writers_of_one_key_leave_one_complete_entry(folder):
         p.join(timeout=60)
     assert all(p.exitcode == 0 for p in procs)
     assert results == [(0, 0)] * 4  # no reader ever saw a broken or foreign entry
-    [entry] = _entries(folder)
+    [entry] = _entries(cache_folder)
     assert cache.load("race", "same", codec="bytes") in [_value(j) for j in range(4)]
-    assert _no_temporaries(folder)
-
-
-# ------------------------------------------------------------------ on / off
-def test_env_var_and_set_enabled_turn_it_off_and_on(folder, monkeypatch):
-    c = Counter(1)
-    monkeypatch.setenv(cache.ENV_OFF, "1")
-    assert not cache.enabled()
-    cache.get_or_compute("t", "k", c)
-    cache.get_or_compute("t", "k", c)
-    assert c.calls == 2 and not folder.exists()
-    cache.set_enabled(True)  # overrides the environment
-    cache.get_or_compute("t", "k", c)
-    cache.get_or_compute("t", "k", c)
-    assert c.calls == 3
-    monkeypatch.delenv(cache.ENV_OFF)
-    cache.set_enabled(False, environ=True)
-    assert os.environ[cache.ENV_OFF] == "1" and cache.load("t", "k") is cache.MISS
-    assert not cache.store("t", "k2", 1)
-    cache.set_enabled(None, environ=True)
-    assert cache.ENV_OFF not in os.environ and cache.load("t", "k") == 1
-
-
-def test_cli_no_cache_flag_before_or_after_the_command(folder, monkeypatch, capsys):
-    for argv in (["--no-cache", "cache", "info", "--json"], ["cache", "--no-cache", "info", "--json"]):
-        monkeypatch.delenv(cache.ENV_OFF, raising=False)
-        cache.set_enabled(None)
-        assert main(argv) == 0
-        d = json.loads(capsys.readouterr().out)
-        assert d["enabled"] is False and "turned off" in d["reason"]
-        assert os.environ[cache.ENV_OFF] == "1"  # worker processes follow
-    monkeypatch.delenv(cache.ENV_OFF, raising=False)
-    cache.set_enabled(None)
-    assert main(["cache", "info", "--json"]) == 0 and json.loads(capsys.readouterr().out)["enabled"] is True
-
-
-# ------------------------------------------------------------------ decorator
-def test_persistent_binds_defaults_and_keeps_the_function(folder):
-    calls = []
-
-    @cache.persistent("deco")
-    def power(base, exponent=2):
-        calls.append((base, exponent))
-        return base ** exponent
-
-    assert power(3) == power(3, 2) == power(base=3, exponent=2) == 9 and calls == [(3, 2)]
-    assert power(3, 3) == 27 and len(calls) == 2 and len(_entries(folder)) == 2
-    assert power.__wrapped__(2) == 4 and len(calls) == 3
-    assert power(Fraction(1, 2)) == Fraction(1, 4) and len(calls) == 4  # not a key part: computed, uncached
-    assert len(_entries(folder)) == 2
-
-    @cache.persistent("deco", key=lambda name, noise: name, codec="json")
-    def label(name, noise):
-        calls.append(name)
-        return [name, noise]
-
-    assert label("a", 1) == label("a", 2) == ["a", 1] and calls[-1] == "a" and len(calls) == 5
-
-
-# ------------------------------------------------------------------ info / clear
-def test_info_counts_what_is_on_disk(folder):
-    for i in range(3):
-        cache.store("alpha", i, "x" * (100 * i))
-    cache.store("beta", 0, list(range(1000)))
-    d = cache.info()
-    sizes = {ns: sum(p.stat().st_size for p in (folder / ns).rglob("*.bin")) for ns in ("alpha", "beta")}
-    assert (d.namespaces["alpha"]["entries"], d.namespaces["beta"]["entries"], d.entries) == (3, 1, 4)
-    assert {ns: d.namespaces[ns]["bytes"] for ns in sizes} == sizes and d.bytes == sum(sizes.values())
-    assert d.folder == str(folder) and d.enabled and d.marker
-
-
-def test_clear_deletes_only_what_the_package_wrote(folder):
-    folder.mkdir(mode=0o700)
-    user = {folder / "notes.txt": b"mine", folder / "photos" / "a.bin": b"jpg", folder / "t" / "mine.txt": b"m",
-            folder / "t" / "0123456789abcdef" / "readme": b"r", folder / "deadbeef.bin": b"x"}
-    for p, b in user.items():
-        p.parent.mkdir(parents=True, exist_ok=True)
-        p.write_bytes(b)
-    cache.store("t", "k1", 1)
-    cache.store("u", "k2", 2)
-    leftover = folder / "u" / keys.env_digest() / f".{'a' * 64}.123.0badf00d.tmp"
-    leftover.write_bytes(b"half")
-    assert cache.clear("t")[0] == 1
-    assert cache.load("u", "k2") == 2 and cache.load("t", "k1") is cache.MISS
-    n, size = cache.clear()
-    assert n == 1 and not leftover.exists() and _entries(folder / "u") == []
-    assert all(p.read_bytes() == b for p, b in user.items()) and (folder / cache.MARKER).is_file()
-    assert not (folder / "u").exists()  # its folders were the package's and empty
-
-
-def test_clear_touches_nothing_without_the_marker(folder):
-    cache.store("t", "k", 1)
-    (folder / cache.MARKER).unlink()
-    assert cache.clear() == (0, 0) and len(_entries(folder)) == 1 and cache.info().entries == 0
-
-
-def test_cli_cache_info_and_clear(folder, capsys):
-    cache.store("t", "k", "v")
-    assert main(["cache", "info", "--json"]) == 0
-    d = json.loads(capsys.readouterr().out)
-    assert d == json.loads(json.dumps(cache.info().as_dict())) and d["namespaces"]["t"]["entries"] == 1
-    assert main(["cache", "info"]) == 0 and str(folder) in capsys.readouterr().out
-    assert main(["cache"]) == 0 and "total: 1 entries" in capsys.readouterr().out  # info by default
-    assert main(["cache", "clear"]) == 0 and "removed 1 entries" in capsys.readouterr().out
-    assert main(["cache", "clear", "--namespace", "Bad/Name"]) == 2
-    assert "namespace" in capsys.readouterr().err
-
-
-# ------------------------------------------------------------------ the model
-_PROBE = """
-import json, sympy as sp
-from smib_analysis import cache, model
-out = {"fg": sp.srepr(model.derived_fg()), "fg_printed": sp.srepr(model.derived_fg("printed", "tcr_magnitudes")),
-       "rhs": sp.srepr(model.physical_rhs(e_dynamics="network")), "inv": sp.srepr(model.inverse_map()),
-       "net": sp.srepr(model.network_solution()), "map": sp.srepr(model.state_map("tcr_magnitudes"))}
-print(json.dumps({"out": out, "stats": cache.stats()}))
-"""
-
-
-def _probe(env):
-    r = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True, env=env, timeout=600)
-    assert r.returncode == 0, r.stderr
-    return json.loads(r.stdout)
-
-
-def test_model_from_a_warm_cache_equals_the_uncached_derivation(folder):
-    env = {**os.environ, cache.ENV_DIR: str(folder)}
-    cold, warm = _probe(env), _probe(env)
-    plain = _probe({**env, cache.ENV_OFF: "1", cache.ENV_DIR: str(folder / "unused")})
-    assert cold["stats"]["writes"] >= 6 and warm["stats"]["misses"] == 0 and warm["stats"]["hits"] == 6
-    assert plain["stats"]["writes"] == 0 and not (folder / "unused").exists()
-    assert cold["out"] == warm["out"] == plain["out"]
-    assert cache.info().namespaces["model"]["entries"] == cold["stats"]["writes"]
+    assert _no_temporaries(cache_folder)

@@ -86,8 +86,10 @@ def cache_dir() -> Path:
     env = os.environ.get(ENV_DIR, "").strip()
     if env:
         return Path(os.path.abspath(os.path.expanduser(env)))
-    from platformdirs import user_cache_dir  # only when needed: platformdirs costs import time
-
+    try:
+        from platformdirs import user_cache_dir  # only when needed: platformdirs costs import time
+    except ImportError:  # an environment not reinstalled since platformdirs became a dependency
+        return Path(os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "smib-analysis")
     return Path(user_cache_dir("smib-analysis", appauthor=False))
 
 
@@ -116,6 +118,8 @@ def _off_reason() -> str:
         return "turned off (set_enabled(False) or --no-cache)"
     if _state["enabled"] is None and os.environ.get(ENV_OFF, "").strip().lower() in _TRUE:
         return f"turned off ({ENV_OFF}={os.environ[ENV_OFF]})"
+    if not fingerprint()["source"]:
+        return "a file of the package's source cannot be read, so no key can be trusted"
     return ""
 
 

@@ -89,12 +89,17 @@ def fingerprint() -> dict[str, str]:
     Returns
     -------
     dict
-        ``"package"`` (version), ``"source"`` (sha256 of the package's source tree),
+        ``"package"`` (version), ``"source"`` (sha256 of the package's source tree; ``""``
+        when a file cannot be read, which keeps the cache off),
         ``"sympy"`` (version), ``"python"`` (implementation tag and version).
     """
     from .. import __version__
 
-    return {"package": __version__, "source": source_digest(Path(__file__).parents[1]),
+    try:
+        source = source_digest(Path(__file__).parents[1])
+    except OSError:  # a source file that cannot be read: no key can be trusted, the cache stays off
+        source = ""
+    return {"package": __version__, "source": source,
             "sympy": dist_version("sympy"),
             "python": f"{sys.implementation.cache_tag} {'.'.join(map(str, sys.version_info[:3]))}"}
 
