@@ -1,0 +1,49 @@
+"""Test-session set-up: the persistent cache lives in a fresh temporary folder, never the user's.
+
+``SMIB_ANALYSIS_CACHE_DIR`` is set (overriding any value of the user's) before any test
+module is imported, for the whole session and every subprocess a test starts.  Under
+pytest-xdist the controller creates the folder and its workers inherit it (they see
+``_SMIB_TEST_CACHE_OWNER`` and keep it), so the workers share one cold cache per session.
+The controller deletes the folder at the end.  ``SMIB_ANALYSIS_NO_CACHE`` is removed, so
+that the suite always runs with the cache on.  Fixture ``cache_folder``: a folder of one test.
+"""
+
+import os
+import shutil
+import tempfile
+
+import pytest
+
+from smib_analysis import cache
+from smib_analysis.cache import disk
+
+_OWNER = "_SMIB_TEST_CACHE_OWNER"
+_created = []
+
+
+def pytest_configure(config):
+    if os.environ.get(_OWNER) and os.path.isdir(os.environ.get("SMIB_ANALYSIS_CACHE_DIR", "")):
+        return  # an xdist worker: keep the controller's folder
+    folder = tempfile.mkdtemp(prefix="smib-analysis-test-cache-")
+    os.environ["SMIB_ANALYSIS_CACHE_DIR"] = folder
+    os.environ[_OWNER] = str(os.getpid())
+    os.environ.pop("SMIB_ANALYSIS_NO_CACHE", None)
+    _created.append(folder)
+
+
+def pytest_unconfigure(config):
+    while _created:
+        shutil.rmtree(_created.pop(), ignore_errors=True)
+
+
+@pytest.fixture
+def cache_folder(tmp_path, monkeypatch):
+    """A fresh, not yet created cache folder for one test; the cache on, its per-process state reset."""
+    root = tmp_path / "cache"
+    monkeypatch.setenv(cache.ENV_DIR, str(root))
+    monkeypatch.delenv(cache.ENV_OFF, raising=False)
+    cache.set_enabled(None)
+    disk.forget_folders()
+    yield root
+    cache.set_enabled(None)
+    disk.forget_folders()
