@@ -1,19 +1,51 @@
 """The ``smib-analysis`` command line: sub-commands from :mod:`smib_analysis.commands`.
 
-Exit codes: 0 when the command ran (whatever it found), 2 for a bad input
-(one line on stderr), 1 for an unexpected failure.
+Exit codes (always at most one line on stderr besides progress messages, never a traceback
+for these):
+
+===  ==========================================================================
+0    the command ran (whatever it found)
+1    a failure of the environment: an ``OSError`` (a full disk, a closed output
+     pipe, ...), out of memory; or an unexpected error (a bug: traceback)
+2    a bad input (:class:`~smib_analysis.errors.SmibInputError`, argparse errors)
+130  interrupted by SIGINT (Ctrl-C)
+143  ended by SIGTERM
+===  ==========================================================================
+
+On SIGINT or SIGTERM the command stops at once: worker processes are killed
+(:mod:`smib_analysis.executor`), a report build removes its temporary folder and keeps
+the previous report (:mod:`smib_analysis.report.build`).  A second signal during that
+clean-up exits immediately.  Warnings (NumPy floating-point, SciPy integrators) are not
+printed: a run's status and message say what happened.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
+import os
+import signal
 import sys
+import threading
+import warnings
 
 from .commands import COMMAND_MODULES
 from .errors import SmibInputError
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "Interrupted", "EXIT_INPUT", "EXIT_FAILURE"]
+
+EXIT_FAILURE = 1
+EXIT_INPUT = 2
+_SIGNAL_NAMES = {signal.SIGINT: "SIGINT", signal.SIGTERM: "SIGTERM"}
+
+
+class Interrupted(KeyboardInterrupt):
+    """Raised in the main thread by the CLI's SIGINT/SIGTERM handler (``signum``: which)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,15 +66,82 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+@contextlib.contextmanager
+def _signals():
+    """SIGINT/SIGTERM raise :class:`Interrupted` in the main thread; a second one exits at once."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    state = {"hit": False, "done": False}
+
+    def handler(signum, frame):
+        if state["done"]:  # the command has finished: nothing left to stop
+            return
+        if state["hit"]:  # interrupted again while cleaning up: stop now
+            os._exit(128 + signum)
+        state["hit"] = True
+        raise Interrupted(signum)
+    old = {s: signal.signal(s, handler) for s in _SIGNAL_NAMES}
+    try:
+        yield
+    finally:
+        state["done"] = True
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def _stderr(message: str) -> None:
+    with contextlib.suppress(OSError, ValueError):
+        print(f"smib-analysis: {_one_line(message)}", file=sys.stderr, flush=True)
+
+
+def _os_error(exc: OSError) -> str:
+    what = exc.strerror or exc.__class__.__name__
+    detail = f" ({exc})" if not exc.strerror and str(exc) else ""
+    return f"error: {exc.filename!r}: {what}" if exc.filename else f"error: {what}{detail}"
+
+
 def main(argv=None) -> int:
-    """Run the CLI; returns the exit code."""
+    """Run the CLI; returns the exit code (see the module docstring)."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    with _signals(), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            return _run(args)
+        except Interrupted as exc:  # also when it arrives while another error is being reported
+            _stderr(f"interrupted by {_SIGNAL_NAMES.get(exc.signum, exc.signum)}")
+            return 128 + exc.signum
+
+
+def _run(args) -> int:
     try:
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()
+        return code
     except SmibInputError as exc:
-        print(f"smib-analysis: error: {exc}", file=sys.stderr)
-        return 2
+        _stderr(f"error: {exc}")
+        return EXIT_INPUT
+    except Interrupted:
+        raise
+    except KeyboardInterrupt:  # raised by other code (no handler installed, e.g. in a thread)
+        _stderr("interrupted by SIGINT")
+        return 128 + signal.SIGINT
+    except BrokenPipeError:
+        with contextlib.suppress(OSError):  # stdout is gone: no flush error at exit
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        _stderr("error: the output was closed before everything was written (broken pipe)")
+        return EXIT_FAILURE
+    except OSError as exc:
+        _stderr(_os_error(exc))
+        return EXIT_FAILURE
+    except MemoryError:
+        _stderr("error: out of memory")
+        return EXIT_FAILURE
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -25,7 +25,20 @@ class SmibInputError(ValueError):
         self.field = field
         self.value = value
         self.allowed = allowed
-        super().__init__(f"{field} = {value!r} is invalid: allowed {allowed}")
+        super().__init__(f"{field} = {_short(value)} is invalid: allowed {allowed}")
+
+    def __reduce__(self):  # picklable (worker processes send it back to the parent)
+        return (type(self), (self.field, self.value, self.allowed))
+
+
+def _short(value: object, limit: int = 200) -> str:
+    """``repr(value)``, cut to ``limit`` characters (a one-line message even for a huge value)."""
+    try:
+        text = repr(value)
+    except Exception:  # e.g. an int of more than 4300 digits
+        text = f"<{type(value).__name__} without a printable value>"
+    text = text.replace("\n", " ")
+    return text if len(text) <= limit else text[: limit - 4] + " ..."
 
 
 def check_real(field: str, value: object, *, lo: float | None = None,
@@ -49,7 +62,10 @@ def check_real(field: str, value: object, *, lo: float | None = None,
     rng = f"a finite real in {'(' if lo_open else '['}{lo_s}, {hi_s}{')' if hi_open else ']'}"
     if isinstance(value, bool) or not isinstance(value, Real):
         raise SmibInputError(field, value, rng)
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:  # an int beyond the float range (e.g. 10**400 from a TOML file)
+        raise SmibInputError(field, value, rng) from None
     if not math.isfinite(v):
         raise SmibInputError(field, value, rng)
     if lo is not None and (v < lo or (lo_open and v == lo)):

@@ -17,9 +17,10 @@ accepted step a lane stops with a status (:data:`STATUS_NAMES`):
 ``lost_synchronism``  ``delta`` left ``(DELTA_MARGIN, pi - DELTA_MARGIN)``;
 ``resonance``         the transfer reactance fell below ``XEQ_RATIO (X_1 + X_th)``;
 ``singular``          closed loop only: ``|x3|`` or ``|x3 + x4|`` below ``POWER_EPS``;
-``failed``            a non-finite state, the step size underflowed, or the lane used more
-                      than ``max_steps`` step attempts (:data:`MAX_STEPS`: it is crawling, as
-                      ``simulate``'s ``MAX_NFEV`` budget);
+``failed``            a non-finite state or the step size underflowed;
+``budget``            the lane used more than ``max_steps`` step attempts (default
+                      ``bounds.nfev_budget(t_end) // 7``: the evaluation budget of ``simulate``,
+                      growing with the horizon): stopped, not judged;
 ``settled``           (only when a band is given) after the lane's last event the
                       state is within ``band`` of ``target`` componentwise;
 ``ok``                reached ``t_end``.
@@ -42,17 +43,18 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import RK45, solve_ivp
 
-from . import fused, network
+from . import bounds, fused, network
 from .simulate import DELTA_MARGIN, MAX_NFEV, POWER_EPS, XEQ_RATIO
 
 __all__ = ["integrate_batch", "BatchResult", "STATUS_NAMES", "lanes_for", "simulate_batch", "simulate_scalar",
            "ScalarResult", "resolve", "run_to_verdict", "MAX_STEPS"]
 
 #: status code -> name (codes are stored in :attr:`BatchResult.status`)
-STATUS_NAMES = ("ok", "settled", "lost_synchronism", "resonance", "singular", "failed")
-_OK, _SETTLED, _LOST, _RES, _SING, _FAIL = range(6)
-#: step attempts per lane before it stops with status "failed": 7 evaluations each, so the budget
-#: matches simulate's MAX_NFEV right-hand-side evaluations (a lane that needs more is crawling)
+STATUS_NAMES = ("ok", "settled", "lost_synchronism", "resonance", "singular", "failed", "budget")
+_OK, _SETTLED, _LOST, _RES, _SING, _FAIL, _BUDGET = range(7)
+#: step attempts per lane of a horizon up to 10 s before it stops with status "budget": 7 evaluations
+#: each, so the budget matches simulate's MAX_NFEV right-hand-side evaluations; longer horizons get
+#: ``bounds.nfev_budget(t_end) // 7``
 MAX_STEPS = MAX_NFEV // 7
 _RUN = -1
 _A, _B, _C, _E, _P = RK45.A, RK45.B, RK45.C, RK45.E, RK45.P
@@ -104,7 +106,7 @@ def _eval(fn, y, pp, pc, k):
 
 
 def integrate_batch(fn, y0, events, pp, pc, k, t_end, *, rtol=1e-8, atol=1e-10, grid=None, closed=True,
-                    band=None, target=None, max_step=math.inf, h0=1e-3, max_steps=MAX_STEPS) -> BatchResult:
+                    band=None, target=None, max_step=math.inf, h0=1e-3, max_steps=None) -> BatchResult:
     """Integrate ``n`` lanes of the fused right-hand side ``fn`` (see the module docstring).
 
     Parameters
@@ -131,9 +133,12 @@ def integrate_batch(fn, y0, events, pp, pc, k, t_end, *, rtol=1e-8, atol=1e-10, 
         Settling band (rad, rad/s, pu, pu) and the lanes' targets.
     max_step, h0 : float
         Largest and initial step (s).
-    max_steps : int
-        Step attempts per lane before it stops with status ``failed`` (crawling).
+    max_steps : int, optional
+        Step attempts per lane before it stops with status ``budget``; default
+        ``bounds.nfev_budget(t_end) // 7`` (grows with the horizon).
     """
+    if max_steps is None:
+        max_steps = bounds.nfev_budget(t_end) // 7
     y = np.array(y0, float).copy()
     n, m = y.shape[0], np.shape(events)[1]
     events = np.asarray(events, float)
@@ -213,7 +218,8 @@ def integrate_batch(fn, y0, events, pp, pc, k, t_end, *, rtol=1e-8, atol=1e-10, 
                     F[sw] = _eval(fn, y[sw], pp[sw, seg[sw]], pc[sw, seg[sw]], k[sw])[0]
                     nfev += sw.size
             steps[act] += 1
-            rej = act[bad | (~ok & (h[act] < 1e-14 * np.maximum(1.0, t[act]))) | (steps[act] > max_steps)]
+            status[act[(steps[act] > max_steps) & (status[act] == _RUN)]] = _BUDGET
+            rej = act[bad | (~ok & (h[act] < 1e-14 * np.maximum(1.0, t[act])))]
             status[rej] = _FAIL
             act = act[status[act] == _RUN]
     return BatchResult(status=status, t_stop=t, y=y, grid=G, samples=samples, nfev=int(nfev))
@@ -462,7 +468,7 @@ def simulate_scalar(scenario, ctrl, ctrl_p, plant_p, *, measurement="measured", 
 
 
 def run_to_verdict(scenario, ctrl, ctrl_p, plant_p, *, measurement="measured", y0=None, u0=None,
-                   rtol=1e-7, atol=1e-9, band=None, target=None, freeze=None, max_steps=200000,
+                   rtol=1e-7, atol=1e-9, band=None, target=None, freeze=None, max_steps=None,
                    delta_low=DELTA_MARGIN) -> ScalarResult:
     """Integrate until a stop, ``settled`` or ``t_end`` with DOPRI5 (Fortran, :class:`scipy.integrate.ode`).
 
@@ -471,7 +477,9 @@ def run_to_verdict(scenario, ctrl, ctrl_p, plant_p, *, measurement="measured", y
     run ends as soon as its verdict is known.  No output grid.  Parameters as
     :func:`simulate_scalar`; ``delta_low`` (rad) replaces the lower synchronism bound
     ``DELTA_MARGIN`` (the classical model of :mod:`smib_analysis.studies.cct` uses
-    ``-pi + DELTA_MARGIN``: an undamped back swing below 0 is not a pole slip).
+    ``-pi + DELTA_MARGIN``: an undamped back swing below 0 is not a pole slip).  ``max_steps``:
+    DOPRI5 steps per segment (default ``max(200000, bounds.nfev_budget(duration) // 6)``);
+    exceeding it stops the run with status ``budget``.
     """
     from scipy.integrate import ode
     fn, y, k, segs = _setup(scenario, ctrl, plant_p, measurement, y0, u0)
@@ -521,7 +529,8 @@ def run_to_verdict(scenario, ctrl, ctrl_p, plant_p, *, measurement="measured", y
                 state["status"] = st
                 return -1
             return 0
-        r = ode(rhs).set_integrator("dopri5", rtol=rtol, atol=atol, nsteps=max_steps)
+        nsteps = max_steps or max(200000, bounds.nfev_budget(sgm.t1 - sgm.t0) // 6)
+        r = ode(rhs).set_integrator("dopri5", rtol=rtol, atol=atol, nsteps=nsteps)
         r.set_solout(solout)
         r.set_initial_value(y, sgm.t0)
         r.integrate(sgm.t1)
@@ -529,6 +538,6 @@ def run_to_verdict(scenario, ctrl, ctrl_p, plant_p, *, measurement="measured", y
         if state["status"] is not None:
             break
         if not r.successful():
-            state["status"] = "failed"
+            state["status"] = "budget" if r.get_return_code() == -2 else "failed"
             break
     return ScalarResult(status=state["status"] or "ok", t_stop=t_stop, y=y, t=None, samples=None, nfev=nfev[0])

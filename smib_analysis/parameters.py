@@ -17,6 +17,7 @@ import cmath
 import math
 from dataclasses import asdict, dataclass, field, fields, replace
 
+from . import bounds
 from .errors import SmibInputError, check_choice, check_real
 
 __all__ = [
@@ -71,6 +72,10 @@ class PlantParameters:
         Mechanical input power (pu), ``> 0``.
     B_L0, B_C : float
         Initial TCR susceptance and fixed-capacitor susceptance (pu), ``>= 0``.
+
+    Every value is at most :data:`~smib_analysis.bounds.MAX_PARAMETER` (1e6) and a value that
+    must be positive at least :data:`~smib_analysis.bounds.MIN_POSITIVE_PARAMETER` (1e-6); the
+    derived quantities and the equilibrium must be finite (see :meth:`_check_finite`).
     """
 
     f: float = 60.0
@@ -111,11 +116,54 @@ class PlantParameters:
             lo, hi, lo_open, hi_open = self._RANGES[fld.name]
             v = check_real(fld.name, getattr(self, fld.name), lo=lo, hi=hi,
                            lo_open=lo_open, hi_open=hi_open)
+            bounds.check_parameter(fld.name, v, positive=lo_open)
             object.__setattr__(self, fld.name, v)
         if not self.X_d > self.X_d_prime:
             raise SmibInputError("X_d", self.X_d, f"X_d > X_d_prime = {self.X_d_prime!r}")
         # the transfer reactance must stay positive at the equilibrium B_L = B_C
         # (it is X'_dSigma there), which the positive reactances guarantee.
+        self._check_finite()
+
+    def _check_finite(self) -> None:
+        """Refuse parameters whose derived quantities or equilibrium overflow (inf/NaN) or divide by ~0.
+
+        Each field is finite on its own, but e.g. ``f = 1e308`` gives ``omega_s = inf`` and
+        ``M = 0``, ``P_m = 1e308`` an infinite ``u_f0``; the error names the quantity and the
+        fields it comes from instead of letting a NaN matrix or a ZeroDivisionError appear later.
+        """
+        def fail(what, value, names):
+            given = ", ".join(f"{n} = {getattr(self, n)!r}" for n in names)
+            raise SmibInputError(what, value, f"a finite value with a finite reciprocal where it divides (from "
+                                              f"{given}): parameters within the floating-point range of the model")
+        divisors = (("M = 2 H / omega_s", lambda: self.M, ("H", "f")), ("T_d0", lambda: self.T_d0, ("T_d0",)),
+                    ("T_r", lambda: self.T_r, ("T_r",)), ("X_L", lambda: self.X_L, ("X_L",)),
+                    ("X_1 = X_d_prime + X_T", lambda: self.X1, ("X_d_prime", "X_T")),
+                    ("X'_dSigma = X_d_prime + X_T + X_L", lambda: self.X_dS_prime, ("X_d_prime", "X_T", "X_L")),
+                    ("V_inf sin(delta_e)", lambda: self.V_inf * math.sin(self.delta_e), ("V_inf", "delta_e")))
+        for what, fn, names in divisors:
+            v = fn()
+            if not (math.isfinite(v) and v != 0.0 and math.isfinite(1.0 / v)):
+                fail(what, v, names)
+        derived = (("omega_s = 2 pi f", lambda: self.omega_s, ("f",)),
+                   ("X_dSigma = X_d + X_T + X_L", lambda: self.X_dS, ("X_d", "X_T", "X_L")),
+                   ("a", lambda: self.a, ("X_d", "X_d_prime", "X_T", "X_L", "T_d0")),
+                   ("b", lambda: self.b, ("X_d", "X_d_prime", "X_T", "X_L", "V_inf", "T_d0")))
+        for what, fn, names in derived:
+            try:
+                v = fn()
+            except (ZeroDivisionError, OverflowError):
+                v = math.nan
+            if not math.isfinite(v):
+                fail(what, v, names)
+        try:
+            eq = Equilibrium.of(self)
+        except (ZeroDivisionError, OverflowError):
+            fail("equilibrium", math.nan, [f.name for f in fields(self)])
+        for k in ("E", "u_f", "u_r", "V_t", "P_E"):
+            v = getattr(eq, k)
+            if not math.isfinite(v) or (k == "E" and not math.isfinite(v * v)):
+                fail(f"equilibrium {k}", v, ("P_m", "V_inf", "delta_e", "X_d", "X_d_prime", "X_T", "X_L", "B_C",
+                                             "B_L0"))
 
     # ------------------------------------------------------------------ API
     @classmethod
@@ -197,7 +245,11 @@ class PlantParameters:
         return (self.X_dS - self.X_dS_prime) * self.V_inf / (self.X_dS_prime * self.T_d0)
 
     def equilibrium(self) -> "Equilibrium":
-        """The operating point ``x_e`` and the inputs that hold it (see :class:`Equilibrium`)."""
+        """The operating point ``x_e`` and the inputs that hold it (see :class:`Equilibrium`).
+
+        Always finite: parameters whose equilibrium would overflow are refused when the
+        :class:`PlantParameters` is made (:class:`~smib_analysis.errors.SmibInputError`).
+        """
         return Equilibrium.of(self)
 
 

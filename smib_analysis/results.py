@@ -1,4 +1,4 @@
-"""The results object of a nonlinear simulation, with CSV and JSON export (atomic writes).
+"""The results object of a nonlinear simulation, with CSV and JSON export (atomic writes, :mod:`.fileio`).
 
 Units: time in s; ``delta`` in rad; ``omega`` in rad/s (absolute speed, ``omega_s``
 at synchronism); ``E``, ``B_L``, ``u_f``, ``u_r``, powers and voltages in pu;
@@ -12,13 +12,11 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import SmibInputError
+from .fileio import atomic_write  # re-exported: the one safe writer (smib_analysis.fileio)
 
 __all__ = ["SimulationResult", "STATUSES", "atomic_write"]
 
@@ -28,31 +26,12 @@ STATUSES = {
     "lost_synchronism": "delta left (eps, pi - eps): pole slip (the laws' g31 ~ sin(delta) also vanishes there)",
     "resonance": "the transfer reactance X_1 + X_th - X_1 X_th (B_L - B_C) reached ~0 (SVC-network resonance; P_E, V_t unbounded)",
     "singular": "the controller reached its singular set (x3 or x3 + x4 near 0) or returned a non-finite value",
-    "failed": "the integrator failed or the state became non-finite",
+    "failed": "the integrator failed, the state became non-finite, or the run exhausted its evaluation or "
+              "wall-clock budget (the message says which)",
 }
 
 _COLUMNS = ("t", "segment", "delta", "omega", "E", "B_L", "x1", "x2", "x3", "x4",
             "u_f", "u_f_cmd", "u_r", "P_E", "P_e", "P_svc", "V_t")
-
-
-def atomic_write(path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and :func:`os.replace`."""
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    if os.path.isdir(path) or not os.path.isdir(folder):
-        raise SmibInputError("output file", path, "a file path in an existing folder (not a folder)")
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=folder)
-    except OSError as exc:
-        raise SmibInputError("output file", path, f"a writable location ({exc.strerror})") from None
-    try:
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def _clean(obj):

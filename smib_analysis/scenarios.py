@@ -22,8 +22,15 @@ Event kinds (:data:`EVENT_KINDS`, each with its allowed keys):
 ``reclose``    recloses the open line, without the fault
 ``set_pm``     ``factor`` > 0: ``P_m = factor * P_m,nominal`` from then on
 
-Events are strictly increasing in time (two changes at one instant count as
-overlapping); a fault needs a healthy network, a reclose an open line.
+Events are strictly increasing in time, each at least :data:`~smib_analysis.bounds.EVENT_TOL`
+(1e-9 s) after the previous one and either at 0 or at least ``EVENT_TOL`` after it (closer
+changes count as overlapping and are refused); a fault needs a healthy network, a reclose
+an open line.  The horizon ``t_end`` is at most :data:`~smib_analysis.bounds.MAX_T_END`
+(3600 s), a scenario has at most :data:`~smib_analysis.bounds.MAX_EVENTS` (1000) events.
+An event within ``EVENT_TOL`` of ``t_end`` (before or after it) is accepted and *merged
+into the horizon*: the interval after it would be shorter than the tolerance, so it is not
+integrated and the event has no effect (``get_case("2", t_end=0.5 + 2.0)`` with
+``0.5 + 2.0 == 2.5000000000000004`` s just works); an event later than that is refused.
 
 User scenarios come from TOML (:func:`load_scenario`)::
 
@@ -52,7 +59,7 @@ import math
 import os
 from dataclasses import dataclass
 
-from . import network
+from . import bounds, network
 from .errors import SmibInputError, check_choice, check_real
 from .tomlio import read_toml
 
@@ -150,9 +157,11 @@ class Scenario:
     ----------
     name : str
     events : tuple of Event
-        Strictly increasing times; consistent network transitions.
+        Strictly increasing times, at least ``EVENT_TOL`` apart; consistent network transitions;
+        at most :data:`~smib_analysis.bounds.MAX_EVENTS`.
     t_end : float
-        Horizon (s), later than every event.
+        Horizon (s), at most :data:`~smib_analysis.bounds.MAX_T_END`; every event before it
+        (or within ``EVENT_TOL`` of it: merged, see the module docstring).
     description : str
     """
 
@@ -164,8 +173,10 @@ class Scenario:
     def __post_init__(self):
         events = tuple(self.events)
         object.__setattr__(self, "events", events)
-        t_end = check_real("t_end", self.t_end, lo=0.0)
+        t_end = bounds.check_horizon("t_end", self.t_end)
         object.__setattr__(self, "t_end", t_end)
+        bounds.check_events(len(events))
+        tol = bounds.EVENT_TOL
         state, last = "healthy", -math.inf
         for i, ev in enumerate(events):
             if not isinstance(ev, Event):
@@ -174,8 +185,16 @@ class Scenario:
                 raise SmibInputError(f"event[{i}].t", ev.t,
                                      f"a time later than the previous event's t = {last!r} "
                                      "(events must be strictly increasing; two changes at one instant overlap)")
-            if not ev.t < t_end:
-                raise SmibInputError(f"event[{i}].t", ev.t, f"a time before t_end = {t_end!r}")
+            if ev.t - last < tol:
+                raise SmibInputError(f"event[{i}].t", ev.t,
+                                     f"a time at least EVENT_TOL = {tol!r} s after the previous event's t = "
+                                     f"{last!r} (closer events overlap; give them one time)")
+            if 0.0 < ev.t < tol:
+                raise SmibInputError(f"event[{i}].t", ev.t, f"0 or a time of at least EVENT_TOL = {tol!r} s "
+                                                            "(closer to the start it overlaps it)")
+            if not ev.t <= t_end + tol:
+                raise SmibInputError(f"event[{i}].t", ev.t, f"a time before t_end = {t_end!r} "
+                                                            f"(or within EVENT_TOL = {tol!r} s of it)")
             if ev.kind in _TRANSITIONS:
                 allowed, new = _TRANSITIONS[ev.kind]
                 if state not in allowed:
@@ -190,6 +209,8 @@ class Scenario:
         st, pmf, t0 = network.prefault(params), 1.0, 0.0
         out = []
         for ev in self.events:
+            if ev.t >= self.t_end - bounds.EVENT_TOL:  # merged into the horizon (module docstring)
+                break
             if ev.t > t0:
                 out.append(Segment(t0, ev.t, st, pmf))
             t0 = ev.t
@@ -268,6 +289,7 @@ def scenario_from_dict(data: dict, source: str = "scenario") -> Scenario:
     raw = data["event"]
     if not isinstance(raw, list):
         raise SmibInputError("event", raw, "an array of tables [[event]]")
+    bounds.check_events(len(raw), "event")
     events = []
     for i, ev in enumerate(raw):
         if not isinstance(ev, dict):

@@ -64,7 +64,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from . import network
+from . import bounds, network
 from . import symbols as S
 from .errors import SmibInputError, check_choice, check_real
 from .parameters import PlantParameters
@@ -98,9 +98,11 @@ LAW_SINGULAR_RATIO = 1e-2
 #: network-resonance threshold: the run stops when the transfer reactance
 #: X_1 + X_th - X_1 X_th (B_L - B_C) falls below XEQ_RATIO * (X_1 + X_th) (P_E 100x its no-SVC value)
 XEQ_RATIO = 1e-2
-#: budget of right-hand-side evaluations per simulation (a paper case needs ~500-5000);
-#: exceeding it stops the run with status "failed" (the integrator is crawling)
-MAX_NFEV = 200_000
+#: floor of the budget of right-hand-side evaluations per simulation (a paper case needs ~500-5000);
+#: the budget is ``bounds.nfev_budget(t_end) = max(MAX_NFEV, NFEV_PER_SECOND * t_end)``, so it grows
+#: with the horizon; exhausting it stops the run with status "failed" and the message
+#: "evaluation budget exhausted" (the run was stopped, not judged)
+MAX_NFEV = bounds.NFEV_BUDGET_FLOOR
 OPEN_LOOP = "open_loop"
 
 
@@ -177,7 +179,7 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
              measurement: str = DEFAULT_MEASUREMENT, limits=None, t_end=None,
              rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
              dt_out: float = DEFAULT_DT_OUT, method: str = DEFAULT_METHOD, max_step: float = math.inf,
-             gains=None) -> SimulationResult:
+             gains=None, wall_budget: float | None = None) -> SimulationResult:
     """Simulate ``scenario`` under ``controller``.
 
     Parameters
@@ -195,18 +197,23 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
     limits : None, bool or Limits
         Actuator limits; ``True`` = :meth:`Limits.default`, ``None``/``False`` = off.
     t_end : float, optional
-        Horizon (s); default the scenario's.
+        Horizon (s), at most :data:`~smib_analysis.bounds.MAX_T_END`; default the scenario's.
     rtol, atol : float
         Integrator tolerances (atol in the states' units).  ``rtol`` must be at least
         :data:`MIN_RTOL` (SciPy would otherwise raise it silently to that floor).
     dt_out : float
-        Output grid step (s).
+        Output grid step (s); ``t_end / dt_out`` at most :data:`~smib_analysis.bounds.MAX_OUTPUT_SAMPLES`.
     method : str
         One of :data:`METHODS`.
     max_step : float
-        Largest integrator step (s); default unbounded.
+        Largest integrator step (s); default unbounded, else at least :data:`~smib_analysis.bounds.MIN_MAX_STEP`.
     gains : Gains, optional
         Gains when ``controller`` is a name.
+    wall_budget : float, optional
+        Wall-clock seconds the integration may take (default ``None``: unlimited; else in
+        ``[MIN_TIME_BUDGET, MAX_TIME_BUDGET]`` of :mod:`smib_analysis.bounds`).  Past it the
+        run stops with status ``"failed"`` and a message saying the budget was exhausted.
+        The evaluation budget is :func:`smib_analysis.bounds.nfev_budget` of ``t_end``.
 
     Returns
     -------
@@ -228,8 +235,10 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
     check_choice("method", method, METHODS)
     rtol = check_real("rtol", rtol, lo=MIN_RTOL, hi=1.0, lo_open=False)
     atol = check_real("atol", atol, lo=0.0)
-    max_step = math.inf if max_step == math.inf else check_real("max_step", max_step, lo=0.0)
+    max_step = bounds.check_max_step(max_step)
     dt_out = check_real("dt_out", dt_out, lo=0.0, hi=scenario.t_end, hi_open=False)
+    bounds.check_samples(scenario.t_end, dt_out, len(scenario.events))
+    wall_budget = bounds.check_time_budget("wall_budget", wall_budget)
     ctrl = _resolve_controller(controller, gains)
     lim = _resolve_limits(limits, plant_p)
     eq = plant_p.equilibrium()
@@ -242,6 +251,7 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
         "gains": {} if ctrl is None else asdict(ctrl.gains), "measurement": measurement,
         "limits": None if lim is None else asdict(lim), "method": method, "rtol": rtol, "atol": atol,
         "dt_out": dt_out, "max_step": max_step, "t_end": scenario.t_end, "omega_s": plant_p.omega_s,
+        "max_nfev": bounds.nfev_budget(scenario.t_end), "wall_budget": wall_budget,
         "params": ctrl_p.as_dict(), "plant_params": plant_p.as_dict(),
     }
     return _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_out, method, options,
@@ -304,6 +314,7 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
     parts, seg_info, modes = [], [], []
     status, message, t_stop = "ok", "reached t_end", 0.0
     wall = time.perf_counter()
+    budget = (options["max_nfev"], options["wall_budget"], wall + (options["wall_budget"] or math.inf))
     solver_kw = dict(method=method, rtol=rtol, atol=atol, max_step=max_step)
     segs = scenario.segments(plant_p)
     for iseg, seg in enumerate(segs):
@@ -316,7 +327,7 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
         stop = _check_start(events, seg.t0, y)
         pieces = []
         if stop is None:
-            pieces, stop = _integrate(plant, control, pp, lim, ws, counter, events, seg, y, solver_kw)
+            pieces, stop = _integrate(plant, control, pp, lim, ws, counter, events, seg, y, solver_kw, budget)
         if pieces:
             t_end_seg = pieces[-1][1]
             ts = np.concatenate(([seg.t0], grid[(grid > seg.t0) & (grid < t_end_seg)], [t_end_seg]))
@@ -351,24 +362,28 @@ def _run(scenario, ctrl, ctrl_p, plant_p, measurement, lim, eq, rtol, atol, dt_o
         nfev=counter[0])
 
 
-def _integrate(plant, control, pp, lim, ws, counter, events, seg, y, solver_kw):
+def _integrate(plant, control, pp, lim, ws, counter, events, seg, y, solver_kw, budget=(MAX_NFEV, None, math.inf)):
     """Integrate one scenario segment; returns ``(pieces, stop)``.
 
     ``pieces``: ``[(t_a, t_b, dense solution, y_a, y_b, limit mode)]``, one per solve_ivp
     call (one without limits; with limits one per actuator mode of
     :class:`smib_analysis.saturation.Hybrid`, restarted at every switch so that no step
     crosses a kink or jump of the right-hand side).  ``stop`` is ``None`` or
-    ``(status, message, t)``.
+    ``(status, message, t)``.  ``budget``: ``(evaluations, wall seconds or None, perf_counter deadline)``.
     """
+    max_nfev, wall_s, deadline = budget
+    clock = time.perf_counter
     last_t = [math.nan]  # time of the latest call, reported when the integration stops inside a step
     isfinite = math.isfinite
 
     def before(t, y_):
         last_t[0] = t
         counter[0] += 1
-        if counter[0] > MAX_NFEV:
-            raise _Stop("failed", f"more than MAX_NFEV = {MAX_NFEV} right-hand-side evaluations "
-                                  "(the integrator is crawling: stiff or near-singular trajectory)")
+        if counter[0] > max_nfev:
+            raise _Stop("failed", f"evaluation budget exhausted: more than {max_nfev} right-hand-side evaluations "
+                                  "(smib_analysis.bounds.nfev_budget of t_end); stopped, not judged")
+        if counter[0] % 32 == 0 and clock() > deadline:
+            raise _Stop("failed", f"wall-clock budget exhausted: wall_budget = {wall_s!r} s; stopped, not judged")
 
     def after(dy, y_):
         if not all(map(isfinite, dy)):

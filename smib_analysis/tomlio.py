@@ -1,11 +1,17 @@
-"""Reading TOML files (``tomllib`` on Python >= 3.11, ``tomli`` on 3.10) with the package's input errors."""
+"""Reading TOML files (``tomllib`` on Python >= 3.11, ``tomli`` on 3.10) with the package's input errors.
+
+The file is read by :func:`smib_analysis.fileio.read_text` (regular files only, at most
+:data:`~smib_analysis.bounds.MAX_INPUT_BYTES`, UTF-8); every failure, including TOML
+nested too deeply for the parser and integers too long to convert, is a
+:class:`~smib_analysis.errors.SmibInputError` naming the file.
+"""
 
 from __future__ import annotations
 
-import os
 import sys
 
 from .errors import SmibInputError
+from .fileio import read_text
 
 __all__ = ["toml_module", "read_toml", "loads"]
 
@@ -37,13 +43,14 @@ def read_toml(path, what: str) -> dict:
     Raises
     ------
     SmibInputError
-        For an unreadable file or invalid TOML.
+        For an unreadable, special, oversized or non-UTF-8 file, or invalid TOML.
     """
-    toml = toml_module()
+    text = read_text(path, what)
     try:
-        with open(path, "rb") as fh:
-            return toml.load(fh)
-    except OSError as exc:
-        raise SmibInputError(what, os.fspath(path), f"a readable file ({exc.strerror})") from None
-    except toml.TOMLDecodeError as exc:
-        raise SmibInputError(what, os.fspath(path), f"valid TOML ({exc})") from None
+        return loads(text)
+    except toml_module().TOMLDecodeError as exc:
+        raise SmibInputError(what, str(path), f"valid TOML ({exc})") from None
+    except RecursionError:
+        raise SmibInputError(what, str(path), "valid TOML (nested too deeply to parse)") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise SmibInputError(what, str(path), f"valid TOML ({exc})") from None

@@ -187,8 +187,8 @@ def test_build_report_interrupted_before_the_move_keeps_old_report(tmp_path, mon
     monkeypatch.setattr(B, "replace_folder", replace_folder)
     monkeypatch.setattr(B._compute, "compute", lambda cfg, quiet=False: Data())
     monkeypatch.setattr(B._sections, "make_document", make_document)
-    with pytest.raises(Boom):
-        B.build_report(None, target, quiet=True)
+    with pytest.raises(Boom):  # force: the unmarked old folder holds only a report's files (an older report)
+        B.build_report(None, target, quiet=True, force=True)
     assert "index.html" in seen["files"] and "figures/f.png" in seen["files"]  # interrupted after writing
     assert _contents(target) == {"index.html": b"old report"}
     assert _listing(tmp_path) == ["default"]  # temporary folder removed

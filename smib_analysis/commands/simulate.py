@@ -26,6 +26,8 @@ def register(subparsers) -> None:
     p.add_argument("--measurement", default="measured", help="measured (default), nominal or oracle")
     p.add_argument("--limits", action="store_true", help="apply the default actuator limits")
     p.add_argument("--t-end", type=float, default=None, metavar="S", help="horizon (s)")
+    p.add_argument("--wall-budget", type=float, default=None, metavar="S",
+                   help="wall-clock seconds the integration may take (default unlimited)")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.add_argument("--csv", metavar="FILE", help="write the sampled signals to FILE (CSV)")
     p.set_defaults(func=run)
@@ -39,7 +41,7 @@ def run(args) -> int:
 
     scenario = load_scenario(args.scenario) if args.scenario else get_case("1" if args.case is None else args.case)
     res = simulate(scenario, args.controller, measurement=args.measurement,
-                   limits=True if args.limits else None, t_end=args.t_end)
+                   limits=True if args.limits else None, t_end=args.t_end, wall_budget=args.wall_budget)
     if args.csv:
         res.to_csv(args.csv)
     m = result_metrics(res)

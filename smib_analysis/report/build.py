@@ -1,9 +1,18 @@
-"""Build the report: compute once (:mod:`.compute`), render (:mod:`.sections`), write atomically.
+"""Build the report: judge the output folder, compute once (:mod:`.compute`), render (:mod:`.sections`), write atomically.
+
+Before anything is computed, the output folder is judged and locked by
+:class:`smib_analysis.fileio.ReportFolder`: it must not exist, be empty, or be a
+previous report (the marker :data:`~smib_analysis.fileio.MARKER` lists every file the
+package wrote there, and the folder holds nothing else); never the current directory,
+its parents, the home folder or ``/``; a symlink is resolved.  ``force`` also accepts an
+unmarked folder holding only the names a report writes (:data:`REPORT_ENTRIES`: a report
+of a version before the marker).  A second concurrent build of the same folder fails at
+once; leftovers of an interrupted build are removed.
 
 The report is written into a temporary folder beside the target
-(``.<name>.tmp-XXXX``) and moved into place only when every file is written: the
-previous report is renamed aside, the new folder renamed onto the target, and
-only then the old one deleted.  A failed or interrupted run removes its temporary
+(``.<name>.tmp-XXXX``), the marker last, and moved into place only when every file is
+written: the previous report is renamed aside, the new folder renamed onto the target,
+and only then the old one deleted.  A failed or interrupted run removes its temporary
 folder and leaves the previous report untouched.
 
 Layout of a report folder::
@@ -16,6 +25,7 @@ Layout of a report folder::
                     claims.json, sweep_<parameter>.json, study_<name>.csv/.json (per-point
                     data of the studies)
     config.toml     the exact options and the library versions
+    .smib-report    the marker: package version and the list of every file above
 """
 
 from __future__ import annotations
@@ -23,20 +33,21 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import tempfile
 import time
 from dataclasses import dataclass
 
-from ..errors import SmibInputError
+from ..fileio import MARKER, ReportFolder, atomic_write, replace_folder, write_marker
 from ..progress import Progress
 from . import compute as _compute
 from . import sections as _sections
 from .config import ReportConfig, library_versions, to_toml
 
-__all__ = ["build_report", "BuildInfo", "DEFAULT_OUT", "replace_folder"]
+__all__ = ["build_report", "BuildInfo", "DEFAULT_OUT", "replace_folder", "REPORT_ENTRIES"]
 
 #: default output folder, relative to the current directory
 DEFAULT_OUT = os.path.join("reports", "default")
+#: the top-level names a report writes (what ``force`` accepts in an unmarked folder)
+REPORT_ENTRIES = ("index.html", "report.md", "figures", "data", "config.toml")
 
 
 @dataclass(frozen=True)
@@ -58,26 +69,8 @@ def _json(obj) -> str:
 def _write(folder, rel, text):
     path = os.path.join(folder, rel)
     os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w", encoding="utf-8", newline="") as fh:
-        fh.write(text)
+    atomic_write(path, text, fsync=False)  # a new file in the private temporary folder
     return rel
-
-
-def replace_folder(tmp: str, target: str) -> None:
-    """Move the complete folder ``tmp`` onto ``target``, keeping the old ``target`` until the move succeeded."""
-    backup = None
-    if os.path.lexists(target):
-        backup = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.old-", dir=os.path.dirname(target))
-        os.rmdir(backup)
-        os.rename(target, backup)
-    try:
-        os.rename(tmp, target)
-    except BaseException:
-        if backup is not None:
-            os.rename(backup, target)
-        raise
-    if backup is not None:
-        shutil.rmtree(backup, ignore_errors=True)
 
 
 def _write_data(folder, data, doc, traces):
@@ -103,7 +96,8 @@ def _write_data(folder, data, doc, traces):
     return files
 
 
-def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: bool = False) -> BuildInfo:
+def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: bool = False,
+                 force: bool = False) -> BuildInfo:
     """Compute and write the whole report.
 
     Parameters
@@ -111,29 +105,35 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     config : ReportConfig, optional
         Options (default: :class:`ReportConfig` defaults).
     out : path
-        Target folder (default ``reports/default`` relative to the current directory).
+        Target folder (default ``reports/default`` relative to the current directory); see the
+        module docstring for the folders accepted.
     quiet : bool
         No progress on stderr.
+    force : bool
+        Also replace an unmarked folder holding only :data:`REPORT_ENTRIES` (never the current
+        directory, its parents, the home folder or ``/``).
 
     Returns
     -------
     BuildInfo
+
+    Raises
+    ------
+    SmibInputError
+        Before anything is computed, for an output folder that is refused or locked by another build.
     """
     t0 = time.perf_counter()
     cfg = (config if config is not None else ReportConfig()).resolved()
-    target = os.path.abspath(os.fspath(out))
-    parent = os.path.dirname(target)
-    try:  # fail before the long computation if the output folder cannot be written
-        os.makedirs(parent, exist_ok=True)
-        tempfile.TemporaryDirectory(prefix=".write-test-", dir=parent).cleanup()
-    except OSError as exc:
-        raise SmibInputError("out", os.fspath(out), f"a folder that can be created and written ({exc.strerror})") from None
-    data = _compute.compute(cfg, quiet)
-    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.tmp-", dir=parent)
-    # mkdtemp makes the folder private (0700); a report is a normal folder (0777 less the umask)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)
+    with ReportFolder(out, force=force, legacy_entries=REPORT_ENTRIES) as folder:
+        data = _compute.compute(cfg, quiet)
+        files = _render(data, cfg, folder, quiet)
+    return BuildInfo(folder.target, tuple(files), time.perf_counter() - t0, data)
+
+
+def _render(data, cfg, folder, quiet):
+    """Write everything into a new temporary folder, then move it onto the target; returns the files."""
+    target = folder.target
+    tmp = folder.new_temp()
     try:
         with Progress(len(_sections.SECTIONS) + 1, "rendering", quiet) as prog:
             t1 = time.perf_counter()
@@ -144,9 +144,11 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
             files.append(_write(tmp, "config.toml", to_toml(cfg, library_versions())))
             files.append(_write(tmp, "report.md", doc.to_markdown()))
             files.append(_write(tmp, "index.html", doc.to_html()))
+            write_marker(tmp)
+            files.append(MARKER)
             prog.step()
         replace_folder(tmp, target)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    return BuildInfo(target, tuple(files), time.perf_counter() - t0, data)
+    return files

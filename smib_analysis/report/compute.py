@@ -22,9 +22,9 @@ Rendering (:mod:`.build`) only reads the result.
 from __future__ import annotations
 
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 
+from ..executor import parallel_map
 from ..progress import Progress
 from . import claims as C
 from . import evidence as E
@@ -130,9 +130,9 @@ def _simulate_job(job):
     return r2
 
 
-def _simulate_group(jobs):
-    """Worker: several simulations of one controller (its law is compiled once per process)."""
-    return [_simulate_job(j) for j in jobs]
+def _simulate_group(group):
+    """Worker: ``(controller, jobs)`` -> the simulations of one controller (its law is compiled once per process)."""
+    return [_simulate_job(j) for j in group[1]]
 
 
 def _run_jobs(jobs, workers, quiet):
@@ -143,12 +143,11 @@ def _run_jobs(jobs, workers, quiet):
         groups.setdefault(j[1], []).append(i)
     with Progress(len(jobs), "simulations", quiet) as prog:
         if workers > 1 and len(groups) > 1:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                futs = {pool.submit(_simulate_group, [jobs[i] for i in idx]): idx for idx in groups.values()}
-                for fut in as_completed(futs):
-                    for i, r in zip(futs[fut], fut.result()):
-                        results[i] = r
-                    prog.step(len(futs[fut]))
+            parts = parallel_map(_simulate_group, [(n, [jobs[i] for i in idx]) for n, idx in groups.items()],
+                                 workers=workers, progress=prog)
+            for idx, rs in zip(groups.values(), parts):
+                for i, r in zip(idx, rs):
+                    results[i] = r
         else:
             for i, job in enumerate(jobs):
                 results[i] = _simulate_job(job)

@@ -4,8 +4,9 @@ A report configuration file is a TOML table with only these keys (every one opti
 
     title = "smib-analysis report"
     tr_reading = "second"          # which printed T_r: "second" (0.02 s) or "first" (0.2 s)
-    t_end = 10.0                   # simulation horizon (s)
-    dt_out = 0.01                  # output grid of the simulations (s)
+    t_end = 10.0                   # simulation horizon (s), in (2.5, MAX_T_END = 3600]
+    dt_out = 0.01                  # output grid of the simulations (s), in (0, 0.1]; at most
+                                   # MAX_OUTPUT_SAMPLES = 500000 samples per run
     cases = ["1", "2"]             # the paper's cases to simulate
     controllers = "all"            # or a list of registry names: the metrics / linear-vs-nonlinear set
     paper_controllers = "all"      # or a list: the Figures 3-6 set ("all" = the registered ones of
@@ -21,17 +22,21 @@ A report configuration file is a TOML table with only these keys (every one opti
                                    # and the paper_controllers)
     studies_draws = 6              # robustness: plants drawn (integer, 1-1000)
     studies_grid = 5               # region of attraction: grid points per axis (integer, 2-101)
-    workers = 2                    # processes for the simulations (1 = in-process)
+    workers = 2                    # processes for the simulations (1 = in-process; at most 64)
     method = "LSODA"               # integrator (smib_analysis.simulate.METHODS)
     fallback_method = "RK45"       # re-run with this one if a run exceeds run_budget or the
                                    # integrator fails ("none": no fallback)
     run_budget = 30.0              # wall-clock seconds per simulation before the fallback
+                                   # (in [1e-3, 86400]: smib_analysis.bounds)
 
     [versions]                     # optional, informational: written by the report, ignored on input
 
 Nothing is evaluated: every value is checked as a number, a boolean or a
 choice from a registry, and an unknown key or bad value raises
-:class:`~smib_analysis.errors.SmibInputError` naming it.
+:class:`~smib_analysis.errors.SmibInputError` naming it -- sizes against the limits of
+:mod:`smib_analysis.bounds`, when the configuration is made, before anything is computed.
+The file itself is read by :func:`smib_analysis.fileio.read_text` (a regular UTF-8 file of
+at most 1 MiB).
 """
 
 from __future__ import annotations
@@ -41,6 +46,7 @@ import os
 import sys
 from dataclasses import dataclass, field, fields, replace
 
+from .. import bounds
 from ..errors import SmibInputError, check_choice, check_real
 from ..tomlio import read_toml
 
@@ -106,8 +112,9 @@ class ReportConfig:
         if not isinstance(self.title, str):
             raise SmibInputError("title", self.title, "a string")
         check_choice("tr_reading", self.tr_reading, TR_READINGS)
-        object.__setattr__(self, "t_end", check_real("t_end", self.t_end, lo=2.5))
+        object.__setattr__(self, "t_end", bounds.check_horizon("t_end", check_real("t_end", self.t_end, lo=2.5)))
         object.__setattr__(self, "dt_out", check_real("dt_out", self.dt_out, lo=0.0, hi=0.1, hi_open=False))
+        bounds.check_samples(self.t_end, self.dt_out, 3)
         object.__setattr__(self, "cases", _names("cases", self.cases, _CASES, allow_all=False))
         names = _registry_names()
         object.__setattr__(self, "controllers", _names("controllers", self.controllers, names))
@@ -133,9 +140,11 @@ class ReportConfig:
             check_choice("fallback_method", self.fallback_method, METHODS)
         else:
             object.__setattr__(self, "fallback_method", None)
-        object.__setattr__(self, "run_budget", check_real("run_budget", self.run_budget, lo=0.0))
-        if isinstance(self.workers, bool) or not isinstance(self.workers, int) or not 1 <= self.workers <= 64:
-            raise SmibInputError("workers", self.workers, "an integer in [1, 64]")
+        object.__setattr__(self, "run_budget", bounds.check_time_budget("run_budget", self.run_budget,
+                                                                          allow_none=False))
+        if isinstance(self.workers, bool) or not isinstance(self.workers, int):
+            raise SmibInputError("workers", self.workers, f"an integer in [1, {bounds.MAX_WORKERS}]")
+        bounds.check_count("workers", self.workers, "MAX_WORKERS")
 
     def resolved(self) -> "ReportConfig":
         """A copy with "all" replaced by the explicit registry / measurement lists."""

@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import bounds
 from ..errors import SmibInputError, check_real
 from ..simulate import DELTA_MARGIN
 from ..parameters import PlantParameters
@@ -196,10 +197,11 @@ def critical_clearing_time(controller=None, *, location=0.5, P_m=None, reclose=T
     classical : bool
         Constant ``E`` and ``B_L``, ``D = 0`` (open loop only): the equal-area model.
     t0, t_max, tol, settle : float
-        Fault time, search upper end, bisection tolerance, horizon after the last event (s).
+        Fault time, search upper end (at most :data:`~smib_analysis.bounds.MAX_CCT_T_MAX`),
+        bisection tolerance (at least :data:`~smib_analysis.bounds.MIN_CCT_TOL`), horizon after
+        the last event (s).
     """
-    tol = check_real("tol", tol, lo=0.0)
-    t_max = check_real("t_max", t_max, lo=T_MIN)
+    tol, t_max = _check_search(tol, t_max)
     s = _setup(controller, location, P_m, reclose, params, measurement, classical)
     name = "open_loop" if s.ctrl is None else s.ctrl.name
     pm = s.plant_p.P_m
@@ -254,6 +256,17 @@ class CCTResult:
         return write_table(self.rows(), path, "json", self.meta)
 
 
+def _check_search(tol, t_max):
+    """``(tol, t_max)`` (s) within :mod:`smib_analysis.bounds` (a smaller tolerance would never end)."""
+    tol = check_real("tol", tol, lo=0.0)
+    if tol < bounds.MIN_CCT_TOL:
+        raise SmibInputError("tol", tol, f"a tolerance of at least MIN_CCT_TOL = {bounds.MIN_CCT_TOL!r} s")
+    t_max = check_real("t_max", t_max, lo=T_MIN)
+    if t_max > bounds.MAX_CCT_T_MAX:
+        raise SmibInputError("t_max", t_max, f"at most MAX_CCT_T_MAX = {bounds.MAX_CCT_T_MAX!r} s")
+    return tol, t_max
+
+
 def _job(job):
     controller, configs = job
     return [critical_clearing_time(controller, **cfg) for cfg in configs]
@@ -270,6 +283,8 @@ def cct_study(controllers=None, *, locations=(0.5,), pms=(None,), reclose=(True,
     from ..controllers import available_controllers
     from ..progress import Progress
     names = ["open_loop", *available_controllers()] if controllers is None else list(controllers)
+    _check_search(tol, t_max)
+    bounds.check_count("locations x pms x reclose", len(locations) * len(pms) * len(reclose), "MAX_CCT_POINTS")
     configs = [dict(location=lam, P_m=pm, reclose=rc, params=params, measurement=measurement, tol=tol, t_max=t_max)
                for lam in locations for pm in pms for rc in reclose]
     chunks = max(1, math.ceil(2 * workers / max(1, len(names)))) if len(configs) > 1 else 1

@@ -1,4 +1,5 @@
-"""Shared pieces of the nonlinear studies: closed-loop equilibria, local stability, parallel map, export.
+"""Shared pieces of the nonlinear studies: closed-loop equilibria, local stability, export (and, re-exported,
+:func:`smib_analysis.executor.parallel_map`).
 
 Equilibria are found on the fused right-hand side (:mod:`smib_analysis.fused`)
 with :func:`scipy.optimize.root` (hybrid method, numeric Jacobian) from a
@@ -9,16 +10,15 @@ central-difference Jacobian (largest real part below :data:`STABLE_MARGIN`).
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import csv
 import io
 import json
 import math
-import multiprocessing
 
 import numpy as np
 
 from .. import fused, network
+from ..executor import DEFAULT_WORKERS, parallel_map  # re-exported: the package's one process pool
 from ..results import _clean, atomic_write
 
 __all__ = ["closed_loop_equilibrium", "local_max_real", "parallel_map", "write_table", "EQ_TOL", "STABLE_MARGIN",
@@ -28,8 +28,6 @@ __all__ = ["closed_loop_equilibrium", "local_max_real", "parallel_map", "write_t
 EQ_TOL = 1e-9
 #: an equilibrium is locally asymptotically stable when max Re(eig) < -STABLE_MARGIN (1/s)
 STABLE_MARGIN = 1e-6
-#: worker processes of the sweeps (this project's machine has 2 cores)
-DEFAULT_WORKERS = 2
 
 
 def _fun(ctrl, measurement, pp, pc, k):
@@ -96,36 +94,6 @@ def warm(controllers, measurement="measured") -> None:
         ctrl = resolve(name)
         for mod in ("math", "numpy"):
             fused.closed_loop_function(ctrl, measurement, mod)
-
-
-def parallel_map(fn, jobs, *, workers=DEFAULT_WORKERS, progress=None):
-    """``[fn(job) for job in jobs]`` on ``workers`` processes (fork: the parent's compiled caches are inherited).
-
-    ``fn`` must be a module-level function (picklable).  ``progress`` (a
-    :class:`~smib_analysis.progress.Progress`) is stepped by the size of each
-    finished job (``len(job[-1])`` when the last item is a list, else 1).
-    """
-    jobs = list(jobs)
-
-    def size(job):
-        return len(job[-1]) if isinstance(job, tuple) and isinstance(job[-1], list) else 1
-    if workers <= 1 or len(jobs) <= 1:
-        out = []
-        for j in jobs:
-            out.append(fn(j))
-            if progress is not None:
-                progress.step(size(j))
-        return out
-    ctx = multiprocessing.get_context("fork") if "fork" in multiprocessing.get_all_start_methods() else None
-    out = [None] * len(jobs)
-    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as ex:
-        futs = {ex.submit(fn, j): i for i, j in enumerate(jobs)}
-        for fu in cf.as_completed(futs):
-            i = futs[fu]
-            out[i] = fu.result()
-            if progress is not None:
-                progress.step(size(jobs[i]))
-    return out
 
 
 def write_table(rows: list[dict], path=None, fmt="csv", meta=None) -> str:

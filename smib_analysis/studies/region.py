@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import bounds
 from ..parameters import PlantParameters
 from ..scenarios import Scenario
 from .cct import BAND
@@ -84,7 +85,11 @@ def _job(job):
 def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAULT_DELTA_RANGE,
                  omega_range=DEFAULT_OMEGA_RANGE, t_end=10.0, params=None, workers=DEFAULT_WORKERS,
                  quiet=True) -> RegionResult:
-    """Region-of-attraction slices (see the module docstring) for ``controllers`` (default: open loop + registry)."""
+    """Region-of-attraction slices (see the module docstring) for ``controllers`` (default: open loop + registry).
+
+    At most :data:`~smib_analysis.bounds.MAX_REGION_POINTS` grid points ``n_delta * n_omega``
+    and a horizon ``t_end`` (s) of at most :data:`~smib_analysis.bounds.MAX_T_END`.
+    """
     from ..controllers import available_controllers
     from ..errors import check_real
     from ..fastsim import resolve
@@ -92,6 +97,8 @@ def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAUL
     names = ["open_loop", *available_controllers()] if controllers is None else list(controllers)
     p = PlantParameters() if params is None else params
     nd, nw = int(check_real("n_delta", n_delta, lo=1.0, lo_open=False)), int(check_real("n_omega", n_omega, lo=1.0, lo_open=False))
+    bounds.check_count("n_delta * n_omega", nd * nw, "MAX_REGION_POINTS")
+    t_end = bounds.check_horizon("t_end", t_end)
     d0 = np.linspace(*delta_range, nd)
     w0 = np.linspace(*omega_range, nw)
     pts = [(d, w) for w in w0 for d in d0]

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import bounds
 from ..errors import SmibInputError, check_real
 from ..parameters import PlantParameters
 from .cct import BAND
@@ -51,7 +52,8 @@ _METRICS = ("delta_dev_max", "omega_dev_max", "settling_time_delta")
 
 def draw_plants(n: int, seed: int = 0, spread: float = DEFAULT_SPREAD, nominal=None) -> list[PlantParameters]:
     """``n`` plants with :data:`DRAWN` uniform in ``[1 - spread, 1 + spread]`` x nominal (see the module docstring)."""
-    n = int(check_real("n", n, lo=0.0))
+    check_real("n", n, lo=0.0)
+    n = bounds.check_count("n", n, "MAX_DRAWS")
     spread = check_real("spread", spread, lo=0.0, hi=1.0, lo_open=False, hi_open=True)
     nom = PlantParameters() if nominal is None else nominal
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -167,7 +169,8 @@ def robustness_study(controllers=None, *, n=100, seed=0, spread=DEFAULT_SPREAD, 
     controllers : list of str, optional
         Default: the open loop and every registered controller.
     n, seed, spread : int, int, float
-        Draws, generator seed, relative half-width of the uniform factors.
+        Draws (at most :data:`~smib_analysis.bounds.MAX_DRAWS`), generator seed, relative
+        half-width of the uniform factors.
     cases : sequence of str
         Paper cases ("1", "2").
     workers : int

@@ -1,0 +1,191 @@
+"""Documented upper limits on the work a user can ask for, and the checks that enforce them.
+
+Every size that makes the package allocate memory or compute for a time proportional
+to it has a named limit here, checked at the API entry points
+(:func:`smib_analysis.simulate.simulate`, :class:`smib_analysis.scenarios.Scenario`,
+the studies' entry functions, :class:`smib_analysis.report.config.ReportConfig`)
+*before* anything is allocated or computed, so the Python API, the CLI and a report
+configuration refuse the same absurd values with the same
+:class:`~smib_analysis.errors.SmibInputError` (CLI: one line, exit 2).
+
+Limits (units in the names' comments) and why:
+
+:data:`MAX_T_END` = 3600 s
+    One hour of simulated time: 360 times the paper's 10 s horizon; the plant's slowest
+    closed-loop mode (-1.35 1/s) has decayed by e^-4860 long before.
+:data:`MAX_OUTPUT_SAMPLES` = 500 000
+    Samples of one simulation's output grid (``t_end / dt_out`` plus two per event):
+    17 float64 columns, about 70 MB of arrays and 170 MB of CSV; one hour at the default
+    ``dt_out`` = 0.01 s is 360 000.
+:data:`MAX_EVENTS` = 1000
+    Events of one scenario (each restarts the integrator); the paper's cases have 2-3.
+:data:`EVENT_TOL` = 1e-9 s
+    Events closer than this to each other (or to 0) are refused as overlapping; an event
+    within it of ``t_end`` is accepted and merged into the horizon (the interval after it
+    is shorter than the tolerance and is not integrated), so ``t_end = 0.5 + 2.0`` with
+    an event at 2.5 s just works.  Far above the float spacing of any allowed time
+    (``3600 * 2.2e-16 = 8e-13`` s), far below any physical time constant.
+:data:`MAX_DRAWS` = 10 000
+    Robustness draws: each (controller, case) holds the sampled trajectories of its draws
+    (32 kB each on the 10 s grid): at most 160 MB per worker with 2 workers; about 5 min
+    for every registered controller at the measured 500 scenarios/s.
+:data:`MAX_REGION_POINTS` = 40 401
+    Region-of-attraction grid points per controller (201 x 201).
+:data:`MAX_CCT_POINTS` = 1000
+    (location, P_m, reclose) configurations of one CCT study (each a bisection of ~12 runs).
+:data:`MIN_CCT_TOL` = 1e-6 s, :data:`MAX_CCT_T_MAX` = 60 s
+    The bisection tolerance and the longest clearing time searched: a smaller tolerance
+    would reach the float spacing and never end; a fault lasting a minute is not a fault.
+:data:`MIN_TIME_BUDGET` = 1e-3 s, :data:`MAX_TIME_BUDGET` = 86 400 s
+    Wall-clock budgets (``wall_budget``, ``run_budget``): below a millisecond nothing can run
+    (and denormal values are refused), a day is the most any run is worth.
+:data:`MIN_MAX_STEP` = 1e-6 s
+    The smallest integrator ``max_step``: a 10 s run would need 10^7 steps, 50 times the
+    evaluation budget.
+:data:`NFEV_BUDGET_FLOOR` = 200 000 and :data:`NFEV_PER_SECOND` = 20 000
+    The evaluation budget of one run is ``max(NFEV_BUDGET_FLOOR, NFEV_PER_SECOND * t_end)``
+    (:func:`nfev_budget`): the floor is what a 10 s paper case may use (it needs
+    500-5000), and it grows with the horizon, so a long run without events (at rest LSODA
+    uses about 66 evaluations per simulated second) is never stopped as crawling.  A run
+    that exhausts it stops and says so ("evaluation budget exhausted").
+:data:`MAX_PARAMETER` = 1e6 and :data:`MIN_POSITIVE_PARAMETER` = 1e-6
+    Magnitude of every plant parameter (pu, s, Hz, rad; :class:`~smib_analysis.parameters.PlantParameters`),
+    and the smallest value of a parameter that must be positive: a power system has them
+    within about 1e-3..1e3; inside this range every product and quotient of the model and
+    the laws stays in floating point, outside it an equilibrium or a Jacobian could be
+    inf or NaN (e.g. ``P_m = 1e308``, ``f = 1e308``, ``D = 1e308``).
+:data:`MAX_WORKERS` = 64
+    Worker processes.
+:data:`MAX_INPUT_BYTES` = 1 MiB
+    Input files (scenario, report configuration): a scenario of :data:`MAX_EVENTS` events
+    takes about 40 kB.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from numbers import Real
+
+from .errors import SmibInputError, check_real
+
+__all__ = [
+    "MAX_T_END", "MAX_OUTPUT_SAMPLES", "MAX_EVENTS", "EVENT_TOL", "MAX_DRAWS", "MAX_REGION_POINTS",
+    "MAX_CCT_POINTS", "MIN_CCT_TOL", "MAX_CCT_T_MAX", "MIN_TIME_BUDGET", "MAX_TIME_BUDGET", "MIN_MAX_STEP",
+    "NFEV_BUDGET_FLOOR", "NFEV_PER_SECOND", "MAX_PARAMETER", "MIN_POSITIVE_PARAMETER", "MAX_WORKERS", "MAX_INPUT_BYTES", "LIMITS",
+    "check_count", "check_horizon", "check_samples", "check_events", "check_time_budget", "check_max_step", "check_parameter",
+    "nfev_budget",
+]
+
+MAX_T_END = 3600.0
+MAX_OUTPUT_SAMPLES = 500_000
+MAX_EVENTS = 1000
+EVENT_TOL = 1e-9
+MAX_DRAWS = 10_000
+MAX_REGION_POINTS = 201 * 201
+MAX_CCT_POINTS = 1000
+MIN_CCT_TOL = 1e-6
+MAX_CCT_T_MAX = 60.0
+MIN_TIME_BUDGET = 1e-3
+MAX_TIME_BUDGET = 86_400.0
+MIN_MAX_STEP = 1e-6
+NFEV_BUDGET_FLOOR = 200_000
+NFEV_PER_SECOND = 20_000
+MAX_PARAMETER = 1e6
+MIN_POSITIVE_PARAMETER = 1e-6
+MAX_WORKERS = 64
+MAX_INPUT_BYTES = 1 << 20
+
+#: name -> (value, unit): every limit, for the documentation and the README's table
+LIMITS = {name: (globals()[name], unit) for name, unit in (
+    ("MAX_T_END", "s"), ("MAX_OUTPUT_SAMPLES", "samples"), ("MAX_EVENTS", "events"), ("EVENT_TOL", "s"),
+    ("MAX_DRAWS", "draws"), ("MAX_REGION_POINTS", "grid points"), ("MAX_CCT_POINTS", "configurations"),
+    ("MIN_CCT_TOL", "s"), ("MAX_CCT_T_MAX", "s"), ("MIN_TIME_BUDGET", "s"), ("MAX_TIME_BUDGET", "s"),
+    ("MIN_MAX_STEP", "s"), ("NFEV_BUDGET_FLOOR", "evaluations"), ("NFEV_PER_SECOND", "evaluations/s"),
+    ("MAX_PARAMETER", "(pu, s, Hz)"), ("MIN_POSITIVE_PARAMETER", "(pu, s, Hz)"), ("MAX_WORKERS", "processes"),
+    ("MAX_INPUT_BYTES", "bytes"))}
+
+
+def _limit(name: str) -> str:
+    value, unit = LIMITS[name]
+    return f"{name} = {value!r} {unit}"
+
+
+def check_count(field: str, value: object, limit: str, *, lo: int = 1) -> int:
+    """``value`` as an ``int`` in ``[lo, <limit>]`` (``limit``: a name of :data:`LIMITS`), else :class:`SmibInputError`.
+
+    Integral reals (``100``, ``100.0``, numpy integers) are accepted; booleans, fractions and strings are not.
+    """
+    hi = LIMITS[limit][0]
+    allowed = f"an integer in [{lo}, {hi}] ({_limit(limit)})"
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise SmibInputError(field, value, allowed)
+    try:
+        n = int(value)
+    except (ValueError, OverflowError):  # nan, inf
+        raise SmibInputError(field, value, allowed) from None
+    if n != value or not lo <= n <= hi:
+        raise SmibInputError(field, value, allowed)
+    return n
+
+
+def check_horizon(field: str, t_end: object) -> float:
+    """A horizon (s) in ``(0, MAX_T_END]``."""
+    t = check_real(field, t_end, lo=0.0)
+    if t > MAX_T_END:
+        raise SmibInputError(field, t_end, f"a horizon of at most {_limit('MAX_T_END')}")
+    return t
+
+
+def check_samples(t_end: float, dt_out: float, n_events: int = 0, field: str = "dt_out") -> int:
+    """Number of output samples ``t_end / dt_out + 1 + 2 n_events``; refused above :data:`MAX_OUTPUT_SAMPLES`."""
+    n = t_end / dt_out + 1.0 + 2.0 * n_events
+    if not n <= MAX_OUTPUT_SAMPLES:
+        raise SmibInputError(field, dt_out, f"a step giving at most {_limit('MAX_OUTPUT_SAMPLES')} output samples "
+                                            f"(t_end / dt_out = {t_end!r} s / {dt_out!r} s = {t_end / dt_out:.4g})")
+    return int(n)
+
+
+def check_events(n_events: int, field: str = "events") -> int:
+    """At most :data:`MAX_EVENTS` events."""
+    if n_events > MAX_EVENTS:
+        raise SmibInputError(field, f"{n_events} events", f"at most {_limit('MAX_EVENTS')}")
+    return n_events
+
+
+def check_time_budget(field: str, value: object, *, allow_none: bool = True) -> float | None:
+    """A wall-clock budget (s) in ``[MIN_TIME_BUDGET, MAX_TIME_BUDGET]``, or ``None`` (unlimited) when allowed."""
+    if value is None and allow_none:
+        return None
+    rng = (f"{'None (unlimited) or ' if allow_none else ''}a finite real in [{MIN_TIME_BUDGET!r}, "
+           f"{MAX_TIME_BUDGET!r}] s (MIN_TIME_BUDGET, MAX_TIME_BUDGET)")
+    try:
+        v = check_real(field, value, lo=MIN_TIME_BUDGET, hi=MAX_TIME_BUDGET, lo_open=False, hi_open=False)
+    except SmibInputError:
+        raise SmibInputError(field, value, rng) from None
+    return v
+
+
+def check_max_step(value: object, field: str = "max_step") -> float:
+    """An integrator ``max_step`` (s): ``inf`` (unbounded) or a finite real ``>= MIN_MAX_STEP``."""
+    if isinstance(value, float) and value == math.inf:
+        return math.inf
+    v = check_real(field, value, lo=0.0)
+    if v < MIN_MAX_STEP:
+        raise SmibInputError(field, value, f"inf or a step of at least {_limit('MIN_MAX_STEP')}")
+    return v
+
+
+def check_parameter(field: str, value: float, positive: bool) -> float:
+    """A plant parameter's magnitude: at most :data:`MAX_PARAMETER`, and at least
+    :data:`MIN_POSITIVE_PARAMETER` when ``positive`` (``value`` already checked finite and in range)."""
+    if value > MAX_PARAMETER:
+        raise SmibInputError(field, value, f"at most {_limit('MAX_PARAMETER')}")
+    if positive and value < MIN_POSITIVE_PARAMETER:
+        raise SmibInputError(field, value, f"at least {_limit('MIN_POSITIVE_PARAMETER')}")
+    return value
+
+
+def nfev_budget(t_end: float) -> int:
+    """Right-hand-side evaluations one run of horizon ``t_end`` (s) may use (see the module docstring)."""
+    return int(max(NFEV_BUDGET_FLOOR, math.ceil(NFEV_PER_SECOND * min(float(t_end), sys.float_info.max / 1e5))))
