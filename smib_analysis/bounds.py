@@ -72,9 +72,9 @@ from .errors import SmibInputError, check_real
 __all__ = [
     "MAX_T_END", "MAX_OUTPUT_SAMPLES", "MAX_EVENTS", "EVENT_TOL", "MAX_DRAWS", "MAX_REGION_POINTS",
     "MAX_CCT_POINTS", "MIN_CCT_TOL", "MAX_CCT_T_MAX", "MIN_TIME_BUDGET", "MAX_TIME_BUDGET", "MIN_MAX_STEP",
-    "NFEV_BUDGET_FLOOR", "NFEV_PER_SECOND", "MAX_PARAMETER", "MIN_POSITIVE_PARAMETER", "MAX_WORKERS", "MAX_INPUT_BYTES", "LIMITS",
-    "check_count", "check_horizon", "check_samples", "check_events", "check_time_budget", "check_max_step", "check_parameter",
-    "nfev_budget",
+    "NFEV_BUDGET_FLOOR", "NFEV_PER_SECOND", "MAX_PARAMETER", "MIN_POSITIVE_PARAMETER", "MAX_WORKERS",
+    "MAX_INPUT_BYTES", "LIMITS", "check_count", "check_horizon", "check_samples", "check_events", "check_time_budget",
+    "check_max_step", "check_parameter", "nfev_budget",
 ]
 
 MAX_T_END = 3600.0

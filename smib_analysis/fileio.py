@@ -50,8 +50,8 @@ try:  # POSIX
 except ImportError:  # pragma: no cover - no locking on platforms without fcntl
     fcntl = None
 
-__all__ = ["atomic_write", "read_text", "ReportFolder", "replace_folder", "write_marker", "read_marker",
-           "MARKER", "file_kind"]
+__all__ = ["atomic_write", "check_output", "read_text", "ReportFolder", "replace_folder", "write_marker",
+           "read_marker", "MARKER", "file_kind"]
 
 #: name of the marker file of a report folder
 MARKER = ".smib-report"
@@ -122,27 +122,11 @@ def atomic_write(path, data, *, what: str = "output file", fsync: bool = True) -
         For a failure while writing (e.g. ``ENOSPC``); the old file is intact.
     """
     p = _path(path, what)
-    try:
-        st = os.stat(p)  # follows a symlink: the target is judged and written
-    except (FileNotFoundError, NotADirectoryError):
-        st = None
-    except OSError as exc:
-        raise SmibInputError(what, p, f"a writable file path ({exc.strerror})") from None
-    if st is not None:
-        kind = file_kind(st.st_mode)
-        if kind == "folder":
-            raise SmibInputError(what, p, "a file path in an existing folder (not a folder)")
-        if kind in ("FIFO", "character device"):
-            return _write_through(p, data, kind, what)
-        if kind != "regular file":
-            raise SmibInputError(what, p, f"a regular file, a FIFO or a character device (it is a {kind}; "
-                                          "it is not replaced)")
-        if not st.st_mode & 0o222 or not os.access(p, os.W_OK):
-            raise SmibInputError(what, p, "a writable file (it is read-only; it is not replaced)")
+    st = _judge_output(p, what)
+    if st is not None and file_kind(st.st_mode) in ("FIFO", "character device"):
+        return _write_through(p, data, file_kind(st.st_mode), what)
     real = os.path.realpath(p)
     folder = os.path.dirname(real)
-    if not os.path.isdir(folder):
-        raise SmibInputError(what, p, "a file path in an existing folder (not a folder)")
     mode = stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~_umask()
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(real)}.tmp-", dir=folder)
@@ -166,6 +150,32 @@ def atomic_write(path, data, *, what: str = "output file", fsync: bool = True) -
         if isinstance(exc, OSError):
             raise _named(exc, p) from None
         raise
+
+
+def check_output(path, what: str = "output file") -> str:
+    """Judge ``path`` as :func:`atomic_write` would, without writing (before a long computation); returns it."""
+    p = _path(path, what)
+    _judge_output(p, what)
+    return p
+
+
+def _judge_output(p: str, what: str):
+    """The ``os.stat`` of an acceptable output path (``None`` for a new file), else :class:`SmibInputError`."""
+    try:
+        st = os.stat(p)  # follows a symlink: the target is judged and written
+    except (FileNotFoundError, NotADirectoryError):
+        st = None
+    except OSError as exc:
+        raise SmibInputError(what, p, f"a writable file path ({exc.strerror})") from None
+    kind = "new" if st is None else file_kind(st.st_mode)
+    if kind == "folder" or (kind == "new" and not os.path.isdir(os.path.dirname(os.path.realpath(p)))):
+        raise SmibInputError(what, p, "a file path in an existing folder (not a folder)")
+    if kind not in ("new", "regular file", "FIFO", "character device"):
+        raise SmibInputError(what, p, f"a regular file, a FIFO or a character device (it is a {kind}; "
+                                      "it is not replaced)")
+    if kind == "regular file" and (not st.st_mode & 0o222 or not os.access(p, os.W_OK)):
+        raise SmibInputError(what, p, "a writable file (it is read-only; it is not replaced)")
+    return st
 
 
 def _write_through(p: str, data, kind: str, what: str) -> None:

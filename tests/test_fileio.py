@@ -17,8 +17,8 @@ import pytest
 
 from smib_analysis import cli
 from smib_analysis.errors import SmibInputError
-from smib_analysis.fileio import atomic_write, read_text
 from smib_analysis.report.config import load_config
+from smib_analysis.results import atomic_write  # the re-export of smib_analysis.fileio.atomic_write
 from smib_analysis.scenarios import load_scenario
 
 SCENARIO = '[scenario]\nname = "x"\nt_end = 3.0\n[[event]]\nt = 0.5\nkind = "set_pm"\nfactor = 1.1\n'
@@ -310,17 +310,28 @@ def test_cli_fifo_scenario_exit_2_at_once(tmp_path, capsys):
     assert code == 2 and len(err.strip().splitlines()) == 1 and "FIFO" in err
 
 
-def test_read_text_of_a_symlinked_regular_file(tmp_path):
+def test_symlinked_regular_input_file_is_read(tmp_path):
     real = tmp_path / "s.toml"
     real.write_text(SCENARIO)
     link = tmp_path / "link.toml"
     link.symlink_to(real)
-    assert read_text(link, "scenario file") == SCENARIO
+    assert load_scenario(link).t_end == 3.0
 
 
 # ------------------------------------------------------------------ report folders
-from smib_analysis.fileio import MARKER, ReportFolder, read_marker  # noqa: E402
 from smib_analysis.report import build as B  # noqa: E402
+
+MARKER = ".smib-report"
+
+
+def read_marker(folder):
+    from smib_analysis.fileio import read_marker
+    return read_marker(folder)
+
+
+def ReportFolder(*a, **k):  # noqa: N802 - the class, imported where used
+    from smib_analysis.fileio import ReportFolder
+    return ReportFolder(*a, **k)
 
 
 class _Doc:
@@ -382,7 +393,7 @@ def _user_folder(path):
 
 def _refused(fake, out, match, force=False):
     with pytest.raises(SmibInputError, match=match) as info:
-        B.build_report(None, out, quiet=True, force=force)
+        B.build_report(None, out, quiet=True, **({"force": True} if force else {}))
     assert fake["computed"] == 0  # refused before any computation
     return info.value
 
@@ -502,7 +513,25 @@ def test_second_concurrent_build_fails_fast(tmp_path, fake):
 
 def test_cli_report_into_a_user_folder_exit_2_before_computing(tmp_path, fake, capsys):
     before = _user_folder(tmp_path / "mine")
-    code, out, err = run_cli(["report", "--out", str(tmp_path / "mine"), "--quiet", "--force"], capsys)
+    code, out, err = run_cli(["report", "--out", str(tmp_path / "mine"), "--quiet"], capsys)
     assert code == 2 and fake["computed"] == 0
     assert len(err.strip().splitlines()) == 1 and "out = " in err and out == ""
     assert _tree(tmp_path / "mine") == before
+
+
+@pytest.mark.parametrize("kind", ["read-only", "folder"])
+def test_cli_sweep_csv_that_cannot_be_written_is_refused_before_the_sweep(tmp_path, monkeypatch, capsys, kind):
+    import smib_analysis.studies.robustness as R
+    target = tmp_path / "out.csv"
+    if kind == "folder":
+        target.mkdir()
+    else:
+        target.write_text("keep")
+        os.chmod(target, 0o444)
+
+    def no_sweep(*a, **k):
+        raise AssertionError("the sweep ran before the output was judged")
+    monkeypatch.setattr(R, "robustness_study", no_sweep)
+    code, _, err = run_cli(["sweep", "--n", "2", "--controller", "open_loop", "--quiet", "--csv", str(target)],
+                           capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "output file" in err

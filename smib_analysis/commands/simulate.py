@@ -39,6 +39,9 @@ def run(args) -> int:
     from ..scenarios import get_case, load_scenario
     from ..simulate import simulate
 
+    if args.csv:  # judged before the run (smib_analysis.fileio)
+        from ..fileio import check_output
+        check_output(args.csv)
     scenario = load_scenario(args.scenario) if args.scenario else get_case("1" if args.case is None else args.case)
     res = simulate(scenario, args.controller, measurement=args.measurement,
                    limits=True if args.limits else None, t_end=args.t_end, wall_budget=args.wall_budget)

@@ -35,6 +35,9 @@ def run(args) -> int:
     check_real("n", args.n, lo=0.0)
     for n in args.controller or ():
         check_choice("controller", n, ("open_loop", *available_controllers()))
+    if args.csv:  # judged before the sweep (smib_analysis.fileio)
+        from ..fileio import check_output
+        check_output(args.csv)
     quiet = args.quiet or args.json
     if args.study == "robustness":
         from ..studies.robustness import robustness_study

@@ -1,4 +1,4 @@
-"""Build the report: judge the output folder, compute once (:mod:`.compute`), render (:mod:`.sections`), write atomically.
+"""Build the report: judge the output folder, compute once (:mod:`.compute`), render (:mod:`.sections`), write.
 
 Before anything is computed, the output folder is judged and locked by
 :class:`smib_analysis.fileio.ReportFolder`: it must not exist, be empty, or be a
