@@ -57,11 +57,11 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
     limits : None, bool or Limits
         Actuator limits; ``True`` = :meth:`Limits.default`, ``None``/``False`` = off.
     t_end : float, optional
-        Horizon (s); default the scenario's.
+        Horizon (s), at most :data:`~smib_analysis.bounds.MAX_T_END`; default the scenario's.
     rtol, atol : float
         Integrator tolerances (atol in the states' units); ``rtol >= MIN_RTOL``.
     dt_out : float
-        Output grid step (s).
+        Output grid step (s); ``t_end / dt_out`` at most :data:`~smib_analysis.bounds.MAX_OUTPUT_SAMPLES`.
     method : str
         One of :data:`METHODS`.
     max_step : float
@@ -69,7 +69,9 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
     gains : Gains, optional
         Gains when ``controller`` is a name.
     wall_budget : float, optional
-        Wall-clock seconds; past it the run stops with status ``failed`` and says so.
+        Wall-clock seconds (``None``: unlimited); past it the run stops with status ``failed`` and says so.
+        The evaluation budget is :func:`smib_analysis.bounds.nfev_budget` of the horizon (it grows with
+        ``t_end``, so a long quiet run is not stopped as "crawling").
     y0 : sequence of 4 floats, optional
         Initial ``(delta (rad), omega - omega_s (rad/s), E (pu), B_L (pu))``; default the loop's
         pre-event equilibrium (:meth:`ClosedLoop.equilibrium`).
@@ -99,4 +101,4 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
     else:
         loop = ClosedLoop(controller, measurement, params, plant_params, limits, gains=gains)
     return integrate(loop, scenario, engine="events", t_end=t_end, dt_out=dt_out, rtol=rtol, atol=atol,
-                     method=method, max_step=max_step, wall_budget=wall_budget, max_nfev=MAX_NFEV, y0=y0)
+                     method=method, max_step=max_step, wall_budget=wall_budget, y0=y0)

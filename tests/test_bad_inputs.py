@@ -13,7 +13,7 @@ from smib_analysis.controllers import BacksteppingLikeGains, get_controller
 from smib_analysis.errors import SmibInputError
 from smib_analysis.network import fault, stage
 from smib_analysis.parameters import PlantParameters
-from smib_analysis.results import atomic_write
+from smib_analysis.fileio import atomic_write
 from smib_analysis.scenarios import Event, Scenario, get_case, load_scenario, scenario_from_dict
 from smib_analysis.simulate import Limits, simulate
 

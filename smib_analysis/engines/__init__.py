@@ -19,6 +19,7 @@ import time
 
 import numpy as np
 
+from .. import bounds
 from ..closedloop import ClosedLoop
 from ..errors import SmibInputError, check_choice, check_real
 from ..parameters import PlantParameters
@@ -95,7 +96,7 @@ def _lanes(loop, scenarios, plants, y0):
 def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=None, y0=None, t_end=None,
               dt_out=DEFAULT_DT_OUT, outputs: bool = True, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
               method: str = DEFAULT_METHOD, max_step: float = math.inf, band=None, target=None, delta_low=None,
-              freeze=None, wall_budget=None, max_nfev: int = MAX_NFEV) -> SimulationResult:
+              freeze=None, wall_budget=None, max_nfev: int | None = None) -> SimulationResult:
     """Simulate the lanes ``zip(scenarios, plants, y0)`` of ``loop`` with one engine.
 
     Parameters
@@ -122,7 +123,7 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     method : str
         Events engine: one of :data:`METHODS` (the batch engine is Dormand-Prince 5(4)).
     max_step : float
-        Largest step (s).
+        Largest step (s): ``inf`` or at least :data:`~smib_analysis.bounds.MIN_MAX_STEP`.
     band, target : arrays (4,) and (4,) or (L, 4), optional
         Stop with status ``settled`` once, after a lane's last event, ``|y - target| <= band``
         (rad, rad/s, pu, pu); ``target`` in the coordinates of ``y0``.
@@ -131,9 +132,13 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     freeze : sequence of int, optional
         Events engine: state indices held constant (``(2, 3)``: the classical model).
     wall_budget : float, optional
-        Wall-clock seconds for the whole call; lanes still running then stop with ``failed``.
-    max_nfev : int
-        Events engine: right-hand-side evaluations per lane before it stops with ``failed``.
+        Wall-clock seconds for the whole call (``None``: unlimited; else within
+        :data:`~smib_analysis.bounds.MIN_TIME_BUDGET` .. ``MAX_TIME_BUDGET``); lanes still running then
+        stop with ``failed`` and a message saying so.
+    max_nfev : int, optional
+        Right-hand-side evaluations per lane before it stops with ``failed`` ("evaluation budget
+        exhausted"); default :func:`smib_analysis.bounds.nfev_budget` of the lane's horizon (the batch
+        engine counts step attempts, 7 evaluations each).
 
     Returns
     -------
@@ -146,19 +151,21 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     check_choice("engine", engine, ENGINES)
     rtol = check_real("rtol", rtol, lo=MIN_RTOL, hi=1.0, lo_open=False)
     atol = check_real("atol", atol, lo=0.0)
-    max_step = math.inf if max_step == math.inf else check_real("max_step", max_step, lo=0.0)
+    max_step = bounds.check_max_step(max_step)
+    wall_budget = bounds.check_time_budget("wall_budget", wall_budget)
     if engine == "events":
         check_choice("method", method, METHODS)
     elif loop.limits is not None:
         raise SmibInputError("engine", engine, "'events' for a loop with actuator limits (their switches are located)")
     if t_end is not None:
-        t_end = check_real("t_end", t_end, lo=0.0)
+        t_end = bounds.check_horizon("t_end", t_end)
         scenarios = [sc.with_t_end(t_end) for sc in _scenarios(scenarios)]
     lanes = _lanes(loop, scenarios, plants, y0)
     horizon = max(sc.t_end for sc, _, _ in lanes)
     grid = None
     if dt_out is not None:
         dt_out = check_real("dt_out", dt_out, lo=0.0, hi=horizon, hi_open=False)
+        bounds.check_samples(horizon, dt_out, max(len(sc.events) for sc, _, _ in lanes))
         grid = output_grid(horizon, dt_out)
     if band is not None:
         band = np.asarray(band, float)
@@ -170,12 +177,12 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     wall = time.perf_counter()
     parts = []
     if engine == "events":
-        deadline = None if wall_budget is None else wall + wall_budget
+        deadline = None if wall_budget is None else (wall + wall_budget, wall_budget)
         for i, (sc, pl, y) in enumerate(lanes):
-            left = None if deadline is None else max(0.0, deadline - time.perf_counter())
             raw = run_lane(loop, sc, pl, y, grid=grid, rtol=rtol, atol=atol, method=method, max_step=max_step,
                            band=band, target=None if band is None else target[i], delta_low=delta_low,
-                           freeze=freeze or (), max_nfev=max_nfev, wall_budget=left)
+                           freeze=freeze or (), deadline=deadline,
+                           max_nfev=bounds.nfev_budget(sc.t_end) if max_nfev is None else int(max_nfev))
             ts, segidx, ys = dense_samples(raw["pieces"], None if grid is None else grid[grid < sc.t_end],
                                            raw["segments"])
             modes = [(p[1], p[2], p[5]) for p in raw["pieces"] if p[5] is not None]
@@ -186,14 +193,16 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     else:
         if freeze:
             raise SmibInputError("freeze", freeze, "only with engine='events'")
+        steps = (bounds.nfev_budget(horizon) if max_nfev is None else int(max_nfev)) // 7
         raws = run_batch(loop, lanes, grid=grid, rtol=rtol, atol=atol, max_step=max_step, band=band,
-                         target=target, delta_low=delta_low, wall_budget=wall_budget)
+                         target=target, delta_low=delta_low, wall_budget=wall_budget, max_steps=steps)
         for r in raws:
             parts.append(assemble_lane(loop, r["plant"], r["segments"], r["ts"], r["segidx"], r["ys"],
                                        y_end=r["y_end"], t_stop=r["t_stop"], status=r["status"],
                                        message=r["message"], nfev=r["nfev"], scenario=r["scenario"], y0=r["y0"],
                                        outputs=outputs))
     options = dict(loop.describe(), engine=engine, method=method if engine == "events" else "DOPRI5-lanes",
-                   rtol=rtol, atol=atol, dt_out=dt_out, max_step=max_step, t_end=horizon,
+                   rtol=rtol, atol=atol, dt_out=dt_out, max_step=max_step, t_end=horizon, wall_budget=wall_budget,
+                   max_nfev=bounds.nfev_budget(horizon) if max_nfev is None else int(max_nfev),
                    wall_time_s=time.perf_counter() - wall)
     return stack(parts, COLUMNS if outputs else STATE_COLUMNS, options)

@@ -23,11 +23,14 @@ import time
 import numpy as np
 from scipy.integrate import RK45
 
+from ..bounds import NFEV_BUDGET_FLOOR
+
 __all__ = ["run_batch", "MAX_STEPS"]
 
-#: step attempts per lane before it stops with status "failed" (7 evaluations each: the budget matches
-#: the event-located engine's MAX_NFEV right-hand-side evaluations)
-MAX_STEPS = 200_000 // 7
+#: smallest budget of step attempts per lane before it stops with status "failed" (7 evaluations each:
+#: the budget matches the event-located engine's; :func:`smib_analysis.engines.integrate` scales it with
+#: the horizon through :func:`smib_analysis.bounds.nfev_budget`)
+MAX_STEPS = NFEV_BUDGET_FLOOR // 7
 _A, _B, _E, _P = RK45.A, RK45.B, RK45.E, RK45.P
 _RUN = -1
 
@@ -104,7 +107,8 @@ def run_batch(loop, lanes, *, grid=None, rtol=1e-8, atol=1e-10, max_step=math.in
             if deadline is not None and it % 16 == 0 and time.perf_counter() > deadline:
                 status[act] = 1
                 for i in act:
-                    why[i] = ("failed", "wall-clock budget exhausted")
+                    why[i] = ("failed", f"wall-clock budget exhausted: wall_budget = {wall_budget!r} s; "
+                                        "stopped, not judged")
                 break
             ya, ta, sa = y[act], t[act], seg[act]
             ppa, pca, ka = pp[act, sa], pc[act, sa], k[act]

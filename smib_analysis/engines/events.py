@@ -28,15 +28,17 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..bounds import NFEV_BUDGET_FLOOR
 from ..saturation import MAX_LIMIT_SWITCHES, Hybrid
 
 __all__ = ["run_lane", "METHODS", "DEFAULT_METHOD", "MAX_NFEV"]
 
 METHODS = ("LSODA", "DOP853", "RK45", "Radau", "BDF")
 DEFAULT_METHOD = "LSODA"
-#: budget of right-hand-side evaluations per lane (a paper case needs ~500-5000); exceeding it
-#: stops the lane with status "failed" (the integrator is crawling)
-MAX_NFEV = 200_000
+#: smallest budget of right-hand-side evaluations per lane (a paper case needs ~500-5000; the budget
+#: of a run is :func:`smib_analysis.bounds.nfev_budget` of its horizon); exceeding it stops the lane
+#: with status "failed" and the message "evaluation budget exhausted"
+MAX_NFEV = NFEV_BUDGET_FLOOR
 
 _MATH_ERRORS = (ZeroDivisionError, ValueError, OverflowError)
 
@@ -48,7 +50,7 @@ class _Stop(Exception):
 
 
 def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, method=DEFAULT_METHOD, max_step=math.inf,
-             band=None, target=None, delta_low=None, freeze=(), max_nfev=MAX_NFEV, wall_budget=None) -> dict:
+             band=None, target=None, delta_low=None, freeze=(), max_nfev=MAX_NFEV, deadline=None) -> dict:
     """Integrate one lane; returns the raw trace for :func:`smib_analysis.engines.sampling.lane_result`.
 
     Parameters
@@ -71,7 +73,9 @@ def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, method=DEFAULT_METH
     freeze : sequence of int
         State indices held constant (the classical model: ``(2, 3)`` holds ``E`` and ``B_L``).
     max_nfev : int
-        Evaluation budget; ``wall_budget`` (s) a wall-clock budget (``None``: none).
+        Evaluation budget.
+    deadline : (float, float), optional
+        ``(time.perf_counter() value, the wall budget in s)``: past that time the lane stops.
     """
     f = loop.functions("math")
     k = loop.k
@@ -80,7 +84,6 @@ def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, method=DEFAULT_METH
     lim = loop.limits
     y = np.array(y0, float)
     counter = {"nfev": 0, "switches": 0}
-    deadline = None if wall_budget is None else time.perf_counter() + wall_budget
     frozen = tuple(freeze or ())
     with np.errstate(all="ignore"):  # numpy-scalar overflow / division: caught as non-finite values instead
         pieces, stop, t_stop, y = _segments(f, k, guards, segs, lim, y, band, target, frozen, counter, max_nfev,
@@ -164,10 +167,10 @@ def _integrate(f, pp, pc, k, lim, events, labels, seg, y, frozen, counter, max_n
         last_t[0] = t
         counter["nfev"] += 1
         if counter["nfev"] > max_nfev:
-            raise _Stop("failed", f"evaluation budget exhausted: more than {max_nfev} right-hand-side "
-                                  "evaluations (the integrator is crawling)")
-        if deadline is not None and counter["nfev"] % 64 == 0 and time.perf_counter() > deadline:
-            raise _Stop("failed", "wall-clock budget exhausted")
+            raise _Stop("failed", f"evaluation budget exhausted: more than {max_nfev} right-hand-side evaluations "
+                                  "(smib_analysis.bounds.nfev_budget of t_end); stopped, not judged")
+        if deadline is not None and counter["nfev"] % 32 == 0 and time.perf_counter() > deadline[0]:
+            raise _Stop("failed", f"wall-clock budget exhausted: wall_budget = {deadline[1]!r} s; stopped, not judged")
 
     def after(dy, y_):
         if not all(map(isfinite, dy)):

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..closedloop import STATUSES
 from ..jsonsafe import clean
-from ..results import atomic_write
+from ..fileio import atomic_write
 
 __all__ = ["SimulationResult", "COLUMNS", "STATE_COLUMNS", "STATUSES"]
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import SmibInputError, check_choice, check_real
-from ..results import atomic_write
+from ..fileio import atomic_write
 
 __all__ = ["SWEEPS", "SweepResult", "eigenvalue_sweep", "plot_sweep"]
 
