@@ -140,8 +140,8 @@ def test_batch_lane_over_its_step_budget_says_so():
 
 
 def test_cli_simulate_wall_budget_option(capsys):
-    code, out, err = run_cli(["simulate", "--case", "2", "--controller", "open_loop", "--t-end", "3000",
-                              "--wall-budget", "0.05", "--json"], capsys)
+    code, out, err = run_cli(["simulate", "--case", "1", "--controller", "open_loop", "--t-end", "3600",
+                              "--wall-budget", "0.001", "--json"], capsys)
     assert code == 0 and '"status": "failed"' in out and "wall-clock budget exhausted" in out and err == ""
 
 
