@@ -5,8 +5,10 @@ import pytest
 
 from smib_analysis import model
 from smib_analysis import symbols as S
-from smib_analysis.errata import run_errata
-from smib_analysis.errata.engine import compare, sample_env, search_correction, symbolic_zero
+from smib_analysis.checks.corrections import search_correction
+from smib_analysis.checks.engine import TOLERANCE, compare, symbolic_zero
+from smib_analysis.checks.errata import run_errata
+from smib_analysis.checks.numeric import sample_env
 from smib_analysis.transcription import PRINTED, REFS
 
 
@@ -22,7 +24,7 @@ def _th():
 def test_consistent_items(records):
     for item in ("(4) f1", "(4) f2", "(4) g31", "(4) g42", "(5) B_L", "(5) N~", "(2) P_svc", "Sec. 2 V_t"):
         assert records[item].verdict == "consistent", item
-        assert records[item].residual < 1e-9
+        assert records[item].residual < TOLERANCE
 
 
 def test_f3_factor_two_misprint_and_correction(records):
@@ -111,3 +113,17 @@ def test_symbolic_zero_uses_pythagoras():
 def test_every_record_has_a_known_verdict(records):
     assert {r.verdict for r in records.values()} <= {"consistent", "misprint", "ambiguous", "inconsistent"}
     assert all(r.as_dict()["printed"] is not None for r in records.values())
+
+
+def test_tolerance_separates_round_off_from_misprints(records):
+    """Every zero-test residual of a consistent item is far below the tolerance, every misprint far above.
+
+    (Section 4 items compare a computed number with a printed 4-digit one: judged against the print's
+    rounding, not the tolerance.)
+    """
+    zero_tests = [r for r in records.values() if r.residual is not None and r.equation != "Sec. 4"]
+    ok = [r.residual for r in zero_tests if r.verdict == "consistent"]
+    bad = [r.residual for r in zero_tests if r.verdict in ("misprint", "inconsistent")]
+    assert ok and bad
+    assert max(ok) < 1e-3 * TOLERANCE
+    assert min(bad) > 1e6 * TOLERANCE

@@ -1,4 +1,4 @@
-"""Lyapunov claims of (16), (19) and the I&I reconstruction (smib_analysis.lyapunov)."""
+"""Lyapunov claims of (16), (19) and the I&I reconstruction (smib_analysis.checks.lyapunov)."""
 
 from __future__ import annotations
 
@@ -6,14 +6,16 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from smib_analysis import lyapunov as L
 from smib_analysis import model
 from smib_analysis import symbols as S
 from smib_analysis.codegen import compile_expressions
 from smib_analysis.controllers import backstepping as bs
 from smib_analysis.controllers import get_controller
 from smib_analysis.controllers import immersion_invariance as ii
-from smib_analysis.controllers.base import closed_loop_rate, generic_model
+from smib_analysis.checks.engine import exact_difference
+from smib_analysis.checks.lyapunov import lyapunov_checks, lyapunov_evidence, printed_fg
+from smib_analysis.checks.record import CheckRecord
+from smib_analysis.controllers.base import GENERIC_SYMBOLS, closed_loop_rate, generic_model
 from smib_analysis.parameters import PlantParameters
 
 P = PlantParameters()
@@ -31,21 +33,21 @@ def test_rate_of_16_is_17_on_the_corrected_model_exactly():
     c = get_controller("backstepping_like")
     f, g = model.derived_fg()
     r = closed_loop_rate(c.lyapunov(), f, g, c.law_from(f, g)) - c.lyapunov_rate_claim()
-    assert L.exact_zero(r) == 0
+    assert exact_difference(r) == 0
     assert abs(_at(r, "backstepping_like")) < 1e-9
 
 
 def test_rate_of_16_is_not_17_with_the_printed_model_inside_the_law():
     c = get_controller("backstepping_like")
     f, g = model.derived_fg()
-    fp, gp = L.printed_fg()
+    fp, gp = printed_fg()
     r = closed_loop_rate(c.lyapunov(), f, g, c.law_from(fp, gp)) - c.lyapunov_rate_claim()
     claim = _at(c.lyapunov_rate_claim(), "backstepping_like")
     assert abs(_at(r, "backstepping_like")) > 1e-3 * abs(claim)
     # the printed f3 is the derived one plus b V sin(x1+de) cos(x1+de)/X'dS (factor 2 on the last term)
     th = S.x1 + S.delta_e
     extra = S.expand_definitions(S.b * S.V * sp.sin(th) * sp.cos(th) / S.X_dSp)
-    assert L.exact_zero(fp[2] - f[2] - extra) == 0
+    assert exact_difference(fp[2] - f[2] - extra) == 0
 
 
 def test_printed_lag_breaks_17():
@@ -61,16 +63,16 @@ def test_ii_invariance_residuals_are_zero():
     k1, k2, l1, l2 = get_controller("immersion_invariance").gain_symbols
     parts = ii.law_parts(fg, gg)
     z1, z2 = ii.off_manifold(root=True)
-    F3, F4, G31, G41, G42 = L.GENERIC_SYMBOLS
+    F3, F4, G31, G41, G42 = GENERIC_SYMBOLS
     x3dot = F3 + G31 * parts["v1"]
     x4dot = F4 + G41 * parts["v1"] + G42 * parts["v2"]
     pi = S.x3 + S.x4 - z1
     z1dot = x3dot + x4dot - (sp.diff(pi, S.x1) * fg[0] + sp.diff(pi, S.x2) * fg[1])
-    assert L.exact_zero(z1dot + l1 * z1) == 0
+    assert exact_difference(z1dot + l1 * z1) == 0
     dv = parts["dvt"]
     z2dot = dv[0] * fg[0] + dv[1] * x3dot + dv[2] * parts["sdot"] - dv[2] * x3dot
-    assert L.exact_zero(z2dot + l2 * z2) == 0
-    assert L.exact_zero(fg[1] + k1 * S.x1 + k2 * S.x2 + z1 / S.M) == 0
+    assert exact_difference(z2dot + l2 * z2) == 0
+    assert exact_difference(fg[1] + k1 * S.x1 + k2 * S.x2 + z1 / S.M) == 0
 
 
 def test_ii_full_law_on_derived_model_gives_dz_equal_minus_lambda_z_numerically():
@@ -120,24 +122,42 @@ def test_consistent_repair_makes_the_printed_rate_true():
     fg, gg = generic_model()
     c = get_controller("backstepping_consistent")
     r = closed_loop_rate(c.lyapunov(), fg, gg, c.law_from(fg, gg)) - c.lyapunov_rate_claim()
-    assert L.exact_zero(r) == 0
+    assert exact_difference(r) == 0
 
 
 def test_exact_zero_detects_nonzero():
-    assert L.exact_zero(sp.sin(S.x1 + S.delta_e) ** 2 - sp.sin(S.x1 + S.delta_e)) != 0
+    assert exact_difference(sp.sin(S.x1 + S.delta_e) ** 2 - sp.sin(S.x1 + S.delta_e)) != 0
 
 
 @pytest.mark.slow
 def test_lyapunov_checks_records():
-    recs = L.lyapunov_checks()
-    assert all(set(r) == {"controller", "claim", "holds", "residual"} for r in recs)
-    assert all(isinstance(r["holds"], bool) for r in recs)
-    by = {(r["controller"], r["claim"]): r["holds"] for r in recs}
+    recs = lyapunov_checks()
+    assert all(isinstance(r, CheckRecord) and r.controller for r in recs)
+    assert all(r.verdict in ("consistent", "inconsistent") for r in recs)
+    by = {(r.controller, r.item): r.holds for r in recs}
     assert by[("backstepping_like", "(17) holds on the derived, corrected model")] is True
     assert by[("backstepping", "claimed dV3/dt = -sum_i c_i e_i^2 (after (26))")] is False
     assert by[("backstepping_consistent", "claimed dV3/dt = -sum_i c_i e_i^2 (after (26))")] is True
     assert by[("backstepping", "(27) as printed is the closed-loop error dynamics")] is False
-    ii_recs = [r for r in recs if r["controller"] == "immersion_invariance"]
-    assert ii_recs and all(r["holds"] for r in ii_recs)
-    d_recs = [r for r in recs if "printed region D" in r["claim"]]
-    assert d_recs and not d_recs[0]["holds"]
+    ii_recs = [r for r in recs if r.controller == "immersion_invariance"]
+    assert ii_recs and all(r.holds for r in ii_recs)
+    d_recs = [r for r in recs if "printed region D" in r.item]
+    assert d_recs and not d_recs[0].holds
+    # a failing identity states its exact difference: claimed - actual = -(c2 - c2/M) e2^2 for (19)
+    rate = next(r for r in recs if r.controller == "backstepping" and r.item.startswith("claimed dV3/dt"))
+    assert rate.details["difference"] == "c2*(M - 1)*(c1*x1 + x2)**2/M"
+    # the evidence the claims ledger reads
+    ev = lyapunov_evidence(recs)
+    assert ev["backstepping_like"] == {"rate_claim_holds": True, "positive_definite": True}
+    assert ev["backstepping"]["rate_claim_holds"] is False
+    assert ev["backstepping_consistent"]["rate_claim_holds"] is True
+    assert ev["immersion_invariance"] == {"positive_definite": True}
+
+
+def test_lyapunov_evidence_reads_the_evidence_key_only():
+    def rec(ctrl, holds, key=None):
+        return CheckRecord("(17)", f"claim {ctrl} {key}", None, None, "consistent" if holds else "inconsistent",
+                           details={} if key is None else {"evidence": key}, controller=ctrl)
+    recs = [rec("a", True, "rate_claim_holds"), rec("a", True, "positive_definite"),
+            rec("a", False, "positive_definite"), rec("b", False), rec(None, True, "rate_claim_holds")]
+    assert lyapunov_evidence(recs) == {"a": {"rate_claim_holds": True, "positive_definite": False}}

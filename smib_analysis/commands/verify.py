@@ -1,9 +1,11 @@
 """``smib-analysis verify``: the derived model vs the paper's printed equations (errata), one row per item.
 
-JSON (``--json``): ``{"errata": [{"equation", "item", "printed", "derived", "verdict", "correction",
-"note", "residual", "details"}, ...]}`` (expressions as strings), plus ``"lyapunov"`` when
-:mod:`smib_analysis.lyapunov` provides ``lyapunov_checks()``.  Exit code 0 whenever the
-verification ran, whatever it found.
+JSON (``--json``): ``{"errata": [record, ...], "lyapunov": [record, ...]}``, every record a
+:meth:`smib_analysis.checks.record.CheckRecord.as_dict` (``equation, item, printed, derived, verdict,
+correction, note, residual, details, controller``; expressions as strings): the errata of
+:func:`smib_analysis.checks.errata.run_errata` and the claims of
+:func:`smib_analysis.checks.lyapunov.lyapunov_checks`.  Exit code 0 whenever the verification ran,
+whatever it found.
 """
 
 from __future__ import annotations
@@ -20,24 +22,18 @@ def register(subparsers):
     p.set_defaults(func=run)
 
 
-def _lyapunov():
-    """The ``lyapunov`` section: :func:`smib_analysis.lyapunov.lyapunov_checks` as dicts."""
-    from ..lyapunov import lyapunov_checks
-
-    return [r.as_dict() if hasattr(r, "as_dict") else r for r in lyapunov_checks()]
-
-
 def collect(quiet: bool = True) -> dict:
     """Run the errata checks and the Lyapunov checks; JSON-ready dict."""
-    from ..errata import registered_checks, run_errata
+    from ..checks.errata import registered_checks, run_errata
+    from ..checks.lyapunov import lyapunov_checks
     from ..progress import Progress
 
     checks = registered_checks()
     with Progress(len(checks), "verify: errata checks", quiet=quiet) as prog:
         records = run_errata(progress=prog.step)
-    out = {"errata": [r.as_dict() for r in records]}
-    out["lyapunov"] = _lyapunov()
-    return out
+    with Progress(0, "verify: Lyapunov checks", quiet=quiet):
+        lyap = lyapunov_checks()
+    return {"errata": [r.as_dict() for r in records], "lyapunov": [r.as_dict() for r in lyap]}
 
 
 def _short(text, width):
@@ -58,7 +54,8 @@ def _table(data: dict) -> str:
         counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
     lines.append("\n" + ", ".join(f"{v}: {n}" for v, n in sorted(counts.items())) + f" ({len(rows)} items)")
     if "lyapunov" in data:
-        lines.append(f"lyapunov: {len(data['lyapunov'])} checks (see --json)")
+        held = sum(r["verdict"] == "consistent" for r in data["lyapunov"])
+        lines.append(f"lyapunov: {len(data['lyapunov'])} checks, {held} hold (see --json)")
     return "\n".join(lines)
 
 

@@ -32,7 +32,7 @@ mixed, as in the paper).
     true.  The law is then *derived* symbolically (:func:`derive_law`) from
     (25) by asking ``de3/dt = e2/M - c3 e3`` (cancels the cross term
     ``-e2 e3/M`` and leaves ``-c3 e3^2``) and ``de4/dt = e2/M - c4 e4``; its rate
-    is ``-sum c_i e_i^2`` (checked in :mod:`smib_analysis.lyapunov`).
+    is ``-sum c_i e_i^2`` (checked in :mod:`smib_analysis.checks.lyapunov`).
 
 Gains: ``c1 = c3 = c4 = 20``, ``c2 = 2`` (Appendix, after (19)).
 """

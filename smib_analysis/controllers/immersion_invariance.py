@@ -17,7 +17,7 @@ in its own coordinates).  Immersion map ``pi(xi) = (xi1, xi2, pi3, pi4)`` with
 manifold condition fixes the split between ``x3`` and ``x4`` by voltage
 regulation, ``V_t(x) = V_t0`` with ``V_t(x) = (1 + x4/x3) Delta(x1, x3)/X'_dSigma``
 (Section 2, checked against :func:`smib_analysis.model.svc_bus_voltage` in
-:mod:`smib_analysis.lyapunov`) and ``V_t0 = V_t(x_e)``.
+:mod:`smib_analysis.checks.lyapunov`) and ``V_t0 = V_t(x_e)``.
 
 Off-manifold coordinates (pu)::
 

@@ -432,7 +432,7 @@ CLAIMS: tuple[Claim, ...] = (
           "the equilibrium point x_e is asymptotically stable [under law (16)]",
           "max Re λ < 0 of the exact linearisation of the closed loop at x_e", c_asymptotic),
     Claim("eq17", "Eq. (17)", "V̇3 = −c1 x1² − (c1x1 + x2)² − c2 P² − c3 Q² ≤ 0 under law (16)",
-          "symbolic identity of V̇3 along the closed loop with (17) (smib_analysis.lyapunov)", c_eq17),
+          "symbolic identity of V̇3 along the closed loop with (17) (smib_analysis.checks.lyapunov)", c_eq17),
     Claim("eq18_limits", "Eq. (18) / Theorem 3", "lim x1 = lim x2 = lim x4 = 0 and lim x3 = P_m",
           f"proposed law, both cases: |x1|, |x2|, |P_E − P_m| at t_end ≤ {TOL_FINAL}", c_eq18),
     Claim("theorem4_rate", "Theorem 4 (Appendix)", "V̇3 = −Σ c_i e_i² ≤ 0 under law (19)",

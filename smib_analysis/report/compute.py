@@ -3,8 +3,8 @@
 Steps (each timed, progress on stderr unless ``quiet``):
 
 1. parameters and equilibrium for both ``T_r`` readings;
-2. errata (:func:`smib_analysis.errata.run_errata`);
-3. Lyapunov checks (:func:`smib_analysis.lyapunov.lyapunov_checks`, when available);
+2. errata (:func:`smib_analysis.checks.errata.run_errata`);
+3. Lyapunov checks (:func:`smib_analysis.checks.lyapunov.lyapunov_checks`);
 4. small signal: exact linearisation of the open loop and every controller
    (:func:`smib_analysis.linear.linear_systems`), modal analysis, open loop per
    ``T_r`` reading, operating-point sweeps (:mod:`smib_analysis.studies.sweeps`);
@@ -157,17 +157,12 @@ def _run_jobs(jobs, workers, quiet):
 
 
 def _lyapunov(names, quiet):
-    """``(records, {controller: evidence})`` from :mod:`smib_analysis.lyapunov`, or empty when absent."""
-    try:
-        from .. import lyapunov
-    except ImportError:
-        return [], {}, "smib_analysis.lyapunov is not available in this version"
-    from .lyapunov_adapter import evidence_from_checks
+    """``(records, {controller: evidence}, note)`` from :mod:`smib_analysis.checks.lyapunov`."""
+    from ..checks.lyapunov import lyapunov_checks, lyapunov_evidence
 
     with Progress(0, "Lyapunov checks", quiet):
-        checks = lyapunov.lyapunov_checks()
-    recs, ev = evidence_from_checks(checks)
-    return recs, ev, None
+        recs = lyapunov_checks()
+    return recs, lyapunov_evidence(recs), None
 
 
 class _Timer:
@@ -186,7 +181,7 @@ def compute(config, quiet: bool = False) -> ReportData:
     """Run every step for a resolved :class:`~smib_analysis.report.config.ReportConfig`."""
     from .. import linear
     from ..controllers import get_controller
-    from ..errata import run_errata
+    from ..checks.errata import run_errata
     from ..modal import modal_analysis
     from ..parameters import TR_READINGS, PlantParameters
 

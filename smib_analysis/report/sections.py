@@ -130,16 +130,14 @@ def _sec_errata(doc, ctx):
 
 
 def _sec_lyapunov(doc, ctx):
-    from .lyapunov_adapter import lyapunov_table
-
     d = ctx.data
     s = doc.section("lyapunov", "Lyapunov verification per controller")
     if not d.lyapunov:
-        s.p("No Lyapunov checks are available in this version of the package (smib_analysis.lyapunov).")
+        s.p("No Lyapunov checks were computed (smib_analysis.checks.lyapunov).")
         return
     s.p("Symbolic checks of each controller's Lyapunov function and of the rate of change the paper claims "
-        "(smib_analysis.lyapunov.lyapunov_checks()).")
-    s.add(lyapunov_table(d.lyapunov))
+        "(smib_analysis.checks.lyapunov.lyapunov_checks()).")
+    s.add(T.lyapunov_table(d.lyapunov))
 
 
 def _sec_linear(doc, ctx):

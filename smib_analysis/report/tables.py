@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Table", "fmt", "parameters_table", "equilibrium_table", "errata_table", "modal_table",
+__all__ = ["Table", "fmt", "parameters_table", "equilibrium_table", "errata_table", "lyapunov_table", "modal_table",
            "participation_table", "metrics_table", "claims_table"]
 
 
@@ -190,7 +190,7 @@ def equilibrium_table(eq_by_reading: dict, stated: dict) -> Table:
 
 
 def errata_table(records) -> Table:
-    """One row per checked printed item (:class:`smib_analysis.errata.ErratumRecord`)."""
+    """One row per checked printed item (:class:`smib_analysis.checks.record.CheckRecord`)."""
     rows = []
     for r in records:
         d = r.as_dict()
@@ -201,9 +201,17 @@ def errata_table(records) -> Table:
                      d["derived"], d["residual"], d["note"]))
     return Table("errata", "Errata: every checked equation, printed vs derived",
                  ("eq.", "item", "verdict", "printed", "corrected printed form", "derived", "residual", "note"),
-                 rows, note="Verdicts from smib_analysis.errata.run_errata(): exact symbolic zero test plus a "
-                 "numeric second opinion; 'residual' is the relative numeric residual printed vs derived.",
+                 rows, note="Verdicts from smib_analysis.checks.errata.run_errata(): exact symbolic zero test "
+                 "plus a numeric second opinion; 'residual' is the relative numeric residual printed vs derived.",
                  code_columns=("printed", "corrected printed form", "derived"))
+
+
+def lyapunov_table(records) -> Table:
+    """One row per Lyapunov claim (:func:`smib_analysis.checks.lyapunov.lyapunov_checks` records)."""
+    rows = [(r.controller, r.equation, r.item, r.holds, r.residual, r.note) for r in records]
+    return Table("lyapunov", "Lyapunov checks", ("controller", "eq.", "claim", "holds", "residual", "note"), rows,
+                 note="'holds': the engine's zero test (exact test plus a numeric second opinion) or the computed "
+                 "fact confirms the claim; 'residual' is the relative numeric residual computed vs claimed.")
 
 
 def modal_table(name: str, label: str, modal) -> Table:

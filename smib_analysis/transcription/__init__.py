@@ -3,7 +3,7 @@
 Every item is a :class:`PrintedItem`: the label (``"(4) f3"``), the equation number
 (``"(4)"``), the LaTeX text exactly as it stands in our text copy of the paper, and
 a SymPy expression built *exactly as printed* (misprints included; nothing is fixed
-here: the comparison with the derivation is :mod:`smib_analysis.errata`).
+here: the comparison with the derivation is :mod:`smib_analysis.checks.errata`).
 
 Convention for identities: ``expr`` is the right-hand side and ``lhs`` the
 left-hand side (a SymPy symbol or expression, or ``None`` for items that are not

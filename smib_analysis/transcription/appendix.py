@@ -8,6 +8,9 @@ error variables ``e1..e4`` are the symbols :data:`E`; the items that define them
 (``x_i*``) are in ``x``.  ``dx2/dt`` is :data:`~smib_analysis.transcription.REFS`
 ``xdot2``; ``u_f/T'_0``, ``u_r/T_r`` are :data:`smib_analysis.symbols.v1`, ``v2``.
 Symbols that only exist as misprints: :data:`F42` (``f_42``) and :data:`T00` (``T_0^0``).
+
+Wording items (``"App. 'adaptive' ..."``): the sentences that call a law "adaptive", verbatim
+in ``latex``; ``expr`` is the tuple of the verbatim phrases that say so (text, not SymPy).
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ import sympy as sp
 from .. import symbols as S
 from . import REFS, PrintedItem
 
-__all__ = ["printed_items", "E", "C", "F42", "T00", "P_ee", "P_svce", "V1", "V2", "V3"]
+__all__ = ["printed_items", "E", "C", "F42", "T00", "P_ee", "P_svce", "V1", "V2", "V3", "TIME"]
 
 #: error variables e1..e4 of the Appendix (rad, rad/s, pu, pu)
 E = sp.symbols("e1:5", real=True)
@@ -30,6 +33,8 @@ T00 = sp.Symbol("T_0^0", positive=True)
 P_ee, P_svce = sp.symbols("P_ee P_svce", real=True)
 #: Lyapunov functions as left-hand sides
 V1, V2, V3 = sp.symbols("V_1 V_2 V_3", real=True)
+#: time (s), the variable of the unevaluated derivatives ``d e_i/dt`` on the left of (27)
+TIME = sp.Symbol("t", real=True)
 
 
 def _d(name):
@@ -97,8 +102,22 @@ def printed_items():
                     _d("dV3/dt"), "left-hand side printed as 'V_3' (dot lost); f_42 and T_0^0 as printed"))
     add(PrintedItem("App. dV3/dt claim", A, r"\dot{V}_3 = -\sum_{i=1}^4 c_i e_i^2 \leq 0",
                     -sum(c * e ** 2 for c, e in zip(C, E)), _d("dV3/dt"), "claim after (26), under law (19)"))
+    add(PrintedItem("App. 'adaptive' (19)", A,
+                    "In order to design a nonlinear adaptive controller based on backstepping scheme used to "
+                    "compare with the proposed adaptive controller, [...] | Theorem 4 Consider the system (6), "
+                    "the adaptive backstepping control law is as follows: | Thus, under the feedback control "
+                    "law (19), the error system representation of the resulting closed-loop adaptive system:",
+                    ("nonlinear adaptive controller based on backstepping scheme",
+                     "adaptive backstepping control law", "closed-loop adaptive system"), None,
+                    "three sentences of the Appendix ('|' separates them) call law (19) adaptive"))
+    add(PrintedItem("App. 'adaptive' (16)", A,
+                    "In order to design a nonlinear adaptive controller based on backstepping scheme used to "
+                    "compare with the proposed adaptive controller,",
+                    ("proposed adaptive controller",), None,
+                    "the proposed controller is law (16) of Section 3"))
     rows = [(r"\dot{e}_1 = e_2 - c_1 e_1,", e2 - c1 * e1), (r"\dot{e}_2 = -c_2 e_2 - e_3 - e_4,", -c2 * e2 - e3 - e4),
             (r"\dot{e}_3 = -c_3 e_3", -c3 * e3), (r"\dot{e}_4 = -c_4 e_4", -c4 * e4)]
     for i, (tex, expr) in enumerate(rows, 1):
-        add(PrintedItem(f"(27) de{i}/dt", "(27)", tex, expr, _d(f"de{i}/dt"), f"row {i} of (27)"))
+        add(PrintedItem(f"(27) de{i}/dt", "(27)", tex, expr, sp.Derivative(E[i - 1], TIME),
+                        f"row {i} of (27); lhs the unevaluated d e_{i}/dt (its state is lhs.expr)"))
     return it

@@ -8,7 +8,7 @@ and ``dP/dt``, ``dQ/dt`` are derived from (12).  Where ``dx2/dt`` must be the
 plant's (the cross term of (13)), it is resolved by row 2 of (6).  The
 definitions (7), (9), (11), (12) are the design's choices and get no verdict.
 
-Verdicts come from :func:`smib_analysis.errata.engine.judge` (exact + numeric +
+Verdicts come from :func:`smib_analysis.checks.corrections.judge` (exact + numeric +
 correction search).  Two printed errors lie outside the engine's one-edit grammar
 and are tested here by an explicit, computed hypothesis: the cross term missing
 in the first line of (13) (printed + ``(c1 x1 + x2)(P + Q)`` compared with the
@@ -22,12 +22,15 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .. import symbols as S
-from ..controllers.base import x2_dot
-from ..transcription import PRINTED, REFS
-from ..transcription.section3 import C, C_PRINTED, CAL
-from . import MISPRINT, ErratumRecord, register_check
-from .engine import CONSTANT_FACTORS, compare, judge, sample_env
+from ... import symbols as S
+from ...controllers.base import x2_dot
+from ...transcription import PRINTED, REFS
+from ...transcription.section3 import C, C_PRINTED, CAL
+from ..corrections import CONSTANT_FACTORS, judge
+from ..engine import compare
+from ..numeric import sample_env
+from ..record import MISPRINT, CheckRecord
+from . import register_check
 
 __all__ = ["derived_rates", "env3"]
 
@@ -99,11 +102,11 @@ def check_eq10():
         for ci in C:
             cmp = compare(item.expr.xreplace({C_PRINTED: ci}), d["dV2"], env=env3())
             if cmp.equal:
-                rec = ErratumRecord(item.equation, item.label, item.expr, d["dV2"], MISPRINT,
-                                    item.expr.xreplace({C_PRINTED: ci}),
-                                    rec.note + f"; reading the printed 'c' as {ci} makes it equal (exact "
-                                    f"{cmp.symbolic}, numeric residual {cmp.residual:.1e})", rec.residual,
-                                    {"correction_edit": f"replace c by {ci}"})
+                rec = CheckRecord(item.equation, item.label, item.expr, d["dV2"], MISPRINT,
+                                  item.expr.xreplace({C_PRINTED: ci}),
+                                  rec.note + f"; reading the printed 'c' as {ci} makes it equal (exact "
+                                  f"{cmp.symbolic}, numeric residual {cmp.residual:.1e})", rec.residual,
+                                  {"correction_edit": f"replace c by {ci}"})
                 break
     out.append(rec)
     return out
@@ -125,10 +128,10 @@ def check_eq13():
         fixed = item.expr + cross
         cmp = compare(fixed, truth, full, env)
         if cmp.equal:
-            base = ErratumRecord(item.equation, item.label, item.expr, truth, MISPRINT, fixed,
-                                 base.note + f"; adding the omitted cross term {cross} makes it equal "
-                                 f"(exact {cmp.symbolic}, numeric residual {cmp.residual:.1e})",
-                                 base.residual, {"correction_edit": f"add term {cross}"})
+            base = CheckRecord(item.equation, item.label, item.expr, truth, MISPRINT, fixed,
+                               base.note + f"; adding the omitted cross term {cross} makes it equal "
+                               f"(exact {cmp.symbolic}, numeric residual {cmp.residual:.1e})",
+                               base.residual, {"correction_edit": f"add term {cross}"})
     out.append(base)
     item = PRINTED["(13) line 2"]
     rec = judge(item, truth, full, env=env, note="same substitution", max_size=1)
@@ -139,11 +142,11 @@ def check_eq13():
                 continue
             cmp = compare(new, truth, full, env)
             if cmp.equal:
-                rec = ErratumRecord(item.equation, item.label, item.expr, truth, MISPRINT, new,
-                                    rec.note + f"; replacing every 1/3 by {sp.Rational(1, 3) * k} (both brackets: "
-                                    f"x2/3 -> x2*{sp.Rational(1, 3) * k}) makes it equal (exact {cmp.symbolic}, "
-                                    f"numeric residual {cmp.residual:.1e})", rec.residual,
-                                    {"correction_edit": f"x2/3 -> {sp.Rational(1, 3) * k} x2 in both brackets"})
+                rec = CheckRecord(item.equation, item.label, item.expr, truth, MISPRINT, new,
+                                  rec.note + f"; replacing every 1/3 by {sp.Rational(1, 3) * k} (both brackets: "
+                                  f"x2/3 -> x2*{sp.Rational(1, 3) * k}) makes it equal (exact {cmp.symbolic}, "
+                                  f"numeric residual {cmp.residual:.1e})", rec.residual,
+                                  {"correction_edit": f"x2/3 -> {sp.Rational(1, 3) * k} x2 in both brackets"})
                 break
     out.append(rec)
     res14 = {_Pt: PRINTED["(14) P~"].expr, _Qt: PRINTED["(14) Q~"].expr, **full}

@@ -6,7 +6,8 @@ g42`` as the symbols of :data:`~smib_analysis.transcription.REFS` (so every iden
 is checked for any plant of the form (6)); the closed loop under the printed law
 (19).  A printed item in ``e_i`` is compared after ``e_i -> e_i(x)``.  Items
 outside the engine's one-edit grammar are tested by explicit, computed hypotheses:
-(26)'s two symbol typos (``f_42 -> g_42``, ``T_0^0 -> T'_0``).
+(26)'s two symbol typos (``f_42 -> g_42``, ``T_0^0 -> T'_0``) together with the edit of
+(24) that (26) inherits (:func:`corrected_26`).
 """
 
 from __future__ import annotations
@@ -15,16 +16,19 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .. import symbols as S
-from ..controllers import backstepping as bs
-from ..controllers import get_controller
-from ..controllers.base import closed_loop_rate, x2_dot
-from ..transcription import PRINTED, REFS
-from ..transcription.appendix import C, E, F42, T00, P_ee, P_svce, V1, V2
-from . import MISPRINT, ErratumRecord, register_check
-from .engine import compare, judge, sample_env
+from ... import symbols as S
+from ...controllers import backstepping as bs
+from ...controllers import get_controller
+from ...controllers.base import closed_loop_rate, x2_dot
+from ...transcription import PRINTED, REFS
+from ...transcription.appendix import C, E, F42, T00, P_ee, P_svce, V1, V2
+from ..corrections import judge
+from ..engine import compare
+from ..numeric import sample_env
+from ..record import AMBIGUOUS, MISPRINT, CheckRecord
+from . import register_check
 
-__all__ = ["ref_model", "env_app", "e_of_x"]
+__all__ = ["ref_model", "env_app", "e_of_x", "record_24", "corrected_26", "TYPOS_26"]
 
 R = REFS
 
@@ -79,6 +83,14 @@ def check_state_definition():
     return [rec3, rec4]
 
 
+@lru_cache(maxsize=None)
+def record_24() -> CheckRecord:
+    """The record of (24) (judged once: the correction of (26) reuses its edit)."""
+    e = bs.errors("printed")
+    return judge(PRINTED["(24) dV2/dt"], _rate((e[0] ** 2 + e[1] ** 2) / 2), _res(), env=env_app(),
+                 note="x3, x4 in dV2/dt written as e3 + x3*, e4 + x4* (printed x3*, x4*)")
+
+
 @register_check
 def check_steps_1_2():
     """(20)-(24) along (6) with the printed x2*, x3*, x4*."""
@@ -93,8 +105,7 @@ def check_steps_1_2():
            judge(PRINTED["(21) dV1/dt (expanded)"], v1d, _res(), env=env),
            judge(PRINTED["(22) de2/dt"], ed2, _res(), env=env),
            judge(PRINTED["(23) dV2/dt"], v2d, _res(), env=env),
-           judge(PRINTED["(24) dV2/dt"], v2d, _res(), env=env,
-                 note="x3, x4 in dV2/dt written as e3 + x3*, e4 + x4* (printed x3*, x4*)")]
+           record_24()]
     return out
 
 
@@ -109,29 +120,51 @@ def check_law_19():
                   note="u_f/T'_0 inside resolved by the first line of (19)")]
 
 
+#: the two symbol typos of (26): ``f_42`` for ``g_42`` and ``T_0^0`` for ``T'_0``
+TYPOS_26 = {F42: R["g42"], T00: S.T0}
+
+
+def corrected_26():
+    """(26) corrected: its two symbol typos and the edit of (24), which it inherits.
+
+    (26) is ``dV3/dt = dV2/dt + e3 de3/dt + e4 de4/dt`` with (24)'s ``-e2 (e3 + e4)/M``
+    moved into the two brackets: its head ``-c1 e1^2 - c2 e2^2`` is (24)'s, so the
+    correction of (24) (:func:`record_24`) applies to it unchanged.
+    """
+    r24 = record_24()
+    edit24 = 0 if r24.correction is None else r24.correction - PRINTED["(24) dV2/dt"].expr
+    return PRINTED["(26) dV3/dt"].expr.xreplace(TYPOS_26) + edit24
+
+
 @register_check
 def check_eq26_and_claim():
-    """(26) (relative to (24) as printed) and the claim dV3/dt = -sum c_i e_i^2 under (19)."""
+    """(26) against the full dV3/dt along (6), and the claim dV3/dt = -sum c_i e_i^2 under (19)."""
     e = bs.errors("printed")
     env = env_app()
     out = []
     item = PRINTED["(26) dV3/dt"]
-    # (26) is (24) + e3 de3/dt + e4 de4/dt with de3, de4 along (6); inputs as u_f, u_r
+    # the full dV3/dt along (6) for any input u_f, u_r, and (24) as printed + e3 de3/dt + e4 de4/dt
     u = (S.u_f / S.T0, S.u_r / S.T_r)
+    truth = _rate(sum(ei ** 2 for ei in e) / 2, u)
     v24 = PRINTED["(24) dV2/dt"].expr.xreplace(e_of_x())
     rel24 = v24 + e[2] * _rate(e[2], u) + e[3] * _rate(e[3], u)
-    truth = _rate(sum(ei ** 2 for ei in e) / 2, u)
-    typos = {F42: R["g42"], T00: S.T0}
-    rec = judge(item, rel24, _res(), env=env, max_size=1)
-    cmp_fix = compare(item.expr.xreplace(typos), rel24, _res(), env)
-    cmp_true = compare(item.expr.xreplace(typos), truth, _res(), env, exact=False)
+    rec = judge(item, truth, _res(), env=env, max_size=1)
+    typos_only = item.expr.xreplace(TYPOS_26)
+    cmp_rel = compare(typos_only, rel24, _res(), env)
+    cmp_typos = compare(typos_only, truth, _res(), env, exact=False)
+    fixed = corrected_26()
+    cmp_fix = compare(fixed, truth, _res(), env)
     if rec.verdict != "consistent" and cmp_fix.equal:
-        rec = ErratumRecord(item.equation, item.label, item.expr, rel24, MISPRINT, item.expr.xreplace(typos),
-                            rec.note + f"; with f_42 -> g_42 and T_0^0 -> T'_0 it equals (24) + e3 de3/dt + e4 de4/dt "
-                            f"(exact {cmp_fix.symbolic}, numeric {cmp_fix.residual:.1e}); it inherits (24)'s "
-                            f"-c2 e2^2: against the true dV3/dt the residual is {cmp_true.residual:.2e}",
-                            rec.residual, {"correction_edit": "f_42 -> g_42, T_0^0 -> T'_0",
-                                           "residual_vs_true_rate": cmp_true.residual})
+        edit24 = record_24().details.get("correction_edit", "none")
+        note = (f"{rec.note}; three edits make it equal: f_42 -> g_42, T_0^0 -> T'_0 and (24)'s own correction "
+                f"({edit24}; (26)'s head -c1 e1^2 - c2 e2^2 is (24)'s); then {cmp_fix.opinions()}. With the two "
+                f"typos fixed alone it equals (24) as printed + e3 de3/dt + e4 de4/dt (exact {cmp_rel.symbolic}, "
+                f"numeric {cmp_rel.residual:.1e}) and differs from the true dV3/dt by {cmp_typos.residual:.2e}")
+        rec = CheckRecord(item.equation, item.label, item.expr, truth, MISPRINT, fixed, note, rec.residual,
+                          {"correction_edit": f"f_42 -> g_42, T_0^0 -> T'_0, and (24)'s edit: {edit24}",
+                           "correction_size": 3, "corrected_exact_zero": cmp_fix.symbolic,
+                           "corrected_residual": cmp_fix.residual, "residual_typos_only": cmp_typos.residual,
+                           "typos_only_is_24_plus_e3de3_e4de4": cmp_rel.equal})
     out.append(rec)
     law = get_controller("backstepping").law_from(*ref_model())
     actual = _rate(sum(ei ** 2 for ei in e) / 2, law)
@@ -161,7 +194,6 @@ def check_gains():
 @register_check
 def check_virtual_controls():
     """x3*, x4*: (24) as printed holds with them only if their c2 e2/2 terms are scaled by M (two readings)."""
-    from . import AMBIGUOUS
     env = env_app()
     c1, c2 = C[:2]
     e1, e2 = E[:2]
@@ -185,8 +217,8 @@ def check_virtual_controls():
                 f"{rates['printed'].residual:.2e}), while (24) with -(c2/M) e2^2 holds: {alt_ok.equal}; with the "
                 f"c2 e2/2 terms scaled by M (24) holds: {rates['consistent'].equal}. Readings: 'keep (24)' -> "
                 f"{scaled[k]}; 'keep x*' -> (24) becomes {alt24}")
-        out.append(ErratumRecord(item.equation, item.label, item.expr, scaled[k], AMBIGUOUS,
-                                 {"keep (24)": scaled[k], "keep x*": alt24}, note, rates["printed"].residual,
-                                 {"x24_holds_printed": rates["printed"].equal,
+        out.append(CheckRecord(item.equation, item.label, item.expr, scaled[k], AMBIGUOUS,
+                               {"keep (24)": scaled[k], "keep x*": alt24}, note, rates["printed"].residual,
+                               {"x24_holds_printed": rates["printed"].equal,
                                   "x24_holds_scaled": rates["consistent"].equal}))
     return out

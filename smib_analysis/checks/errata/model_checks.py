@@ -1,7 +1,7 @@
 """Errata checks of Section 2 ((1), P_E, (2), (4), (5), (6)): printed vs :mod:`smib_analysis.model`.
 
 Every check builds the derived counterpart from :mod:`smib_analysis.model` (first
-principles) and lets :func:`smib_analysis.errata.engine.judge` decide.  Cross
+principles) and lets :func:`smib_analysis.checks.corrections.judge` decide.  Cross
 references of a printed item are resolved as follows (see :func:`_resolve_x`):
 ``M~``, ``N~``, ``B_L(x)``, ``g_31`` by their printed definitions in (4)-(5) (each is
 checked separately and found consistent), ``f_3`` inside ``f4`` by the *derived*
@@ -9,7 +9,7 @@ checked separately and found consistent), ``f_3`` inside ``f4`` by the *derived*
 ``P_e``, ``Delta`` by their printed formulas.
 
 Unnumbered items (the V_t formula, D, x_e, the parameter list) are in
-:mod:`smib_analysis.errata.model_extra_checks`.
+:mod:`smib_analysis.checks.errata.model_extra_checks`.
 """
 
 from __future__ import annotations
@@ -18,11 +18,14 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .. import model
-from .. import symbols as S
-from ..transcription import PRINTED, REFS
-from . import AMBIGUOUS, CONSISTENT, MISPRINT, ErratumRecord, register_check
-from .engine import compare, judge, numeric_eval, search_correction, symbolic_zero
+from ... import model
+from ... import symbols as S
+from ...transcription import PRINTED, REFS
+from ..corrections import judge, search_correction
+from ..engine import compare, symbolic_zero
+from ..numeric import numeric_eval
+from ..record import AMBIGUOUS, CONSISTENT, MISPRINT, CheckRecord
+from . import register_check
 
 __all__ = ["resolve_x", "resolve_phys"]
 
@@ -45,7 +48,7 @@ def resolve_x() -> dict:
 
 
 def _nominal_env(**overrides):
-    from ..parameters import PlantParameters
+    from ...parameters import PlantParameters
     p = PlantParameters()
     env = dict(S.parameter_values(p))
     eq = p.equilibrium()
@@ -91,9 +94,9 @@ def check_eq1_field():
             f"B_L - B_C = -0.1: {sizes['-0.1']:+.4f} pu/s, +0.1: {sizes['+0.1']:+.4f} pu/s "
             f"(relative change of I_d {id_rel['-0.1']:.1%}, {id_rel['+0.1']:.1%}); "
             f"an approximation of the paper's model, not a misprint")
-    return ErratumRecord(item.equation, item.label, item.expr, net, AMBIGUOUS,
-                         {"paper": paper, "network": net}, note, c_net.residual,
-                         {"residual_paper": c_paper.residual, "exact_at_B_sh_0": at_zero,
+    return CheckRecord(item.equation, item.label, item.expr, net, AMBIGUOUS,
+                       {"paper": paper, "network": net}, note, c_net.residual,
+                       {"residual_paper": c_paper.residual, "exact_at_B_sh_0": at_zero,
                           "dEdt_difference_pu_per_s": sizes})
 
 
@@ -101,7 +104,7 @@ def check_eq1_field():
 def check_eq1_lag():
     """Row 4 of (1): the sign of the SVC lag, decided from the poles and from (4)'s f4."""
     item = PRINTED["(1) dB_L/dt"]
-    from ..parameters import TR_READINGS
+    from ...parameters import TR_READINGS
     pole_printed = sp.diff(item.expr, S.B_L)
     poles = {lag: sp.diff(model.physical_rhs(lag)[3], S.B_L) for lag in model.LAG_VARIANTS}
     stable = [lag for lag, p in poles.items() if all(float(p.subs(S.T_r, tr)) < 0
@@ -122,8 +125,8 @@ def check_eq1_lag():
             f"'{f4_lag}' with the smaller edit ({'; '.join(f'{k}: size {v[0]} ({v[1]})' for k, v in fits.items())}). "
             f"Decision: the stable lag '{chosen}' (physics and (4) agree), dB_L/dt = {model.physical_rhs(chosen)[3]}. "
             + rec.note)
-    return ErratumRecord(rec.equation, rec.item, rec.printed, rec.derived, rec.verdict, rec.correction,
-                         note, rec.residual, {**rec.details, "pole_printed": pole_printed,
+    return CheckRecord(rec.equation, rec.item, rec.printed, rec.derived, rec.verdict, rec.correction,
+                       note, rec.residual, {**rec.details, "pole_printed": pole_printed,
                                               "poles_derived": poles, "f4_fits": fits,
                                               "chosen_lag": chosen})
 
@@ -146,9 +149,9 @@ def check_p_e():
     note = ("P_E depends on which susceptance combination is the SVC's net capacitive shunt B_sh: "
             + readings + ". The paper's 'B_L is the susceptance of the inductor' suggests magnitudes "
             "(tcr_magnitudes), its formula needs B_sh = B_L - B_C; the package default is the printed one")
-    return ErratumRecord(item.equation, item.label, item.expr, model.electrical_power("printed"), AMBIGUOUS,
-                         {k: v.expr for k, v in fixes.items() if v}, note, cmps["printed"].residual,
-                         {f"residual_{k}": v.residual for k, v in cmps.items()})
+    return CheckRecord(item.equation, item.label, item.expr, model.electrical_power("printed"), AMBIGUOUS,
+                       {k: v.expr for k, v in fixes.items() if v}, note, cmps["printed"].residual,
+                       {f"residual_{k}": v.residual for k, v in cmps.items()})
 
 
 # ------------------------------------------------------------------ (2)
@@ -208,9 +211,9 @@ def check_eq4_g():
             f"{'match' if shape_ok else 'do not match'}. Reading 'extraction artefact' (a [0, 0] row and the "
             f"'&' in the last row lost): {'every entry consistent with the derivation' if repaired is not None else 'still inconsistent'}. "
             "The symbolic g = [[0,0],[0,0],[g31,0],[g41,g42]] printed beside it is 4x2")
-    return out + [ErratumRecord(item.equation, item.label, rows, g, CONSISTENT if shape_ok else AMBIGUOUS,
-                                {"extraction artefact": repaired} if repaired is not None else None,
-                                note, None)]
+    return out + [CheckRecord(item.equation, item.label, rows, g, CONSISTENT if shape_ok else AMBIGUOUS,
+                              {"extraction artefact": repaired} if repaired is not None else None,
+                              note, None)]
 
 
 # ------------------------------------------------------------------ (5)

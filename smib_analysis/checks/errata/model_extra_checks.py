@@ -9,11 +9,14 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import brentq
 
-from .. import model
-from .. import symbols as S
-from ..transcription import PRINTED, REFS
-from . import AMBIGUOUS, CONSISTENT, INCONSISTENT, MISPRINT, ErratumRecord, register_check
-from .engine import compare, judge, numeric_eval, sample_env
+from ... import model
+from ... import symbols as S
+from ...transcription import PRINTED, REFS
+from ..corrections import judge
+from ..engine import compare
+from ..numeric import numeric_eval, sample_env
+from ..record import AMBIGUOUS, CONSISTENT, INCONSISTENT, MISPRINT, CheckRecord
+from . import register_check
 from .model_checks import resolve_x
 
 __all__ = ["printed_vt_x", "derived_vt2_x"]
@@ -34,7 +37,7 @@ def derived_vt2_x():
 
 
 def _params():
-    from ..parameters import PlantParameters
+    from ...parameters import PlantParameters
     return PlantParameters()
 
 
@@ -45,9 +48,9 @@ def check_vt_formula():
     vt = printed_vt_x()
     rec = judge(item, derived_vt2_x(), printed=vt**2, note="compared as V_t^2 (exact), Delta resolved")
     direct = compare(vt, sp.sqrt(derived_vt2_x()), exact=False)
-    return ErratumRecord(rec.equation, rec.item, vt, sp.sqrt(derived_vt2_x()), rec.verdict, rec.correction,
-                         rec.note + f"; V_t itself: numeric residual {direct.residual:.1e}", rec.residual,
-                         {**rec.details, "residual_unsquared": direct.residual})
+    return CheckRecord(rec.equation, rec.item, vt, sp.sqrt(derived_vt2_x()), rec.verdict, rec.correction,
+                       rec.note + f"; V_t itself: numeric residual {direct.residual:.1e}", rec.residual,
+                       {**rec.details, "residual_unsquared": direct.residual})
 
 
 @register_check
@@ -65,9 +68,9 @@ def check_vt_value():
     note = (f"printed V_t formula at x_e: {v_formula:.6f} pu; Equilibrium.V_t (phasor divider): {v_eq:.6f} pu "
             f"(difference {v_formula - v_eq:.1e}); stated 0.9897 pu, difference {diff:+.2e} pu "
             f"({'within' if abs(diff) <= VT_PRINT_TOL else 'outside'} the printed rounding {VT_PRINT_TOL:g})")
-    return ErratumRecord(item.equation, item.label, item.expr, v_formula, CONSISTENT if ok else INCONSISTENT,
-                         None, note, abs(diff) / stated,
-                         {"V_t_formula": v_formula, "V_t_equilibrium": v_eq, "difference": diff})
+    return CheckRecord(item.equation, item.label, item.expr, v_formula, CONSISTENT if ok else INCONSISTENT,
+                       None, note, abs(diff) / stated,
+                       {"V_t_formula": v_formula, "V_t_equilibrium": v_eq, "difference": diff})
 
 
 @register_check
@@ -93,9 +96,9 @@ def check_delta_e():
     note = (f"with P_m = 1, V_inf = 1, B_L = B_C: V_t(delta) = 0.9897 at delta = {roots['mid']:.5f} rad "
             f"(printed 0.4964, difference {printed - roots['mid']:+.1e} rad); V_t in 0.9897 +- {VT_PRINT_TOL:g} "
             f"gives delta in [{lo:.5f}, {hi:.5f}] rad; V_t(0.4964) = {vt(printed):.6f} pu")
-    return ErratumRecord(item.equation, item.label, item.expr, roots["mid"], CONSISTENT if inside else INCONSISTENT,
-                         None, note, abs(printed - roots["mid"]) / printed,
-                         {"delta_for_Vt": roots["mid"], "interval": (lo, hi)})
+    return CheckRecord(item.equation, item.label, item.expr, roots["mid"], CONSISTENT if inside else INCONSISTENT,
+                       None, note, abs(printed - roots["mid"]) / printed,
+                       {"delta_for_Vt": roots["mid"], "interval": (lo, hi)})
 
 
 @register_check
@@ -137,10 +140,10 @@ def check_region():
             f"the model needs sin(x1 + delta_e) > 0 (g31 != 0, E > 0) on D. Size-1 edits that contain x_e "
             f"and keep that: {[d for d, _ in ok]}; the first is reported")
     if contains_xe:
-        return ErratumRecord(item.equation, item.label, rel, valid, CONSISTENT, None, note, None)
+        return CheckRecord(item.equation, item.label, rel, valid, CONSISTENT, None, note, None)
     verdict = MISPRINT if ok else INCONSISTENT
-    return ErratumRecord(item.equation, item.label, rel, valid, verdict, ok[0][1] if ok else None, note, None,
-                         {"contains_x_e": contains_xe, "alternatives": {d: r for d, r in ok}})
+    return CheckRecord(item.equation, item.label, rel, valid, verdict, ok[0][1] if ok else None, note, None,
+                       {"contains_x_e": contains_xe, "alternatives": {d: r for d, r in ok}})
 
 
 @register_check
@@ -160,14 +163,14 @@ def check_equilibrium():
     note = (f"printed rows 1-2 of (6) at x_e: {rows12} (exact); derived dx/dt at x_e with u_f0 = {eq.u_f:.4f}, "
             f"u_r0 = {eq.u_r:.4f}: max |.| = {max(res):.1e}; x_e maps to (delta, omega, E, B_L) = "
             f"({phys[0]:.4f}, {phys[1]:.2f}, {phys[2]:.4f}, {phys[3]:.4f})")
-    return ErratumRecord(item.equation, item.label, item.expr, tuple(eq.x), CONSISTENT if ok else INCONSISTENT,
-                         None, note, max(res))
+    return CheckRecord(item.equation, item.label, item.expr, tuple(eq.x), CONSISTENT if ok else INCONSISTENT,
+                       None, note, max(res))
 
 
 @register_check
 def check_parameter_list():
     """The printed Section 4 values vs PlantParameters.paper() (and P_ee = P_m, B_L0 = B_C vs x_e)."""
-    from ..parameters import PlantParameters
+    from ...parameters import PlantParameters
     p = PlantParameters.paper()
     fields = {"Sec. 4 D": p.D, "Sec. 4 H": p.H, "Sec. 4 f": p.f, "Sec. 4 T'_0": p.T_d0, "Sec. 4 V_inf": p.V_inf,
               "Sec. 4 X_d": p.X_d, "Sec. 4 X'_d": p.X_d_prime, "Sec. 4 X_T": p.X_T, "Sec. 4 X_L": p.X_L,
@@ -180,16 +183,16 @@ def check_parameter_list():
             f"(stable lag, B_L = B_L(x_e) = B_C by (5)) is u_r0 = {u_r0}, zero exactly when B_L0 = B_C, and x4e = P_svce = 0 needs "
             f"B_L = B_C; P_ee = P_m is x3e = P_m")
     item = PRINTED["Sec. 4 P_ee = P_m"]
-    return ErratumRecord("Sec. 4", "Sec. 4 parameter list", {k: PRINTED[k].expr for k in fields},
-                         fields, CONSISTENT if not bad else INCONSISTENT, None, note, None,
-                         {"u_r0": u_r0, "P_ee_item": item.latex})
+    return CheckRecord("Sec. 4", "Sec. 4 parameter list", {k: PRINTED[k].expr for k in fields},
+                       fields, CONSISTENT if not bad else INCONSISTENT, None, note, None,
+                       {"u_r0": u_r0, "P_ee_item": item.latex})
 
 
 @register_check
 def check_tr():
     """T_r printed twice (0.2 and 0.02): both readings and what the choice changes."""
-    from ..controllers import get_controller
-    from ..parameters import TR_READINGS
+    from ...controllers import get_controller
+    from ...parameters import TR_READINGS
     first, second = PRINTED["Sec. 4 T_r (first)"], PRINTED["Sec. 4 T_r (second)"]
     pole = sp.diff(model.physical_rhs()[3], S.B_L)
     poles = {k: float(pole.subs(S.T_r, v)) for k, v in TR_READINGS.items()}
@@ -209,6 +212,6 @@ def check_tr():
             f"the closed loop of law (16) in x does not depend on T_r (relative difference of dx/dt between the "
             f"readings at 100 random points and gains: {dev:.1e}) because (16) commands u_r/T_r; u_r itself "
             f"scales with T_r. Package default: 'second' (0.02 s)")
-    return ErratumRecord("Sec. 4", "Sec. 4 T_r", (first.expr, second.expr), poles, AMBIGUOUS,
-                         {"first": first.expr, "second": second.expr}, note, None,
-                         {"open_loop_pole": poles, "closed_loop_relative_difference": dev})
+    return CheckRecord("Sec. 4", "Sec. 4 T_r", (first.expr, second.expr), poles, AMBIGUOUS,
+                       {"first": first.expr, "second": second.expr}, note, None,
+                       {"open_loop_pole": poles, "closed_loop_relative_difference": dev})

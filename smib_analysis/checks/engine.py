@@ -1,0 +1,252 @@
+"""The one verification engine: is ``lhs - rhs`` zero?  Exact test first, numeric second opinion.
+
+Every check of the package (errata of the printed equations, Lyapunov identities)
+asks this one question through :func:`compare`, under one tolerance
+(:data:`TOLERANCE`), and reports in one record type
+(:class:`~smib_analysis.checks.record.CheckRecord`).
+
+The zero test (:func:`compare`)
+-------------------------------
+1. **Exact** (:func:`symbolic_zero`): ``sin/cos/tan/cot`` of ``theta`` or
+   ``2 theta`` become polynomials in ``s = sin theta``, ``c = cos theta``
+   (``theta = x1 + delta_e`` and ``theta = delta``, :func:`reduce_trig`), the
+   aggregates ``X'_dSigma, X_1, X_2, a, b ...`` are replaced by their definitions, and
+   the difference is cancelled as a rational function (:func:`exact_difference`).
+   The numerator is then reduced with ``r^2 = q`` for every declared algebraic
+   symbol ``r`` (e.g. the I&I ``Delta``) and modulo ``s^2 + c^2 - 1`` for each angle.
+   Result: True, False, or None (undecided: functions or radicals left).
+2. **Numeric** (:func:`~smib_analysis.checks.numeric.numeric_residual`): the relative
+   residual at random points of the valid region
+   (:func:`~smib_analysis.checks.numeric.sample_env`), evaluated by a small tree
+   interpreter (:func:`~smib_analysis.checks.numeric.numeric_eval`; no code generation).
+
+``equal`` means: the numeric residual is below :data:`TOLERANCE` and the exact test does
+not say "nonzero" (an undecided exact test defers to the numeric one).
+
+Tolerance policy (:data:`TOLERANCE`)
+------------------------------------
+Two expressions ``a, b`` agree numerically on a sample of ``n`` points when::
+
+    max_k |a_k - b_k|  <  TOLERANCE * max(max_k |a_k|, max_k |b_k|)      (both zero: agree)
+
+* **Relative**, because the compared quantities have every unit of the paper
+  (rad/s, pu/s, pu^2/s, mixed in ``V3``) and sample-wide magnitudes from 0.3 to 1e7
+  (measured; the largest are closed-loop ``dV/dt`` with gains up to 30): an absolute
+  threshold would depend on the units and be meaningless at one end of that range.
+* **Against the sample-wide scale**, not point by point: near a common zero of
+  ``a`` and ``b`` the pointwise ratio is round-off over round-off, O(1), a false
+  alarm; the sample-wide scale measures the difference against the size the two
+  expressions actually take.  The measure does not grow with ``n`` (max norms).
+* **1e-9**: double-precision evaluation of two equal forms of these expressions
+  differs by at most about 1e-13 of the scale (measured with ``smib-analysis verify
+  --json``: 1.0e-13 for the corrected (24), a cancelling 13-term numerator; 2.8e-14 for
+  the Lyapunov equation of the I&I cascade at gains up to 30; 2e-15 or less for every
+  other consistent item), while the smallest genuine discrepancy is 3.2e-2 ((4) f3, a
+  factor 2 on one term); 1e-9 sits four decades above round-off and seven below the
+  smallest real difference, so neither a larger rounding error nor a smaller misprint
+  flips a verdict.  A discrepancy supported on a set of measure zero is invisible to
+  any sample: that is why the exact test comes first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import sympy as sp
+
+from .. import symbols as S
+from .numeric import as_basic, components, default_env, numeric_residual
+
+__all__ = ["TOLERANCE", "Comparison", "reduce_trig", "exact_difference", "exact_test", "symbolic_zero",
+           "compare", "resolve_expr"]
+
+#: the one tolerance of every numeric opinion: relative to the sample-wide scale (module docstring)
+TOLERANCE = 1e-9
+
+_S1, _C1 = sp.symbols("s_th c_th", real=True)        # sin, cos of x1 + delta_e
+_S0, _C0 = sp.symbols("s_delta c_delta", real=True)   # sin, cos of delta
+_ANGLES = ((S.x1 + S.delta_e, _S1, _C1), (S.delta, _S0, _C0))
+
+
+# ------------------------------------------------------------ exact test
+def _trig_rule(func):
+    def rule(arg):
+        for theta, s, c in _ANGLES:
+            for k in (1, 2):
+                if sp.expand(arg - k * theta) == 0:
+                    sv, cv = (s, c) if k == 1 else (2 * s * c, c**2 - s**2)
+                    return {sp.sin: sv, sp.cos: cv, sp.tan: sv / cv, sp.cot: cv / sv}[func]
+        return func(arg)
+    return rule
+
+
+def reduce_trig(expr, definitions: bool = True):
+    """``sin/cos/tan/cot`` of ``theta`` or ``2 theta`` -> ``s, c`` (aggregates -> definitions first).
+
+    ``theta`` is ``x1 + delta_e`` (symbols ``s_th, c_th``) or ``delta``
+    (``s_delta, c_delta``).  Other trigonometric arguments are left alone.  With
+    ``definitions=False`` the aggregates stay symbols.
+    """
+    e = as_basic(expr)
+    if definitions:
+        e = S.expand_definitions(e)
+    for func in (sp.sin, sp.cos, sp.tan, sp.cot):
+        if e.has(func):
+            e = e.replace(func, _trig_rule(func))
+    return e
+
+
+def exact_difference(diff) -> sp.Expr:
+    """``diff`` with trigonometry reduced (:func:`reduce_trig`) and cancelled as a rational function.
+
+    0 if ``diff`` is identically zero as a rational function of ``x``, the parameters and
+    ``s, c``; otherwise a readable difference (:func:`symbolic_zero` further applies
+    ``s^2 + c^2 = 1`` and the declared radicals).
+    """
+    e = reduce_trig(diff)
+    return e if e == 0 else sp.cancel(sp.together(e))
+
+
+def _reduce_algebraic(num, algebraic):
+    """Reduce the polynomial ``num`` with ``r^2 = q`` for each ``{r: q}`` of ``algebraic``."""
+    for r, q in (algebraic or {}).items():
+        if not num.has(r):
+            continue
+        q = sp.cancel(reduce_trig(q))
+        poly = sp.Poly(num, r)
+        even = sum(c * q ** (k // 2) for (k,), c in poly.terms() if k % 2 == 0)
+        odd = sum(c * q ** (k // 2) for (k,), c in poly.terms() if k % 2 == 1)
+        num = sp.numer(sp.together(sp.cancel(even) + r * sp.cancel(odd)))
+    return num
+
+
+def exact_test(diff, algebraic: dict | None = None) -> tuple[bool | None, sp.Expr]:
+    """The exact opinion on ``diff == 0`` and the difference it reduced: ``(verdict, difference)``.
+
+    Parameters
+    ----------
+    diff : sympy expression
+    algebraic : dict, optional
+        ``{r: q}``: symbols ``r`` standing for ``sqrt(q)`` (reduced with ``r^2 = q``).
+
+    Returns
+    -------
+    verdict : bool or None
+        True (identically zero), False, or None (undecided: radicals or other functions left).
+    difference : sympy expression
+        :func:`exact_difference` of ``diff`` (0 when it cancels without further reduction).
+
+    Steps: :func:`exact_difference`, then its numerator expanded, reduced by
+    ``algebraic`` and modulo ``s^2 + c^2 - 1`` for each angle (remainder in ``c`` of
+    degree <= 1, which vanishes on the circle only if it is identically zero).  Results are
+    memoised per process (the same difference recurs across checks).
+    """
+    return _exact_test(as_basic(diff), tuple(sorted((algebraic or {}).items(), key=str)))
+
+
+@lru_cache(maxsize=512)
+def _exact_test(diff, algebraic: tuple) -> tuple[bool | None, sp.Expr]:
+    r = exact_difference(diff)
+    if r == 0:
+        return True, r
+    num = sp.expand(sp.numer(r))
+    num = sp.expand(_reduce_algebraic(num, dict(algebraic)))
+    for _theta, s, c in _ANGLES:
+        if num.has(c) or num.has(s):
+            num = sp.expand(sp.rem(num, c**2 + s**2 - 1, c))
+    if num == 0:
+        return True, r
+    if num.atoms(sp.Function) or any(not p.exp.is_Integer for p in num.atoms(sp.Pow)):
+        return None, r
+    return False, r
+
+
+def symbolic_zero(diff, algebraic: dict | None = None) -> bool | None:
+    """Exact test of ``diff == 0``: True, False, or None (the verdict of :func:`exact_test`)."""
+    return exact_test(diff, algebraic)[0]
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Both opinions on ``lhs - rhs``.
+
+    Attributes
+    ----------
+    symbolic : bool or None
+        Exact zero test (:func:`exact_test`; all components for vectors); None = undecided
+        or not run.
+    residual : float
+        Relative numeric residual (:func:`numeric_residual`, dimensionless).
+    difference : tuple or None
+        The exact difference of each component (:func:`exact_difference`); None when the
+        exact test did not run.
+    """
+
+    symbolic: bool | None
+    residual: float
+    difference: tuple | None = None
+
+    @property
+    def numeric(self) -> bool:
+        """True when the numeric residual is below :data:`TOLERANCE`."""
+        return self.residual < TOLERANCE
+
+    @property
+    def equal(self) -> bool:
+        """Equal by both opinions (an undecided exact test defers to the numeric one)."""
+        return self.numeric and self.symbolic is not False
+
+    @property
+    def agree(self) -> bool:
+        """The two opinions do not contradict each other."""
+        return self.symbolic is None or self.symbolic == self.numeric
+
+    def opinions(self) -> str:
+        """The two opinions in words, e.g. for a record's note."""
+        sym = {True: "exact difference 0", False: "exact difference nonzero",
+               None: "exact test undecided"}[self.symbolic]
+        return f"{sym}; numeric relative residual {self.residual:.2e} on the sample points"
+
+
+def resolve_expr(expr, resolve=None):
+    """Apply the cross-reference substitution ``resolve`` repeatedly (until no change, at most 5 times)."""
+    if not resolve:
+        return expr
+    for _ in range(5):
+        new = expr.xreplace(resolve)
+        if new == expr:
+            break
+        expr = new
+    return expr
+
+
+def compare(printed, derived, resolve=None, env=None, exact: bool = True, algebraic=None) -> Comparison:
+    """The zero test: both opinions on ``printed - derived`` (module docstring).
+
+    Parameters
+    ----------
+    printed, derived : sympy expressions or numbers, or equal-length vectors of them
+        In any of the symbols of ``env`` (mixing states and physical variables is fine:
+        the environment is consistent).  Vectors (matrices, lists, tuples) are compared
+        component by component, against one scale (:func:`numeric_residual`).
+    resolve : dict, optional
+        Cross references substituted into ``printed`` first (see :func:`resolve_expr`).
+    env : dict, optional
+        Sample environment (default: :func:`default_env`, 200 points, seed 0).
+    exact : bool
+        Run the exact test too (False: numeric only, ``symbolic=None``).
+    algebraic : dict, optional
+        ``{r: q}`` radical symbols for the exact test (:func:`exact_test`); ``env`` must
+        give ``r`` its value ``sqrt(q)``.
+    """
+    env = default_env() if env is None else env
+    p = tuple(resolve_expr(e, resolve) for e in components(printed))
+    d = components(derived)
+    res = numeric_residual(p, d, env)
+    if not exact:
+        return Comparison(None, res)
+    tests = [exact_test(a - b, algebraic) for a, b in zip(p, d)]
+    verdicts = [t[0] for t in tests]
+    sym = False if False in verdicts else (None if None in verdicts else True)
+    return Comparison(sym, res, tuple(t[1] for t in tests))
