@@ -158,6 +158,6 @@ def test_lyapunov_evidence_reads_the_evidence_key_only():
     def rec(ctrl, holds, key=None):
         return CheckRecord("(17)", f"claim {ctrl} {key}", None, None, "consistent" if holds else "inconsistent",
                            details={} if key is None else {"evidence": key}, controller=ctrl)
-    recs = [rec("a", True, "rate_claim_holds"), rec("a", True, "positive_definite"),
-            rec("a", False, "positive_definite"), rec("b", False), rec(None, True, "rate_claim_holds")]
+    recs = [rec("a", True, "rate_claim_holds"), rec("a", False, "positive_definite"),
+            rec("a", True, "positive_definite"), rec("b", False), rec(None, True, "rate_claim_holds")]
     assert lyapunov_evidence(recs) == {"a": {"rate_claim_holds": True, "positive_definite": False}}
