@@ -13,7 +13,7 @@ from ... import model
 from ... import symbols as S
 from ...transcription import PRINTED, REFS
 from ..corrections import judge
-from ..engine import compare
+from ..engine import TOLERANCE, compare
 from ..numeric import numeric_eval, sample_env
 from ..record import AMBIGUOUS, CONSISTENT, INCONSISTENT, MISPRINT, CheckRecord
 from . import register_check
@@ -64,7 +64,7 @@ def check_vt_value():
     v_eq = p.equilibrium().V_t
     stated = float(item.expr)
     diff = v_formula - stated
-    ok = abs(diff) <= VT_PRINT_TOL and abs(v_formula - v_eq) < 1e-12
+    ok = abs(diff) <= VT_PRINT_TOL and abs(v_formula - v_eq) < TOLERANCE * max(abs(v_formula), abs(v_eq))
     note = (f"printed V_t formula at x_e: {v_formula:.6f} pu; Equilibrium.V_t (phasor divider): {v_eq:.6f} pu "
             f"(difference {v_formula - v_eq:.1e}); stated 0.9897 pu, difference {diff:+.2e} pu "
             f"({'within' if abs(diff) <= VT_PRINT_TOL else 'outside'} the printed rounding {VT_PRINT_TOL:g})")
@@ -155,16 +155,21 @@ def check_equilibrium():
     env = S.parameter_values(p)
     env.update(dict(zip(S.X, [float(v.subs(S.P_m, p.P_m)) for v in item.expr])))
     env.update({S.u_f: eq.u_f, S.u_r: eq.u_r})
+    env.update({S.v1: eq.u_f / p.T_d0, S.v2: eq.u_r / p.T_r})
     xd = model.x_dynamics()
     res = [abs(float(numeric_eval(e, env))) for e in xd]
+    # f(x_e) + g(x_e) u_0 = 0 judged against the size of f and g u (the engine's relative measure)
+    f, g = model.derived_fg()
+    rel = compare(f, -(g * sp.Matrix([S.v1, S.v2])), env=env, exact=False).residual
     rows12 = [sp.simplify(PRINTED[k].expr.subs(dict(zip(S.X, item.expr)))) for k in ("(6) dx1/dt", "(6) dx2/dt")]
     phys = [float(numeric_eval(v, env)) for v in model.inverse_map().values()]
-    ok = max(res) < 1e-12 and all(r == 0 for r in rows12)
+    ok = rel < TOLERANCE and all(r == 0 for r in rows12)
     note = (f"printed rows 1-2 of (6) at x_e: {rows12} (exact); derived dx/dt at x_e with u_f0 = {eq.u_f:.4f}, "
-            f"u_r0 = {eq.u_r:.4f}: max |.| = {max(res):.1e}; x_e maps to (delta, omega, E, B_L) = "
+            f"u_r0 = {eq.u_r:.4f}: max |.| = {max(res):.1e} (relative to |f|, |g u|: {rel:.1e}); x_e maps to "
+            f"(delta, omega, E, B_L) = "
             f"({phys[0]:.4f}, {phys[1]:.2f}, {phys[2]:.4f}, {phys[3]:.4f})")
     return CheckRecord(item.equation, item.label, item.expr, tuple(eq.x), CONSISTENT if ok else INCONSISTENT,
-                       None, note, max(res))
+                       None, note, rel)
 
 
 @register_check

@@ -81,8 +81,7 @@ def adaptation_structure(law, lyapunov, plant_states, constants, rows=(), known=
     """
     known = known_symbols() if known is None else frozenset(known)
     estimates = set().union(*(e.free_symbols for e in law)) - known
-    source = rows if rows else (lyapunov,)
-    states = set().union(*(e.free_symbols for e in source)) | lyapunov.free_symbols | set(row_states)
+    states = set().union(*(e.free_symbols for e in rows)) | lyapunov.free_symbols | set(row_states)
     states -= set(constants)
     extra = states - set(plant_states)
     return {"estimates": sorted(map(str, estimates)), "closed_loop_states": sorted(map(str, states)),
@@ -91,11 +90,12 @@ def adaptation_structure(law, lyapunov, plant_states, constants, rows=(), known=
 
 
 def _record(item, struct, law_name, derived_text):
+    """The record of one wording item; ``derived_text`` says what the equations are when not adaptive."""
     phrases = tuple(item.expr)
     if struct["adaptive"]:
-        return CheckRecord(item.equation, item.label, phrases, derived_text, CONSISTENT, None,
-                           f"the equations of {law_name} contain the estimates {struct['estimates']} with update "
-                           f"states {struct['extra_states']}", None, dict(struct))
+        text = (f"{law_name} is adaptive: its equations contain the estimates {struct['estimates']} with update "
+                f"states {struct['extra_states']}")
+        return CheckRecord(item.equation, item.label, phrases, text, CONSISTENT, None, text, None, dict(struct))
     fixed = tuple(" ".join(w for w in p.split(" ") if w != WORD) for p in phrases)
     note = (f"{law_name} is called '{WORD}' ({len(phrases)} place(s)), but its equations contain no parameter "
             f"estimate (symbols of the law outside the plant's states, parameters, inputs, model functions and "
