@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 import sympy as sp
-from scipy.optimize import brentq
 
 from ... import model
 from ... import symbols as S
@@ -87,6 +86,8 @@ def manifold_residual(n: int = 6, seed: int = 3) -> float:
     ``max sum_j |dz_i/dx_j| |dx_j/dt|`` (the size of the terms that must cancel), in the
     sense of :data:`~smib_analysis.checks.engine.TOLERANCE` (dimensionless).
     """
+    from scipy.optimize import brentq   # here: keeps `import smib_analysis.checks` free of scipy.optimize
+
     from ...parameters import PlantParameters
     ctl = get_controller(NAME)
     f, g = model.derived_fg()
