@@ -1,11 +1,18 @@
 """smib-analysis: a reproducible study of a backstepping-like excitation/SVC controller.
 
 The paper: "A Backstepping-Like Coordinated Excitation and SVC Controller Design
-of Power Systems".  Modules: :mod:`~smib_analysis.parameters` (plant data),
-:mod:`~smib_analysis.model` (symbolic model (1)-(6)), :mod:`~smib_analysis.controllers`
-(the registry of laws), :mod:`~smib_analysis.cache` (the persistent cache).
+of Power Systems".  The package face holds what a user needs::
+
+    from smib_analysis import (PlantParameters, get_controller, available_controllers, get_case,
+                               ClosedLoop, simulate, integrate, closed_loop_statespace, modal_analysis)
+
 Nothing is computed at import, and nothing is imported until used: the names below
 are loaded on first access (PEP 562), so that ``smib-analysis --help`` stays fast.
+The layers, from the bottom: :mod:`~smib_analysis.parameters`, :mod:`~smib_analysis.model`
+(symbolic model (1)-(6)), :mod:`~smib_analysis.controllers` (the registry of laws),
+:mod:`~smib_analysis.closedloop` (the one closed loop), :mod:`~smib_analysis.engines`,
+:mod:`~smib_analysis.linear`, :mod:`~smib_analysis.studies`, :mod:`~smib_analysis.pipeline`,
+:mod:`~smib_analysis.report`; :mod:`~smib_analysis.cache` is the persistent cache.
 """
 
 import importlib
@@ -14,10 +21,16 @@ __version__ = "0.1.0"
 
 #: public name -> module (relative to this package) that defines it
 _LAZY = {"SmibInputError": ".errors", "PlantParameters": ".parameters", "Equilibrium": ".parameters",
-         "TR_READINGS": ".parameters", "DEFAULT_TR_READING": ".parameters"}
+         "TR_READINGS": ".parameters", "DEFAULT_TR_READING": ".parameters",
+         "get_controller": ".controllers", "available_controllers": ".controllers", "Controller": ".controllers",
+         "get_case": ".scenarios", "load_scenario": ".scenarios", "Scenario": ".scenarios", "Event": ".scenarios",
+         "ClosedLoop": ".closedloop", "MEASUREMENTS": ".closedloop", "Limits": ".saturation",
+         "simulate": ".simulate", "integrate": ".engines", "SimulationResult": ".engines",
+         "closed_loop_statespace": ".linear", "open_loop_statespace": ".linear", "modal_analysis": ".modal",
+         "result_metrics": ".metrics", "ReportConfig": ".config", "run_pipeline": ".pipeline",
+         "build_report": ".report"}
 
-__all__ = ["__version__", "SmibInputError", "PlantParameters", "Equilibrium",
-           "TR_READINGS", "DEFAULT_TR_READING"]
+__all__ = ["__version__", *_LAZY]
 
 
 def __getattr__(name: str):

@@ -3,7 +3,7 @@
 Every size that makes the package allocate memory or compute for a time proportional
 to it has a named limit here, checked at the API entry points
 (:func:`smib_analysis.simulate.simulate`, :class:`smib_analysis.scenarios.Scenario`,
-the studies' entry functions, :class:`smib_analysis.report.config.ReportConfig`)
+the studies' entry functions, :class:`smib_analysis.config.ReportConfig`)
 *before* anything is allocated or computed, so the Python API, the CLI and a report
 configuration refuse the same absurd values with the same
 :class:`~smib_analysis.errors.SmibInputError` (CLI: one line, exit 2).

@@ -44,13 +44,17 @@ Measurement models (:data:`MEASUREMENTS`)
 
 Stop tests (:meth:`ClosedLoop.guards`)
 --------------------------------------
-``lost_synchronism``  ``delta`` leaves ``(DELTA_MARGIN, pi - DELTA_MARGIN)``;
-``resonance``         the plant's transfer reactance falls below ``XEQ_RATIO (X_1 + X_th)``;
-``singular``          closed loop only: ``|x3|`` or ``|x3 + x4|`` below ``POWER_EPS`` (the
-                      divisors ``g31 ~ x3``, ``g42 ~ (x3 + x4)^2/x3`` of the laws), or a
-                      divisor the law declares (:meth:`Controller.singular_denominators`)
-                      below ``LAW_SINGULAR_RATIO`` of its value at ``x_e``;
-``failed``            a non-finite state or derivative (and the engines' budgets).
+``lost_synchronism``
+    ``delta`` leaves ``(DELTA_MARGIN, pi - DELTA_MARGIN)``;
+``resonance``
+    the plant's transfer reactance falls below ``XEQ_RATIO (X_1 + X_th)``;
+``singular``
+    closed loop only: ``|x3|`` or ``|x3 + x4|`` below ``POWER_EPS`` (the
+    divisors ``g31 ~ x3``, ``g42 ~ (x3 + x4)^2/x3`` of the laws), or a
+    divisor the law declares (:meth:`Controller.singular_denominators`)
+    below ``LAW_SINGULAR_RATIO`` of its value at ``x_e``;
+``failed``
+    a non-finite state or derivative (and the engines' budgets).
 """
 
 from __future__ import annotations
@@ -146,8 +150,12 @@ class Guard:
     describe: object
 
 
-def resolve_controller(controller, gains=None):
-    """A controller instance, or ``None`` for the open loop, from a name, an instance or ``None``."""
+def resolve_controller(controller, gains=None, design_parameters=None):
+    """A controller instance, or ``None`` for the open loop, from a name, an instance or ``None``.
+
+    A name of a numerically designed controller (:attr:`Controller.numeric_design`) is designed at
+    ``design_parameters``; an instance keeps its own design.
+    """
     if controller is None or controller == OPEN_LOOP:
         if gains is not None:
             raise SmibInputError("gains", gains, "none for the open loop")
@@ -155,7 +163,7 @@ def resolve_controller(controller, gains=None):
     from .controllers import REGISTRY, Controller, get_controller
     if isinstance(controller, str):
         check_choice("controller", controller, (OPEN_LOOP, *REGISTRY))
-        return get_controller(controller, gains)
+        return get_controller(controller, gains, design_parameters)
     if not isinstance(controller, Controller):
         raise SmibInputError("controller", controller, "a registered name, 'open_loop', None or a Controller")
     if gains is not None:
@@ -169,7 +177,8 @@ class ClosedLoop:
     Parameters
     ----------
     controller : str, Controller or None
-        A registry name, an instance, or ``None`` / ``"open_loop"`` (constant inputs ``u0``).
+        A registry name, an instance, or ``None`` / ``"open_loop"`` (constant inputs ``u0``).  A name of
+        a numerically designed controller (LQR, ...) is designed at ``ctrl_params``.
     measurement : {"measured", "nominal", "oracle"}
         :data:`MEASUREMENTS`.
     ctrl_params : PlantParameters, optional
@@ -190,7 +199,6 @@ class ClosedLoop:
     def __init__(self, controller=None, measurement: str = DEFAULT_MEASUREMENT, ctrl_params=None,
                  plant_params=None, limits=None, *, lag="corrected", convention="printed", e_dynamics="paper",
                  gains=None, u0=None):
-        self.controller = resolve_controller(controller, gains)
         check_choice("measurement", measurement, MEASUREMENTS)
         self.measurement = MEASUREMENTS[measurement]
         self.ctrl_params = PlantParameters() if ctrl_params is None else ctrl_params
@@ -198,6 +206,7 @@ class ClosedLoop:
         for name, p in (("ctrl_params", self.ctrl_params), ("plant_params", self.plant_params)):
             if not isinstance(p, PlantParameters):
                 raise SmibInputError(name, p, "a PlantParameters")
+        self.controller = resolve_controller(controller, gains, self.ctrl_params)
         self.options = ModelOptions(lag, convention, e_dynamics)
         self.limits = self._limits(limits)
         if self.controller is None:

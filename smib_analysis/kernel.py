@@ -12,14 +12,20 @@ backend (``"math"`` for one state, ``"numpy"`` for lanes: one lane per column).
 
 Functions of :class:`Compiled`:
 
-``rhs``      ``dy/dt``: ``d delta/dt`` (rad/s), ``d(omega - omega_s)/dt`` (rad/s^2), ``dE/dt``, ``dB_L/dt`` (pu/s)
-``diag``     the stop-test diagnostics: the controller's ``x3``, ``x3 + x4`` (pu), the plant's transfer
-             reactance relative to its value without the SVC, ``X_eq / (X_1 + X_th)`` (-), and the
-             law's declared divisors (:meth:`Controller.singular_denominators`)
-``rhs_diag`` both at once (shared sub-expressions)
-``control``  ``(u_f,cmd, u_r)`` (pu) before any limit
-``plant``    ``plant(y, u, pp)``: model (1) for given inputs (the limited modes)
-``outputs``  :data:`OUTPUT_NAMES`
+``rhs``
+    ``dy/dt``: ``d delta/dt`` (rad/s), ``d(omega - omega_s)/dt`` (rad/s^2), ``dE/dt``, ``dB_L/dt`` (pu/s)
+``diag``
+    the stop-test diagnostics: the controller's ``x3``, ``x3 + x4`` (pu), the plant's transfer
+    reactance relative to its value without the SVC, ``X_eq / (X_1 + X_th)`` (-), and the
+    law's declared divisors (:meth:`Controller.singular_denominators`)
+``rhs_diag``
+    both at once (shared sub-expressions)
+``control``
+    ``(u_f,cmd, u_r)`` (pu) before any limit
+``plant``
+    ``plant(y, u, pp)``: model (1) for given inputs (the limited modes)
+``outputs``
+    :data:`OUTPUT_NAMES`
 """
 
 from __future__ import annotations

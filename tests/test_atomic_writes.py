@@ -185,7 +185,7 @@ def test_build_report_interrupted_before_the_move_keeps_old_report(tmp_path, mon
         open(os.path.join(folder, "figures", "f.png"), "wb").write(b"png")
         return Doc(), {"trace": "t\n0\n"}
     monkeypatch.setattr(B, "replace_folder", replace_folder)
-    monkeypatch.setattr(B._compute, "compute", lambda cfg, quiet=False: Data())
+    monkeypatch.setattr(B.pipeline, "run_pipeline", lambda cfg, quiet=False: Data())
     monkeypatch.setattr(B._sections, "make_document", make_document)
     with pytest.raises(Boom):  # force: the unmarked old folder holds only a report's files (an older report)
         B.build_report(None, target, quiet=True, force=True)

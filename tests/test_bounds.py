@@ -12,7 +12,7 @@ import pytest
 from smib_analysis import cli
 from smib_analysis.errors import SmibInputError, check_real
 from smib_analysis.parameters import PlantParameters
-from smib_analysis.report.config import ReportConfig, config_from_dict
+from smib_analysis.config import ReportConfig, config_from_dict
 from smib_analysis.scenarios import Event, Scenario, get_case, scenario_from_dict
 from smib_analysis.simulate import simulate
 

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from smib_analysis.report import claims as C
+from smib_analysis.claims import ledger as C
 
 PROPOSED, II, BS = C.PROPOSED, C.II, C.BS
 

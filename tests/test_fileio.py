@@ -17,7 +17,7 @@ import pytest
 
 from smib_analysis import cli
 from smib_analysis.errors import SmibInputError
-from smib_analysis.report.config import load_config
+from smib_analysis.config import load_config
 from smib_analysis.fileio import atomic_write
 from smib_analysis.scenarios import load_scenario
 
@@ -369,7 +369,7 @@ def fake(monkeypatch):
         with open(os.path.join(folder, "figures", "f.png"), "wb") as fh:
             fh.write(b"png")
         return _Doc(), {"trace": "t\n0\n"}
-    monkeypatch.setattr(B._compute, "compute", compute)
+    monkeypatch.setattr(B.pipeline, "run_pipeline", compute)
     monkeypatch.setattr(B._sections, "make_document", make_document)
     return state
 

@@ -207,7 +207,7 @@ REPORT_STRING_FIELDS = ["tr_reading", "cases", "controllers", "paper_controllers
 
 @pytest.mark.parametrize("field", REPORT_STRING_FIELDS)
 def test_code_in_the_report_config_is_refused(tmp_path, marker, field):
-    config = pytest.importorskip("smib_analysis.report.config")
+    config = pytest.importorskip("smib_analysis.config")
     for i, code in enumerate(payloads(marker)):
         for value in (_toml_str(code), "[" + _toml_str(code) + "]"):
             p = tmp_path / f"c{i}.toml"
@@ -218,7 +218,7 @@ def test_code_in_the_report_config_is_refused(tmp_path, marker, field):
 
 
 def test_code_in_the_report_title_is_kept_verbatim(tmp_path, marker):
-    config = pytest.importorskip("smib_analysis.report.config")
+    config = pytest.importorskip("smib_analysis.config")
     code = payloads(marker)[0]
     p = tmp_path / "c.toml"
     p.write_text(f"title = {_toml_str(code)}\n")

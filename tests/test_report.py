@@ -9,7 +9,7 @@ from smib_analysis import SmibInputError
 from smib_analysis.controllers import available_controllers
 from smib_analysis.report import build as B
 from smib_analysis.report import sections as S
-from smib_analysis.report.config import ReportConfig, config_from_dict, load_config, to_toml
+from smib_analysis.config import ReportConfig, config_from_dict, load_config, to_toml
 
 SECTION_KEYS = ("summary", "model", "parameters", "errata", "lyapunov", "small-signal", "figures", "variants",
                 "linear-vs-nonlinear", "metrics", "claims", "reproducibility")
@@ -180,7 +180,7 @@ def test_interrupted_build_leaves_previous_report_untouched(built, monkeypatch, 
     target = built.folder
     before = {f: open(os.path.join(target, f), "rb").read() for f in ("index.html", "report.md", "config.toml")}
     listing = sorted(os.listdir(os.path.dirname(target)))
-    monkeypatch.setattr(B._compute, "compute", lambda cfg, quiet=False: built.data)
+    monkeypatch.setattr(B.pipeline, "run_pipeline", lambda cfg, quiet=False: built.data)
 
     def boom(doc, ctx):
         raise KeyboardInterrupt("interrupted half-way")
@@ -199,7 +199,7 @@ def test_interrupted_build_leaves_previous_report_untouched(built, monkeypatch, 
 def test_rebuild_replaces_the_report(built, monkeypatch):
     import dataclasses
 
-    monkeypatch.setattr(B._compute, "compute", lambda cfg, quiet=False: built.data)
+    monkeypatch.setattr(B.pipeline, "run_pipeline", lambda cfg, quiet=False: built.data)
     cfg = dataclasses.replace(built.data.config, title="second build")
     built.data.config = cfg
     try:

@@ -9,9 +9,9 @@ import pytest
 
 from smib_analysis.errors import SmibInputError
 from smib_analysis.report import build as B
-from smib_analysis.report.claims import evaluate_claims
-from smib_analysis.report.config import ReportConfig, config_from_dict, to_toml
-from smib_analysis.report.study_claims import STUDY_CLAIMS, c_enhances_transient_stability
+from smib_analysis.claims import evaluate_claims
+from smib_analysis.config import ReportConfig, config_from_dict, to_toml
+from smib_analysis.claims.studies import STUDY_CLAIMS, c_enhances_transient_stability
 
 
 @pytest.mark.parametrize("data", [{"studies": "yes"}, {"studies_draws": 0}, {"studies_draws": 2.5},

@@ -111,7 +111,7 @@ def make_document(data, folder, prog):
     time.sleep(30)
     return Doc(), {{}}
 
-B._compute.compute = compute
+B.pipeline.run_pipeline = compute
 B._sections.make_document = make_document
 sys.exit(cli.main(["report", "--out", {out!r}, "--quiet"]))
 """

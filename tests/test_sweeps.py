@@ -52,3 +52,19 @@ def test_sweep_rejects_bad_input():
         eigenvalue_sweep("V_inf")
     with pytest.raises(SmibInputError):
         eigenvalue_sweep("X_L", [-0.1], controllers=[])
+
+
+def test_oracle_sweep_is_computed_not_silently_nan():
+    """The oracle measurement model linearises (its law sees the actual P_m): every point converges."""
+    from smib_analysis import linear
+    from smib_analysis.parameters import PlantParameters
+    ctrl = get_controller("backstepping_like")
+    r = eigenvalue_sweep("P_m", [0.9, 1.1], controllers=[ctrl], measurement="oracle")
+    assert r.converged.all() and np.all(np.isfinite(r.eigenvalues))
+    # an oracle law knows P_m: it holds delta_e at every operating point (measured does not, above)
+    assert np.allclose(r.equilibria[1, :, 0], r.metadata["nominal"]["delta_e"], atol=1e-9)
+    # independent check of one point: the same loop linearised directly
+    plant = PlantParameters.paper().replace(P_m=1.1)
+    ss = linear.closed_loop_statespace(ctrl, plant, design_params=PlantParameters.paper(), measurement="oracle")
+    lam = np.linalg.eigvals(ss.A)
+    np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(r.eigenvalues[1, 1]), atol=1e-9)

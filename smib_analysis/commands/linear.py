@@ -1,7 +1,8 @@
 """``smib-analysis linear``: eigenvalues, damping, participation factors of the open loop and every closed loop.
 
 Output per system (``open_loop`` and each registry controller, all linearised
-exactly at ``x_e`` in physical coordinates, see :mod:`smib_analysis.linear`):
+exactly at ``x_e`` in physical coordinates, see :mod:`smib_analysis.linear`; the
+same computation as the report's small-signal section, :func:`smib_analysis.pipeline.linear_analysis`):
 ``{"eigenvalues": [[re, im], ...] (1/s), "damping": [...] (-), "wn": [...] (rad/s),
 "participation": [[...], ...] ([state][eigenvalue], magnitude convention),
 "modes": [{"label", "eigenvalue", "wn", "zeta", "frequency_hz", "dominant_state", ...}]}``.
@@ -22,22 +23,6 @@ def register(subparsers):
     p.set_defaults(func=run)
 
 
-def _results(tr_reading):
-    from ..controllers import REGISTRY
-    from ..linear import closed_loop_statespace, open_loop_statespace
-    from ..modal import modal_analysis
-    from ..parameters import DEFAULT_TR_READING, PlantParameters
-
-    params = PlantParameters.paper(DEFAULT_TR_READING if tr_reading is None else tr_reading)
-    out = {"open_loop": modal_analysis(open_loop_statespace(params))}
-    for name, cls in REGISTRY.items():
-        ctrl = cls()
-        if hasattr(ctrl, "design_parameters"):  # linear designs: design at the analysed plant
-            ctrl = cls(design_parameters=params)
-        out[name] = modal_analysis(closed_loop_statespace(ctrl, params))
-    return params, out
-
-
 def _table(params, results):
     lines = [f"Linearisation at x_e (T_r = {params.T_r} s), physical states (delta, omega, E, B_L)"]
     for name, r in results.items():
@@ -55,12 +40,15 @@ def run(args) -> int:
     """Print the modal analysis of every system (JSON with ``--json``)."""
     import json
 
+    from ..controllers import available_controllers
     from ..errors import check_choice
-    from ..parameters import TR_READINGS
+    from ..parameters import DEFAULT_TR_READING, TR_READINGS, PlantParameters
+    from ..pipeline import linear_analysis
 
     if args.tr_reading is not None:
         check_choice("--tr-reading", args.tr_reading, TR_READINGS)
-    params, results = _results(args.tr_reading)
+    params = PlantParameters.paper(DEFAULT_TR_READING if args.tr_reading is None else args.tr_reading)
+    results, _ = linear_analysis(params, available_controllers())
     if args.json:
         payload = {}
         for name, r in results.items():

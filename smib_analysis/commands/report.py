@@ -19,7 +19,7 @@ def register(subparsers):
     """Add the ``report`` sub-command."""
     p = subparsers.add_parser("report", help="build the full analysis report (HTML, Markdown, figures, data)",
                               description=__doc__.splitlines()[0])
-    p.add_argument("--config", metavar="FILE.toml", help="report options (see smib_analysis.report.config)")
+    p.add_argument("--config", metavar="FILE.toml", help="report options (see smib_analysis.config)")
     p.add_argument("--out", metavar="DIR", default=None, help="output folder (default: reports/default)")
     p.add_argument("--force", action="store_true",
                    help="also replace an unmarked folder holding only a report's files (an older report)")

@@ -23,16 +23,10 @@ def register(subparsers):
 
 
 def collect(quiet: bool = True) -> dict:
-    """Run the errata checks and the Lyapunov checks; JSON-ready dict."""
-    from ..checks.errata import registered_checks, run_errata
-    from ..checks.lyapunov import lyapunov_checks
-    from ..progress import Progress
+    """Run the errata checks and the Lyapunov checks (:func:`smib_analysis.pipeline.verification`); JSON-ready dict."""
+    from ..pipeline import verification
 
-    checks = registered_checks()
-    with Progress(len(checks), "verify: errata checks", quiet=quiet) as prog:
-        records = run_errata(progress=prog.step)
-    with Progress(0, "verify: Lyapunov checks", quiet=quiet):
-        lyap = lyapunov_checks()
+    records, lyap = verification(quiet)
     return {"errata": [r.as_dict() for r in records], "lyapunov": [r.as_dict() for r in lyap]}
 
 

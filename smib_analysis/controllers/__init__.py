@@ -35,7 +35,16 @@ def available_controllers() -> tuple[str, ...]:
     return tuple(REGISTRY)
 
 
-def get_controller(name: str, gains=None) -> Controller:
-    """Instantiate the registered controller ``name`` (with its paper gains unless ``gains`` is given)."""
+def get_controller(name: str, gains=None, design_parameters=None) -> Controller:
+    """Instantiate the registered controller ``name`` (with its paper gains unless ``gains`` is given).
+
+    ``design_parameters`` (a :class:`~smib_analysis.parameters.PlantParameters`) is the plant a
+    design that is computed numerically at fixed parameters (:attr:`Controller.numeric_design`: LQR,
+    the linearised law, the conventional regulators) is designed at; the symbolic laws take their
+    parameters when they are evaluated and ignore it.
+    """
     check_choice("controller", name, REGISTRY)
-    return REGISTRY[name](gains)
+    cls = REGISTRY[name]
+    if cls.numeric_design and design_parameters is not None:
+        return cls(gains, design_parameters=design_parameters)
+    return cls(gains)

@@ -102,6 +102,9 @@ class Controller(ABC):
     provenance: str = ""
     #: the gains dataclass
     gains_type: type = Gains
+    #: ``True`` for a design computed numerically at fixed ``design_parameters`` (its law holds numbers
+    #: from that plant); ``False`` for a symbolic law, evaluated with whatever parameters it is given
+    numeric_design: bool = False
 
     def __init__(self, gains: Gains | None = None):
         if gains is None:

@@ -103,6 +103,7 @@ class _LinearDesign(Controller):
     """Shared parts: design parameters and the local Lyapunov function."""
 
     provenance = _PROVENANCE
+    numeric_design = True
 
     def __init__(self, gains: Gains | None = None, design_parameters=None):
         super().__init__(gains)

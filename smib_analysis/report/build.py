@@ -1,4 +1,4 @@
-"""Build the report: judge the output folder, compute once (:mod:`.compute`), render (:mod:`.sections`), write.
+"""Build the report: judge the output folder, run the pipeline once (:mod:`smib_analysis.pipeline`), render (:mod:`.sections`), write.
 
 Before anything is computed, the output folder is judged and locked by
 :class:`smib_analysis.fileio.ReportFolder`: it must not exist, be empty, or be a
@@ -38,9 +38,9 @@ from dataclasses import dataclass
 
 from ..fileio import MARKER, ReportFolder, atomic_write, replace_folder, write_marker
 from ..progress import Progress
-from . import compute as _compute
+from .. import pipeline
 from . import sections as _sections
-from .config import ReportConfig, library_versions, to_toml
+from ..config import ReportConfig, library_versions, to_toml
 
 __all__ = ["build_report", "BuildInfo", "DEFAULT_OUT", "replace_folder", "REPORT_ENTRIES"]
 
@@ -125,7 +125,7 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     t0 = time.perf_counter()
     cfg = (config if config is not None else ReportConfig()).resolved()
     with ReportFolder(out, force=force, legacy_entries=REPORT_ENTRIES) as folder:
-        data = _compute.compute(cfg, quiet)
+        data = pipeline.run_pipeline(cfg, quiet)
         files = _render(data, cfg, folder, quiet)
     return BuildInfo(folder.target, tuple(files), time.perf_counter() - t0, data)
 

@@ -1,4 +1,4 @@
-"""The report's sections, assembled from a :class:`~.compute.ReportData` (render only; nothing is computed).
+"""The report's sections, assembled from a :class:`~smib_analysis.pipeline.Evidence` (render only; nothing is computed).
 
 :func:`make_document` returns the :class:`~.document.Document`, writes its
 figures under ``<folder>/figures`` and returns the trace data files to write
@@ -11,7 +11,7 @@ import os
 
 import numpy as np
 
-from . import claims as C
+from ..claims import ledger as C
 from . import plots
 from . import tables as T
 from .document import Document, FigureRef, Preformatted
@@ -318,7 +318,7 @@ def _sec_claims(doc, ctx):
     d = ctx.data
     s = doc.section("claims", "Claims ledger")
     s.p("Each claim of the abstract, Sections 2-5 and the theorems is a pure function of the evidence "
-        "(smib_analysis.report.claims); the verdict is computed on every variant (default; "
+        "(smib_analysis.claims); the verdict is computed on every variant (default; "
         + ", ".join(k for k in d.variants if k != "default") + ") and reads 'depends on <option>' when it "
         "changes across that option.")
     s.add(T.Table("claim_criteria", "Thresholds of the criteria", ("constant", "value", "meaning"), [

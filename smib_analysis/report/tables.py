@@ -239,8 +239,8 @@ def metrics_table(key: str, title: str, metrics_by_controller: dict, columns: li
 
 
 def claims_table(ledger) -> Table:
-    """The claims ledger (:func:`smib_analysis.report.claims.evaluate_claims` output)."""
+    """The claims ledger (:func:`smib_analysis.claims.evaluate_claims` output)."""
     rows = [(c.key, c.source, c.quote, c.criterion, c.verdict, c.evidence) for c in ledger]
     return Table("claims", "Claims ledger", ("claim", "source", "the paper says", "criterion", "verdict", "evidence"),
-                 rows, note="Verdicts are computed from the metrics (smib_analysis.report.claims); "
+                 rows, note="Verdicts are computed from the metrics (smib_analysis.claims); "
                  "'depends on X' means the verdict changes across option X.")

@@ -46,9 +46,9 @@ import os
 import sys
 from dataclasses import dataclass, field, fields, replace
 
-from .. import bounds
-from ..errors import SmibInputError, check_choice, check_real
-from ..tomlio import read_toml
+from . import bounds
+from .errors import SmibInputError, check_choice, check_real
+from .tomlio import read_toml
 
 __all__ = ["ReportConfig", "load_config", "config_from_dict", "to_toml", "PAPER_CONTROLLERS",
            "LIMIT_KEYS", "library_versions"]
@@ -61,13 +61,13 @@ _CASES = ("1", "2")
 
 
 def _registry_names():
-    from ..controllers import available_controllers
+    from .controllers import available_controllers
 
     return available_controllers()
 
 
 def _measurements():
-    from ..simulate import DEFAULT_MEASUREMENT, MEASUREMENTS
+    from .simulate import DEFAULT_MEASUREMENT, MEASUREMENTS
 
     return tuple(MEASUREMENTS), DEFAULT_MEASUREMENT
 
@@ -107,7 +107,7 @@ class ReportConfig:
     run_budget: float = 30.0
 
     def __post_init__(self):
-        from ..parameters import TR_READINGS
+        from .parameters import TR_READINGS
 
         if not isinstance(self.title, str):
             raise SmibInputError("title", self.title, "a string")
@@ -133,7 +133,7 @@ class ReportConfig:
                            _names("studies_controllers", self.studies_controllers, ("open_loop", *names)))
         _integer("studies_draws", self.studies_draws, 1, 1000)
         _integer("studies_grid", self.studies_grid, 2, 101)
-        from ..simulate import METHODS
+        from .simulate import METHODS
 
         check_choice("method", self.method, METHODS)
         if self.fallback_method is not None and self.fallback_method != "none":
@@ -272,7 +272,7 @@ def library_versions() -> dict[str, str]:
     import scipy
     import sympy
 
-    from .. import __version__
+    from . import __version__
 
     return {"python": sys.version.split()[0], "smib_analysis": __version__, "numpy": numpy.__version__,
             "scipy": scipy.__version__, "sympy": sympy.__version__, "control": control.__version__,

@@ -19,7 +19,7 @@ Evidence (added to the default variant only: the studies use the default options
 
 from __future__ import annotations
 
-from .claims import PROPOSED, Claim, MissingEvidence
+from .ledger import PROPOSED, Claim, MissingEvidence
 
 __all__ = ["STUDY_CLAIMS", "study_evidence", "c_enhances_transient_stability"]
 

@@ -83,7 +83,7 @@ def law_complexity(controller) -> int:
 
 def variant_evidence(metrics: dict, sims: dict, linear: dict, lyapunov: dict, complexity: dict,
                      equilibrium: dict, pair=("backstepping_like", "immersion_invariance")) -> dict:
-    """The evidence dict of one variant (see :mod:`smib_analysis.report.claims`).
+    """The evidence dict of one variant (see :mod:`smib_analysis.claims.ledger`).
 
     Parameters
     ----------

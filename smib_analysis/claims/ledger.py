@@ -14,7 +14,7 @@ actuator limits) and turns the results into a verdict:
 ``not evaluated``
     when the default variant lacks the evidence.
 
-Evidence of one variant (a plain dict; built by :mod:`smib_analysis.report.evidence`)::
+Evidence of one variant (a plain dict; built by :mod:`smib_analysis.claims.evidence`)::
 
     {"cases": {case: {controller: metrics}},        # smib_analysis.metrics.result_metrics
                                                     # + e_* / bl_* signal metrics of E and B_L
