@@ -4,7 +4,7 @@ The plant (1) (:func:`smib_analysis.model.physical_rhs`), the measurement (the s
 change (2), :func:`smib_analysis.model.state_map`, written with either the plant's
 stage parameters or the controller's nominal ones) and the controller's law are
 composed *symbolically* (SymPy ``xreplace``) and handed to
-:func:`smib_analysis.codegen.compile_expressions` (``cse=True``), so sub-expressions
+:func:`smib_analysis.codegen.compiled_module` (generated source, cse), so sub-expressions
 shared by the measurement, the law and the plant (``sin delta``, the transfer
 reactance, ...) are computed once per call.  Every function takes ``(y, pp, pc, k)``
 (see :mod:`smib_analysis.closedloop`); all are compiled once per process and
@@ -38,7 +38,7 @@ import sympy as sp
 
 from . import model
 from . import symbols as S
-from .codegen import compile_expressions
+from .codegen import compiled_module
 from .errors import check_choice
 
 __all__ = ["ModelOptions", "Kernel", "Compiled", "kernel_for", "controller_key", "OUTPUT_NAMES", "Y", "PC",
@@ -148,12 +148,12 @@ class Kernel:
     @property
     def law_divisor_names(self) -> tuple:
         """Descriptions of the law's declared divisors (:meth:`Controller.singular_denominators`)."""
-        return tuple(n for n, _ in self._divisors)
+        return tuple(self._module("math").LAW_DIVISOR_NAMES)
 
     @property
     def n_law_divisors(self) -> int:
         """How many divisors the law declares."""
-        return len(self._divisors)
+        return len(self.law_divisor_names)
 
     @cached_property
     def _diag(self):
@@ -179,37 +179,58 @@ class Kernel:
     def _args(self):
         return [Y, S.PARAM_ORDER, PC, self.ksyms]
 
-    @lru_cache(maxsize=None)
-    def compiled(self, backend: str = "math") -> Compiled:
-        """The compiled functions for ``backend`` (:data:`BACKENDS`), built once."""
-        check_choice("backend", backend, BACKENDS)
+    def key(self) -> dict:
+        """What identifies the generated code: the law (class and repr), the measurement source, the options."""
+        return {"controller": list(controller_key(self.ctrl)), "x_from": self.x_from,
+                "options": [self.options.lag, self.options.convention, self.options.e_dynamics]}
+
+    def _functions(self):
+        """``({name: (exprs, argument groups)}, constants)`` of the closed loop (the SymPy work)."""
         args = self._args()
         rhs = self._closed_rhs()
-        return Compiled(
-            rhs=compile_expressions(rhs, args, backend),
-            diag=compile_expressions(self._diag, args, backend),
-            rhs_diag=compile_expressions(rhs + self._diag, args, backend),
-            control=compile_expressions(list(self._control), args, backend),
-            plant=compile_expressions(self._plant, [Y, _U, S.PARAM_ORDER], backend),
-            outputs=compile_expressions(self._outputs, args, backend),
-        )
+        fns = {"rhs": (rhs, args), "diag": (self._diag, args), "rhs_diag": (rhs + self._diag, args),
+               "control": (list(self._control), args), "plant": (list(self._plant), [Y, _U, S.PARAM_ORDER]),
+               "outputs": (self._outputs, args)}
+        return fns, {"LAW_DIVISOR_NAMES": self.law_divisor_names_symbolic}
+
+    @property
+    def law_divisor_names_symbolic(self) -> tuple:
+        """The divisors' descriptions, read off the controller (SymPy work for some laws)."""
+        return tuple(n for n, _ in self._divisors)
+
+    @lru_cache(maxsize=None)
+    def _module(self, backend: str):
+        check_choice("backend", backend, BACKENDS)
+        return compiled_module(self.key(), self._functions, backend)
+
+    @lru_cache(maxsize=None)
+    def compiled(self, backend: str = "math") -> Compiled:
+        """The compiled functions for ``backend`` (:data:`BACKENDS`): generated once per user (persistent cache)."""
+        m = self._module(backend)
+        return Compiled(rhs=m.rhs, diag=m.diag, rhs_diag=m.rhs_diag, control=m.control, plant=m.plant,
+                        outputs=m.outputs)
+
+    def _jacobian_functions(self):
+        ydot = sp.Matrix(self._plant)
+        yv, uv = sp.Matrix(Y), sp.Matrix(_U)
+        pu = [Y, _U, S.PARAM_ORDER]
+        fns = {"F_y": (ydot.jacobian(yv), pu), "F_u": (ydot.jacobian(uv), pu),
+               "F_pm": (ydot.jacobian(sp.Matrix([S.P_m])), pu)}
+        if self.ctrl is not None:
+            law = sp.Matrix(self._law)
+            lx = [S.X, PC, self.ksyms]
+            fns.update(x=(list(self._x), [Y, S.PARAM_ORDER, PC]),
+                       x_y=(sp.Matrix(self._x).jacobian(yv), [Y, S.PARAM_ORDER, PC]),
+                       v_x=(law.jacobian(sp.Matrix(S.X)), lx), v_pm=(law.jacobian(sp.Matrix([_TO_PC[S.P_m]])), lx))
+        return fns, {}
 
     @cached_property
     def _jac_pieces(self):
         """Compiled derivatives for the chain rule (exact, symbolic, no finite differences)."""
-        ydot = sp.Matrix(self._plant)
-        yv, uv = sp.Matrix(Y), sp.Matrix(_U)
-        pu = [Y, _U, S.PARAM_ORDER]
-        out = {"F_y": compile_expressions(ydot.jacobian(yv), pu), "F_u": compile_expressions(ydot.jacobian(uv), pu),
-               "F_pm": compile_expressions(ydot.jacobian(sp.Matrix([S.P_m])), pu)}
-        if self.ctrl is not None:
-            law = sp.Matrix(self._law)
-            lx = [S.X, PC, self.ksyms]
-            out["x"] = compile_expressions(list(self._x), [Y, S.PARAM_ORDER, PC])
-            out["x_y"] = compile_expressions(sp.Matrix(self._x).jacobian(yv), [Y, S.PARAM_ORDER, PC])
-            out["v_x"] = compile_expressions(law.jacobian(sp.Matrix(S.X)), lx)
-            out["v_pm"] = compile_expressions(law.jacobian(sp.Matrix([_TO_PC[S.P_m]])), lx)
-        return out
+        key = dict(self.key(), what="jacobian")
+        m = compiled_module(key, self._jacobian_functions, "math")
+        names = ("F_y", "F_u", "F_pm") + (("x", "x_y", "v_x", "v_pm") if self.ctrl is not None else ())
+        return {n: getattr(m, n) for n in names}
 
     def _u_and_scale(self, y, pp, pc, k):
         u = self.compiled("math").control(y, pp, pc, k)

@@ -157,15 +157,35 @@ def linear_analysis(params, controllers, *, measurement: str = "measured") -> tu
     return {n: modal_analysis(s) for n, s in systems.items()}, systems
 
 
-def verification(quiet: bool = True) -> tuple[list, list]:
-    """``(errata records, Lyapunov records)``: every check of the printed equations and of the Lyapunov claims."""
+def _errata_records(quiet: bool, label: str) -> list:
+    """The errata records, from the persistent cache when this source tree already computed them."""
+    from . import cache
     from .checks.errata import registered_checks, run_errata
+
+    def compute():
+        with Progress(len(registered_checks()), label, quiet=quiet) as prog:
+            return run_errata(progress=prog.step)
+    return cache.get_or_compute("verify", {"what": "errata"}, compute)
+
+
+def _lyapunov_records(quiet: bool, label: str) -> list:
+    """The Lyapunov records (persistent cache as :func:`_errata_records`)."""
+    from . import cache
     from .checks.lyapunov import lyapunov_checks
-    with Progress(len(registered_checks()), "verify: errata checks", quiet=quiet) as prog:
-        errata = run_errata(progress=prog.step)
-    with Progress(0, "verify: Lyapunov checks", quiet):
-        lyap = lyapunov_checks()
-    return errata, lyap
+
+    def compute():
+        with Progress(0, label, quiet):
+            return lyapunov_checks()
+    return cache.get_or_compute("verify", {"what": "lyapunov"}, compute)
+
+
+def verification(quiet: bool = True) -> tuple[list, list]:
+    """``(errata records, Lyapunov records)``: every check of the printed equations and of the Lyapunov claims.
+
+    Deterministic symbolic work: kept in the persistent cache (:mod:`smib_analysis.cache`, namespace
+    ``verify``), keyed by the package's source tree, SymPy and Python versions.
+    """
+    return (_errata_records(quiet, "verify: errata checks"), _lyapunov_records(quiet, "verify: Lyapunov checks"))
 
 
 class _Timer:
@@ -227,14 +247,11 @@ class Pipeline:
         return self.data.params[self.config.tr_reading]
 
     def errata(self):
-        from .checks.errata import registered_checks, run_errata
-        with Progress(len(registered_checks()), "errata", self.quiet) as prog:
-            self.data.errata = run_errata(progress=prog.step)
+        self.data.errata = _errata_records(self.quiet, "errata")
 
     def lyapunov(self):
-        from .checks.lyapunov import lyapunov_checks, lyapunov_evidence
-        with Progress(0, "Lyapunov checks", self.quiet):
-            self.data.lyapunov = lyapunov_checks()
+        from .checks.lyapunov import lyapunov_evidence
+        self.data.lyapunov = _lyapunov_records(self.quiet, "Lyapunov checks")
         self.data.lyapunov_evidence = lyapunov_evidence(self.data.lyapunov)
 
     def linear(self):

@@ -70,7 +70,7 @@ from .disk import MARKER, MISS
 from .keys import CODECS, NAMESPACE_RE, canonical, check_namespace, env_digest, fingerprint, make_key
 
 __all__ = ["CODECS", "MISS", "MARKER", "ENV_DIR", "ENV_OFF", "CacheInfo", "cache_dir", "enabled", "set_enabled",
-           "fingerprint", "key_digest", "load", "store", "get_or_compute", "persistent", "info", "clear",
+           "fingerprint", "key_digest", "usable_folder", "load", "store", "get_or_compute", "persistent", "info", "clear",
            "stats"]
 
 #: environment variable naming the cache folder
@@ -126,6 +126,18 @@ def _off_reason() -> str:
 def enabled() -> bool:
     """``True`` unless turned off (a folder found unusable also turns it off, see :func:`info`)."""
     return not _off_reason()
+
+
+def usable_folder() -> Path | None:
+    """The cache folder, created and checked (marker written), or ``None`` when the cache is off or unusable.
+
+    For files that must live on disk as themselves (generated modules that Python imports), kept
+    in the subfolder of their namespace; they are covered by :func:`info` and :func:`clear`.
+    """
+    if not enabled():
+        return None
+    folder = cache_dir()
+    return None if _disk.prepare(folder) else folder
 
 
 def key_digest(namespace: str, key_parts, *, codec: str = "pickle", versions=()) -> str:
@@ -264,7 +276,7 @@ def info() -> CacheInfo:
             size = path.stat().st_size
         except OSError:
             continue
-        if _disk.ENTRY_RE.match(path.name):
+        if _disk.ENTRY_RE.match(path.name) or _disk.MODULE_RE.match(path.name):
             row = spaces.setdefault(ns, {"entries": 0, "bytes": 0, "stale_entries": 0, "stale_bytes": 0})
             row["stale_entries" if stale else "entries"] += 1
             row["stale_bytes" if stale else "bytes"] += size
@@ -305,9 +317,9 @@ def clear(namespace: str | None = None, *, stale_only: bool = False) -> tuple[in
             os.unlink(path)
         except OSError:
             continue
-        if _disk.ENTRY_RE.match(path.name):
+        if _disk.ENTRY_RE.match(path.name) or _disk.MODULE_RE.match(path.name):
             count, size = count + 1, size + n
-        for empty in (path.parent, path.parent.parent):
+        for empty in (path.parent, path.parent.parent, path.parent.parent.parent):
             try:
                 os.rmdir(empty)  # only succeeds when empty
             except OSError:

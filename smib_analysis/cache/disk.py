@@ -17,7 +17,7 @@ import re
 import struct
 from pathlib import Path
 
-__all__ = ["MARKER", "MISS", "STATS", "ENTRY_RE", "check_folder", "prepare", "entry_path", "read_entry",
+__all__ = ["MARKER", "MISS", "STATS", "ENTRY_RE", "MODULE_RE", "check_folder", "prepare", "entry_path", "read_entry",
            "write_entry", "scan", "atomic_write", "forget_folders", "recorded_reason",
            "debug_once"]
 
@@ -31,6 +31,10 @@ STATS = {"hits": 0, "misses": 0, "writes": 0, "corrupt": 0, "write_errors": 0}
 _MAGIC = b"SMIBCACHE1\n"
 _HEAD = struct.Struct(">IQ32s")
 ENTRY_RE = re.compile(r"[0-9a-f]{64}\.bin\Z")
+#: a generated module (``smib_analysis.codegen``): ``<namespace>/<env>/m<sha256 of its text>.py``, and the
+#: bytecode and numba caches Python and numba keep for it in ``__pycache__`` beside it
+MODULE_RE = re.compile(r"m[0-9a-f]{64}\.py\Z")
+_MODULE_CACHE_RE = re.compile(r"m[0-9a-f]{64}[.-].*\.(pyc|nbi|nbc)\Z")
 _TEMP_RE = re.compile(r"\.[0-9a-f]{64}\.\d+\.[0-9a-f]{8}\.tmp\Z")
 _ENV_RE = re.compile(r"[0-9a-f]{16}\Z")
 _MARKER_TEXT = (b"This folder holds the smib-analysis cache; `smib-analysis cache clear` deletes "
@@ -187,5 +191,9 @@ def scan(folder: Path, namespace_re: re.Pattern, current_env: str, namespace: st
         for env in (e for e in _listdir(folder / ns) if _ENV_RE.match(e)):
             for name in _listdir(folder / ns / env):
                 path = folder / ns / env / name
-                if (ENTRY_RE.match(name) or _TEMP_RE.match(name)) and path.is_file():
+                if (ENTRY_RE.match(name) or MODULE_RE.match(name) or _TEMP_RE.match(name)) and path.is_file():
                     yield ns, env != current_env, path
+            pyc = folder / ns / env / "__pycache__"
+            for name in _listdir(pyc):
+                if _MODULE_CACHE_RE.match(name) and (pyc / name).is_file():
+                    yield ns, env != current_env, pyc / name
