@@ -68,6 +68,7 @@ def test_without_a_cache_modules_go_to_a_private_temporary_folder(monkeypatch):
 def test_a_warm_process_builds_no_symbolic_expression(tmp_path):
     """Second process, same cache folder: the kernel's SymPy builders are never called."""
     env = dict(os.environ, SMIB_ANALYSIS_CACHE_DIR=str(tmp_path / "c"))
+    env.pop("SMIB_ANALYSIS_NO_CACHE", None)
     script = textwrap.dedent("""
         import sys
         import numpy as np
