@@ -150,6 +150,33 @@ class Guard:
     describe: object
 
 
+def _newton(f, jac, y0, steps: int = 12):
+    """Newton's method with backtracking; the root, or ``None`` when it does not converge in ``steps``."""
+    y = np.array(y0, float)
+    r = f(y)
+    nr = float(np.max(np.abs(r)))
+    with np.errstate(all="ignore"):
+        for _ in range(steps):
+            if nr < 1e-2 * EQ_TOL:
+                return y
+            try:
+                dy = np.linalg.solve(jac(y), -r)
+            except np.linalg.LinAlgError:
+                return None
+            lam = 1.0
+            while lam > 1e-3:
+                yn = y + lam * dy
+                rn = f(yn)
+                nn = float(np.max(np.abs(rn)))
+                if nn < nr or not np.isfinite(nr):
+                    break
+                lam *= 0.5
+            else:
+                return None
+            y, r, nr = yn, rn, nn
+    return y if nr < EQ_TOL else None
+
+
 def resolve_controller(controller, gains=None, design_parameters=None):
     """A controller instance, or ``None`` for the open loop, from a name, an instance or ``None``.
 
@@ -342,11 +369,11 @@ class ClosedLoop:
     def find_equilibrium(self, stage=None, P_m=None, guess=None):
         """Equilibrium ``y`` (rad, 0 rad/s, pu, pu) in ``stage`` nearest ``guess``, or ``None``.
 
-        :func:`scipy.optimize.root` (hybrid method, exact Jacobian) from ``guess``
-        (default: the plant's own equilibrium); accepted only with finite values,
-        ``0 < delta < pi``, ``E > 0`` and a residual below :data:`EQ_TOL`.
+        Newton's method with the exact Jacobian from ``guess`` (default: the plant's own
+        equilibrium), falling back to :func:`scipy.optimize.root` (hybrid method) when Newton does
+        not converge in a few steps; accepted only with finite values, ``0 < delta < pi``, ``E > 0``
+        and a residual below :data:`EQ_TOL`.
         """
-        from scipy.optimize import root
         pp, pc = self.plant_vector(stage, P_m), self.law_vector(stage, P_m)
         if guess is None:
             eq = self.plant_params.equilibrium()
@@ -365,9 +392,11 @@ class ClosedLoop:
                 return self.jacobian(y, pp, pc)
             except (ZeroDivisionError, ValueError, OverflowError):
                 return np.eye(4)
-        with np.errstate(all="ignore"):
-            sol = root(f, y0, jac=jac, method="hybr", tol=1e-13)
-        y = sol.x
+        y = _newton(f, jac, y0)
+        if y is None:
+            from scipy.optimize import root
+            with np.errstate(all="ignore"):
+                y = root(f, y0, jac=jac, method="hybr", tol=1e-13).x
         if not (np.all(np.isfinite(y)) and 0.0 < y[0] < math.pi and y[2] > 0.0):
             return None
         if not np.max(np.abs(f(y))) < EQ_TOL:

@@ -210,6 +210,16 @@ class Kernel:
         return Compiled(rhs=m.rhs, diag=m.diag, rhs_diag=m.rhs_diag, control=m.control, plant=m.plant,
                         outputs=m.outputs)
 
+    def _numba_functions(self):
+        return {"rhs_diag_into": (self._closed_rhs() + self._diag, self._args())}, {}
+
+    @lru_cache(maxsize=None)
+    def numba_function(self):
+        """``rhs_diag_into(y, pp, pc, k, out)`` compiled by numba (``out`` = derivatives then diagnostics)."""
+        from .engines.dopri_numba import KERNEL_SIGNATURE
+        key = dict(self.key(), what="numba")
+        return compiled_module(key, self._numba_functions, "numba", KERNEL_SIGNATURE).rhs_diag_into
+
     def _jacobian_functions(self):
         ydot = sp.Matrix(self._plant)
         yv, uv = sp.Matrix(Y), sp.Matrix(_U)

@@ -44,6 +44,7 @@ In the pre-fault stage these are exactly ``x3``, ``x4`` of (2).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -158,23 +159,27 @@ def _equivalent(name, params, branches, **extra) -> Stage:
     return Stage(name=name, V_th=v, X_th=x, **extra)
 
 
+@lru_cache(maxsize=4096)
 def prefault(params) -> Stage:
     """Both lines in service: ``V_th = V_inf``, ``X_th = X_L`` (pu)."""
     xl = line_reactance(params)
     return _equivalent("prefault", params, [("m", "inf", xl), ("m", "inf", xl)])
 
 
+@lru_cache(maxsize=4096)
 def reclosed(params) -> Stage:
     """The faulted line reclosed without the fault: the pre-fault network."""
     xl = line_reactance(params)
     return _equivalent("reclosed", params, [("m", "inf", xl), ("m", "inf", xl)])
 
 
+@lru_cache(maxsize=4096)
 def line_open(params) -> Stage:
     """The faulted line open: one line left, ``V_th = V_inf``, ``X_th = 2 X_L`` (pu)."""
     return _equivalent("line_open", params, [("m", "inf", line_reactance(params))])
 
 
+@lru_cache(maxsize=4096)
 def fault(params, location: float = 0.5, reactance: float = 0.0) -> Stage:
     """Three-phase fault through ``reactance`` at ``location`` along one line.
 

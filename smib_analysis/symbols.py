@@ -14,6 +14,8 @@ their definitions in :data:`DEFINITIONS`.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import sympy as sp
 
 __all__ = [
@@ -23,7 +25,7 @@ __all__ = [
     "delta_e", "P_m", "B_L0", "B_C",
     "X_dSp", "X_dS", "X1", "X2", "a", "b", "t",
     "PARAMETER_SYMBOLS", "DEFINITIONS", "expand_definitions", "parameter_values",
-    "PARAM_ORDER", "parameter_vector",
+    "PARAM_ORDER", "PARAM_FIELDS", "parameter_vector",
 ]
 
 _pos = dict(real=True, positive=True)
@@ -118,7 +120,11 @@ PARAM_ORDER: tuple[sp.Symbol, ...] = (
 )
 
 
+#: the PlantParameters field (or derived property) of each entry of :data:`PARAM_ORDER`
+PARAM_FIELDS: tuple[str, ...] = tuple({v: k for k, v in PARAMETER_SYMBOLS.items()}[s] for s in PARAM_ORDER)
+
+
+@lru_cache(maxsize=4096)
 def parameter_vector(params) -> tuple[float, ...]:
-    """Numeric values of :data:`PARAM_ORDER` for a :class:`PlantParameters` (units as there)."""
-    vals = parameter_values(params)
-    return tuple(vals[s] for s in PARAM_ORDER)
+    """Numeric values of :data:`PARAM_ORDER` for a :class:`PlantParameters` (units as there; cached per value)."""
+    return tuple(float(getattr(params, f)) for f in PARAM_FIELDS)

@@ -12,21 +12,26 @@ import pytest
 
 from smib_analysis.closedloop import MEASUREMENTS, ClosedLoop
 from smib_analysis.controllers import available_controllers
-from smib_analysis.engines import integrate
+from smib_analysis.engines import compiled, integrate
 from smib_analysis.errors import SmibInputError
 from smib_analysis.scenarios import Event, Scenario, get_case
 
 LOOPS = ("open_loop", *available_controllers())
 
 
+BACKENDS = ["python"] + (["compiled"] if compiled.available() else [])
+
+
 @pytest.mark.slow
+@pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("measurement", sorted(MEASUREMENTS))
 @pytest.mark.parametrize("case", ["1", "2"])
 @pytest.mark.parametrize("name", LOOPS)
-def test_batch_and_event_engines_agree(name, case, measurement):
+def test_batch_and_event_engines_agree(name, case, measurement, backend):
+    """LSODA (event-located) against the Dormand-Prince lanes, NumPy (python) or compiled."""
     loop = ClosedLoop(name, measurement)
     ev = integrate(loop, case, engine="events", dt_out=0.01, outputs=False)
-    ba = integrate(loop, case, engine="batch", dt_out=0.01, outputs=False)
+    ba = integrate(loop, case, engine="batch", dt_out=0.01, outputs=False, backend=backend)
     assert ev.status == ba.status, (ev.message, ba.message)
     if ev.status == "ok":
         np.testing.assert_allclose(ba.final, ev.final, atol=2e-6)

@@ -24,16 +24,19 @@ from ..closedloop import ClosedLoop
 from ..errors import SmibInputError, check_choice, check_real
 from ..parameters import PlantParameters
 from ..scenarios import Scenario, get_case
+from . import compiled
 from .batch import MAX_STEPS, run_batch
-from .events import DEFAULT_METHOD, MAX_NFEV, METHODS, run_lane
+from .events import DEFAULT_METHOD, MAX_NFEV, SCIPY_METHODS, run_lane
 from .result import COLUMNS, STATE_COLUMNS, SimulationResult, stack
 from .sampling import assemble_lane, dense_samples
 
-__all__ = ["integrate", "ENGINES", "SimulationResult", "METHODS", "DEFAULT_METHOD", "DEFAULT_RTOL",
+__all__ = ["integrate", "ENGINES", "BACKENDS", "SimulationResult", "METHODS", "DEFAULT_METHOD", "DEFAULT_RTOL",
            "DEFAULT_ATOL", "DEFAULT_DT_OUT", "MIN_RTOL", "MAX_NFEV", "MAX_STEPS", "COLUMNS", "STATE_COLUMNS",
            "output_grid"]
 
 ENGINES = ("events", "batch")
+#: implementations: the compiled lane (numba) or SciPy / NumPy
+BACKENDS = ("auto", "compiled", "python")
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-10
 #: output grid step (s)
@@ -46,6 +49,37 @@ def output_grid(t_end: float, dt_out: float) -> np.ndarray:
     """The uniform output times ``0, dt_out, 2 dt_out, ... < t_end`` (s); ``t_end`` itself is a segment end."""
     g = np.arange(0.0, t_end + 0.5 * dt_out, dt_out)
     return g[g < t_end]
+
+
+#: events-engine methods: SciPy's, and the compiled Dormand-Prince 5(4) lane
+METHODS = SCIPY_METHODS + ("DOPRI5",)
+
+
+def _use_compiled(backend, engine, method, loop) -> bool:
+    """Whether the compiled lane runs (see :func:`integrate`, ``backend``)."""
+    wants = engine == "batch" or method == "DOPRI5"
+    if backend == "python" or not wants:
+        return False
+    if loop.limits is not None:
+        if backend == "compiled":
+            raise SmibInputError("backend", backend, "'auto' or 'python' with actuator limits (SciPy locates "
+                                 "their switches)")
+        return False
+    if compiled.available():
+        return True
+    if backend == "compiled":
+        raise SmibInputError("backend", backend, "'auto' or 'python' (numba is not installed, or "
+                             f"{compiled.ENV_OFF} is set)")
+    return False
+
+
+def _budget_lane(loop, sc, pl, y, wall_budget) -> dict:
+    """A lane not started because the call's wall-clock budget was spent."""
+    segs = loop.segments(sc, pl)
+    return {"ts": np.array([0.0]), "segidx": np.array([0]), "ys": np.array([y], float), "y_end": np.array(y, float),
+            "t_stop": 0.0, "status": "failed", "nfev": 0, "segments": segs,
+            "message": f"wall-clock budget exhausted: wall_budget = {wall_budget!r} s; stopped, not judged "
+                       f"(not started) in segment 0 (stage {segs[0][0].stage.name!r}) at t = 0 s"}
 
 
 def _scenarios(scenarios):
@@ -96,7 +130,7 @@ def _lanes(loop, scenarios, plants, y0):
 def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=None, y0=None, t_end=None,
               dt_out=DEFAULT_DT_OUT, outputs: bool = True, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
               method: str = DEFAULT_METHOD, max_step: float = math.inf, band=None, target=None, delta_low=None,
-              freeze=None, wall_budget=None, max_nfev: int | None = None) -> SimulationResult:
+              freeze=None, wall_budget=None, max_nfev: int | None = None, backend: str = "auto") -> SimulationResult:
     """Simulate the lanes ``zip(scenarios, plants, y0)`` of ``loop`` with one engine.
 
     Parameters
@@ -121,7 +155,9 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     rtol, atol : float
         Tolerances (atol in the states' units); ``rtol >= MIN_RTOL``.
     method : str
-        Events engine: one of :data:`METHODS` (the batch engine is Dormand-Prince 5(4)).
+        Events engine: one of :data:`METHODS`: a SciPy method, or ``"DOPRI5"``, the compiled
+        Dormand-Prince 5(4) lane (:mod:`.compiled`; SciPy's RK45 when the compiled backend is not
+        available or limits are on).  The batch engine is always Dormand-Prince 5(4).
     max_step : float
         Largest step (s): ``inf`` or at least :data:`~smib_analysis.bounds.MIN_MAX_STEP`.
     band, target : arrays (4,) and (4,) or (L, 4), optional
@@ -137,8 +173,13 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
         stop with ``failed`` and a message saying so.
     max_nfev : int, optional
         Right-hand-side evaluations per lane before it stops with ``failed`` ("evaluation budget
-        exhausted"); default :func:`smib_analysis.bounds.nfev_budget` of the lane's horizon (the batch
-        engine counts step attempts, 7 evaluations each).
+        exhausted"); default :func:`smib_analysis.bounds.nfev_budget` of the lane's horizon (the
+        Dormand-Prince integrators count step attempts, 7 evaluations each).
+    backend : {"auto", "compiled", "python"}
+        :data:`BACKENDS`.  ``"auto"``: the compiled lane (:mod:`.compiled`, numba) for the batch
+        engine and for ``method="DOPRI5"`` when it is available and the loop has no limits, else
+        SciPy / NumPy.  ``"compiled"`` insists (an error when numba is missing); ``"python"`` never
+        compiles (the pure NumPy/SciPy fall-back).
 
     Returns
     -------
@@ -149,6 +190,9 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     if not isinstance(loop, ClosedLoop):
         raise SmibInputError("loop", loop, "a ClosedLoop")
     check_choice("engine", engine, ENGINES)
+    check_choice("backend", backend, BACKENDS)
+    if freeze and engine == "batch":
+        raise SmibInputError("freeze", freeze, "only with engine='events'")
     rtol = check_real("rtol", rtol, lo=MIN_RTOL, hi=1.0, lo_open=False)
     atol = check_real("atol", atol, lo=0.0)
     max_step = bounds.check_max_step(max_step)
@@ -176,10 +220,24 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
         target = np.broadcast_to(np.asarray(target, float), (len(lanes), 4))
     wall = time.perf_counter()
     parts = []
-    if engine == "events":
-        deadline = None if wall_budget is None else (wall + wall_budget, wall_budget)
+    use_compiled = _use_compiled(backend, engine, method, loop)
+    if use_compiled:
         for i, (sc, pl, y) in enumerate(lanes):
-            raw = run_lane(loop, sc, pl, y, grid=grid, rtol=rtol, atol=atol, method=method, max_step=max_step,
+            if wall_budget is not None and time.perf_counter() - wall > wall_budget:
+                raw = _budget_lane(loop, sc, pl, y, wall_budget)
+            else:
+                raw = compiled.run_lane(loop, sc, pl, y, grid=grid, rtol=rtol, atol=atol, max_step=max_step,
+                                        band=band, target=None if band is None else target[i],
+                                        delta_low=delta_low, freeze=freeze or (),
+                                        max_nfev=bounds.nfev_budget(sc.t_end) if max_nfev is None else int(max_nfev))
+            parts.append(assemble_lane(loop, pl, raw["segments"], raw["ts"], raw["segidx"], raw["ys"],
+                                       y_end=raw["y_end"], t_stop=raw["t_stop"], status=raw["status"],
+                                       message=raw["message"], nfev=raw["nfev"], scenario=sc, y0=y, outputs=outputs))
+    elif engine == "events":
+        deadline = None if wall_budget is None else (wall + wall_budget, wall_budget)
+        scipy_method = "RK45" if method == "DOPRI5" else method
+        for i, (sc, pl, y) in enumerate(lanes):
+            raw = run_lane(loop, sc, pl, y, grid=grid, rtol=rtol, atol=atol, method=scipy_method, max_step=max_step,
                            band=band, target=None if band is None else target[i], delta_low=delta_low,
                            freeze=freeze or (), deadline=deadline,
                            max_nfev=bounds.nfev_budget(sc.t_end) if max_nfev is None else int(max_nfev))
@@ -191,8 +249,6 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
                                        nfev=raw["nfev"], scenario=sc, y0=y, modes=modes, switches=raw["switches"],
                                        outputs=outputs))
     else:
-        if freeze:
-            raise SmibInputError("freeze", freeze, "only with engine='events'")
         steps = (bounds.nfev_budget(horizon) if max_nfev is None else int(max_nfev)) // 7
         raws = run_batch(loop, lanes, grid=grid, rtol=rtol, atol=atol, max_step=max_step, band=band,
                          target=target, delta_low=delta_low, wall_budget=wall_budget, max_steps=steps)
@@ -201,7 +257,9 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
                                        y_end=r["y_end"], t_stop=r["t_stop"], status=r["status"],
                                        message=r["message"], nfev=r["nfev"], scenario=r["scenario"], y0=r["y0"],
                                        outputs=outputs))
-    options = dict(loop.describe(), engine=engine, method=method if engine == "events" else "DOPRI5-lanes",
+    used = ("DOPRI5 (compiled)" if use_compiled else
+            (("RK45 (SciPy)" if method == "DOPRI5" else method) if engine == "events" else "DOPRI5 (NumPy lanes)"))
+    options = dict(loop.describe(), engine=engine, method=used, backend="compiled" if use_compiled else "python",
                    rtol=rtol, atol=atol, dt_out=dt_out, max_step=max_step, t_end=horizon, wall_budget=wall_budget,
                    max_nfev=bounds.nfev_budget(horizon) if max_nfev is None else int(max_nfev),
                    wall_time_s=time.perf_counter() - wall)

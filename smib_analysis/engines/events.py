@@ -31,9 +31,10 @@ from scipy.integrate import solve_ivp
 from ..bounds import NFEV_BUDGET_FLOOR
 from ..saturation import MAX_LIMIT_SWITCHES, Hybrid
 
-__all__ = ["run_lane", "METHODS", "DEFAULT_METHOD", "MAX_NFEV"]
+__all__ = ["run_lane", "SCIPY_METHODS", "DEFAULT_METHOD", "MAX_NFEV"]
 
-METHODS = ("LSODA", "DOP853", "RK45", "Radau", "BDF")
+#: the SciPy methods of :func:`scipy.integrate.solve_ivp` this engine runs
+SCIPY_METHODS = ("LSODA", "DOP853", "RK45", "Radau", "BDF")
 DEFAULT_METHOD = "LSODA"
 #: smallest budget of right-hand-side evaluations per lane (a paper case needs ~500-5000; the budget
 #: of a run is :func:`smib_analysis.bounds.nfev_budget` of its horizon); exceeding it stops the lane

@@ -72,8 +72,9 @@ T_MIN = 1e-3
 T_MAX = 2.0
 #: bisection tolerance (s)
 TOL = 1e-3
-#: integrator of the verdict runs: explicit Dormand-Prince 5(4) at rtol 1e-7, atol 1e-9 (states' units)
-RUN_METHOD = "RK45"
+#: integrator of the verdict runs: explicit Dormand-Prince 5(4) at rtol 1e-7, atol 1e-9 (states' units), the
+#: compiled lane when available (SciPy's RK45 otherwise)
+RUN_METHOD = "DOPRI5"
 RUN_RTOL = 1e-7
 RUN_ATOL = 1e-9
 
