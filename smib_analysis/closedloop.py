@@ -168,7 +168,7 @@ def _newton(f, jac, y0, steps: int = 12):
                 yn = y + lam * dy
                 rn = f(yn)
                 nn = float(np.max(np.abs(rn)))
-                if nn < nr or not np.isfinite(nr):
+                if nn < nr:
                     break
                 lam *= 0.5
             else:

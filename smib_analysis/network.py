@@ -49,6 +49,9 @@ from functools import lru_cache
 import numpy as np
 
 from .errors import SmibInputError, check_real
+from .parameters import PARAMETER_FIELDS, parameter_vector
+
+_I_XL, _I_V, _I_PM = (PARAMETER_FIELDS.index(f) for f in ("X_L", "V_inf", "P_m"))
 
 __all__ = [
     "Stage", "STAGES", "stage", "prefault", "fault", "line_open", "reclosed",
@@ -217,12 +220,11 @@ def stage_parameter_vector(params, st: Stage, P_m: float | None = None) -> tuple
     This bypasses :class:`PlantParameters` validation on purpose: ``X_th`` and
     ``V_th`` may be 0 in a bolted fault at the SVC bus.
     """
-    from . import symbols as S
-    vec = list(S.parameter_vector(params))
-    vec[S.PARAM_ORDER.index(S.X_L)] = st.X_th
-    vec[S.PARAM_ORDER.index(S.V)] = st.V_th
+    vec = list(parameter_vector(params))
+    vec[_I_XL] = st.X_th
+    vec[_I_V] = st.V_th
     if P_m is not None:
-        vec[S.PARAM_ORDER.index(S.P_m)] = float(P_m)
+        vec[_I_PM] = float(P_m)
     return tuple(vec)
 
 

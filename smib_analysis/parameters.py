@@ -16,6 +16,7 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import asdict, dataclass, field, fields, replace
+from functools import lru_cache
 
 from . import bounds
 from .errors import SmibInputError, check_choice, check_real
@@ -26,6 +27,8 @@ __all__ = [
     "PlantParameters",
     "Equilibrium",
     "paper_parameters",
+    "PARAMETER_FIELDS",
+    "parameter_vector",
 ]
 
 #: The two values of the SVC time constant ``T_r`` (s) printed in Section 4.
@@ -313,6 +316,19 @@ class Equilibrium:
     def x(self) -> tuple[float, float, float, float]:
         """``x_e = (0, 0, P_m, 0)`` in (rad, rad/s, pu, pu)."""
         return (0.0, 0.0, self.P_e, self.P_svc)
+
+
+#: the order of the numeric parameter vector of every generated function: PlantParameters fields
+#: and derived properties (``omega_s`` rad/s, ``M`` s^2/rad); :data:`smib_analysis.symbols.PARAM_ORDER`
+#: holds their symbols in the same order
+PARAMETER_FIELDS: tuple[str, ...] = ("omega_s", "D", "M", "T_d0", "T_r", "V_inf", "X_d", "X_d_prime", "X_T",
+                                     "X_L", "delta_e", "P_m", "B_L0", "B_C")
+
+
+@lru_cache(maxsize=4096)
+def parameter_vector(params) -> tuple[float, ...]:
+    """Numeric values of :data:`PARAMETER_FIELDS` for a :class:`PlantParameters` (units as there; cached per value)."""
+    return tuple(float(getattr(params, f)) for f in PARAMETER_FIELDS)
 
 
 def paper_parameters(tr_reading: str = DEFAULT_TR_READING) -> PlantParameters:

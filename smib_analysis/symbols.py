@@ -14,9 +14,9 @@ their definitions in :data:`DEFINITIONS`.
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
+
+from .parameters import PARAMETER_FIELDS, parameter_vector
 
 __all__ = [
     "delta", "omega", "E", "B_L", "x1", "x2", "x3", "x4", "X", "PHYS",
@@ -114,17 +114,10 @@ def parameter_values(params) -> dict[sp.Symbol, float]:
     vals[b] = params.b
     return vals
 
-#: order of the parameter vector passed to generated numeric functions
-PARAM_ORDER: tuple[sp.Symbol, ...] = (
-    omega_s, D, M, T0, T_r, V, X_d, X_dp, X_T, X_L, delta_e, P_m, B_L0, B_C,
-)
+#: order of the parameter vector passed to generated numeric functions: the symbols of
+#: :data:`smib_analysis.parameters.PARAMETER_FIELDS`, in that order
+PARAM_ORDER: tuple[sp.Symbol, ...] = tuple(PARAMETER_SYMBOLS[f] for f in PARAMETER_FIELDS)
 
 
 #: the PlantParameters field (or derived property) of each entry of :data:`PARAM_ORDER`
-PARAM_FIELDS: tuple[str, ...] = tuple({v: k for k, v in PARAMETER_SYMBOLS.items()}[s] for s in PARAM_ORDER)
-
-
-@lru_cache(maxsize=4096)
-def parameter_vector(params) -> tuple[float, ...]:
-    """Numeric values of :data:`PARAM_ORDER` for a :class:`PlantParameters` (units as there; cached per value)."""
-    return tuple(float(getattr(params, f)) for f in PARAM_FIELDS)
+PARAM_FIELDS = PARAMETER_FIELDS
