@@ -12,7 +12,7 @@ temporary folder, never the repository).
    * what a user would otherwise write: :func:`scipy.integrate.solve_ivp` with RK45, DOP853, LSODA
      and Radau at their default step control, segment by segment between the events, on the same
      compiled right-hand side (no stop tests: only runs that reach t_end are compared).
-   Each method runs over rtol = 1e-3 .. 1e-10 (atol = rtol / 100).  Ratios are taken at equal
+   Each method runs over rtol = 1e-2 .. 1e-10 (atol = rtol / 100).  Ratios are taken at equal
    error: each method's time at 1e-4 and 1e-6 rad, interpolated log-log along its sweep.
 2. The targets: every case of every controller in <= 5 ms at an error <= 1e-4 rad; the batch
    engine >= 1000 scenarios/s for law (16) on 2 cores; every controller's robustness sweep
@@ -37,7 +37,7 @@ from smib_analysis.controllers import available_controllers
 from smib_analysis.engines import output_grid
 from smib_analysis.scenarios import get_case
 
-RTOLS = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
+RTOLS = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
 SCIPY = ("RK45", "DOP853", "LSODA", "Radau")
 OURS = {"compiled DOPRI5": dict(method="DOPRI5"), "events LSODA": dict(method="LSODA"),
         "NumPy lanes": dict(engine="batch", backend="python")}
@@ -210,7 +210,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="fewer repetitions and controllers")
     ap.add_argument("--out", default=None, help="folder for the diagrams (default: a temporary folder)")
     a = ap.parse_args()
-    reps = 3 if a.quick else 7
+    reps = 3 if a.quick else 5
     out = a.out or tempfile.mkdtemp(prefix="bench-precision-")
     os.makedirs(out, exist_ok=True)
     import platform

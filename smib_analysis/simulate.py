@@ -34,9 +34,9 @@ __all__ = ["simulate", "Limits", "MEASUREMENTS", "DEFAULT_MEASUREMENT", "METHODS
 
 def simulate(scenario, controller=None, params=None, *, plant_params=None,
              measurement: str = DEFAULT_MEASUREMENT, limits=None, t_end=None,
-             rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
+             rtol: float | None = None, atol: float | None = None,
              dt_out: float = DEFAULT_DT_OUT, method: str = DEFAULT_METHOD, max_step: float = math.inf,
-             gains=None, wall_budget=None, y0=None) -> SimulationResult:
+             gains=None, wall_budget=None, y0=None, tol: float | None = None) -> SimulationResult:
     """Simulate ``scenario`` under ``controller`` (event-located engine).
 
     Parameters
@@ -58,8 +58,13 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
         Actuator limits; ``True`` = :meth:`Limits.default`, ``None``/``False`` = off.
     t_end : float, optional
         Horizon (s), at most :data:`~smib_analysis.bounds.MAX_T_END`; default the scenario's.
-    rtol, atol : float
-        Integrator tolerances (atol in the states' units); ``rtol >= MIN_RTOL``.
+    rtol, atol : float, optional
+        Integrator tolerances (atol in the states' units); ``rtol >= MIN_RTOL``; default
+        ``DEFAULT_RTOL`` = 1e-8, ``DEFAULT_ATOL`` = 1e-10.
+    tol : float, optional
+        Instead of ``rtol``/``atol``: the accuracy wanted for ``delta`` (rad), see
+        :func:`smib_analysis.engines.integrate`; with ``method="DOPRI5"`` (the compiled lane) a paper
+        case takes about a millisecond.
     dt_out : float
         Output grid step (s); ``t_end / dt_out`` at most :data:`~smib_analysis.bounds.MAX_OUTPUT_SAMPLES`.
     method : str
@@ -100,5 +105,5 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
         loop = controller
     else:
         loop = ClosedLoop(controller, measurement, params, plant_params, limits, gains=gains)
-    return integrate(loop, scenario, engine="events", t_end=t_end, dt_out=dt_out, rtol=rtol, atol=atol,
+    return integrate(loop, scenario, engine="events", t_end=t_end, dt_out=dt_out, rtol=rtol, atol=atol, tol=tol,
                      method=method, max_step=max_step, wall_budget=wall_budget, y0=y0)

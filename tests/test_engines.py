@@ -86,3 +86,35 @@ def test_lane_count_mismatch_is_an_input_error():
         integrate(loop, ["1", "2"], y0=np.zeros((3, 4)) + loop.equilibrium())
     with pytest.raises(SmibInputError, match="y0"):
         integrate(loop, "1", y0=[0.5, 0.0, 1.0])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tol", [1e-4, 1e-6])
+def test_tol_bounds_the_error_in_delta_for_every_paper_case(tol):
+    """``tol`` (rad) is met on every case of every loop (reference: DOP853 at rtol 1e-12)."""
+    for name in LOOPS:
+        loop = ClosedLoop(name)
+        for case in ("1", "2"):
+            ref = integrate(loop, case, method="DOP853", rtol=1e-12, atol=1e-14, outputs=False)
+            got = integrate(loop, case, method="DOPRI5", tol=tol, outputs=False)
+            assert got.status == ref.status, (name, case)
+            t_end = min(got.t_stop, ref.t_stop)
+            grid = np.arange(0.0, t_end, 0.01)
+            kr, kg = (np.diff(r.t, append=np.inf) > 0 for r in (ref, got))
+            err = np.max(np.abs(np.interp(grid, got.t[kg], got.delta[kg]) - np.interp(grid, ref.t[kr], ref.delta[kr])))
+            assert err <= tol, (name, case, err)
+
+
+def test_tol_and_rtol_exclude_each_other():
+    with pytest.raises(SmibInputError, match="tol"):
+        integrate(ClosedLoop(None), "2", tol=1e-4, rtol=1e-6)
+
+
+def test_compiled_and_scipy_locate_the_same_stop():
+    """A resonance stop inside a step: the compiled lane interpolates it where LSODA's root finding puts it."""
+    loop = ClosedLoop("backstepping_like")
+    a = integrate(loop, "1", method="LSODA", rtol=1e-10, atol=1e-12, outputs=False)
+    b = integrate(loop, "1", method="DOPRI5", rtol=1e-10, atol=1e-12, outputs=False)
+    assert a.status == b.status == "resonance"
+    assert abs(a.t_stop - b.t_stop) < 1e-6
+    np.testing.assert_allclose(b.final, a.final, rtol=1e-4)

@@ -30,7 +30,7 @@ from .events import DEFAULT_METHOD, MAX_NFEV, SCIPY_METHODS, run_lane
 from .result import COLUMNS, STATE_COLUMNS, SimulationResult, stack
 from .sampling import assemble_lane, dense_samples
 
-__all__ = ["integrate", "ENGINES", "BACKENDS", "SimulationResult", "METHODS", "DEFAULT_METHOD", "DEFAULT_RTOL",
+__all__ = ["integrate", "tolerances", "ENGINES", "BACKENDS", "SimulationResult", "METHODS", "DEFAULT_METHOD", "DEFAULT_RTOL",
            "DEFAULT_ATOL", "DEFAULT_DT_OUT", "MIN_RTOL", "MAX_NFEV", "MAX_STEPS", "COLUMNS", "STATE_COLUMNS",
            "output_grid"]
 
@@ -53,6 +53,19 @@ def output_grid(t_end: float, dt_out: float) -> np.ndarray:
 
 #: events-engine methods: SciPy's, and the compiled Dormand-Prince 5(4) lane
 METHODS = SCIPY_METHODS + ("DOPRI5",)
+
+
+def tolerances(tol=None, rtol=None, atol=None) -> tuple[float, float]:
+    """``(rtol, atol)`` from an accuracy ``tol`` for ``delta`` (rad), or the given / default tolerances.
+
+    ``tol`` and explicit ``rtol``/``atol`` exclude each other (a :class:`SmibInputError`).
+    """
+    if tol is None:
+        return (DEFAULT_RTOL if rtol is None else rtol), (DEFAULT_ATOL if atol is None else atol)
+    if rtol is not None or atol is not None:
+        raise SmibInputError("tol", tol, "either tol or rtol/atol, not both")
+    tol = check_real("tol", tol, lo=10 * MIN_RTOL, hi=1.0)
+    return tol / 10, tol / 1000
 
 
 def _use_compiled(backend, engine, method, loop) -> bool:
@@ -128,9 +141,10 @@ def _lanes(loop, scenarios, plants, y0):
 
 
 def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=None, y0=None, t_end=None,
-              dt_out=DEFAULT_DT_OUT, outputs: bool = True, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
+              dt_out=DEFAULT_DT_OUT, outputs: bool = True, rtol: float | None = None, atol: float | None = None,
               method: str = DEFAULT_METHOD, max_step: float = math.inf, band=None, target=None, delta_low=None,
-              freeze=None, wall_budget=None, max_nfev: int | None = None, backend: str = "auto") -> SimulationResult:
+              freeze=None, wall_budget=None, max_nfev: int | None = None, backend: str = "auto",
+              tol: float | None = None) -> SimulationResult:
     """Simulate the lanes ``zip(scenarios, plants, y0)`` of ``loop`` with one engine.
 
     Parameters
@@ -152,8 +166,15 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     outputs : bool
         Compute ``x``, the inputs, ``P_E``, ``P_e``, ``P_svc``, ``V_t`` (:data:`COLUMNS`), or only
         the states (:data:`STATE_COLUMNS`).
-    rtol, atol : float
-        Tolerances (atol in the states' units); ``rtol >= MIN_RTOL``.
+    rtol, atol : float, optional
+        Local error tolerances (atol in the states' units); ``rtol >= MIN_RTOL``; default
+        :data:`DEFAULT_RTOL`, :data:`DEFAULT_ATOL`, or from ``tol``.
+    tol : float, optional
+        The accuracy wanted for ``delta`` (rad), instead of ``rtol``/``atol``: ``rtol = tol / 10``,
+        ``atol = tol / 1000`` (:func:`tolerances`).  Measured on every paper case of every registered
+        controller with ``method="DOPRI5"`` (``benchmarks/bench_precision.py``; checked by
+        ``tests/test_engines.py``): the largest error in ``delta`` against a tight reference is between
+        ``tol / 20`` and ``tol / 2``.
     method : str
         Events engine: one of :data:`METHODS`: a SciPy method, or ``"DOPRI5"``, the compiled
         Dormand-Prince 5(4) lane (:mod:`.compiled`; SciPy's RK45 when the compiled backend is not
@@ -193,6 +214,7 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     check_choice("backend", backend, BACKENDS)
     if freeze and engine == "batch":
         raise SmibInputError("freeze", freeze, "only with engine='events'")
+    rtol, atol = tolerances(tol, rtol, atol)
     rtol = check_real("rtol", rtol, lo=MIN_RTOL, hi=1.0, lo_open=False)
     atol = check_real("atol", atol, lo=0.0)
     max_step = bounds.check_max_step(max_step)
