@@ -1,59 +1,117 @@
-"""Progress messages on stderr for long steps (silenced by ``quiet``)."""
+"""Progress messages on stderr for long steps, through tqdm (silenced by ``quiet``).
+
+``with Progress(total, label, quiet) as p: ... p.step(n)`` is the one interface every
+study, the pipeline and the CLI use.  What it writes depends on the stream (default
+``sys.stderr``, also under ``--json``: standard output stays machine-readable):
+
+* a terminal: a tqdm bar redrawn in place (count, percentage, elapsed time and an ETA);
+* anything else (a pipe, a log file): plain lines, no carriage return -- one when the
+  step starts (``label: 0/N``), one per :meth:`Progress.step` call but at most one per
+  :data:`LOG_INTERVAL` seconds, and always the last (``label: N/N ... done``), each
+  with the elapsed time and the ETA, both formatted by :meth:`tqdm.tqdm.format_meter`.
+
+A ``total`` of 0 means an unknown count: only the elapsed time is shown.
+"""
 
 from __future__ import annotations
 
 import sys
 import time
 
-__all__ = ["Progress"]
+__all__ = ["Progress", "LOG_INTERVAL"]
+
+#: least seconds between two plain log lines (the first and the last line are always written)
+LOG_INTERVAL = 0.5
+_BAR = "{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt} [{elapsed}<{remaining}]"
+_LINE = "{desc}: {n_fmt}/{total_fmt} ({percentage:3.0f} %) [elapsed {elapsed}, ETA {remaining}]"
+_UNKNOWN = "{desc}: {n_fmt} steps [elapsed {elapsed}]"
+_UNKNOWN_DONE = "{desc}: done [elapsed {elapsed}]"
+_TTY_UNKNOWN = "{desc} [elapsed {elapsed}]"
+
+
+def _is_terminal(stream) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError, OSError):
+        return False
 
 
 class Progress:
-    """A minimal progress reporter: ``with Progress(n, "CCT") as p: ... p.step()``.
+    """A progress reporter: ``with Progress(n, "CCT") as p: ... p.step()``.
 
     Parameters
     ----------
     total : int
         Number of steps (0 for an unknown count).
     desc : str
-        What is being done.
+        What is being done (the label of every line).
     quiet : bool
         Print nothing when true.
     stream : file, optional
-        Where to write (default: ``sys.stderr``).
+        Where to write (default: ``sys.stderr`` at the time the step starts).
+
+    Attributes
+    ----------
+    done : int
+        Steps counted so far.
     """
 
     def __init__(self, total: int, desc: str, quiet: bool = False, stream=None):
-        self.total, self.desc, self.quiet = int(total), desc, quiet
-        self.stream = stream if stream is not None else sys.stderr
+        self.total, self.desc, self.quiet = max(0, int(total)), str(desc), bool(quiet)
+        self.stream = stream
         self.done = 0
+        self._bar = None
         self._t0 = time.perf_counter()
-        self._last = 0.0
+        self._last = -float("inf")
+        self._written = -1
 
+    # ------------------------------------------------------------------ context
     def __enter__(self):
-        self._write(force=True)
+        if self.quiet:
+            return self
+        if self.stream is None:
+            self.stream = sys.stderr
+        self._t0 = time.perf_counter()
+        if _is_terminal(self.stream):
+            from tqdm import tqdm
+            self._bar = tqdm(total=self.total or None, desc=self.desc, file=self.stream, mininterval=0.2,
+                             bar_format=_BAR if self.total else _TTY_UNKNOWN, dynamic_ncols=True, leave=True)
+        else:
+            self._line(force=True)
         return self
 
     def __exit__(self, *exc):
-        self._write(force=True, end="\n")
+        if self.quiet:
+            return False
+        if self._bar is not None:
+            self._bar.close()
+        elif self._written != self.done or self.done == 0:
+            self._line(force=True, done=exc[0] is None)
         return False
 
+    # ------------------------------------------------------------------ counting
     def step(self, n: int = 1) -> None:
         """Mark ``n`` more steps done."""
-        self.done += n
-        self._write()
-
-    def _write(self, force: bool = False, end: str = "") -> None:
+        self.done += int(n)
         if self.quiet:
             return
+        if self._bar is not None:
+            self._bar.update(int(n))
+        elif self.stream is not None:
+            self._line()
+
+    def _line(self, force: bool = False, done: bool = False) -> None:
         now = time.perf_counter()
-        if not force and now - self._last < 0.2:
+        if not force and now - self._last < LOG_INTERVAL and not (self.total and self.done >= self.total):
             return
-        self._last = now
-        el = now - self._t0
+        from tqdm import tqdm
+        self._last, self._written = now, self.done
         if self.total:
-            msg = f"\r{self.desc}: {self.done}/{self.total} ({100 * self.done / self.total:3.0f} %) {el:6.1f} s"
+            text = tqdm.format_meter(self.done, self.total, now - self._t0, prefix=self.desc, bar_format=_LINE)
+        elif self.done or done:
+            text = tqdm.format_meter(self.done, None, now - self._t0, prefix=self.desc,
+                                     bar_format=_UNKNOWN_DONE if done else _UNKNOWN)
         else:
-            msg = f"\r{self.desc}: {self.done} {el:6.1f} s"
-        self.stream.write(msg + end)
+            text = f"{self.desc}: started"
+        self.stream.write(text + "\n")
         self.stream.flush()

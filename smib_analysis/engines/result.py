@@ -226,6 +226,69 @@ class SimulationResult:
             atomic_write(path, text)
         return text
 
+    def to_pandas(self):
+        """The sampled signals as a :class:`pandas.DataFrame` (the optional extra ``smib-analysis[pandas]``).
+
+        One row per sample and one column per :data:`COLUMNS` entry (units in the module docstring),
+        with a ``lane`` column first for several lanes; ``df.attrs`` holds ``status``, ``message``,
+        ``t_stop`` (s, per lane for several), ``controller`` and ``measurement``.
+
+        Raises
+        ------
+        SmibInputError
+            When pandas is not installed (the message says how to install it).
+        """
+        from ..optional import require
+        pd = require("pandas", "SimulationResult.to_pandas()")
+        frames = []
+        for i in range(self.n_lanes):
+            block = self.data[i, :int(self.n_samples[i])]
+            df = pd.DataFrame(block, columns=list(self.columns_names))
+            df["segment"] = df["segment"].astype(int)
+            if self.n_lanes != 1:
+                df.insert(0, "lane", i)
+            frames.append(df)
+        out = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(self.columns_names))
+        st = self._lanes
+        one = self.n_lanes == 1
+        out.attrs = {"status": str(st["status"][0]) if one else [str(s) for s in st["status"]],
+                     "message": str(st["message"][0]) if one else [str(s) for s in st["message"]],
+                     "t_stop": float(st["t_stop"][0]) if one else [float(v) for v in st["t_stop"]],
+                     "controller": self.options.get("controller"), "measurement": self.options.get("measurement")}
+        return out
+
+    def plot(self, signals=None, *, fig=None, title: str | None = None, ncols: int = 2):
+        """The report's figure of this run: states and power/voltage panels, one line per lane.
+
+        Parameters
+        ----------
+        signals : sequence of str, optional
+            Keys of :data:`smib_analysis.plotting.SIGNALS`; default δ (rad), ω − ω_s (rad/s),
+            E, B_L, P_E, V_t (pu) (:data:`~smib_analysis.plotting.DEFAULT_SIGNALS`).  A result
+            sampled without outputs has only the state panels.
+        fig : matplotlib.figure.Figure, optional
+            Drawn into; default a new Figure (no pyplot state).
+        title : str, optional
+            Default: scenario, controller label, measurement model, limits and ``T_r`` (s).
+        ncols : int
+            Panels per row.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            Save it with :func:`smib_analysis.plotting.save_figure` (PNG or SVG).
+        """
+        from .. import plotting
+        if signals is None:
+            signals = plotting.DEFAULT_SIGNALS if "P_E" in self.columns_names else plotting.STATE_SIGNALS
+        if title is None:
+            o = self.options
+            scen = self._lanes["scenario"][0] if self.n_lanes else ""
+            tr = (o.get("params") or {}).get("T_r")
+            title = (f"{scen} | {o.get('label') or o.get('controller')} | measurement {o.get('measurement')} | "
+                     f"limits {'on' if o.get('limits') else 'off'}" + (f" | T_r = {tr:g} s" if tr else ""))
+        return plotting.signals_figure(self, signals, ncols=ncols, title=title, fig=fig)
+
     def __repr__(self):
         st = self._lanes["status"]
         if self.n_lanes == 1:

@@ -76,7 +76,7 @@ class RegionResult:
 
 def _job(job):
     """Worker: one batched integration of grid points ``pts`` from the loop's equilibrium ``eq``."""
-    name, params, pts, t_end, eq = job
+    name, params, t_end, eq, pts = job
     loop = ClosedLoop(name, "measured", params)
     y0 = np.array([[d, w, eq[2], eq[3]] for d, w in pts])
     res = integrate(loop, Scenario("region", (), t_end), engine="batch", y0=y0, dt_out=None, outputs=False,
@@ -113,14 +113,14 @@ def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAUL
         if e is not None:
             for i in range(max(1, workers)):
                 if pts[i::workers]:
-                    jobs.append((c, p, pts[i::workers], float(t_end), e))
-    with Progress(len(pts) * len(names), "region", quiet) as prog:
+                    jobs.append((c, p, float(t_end), e, pts[i::workers]))  # the points last: the progress weight
+    with Progress(sum(len(j[-1]) for j in jobs), "region", quiet) as prog:
         parts = parallel_map(_job, jobs, workers=workers, progress=prog)
     conv, stat = {}, {}
     for c in names:
         stat[c] = np.full(len(pts), "no equilibrium", dtype=object)
     k = {c: 0 for c in names}
-    for (c, _, sub, _, _), (_, sts) in zip(jobs, parts):
+    for (c, _, _, _, sub), (_, sts) in zip(jobs, parts):
         i = k[c]
         stat[c][i::workers] = sts
         k[c] += 1

@@ -1,0 +1,214 @@
+"""Options shared by the sub-commands: readings, overrides, integrator, outputs, and what they build.
+
+Every command that computes adds its options through the ``add_*`` functions here and turns
+them into the package's objects through :func:`plant_from`, :func:`gains_from`,
+:func:`limits_from` and :func:`loop_from` -- the same objects the report uses
+(``PlantParameters.paper(tr_reading)``, :class:`~smib_analysis.closedloop.ClosedLoop`,
+:class:`~smib_analysis.config.ReportConfig`) -- so a command and the report compute the same
+thing for the same options.  Output files go through :func:`emit` (``-`` is standard output;
+a file named ``-`` is never created).
+
+The allowed values shown in ``--help`` are kept here as plain tuples, because building the
+parser must not import NumPy or SymPy (``--help`` stays fast); ``tests/test_cli_options.py``
+checks that each tuple equals the registry it mirrors.  Values are always validated against
+the registries themselves when a command runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+
+__all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_NAMES", "CASE_NAMES",
+           "PARAMETER_NAMES", "LIMITS_CHOICES", "STDOUT", "add_readings", "add_overrides", "add_integrator",
+           "add_outputs", "add_quiet", "controller_help", "parse_assignments", "plant_from", "gains_from",
+           "limits_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs", "PlainFormatter"]
+
+#: parameters.TR_READINGS (first = 0.2 s, second = 0.02 s, the default)
+TR_READING_NAMES = ("first", "second")
+#: closedloop.MEASUREMENTS
+MEASUREMENT_NAMES = ("measured", "nominal", "oracle")
+#: engines.METHODS
+METHOD_NAMES = ("LSODA", "DOP853", "RK45", "Radau", "BDF")
+#: "open_loop" and controllers.REGISTRY
+CONTROLLER_NAMES = ("open_loop", "backstepping_like", "backstepping", "backstepping_consistent",
+                    "immersion_invariance", "linearised_backstepping_like", "lqr", "conventional")
+#: scenarios.CASES
+CASE_NAMES = ("1", "2")
+#: the fields of parameters.PlantParameters
+PARAMETER_NAMES = ("f", "D", "H", "T_d0", "T_r", "V_inf", "X_d", "X_d_prime", "X_T", "X_L", "delta_e", "P_m",
+                   "B_L0", "B_C")
+#: --limits values: "default" (Limits.default of the plant, also the value of a bare --limits) or "off"
+LIMITS_CHOICES = ("default", "off")
+#: the file name meaning standard output
+STDOUT = "-"
+
+_NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def _choices(names, default=None) -> str:
+    return ", ".join(f"{n} (default)" if n == default else n for n in names)
+
+
+def controller_help(default: str | None = None, repeatable: bool = False) -> str:
+    """The ``--controller`` help: the allowed names (``smib-analysis list`` describes them)."""
+    what = "controller (repeatable; default: all)" if repeatable else "controller"
+    return f"{what}: {_choices(CONTROLLER_NAMES, default)}; see 'smib-analysis list'"
+
+
+def add_readings(p, *, measurement: bool = True, limits: bool = True, measurement_note: str = "") -> None:
+    """``--tr-reading`` always; ``--measurement`` and ``--limits`` where the command supports them."""
+    p.add_argument("--tr-reading", default=None, choices=TR_READING_NAMES,
+                   help="which printed T_r: first = 0.2 s, second = 0.02 s (default: second)")
+    if measurement:
+        p.add_argument("--measurement", default=None, choices=MEASUREMENT_NAMES,
+                       help="what the controller measures: measured (default: actual P_e, P_svc, nominal law "
+                            "parameters), nominal (x rebuilt with the pre-fault network), oracle (the law "
+                            "also knows the actual network and P_m)" + measurement_note)
+    if limits:
+        p.add_argument("--limits", nargs="?", const="default", default=None, choices=LIMITS_CHOICES,
+                       help="actuator limits: default (the documented bounds; also a bare --limits) or off "
+                            "(default: off)")
+
+
+def add_overrides(p, *, gains: bool = True) -> None:
+    """``--set NAME=VALUE`` (plant parameters) and, for one controller, ``--gain NAME=VALUE``."""
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
+                   help="change a plant parameter (repeatable), for the plant and the controller's design: "
+                        + ", ".join(PARAMETER_NAMES) + " (units: 'smib-analysis list'); a number only")
+    if gains:
+        p.add_argument("--gain", dest="gains", action="append", default=[], metavar="NAME=VALUE",
+                       help="change a gain of the controller (repeatable, e.g. c1=5; each controller's gains: "
+                            "'smib-analysis list'); a positive number")
+
+
+def add_integrator(p) -> None:
+    """``--rtol``, ``--atol``, ``--dt-out``, ``--method`` (defaults of :mod:`smib_analysis.engines`)."""
+    p.add_argument("--rtol", type=float, default=None, help="relative tolerance (default 1e-8)")
+    p.add_argument("--atol", type=float, default=None, help="absolute tolerance, states' units (default 1e-10)")
+    p.add_argument("--dt-out", type=float, default=None, metavar="S", help="output grid step in s (default 0.01)")
+    p.add_argument("--method", default=None, choices=METHOD_NAMES, help="integrator (default LSODA)")
+
+
+def add_outputs(p, *, csv: bool = False, json_help: str = "print JSON (or write it to FILE)") -> None:
+    """``--json [FILE]`` and optionally ``--csv FILE``; ``-`` is standard output."""
+    p.add_argument("--json", nargs="?", const=STDOUT, default=None, metavar="FILE",
+                   help=json_help + "; FILE '-' (the default) is standard output")
+    if csv:
+        p.add_argument("--csv", metavar="FILE", default=None, help="write the table as CSV to FILE ('-': standard "
+                                                                  "output, then no summary is printed)")
+
+
+def add_quiet(p) -> None:
+    """``--quiet``: no progress on stderr (progress stays on stderr under ``--json``)."""
+    p.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
+
+
+# ------------------------------------------------------------------ building the objects
+def parse_assignments(items, what: str) -> dict:
+    """``{"NAME": float}`` from ``["NAME=VALUE", ...]``: a decimal number only (never evaluated), each name once."""
+    from ..errors import SmibInputError, check_real
+    out = {}
+    for item in items or ():
+        name, sep, text = str(item).partition("=")
+        name, text = name.strip(), text.strip()
+        if not sep or not _NAME.fullmatch(name):
+            raise SmibInputError(what, item, "NAME=VALUE with NAME an identifier (e.g. H=3.5)")
+        if not _NUMBER.fullmatch(text):
+            raise SmibInputError(f"{what} {name}", text, "a decimal number such as 3.5, -0.2 or 1e-3")
+        if name in out:
+            raise SmibInputError(what, item, f"each name once ({name} given twice)")
+        out[name] = check_real(f"{what} {name}", float(text))
+    return out
+
+
+def plant_from(args):
+    """``PlantParameters.paper(--tr-reading)`` with the ``--set`` changes (validated; both are not allowed for T_r)."""
+    from ..errors import SmibInputError
+    from ..parameters import DEFAULT_TR_READING, PlantParameters
+    sets = parse_assignments(getattr(args, "sets", ()), "--set")
+    reading = getattr(args, "tr_reading", None)
+    if "T_r" in sets and reading is not None:
+        raise SmibInputError("--set T_r", sets["T_r"], "not together with --tr-reading (choose one)")
+    params = PlantParameters.paper(DEFAULT_TR_READING if reading is None else reading)
+    unknown = [k for k in sets if k not in PARAMETER_NAMES]
+    if unknown:
+        raise SmibInputError("--set", unknown[0], "a plant parameter: " + ", ".join(PARAMETER_NAMES))
+    return params.replace(**sets) if sets else params
+
+
+def gains_from(args, controller: str):
+    """The gains of ``controller`` (registry name) with the ``--gain`` changes, or ``None`` without any."""
+    import dataclasses
+
+    from ..errors import SmibInputError
+    changes = parse_assignments(getattr(args, "gains", ()), "--gain")
+    if not changes:
+        return None
+    from ..controllers import REGISTRY
+    if controller not in REGISTRY:
+        raise SmibInputError("--gain", ", ".join(changes), f"none for {controller!r} (it has no gains)")
+    gt = REGISTRY[controller].gains_type
+    names = [f.name for f in dataclasses.fields(gt)]
+    for k in changes:
+        if k not in names:
+            raise SmibInputError("--gain", k, f"a gain of {controller}: " + ", ".join(names))
+    return dataclasses.replace(gt(), **changes)
+
+
+def limits_from(args):
+    """``True`` (the default limits of the plant) for ``--limits [default]``, ``None`` otherwise."""
+    return True if getattr(args, "limits", None) == "default" else None
+
+
+def loop_from(args, controller: str, params=None):
+    """The :class:`~smib_analysis.closedloop.ClosedLoop` of the options (plant = design parameters)."""
+    from ..closedloop import DEFAULT_MEASUREMENT, ClosedLoop
+    from ..errors import check_choice
+    check_choice("--controller", controller, CONTROLLER_NAMES + _registered())
+    params = plant_from(args) if params is None else params
+    measurement = getattr(args, "measurement", None) or DEFAULT_MEASUREMENT
+    return ClosedLoop(controller, measurement, params, None, limits_from(args), gains=gains_from(args, controller))
+
+
+def _registered() -> tuple:
+    from ..controllers import available_controllers
+    return available_controllers()
+
+
+def integrator_kwargs(args) -> dict:
+    """``rtol``, ``atol``, ``dt_out``, ``method`` given on the command line (the others keep their defaults)."""
+    return {k: getattr(args, k) for k in ("rtol", "atol", "dt_out", "method") if getattr(args, k, None) is not None}
+
+
+# ------------------------------------------------------------------ outputs
+def check_outputs(*paths) -> None:
+    """Judge output files before any computation (:func:`smib_analysis.fileio.check_output`); ``-`` once at most."""
+    from ..errors import SmibInputError
+    from ..fileio import check_output
+    given = [p for p in paths if p is not None]
+    if sum(p == STDOUT for p in given) > 1:
+        raise SmibInputError("output", STDOUT, "standard output for one of --json, --csv only")
+    for p in given:
+        if p != STDOUT:
+            check_output(p)
+
+
+def emit(path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically, or to standard output for ``-``."""
+    if path == STDOUT:
+        sys.stdout.write(text if text.endswith("\n") else text + "\n")
+        return
+    from ..fileio import atomic_write
+    atomic_write(path, text if text.endswith("\n") else text + "\n")
+
+
+def wants_text(*paths) -> bool:
+    """Whether the human-readable summary goes to standard output (no output of the command claims it)."""
+    return not any(p == STDOUT for p in paths)
+
+
+class PlainFormatter(argparse.RawDescriptionHelpFormatter):
+    """Help with the description kept as written (plain text, line breaks kept)."""
