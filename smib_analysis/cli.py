@@ -5,8 +5,10 @@ for these):
 
 ===  ==========================================================================
 0    the command ran (whatever it found)
-1    a failure of the environment: an ``OSError`` (a full disk, a closed output
-     pipe, ...), out of memory; or an unexpected error (a bug: traceback)
+1    a failure of the environment: an ``OSError`` (a full disk, ...), out of
+     memory; or an unexpected error (a bug: traceback).  Standard output closed
+     by its reader (``smib-analysis linear --json | head``) ends quietly: exit 1,
+     nothing on stderr
 2    a bad input (:class:`~smib_analysis.errors.SmibInputError`, argparse errors)
 130  interrupted by SIGINT (Ctrl-C)
 143  ended by SIGTERM
@@ -55,15 +57,20 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every registered sub-command."""
-    parser = _Parser(prog="smib-analysis",
-                     description="Check, analyse and simulate the backstepping-like excitation/SVC design.")
+    parser = _Parser(prog="smib-analysis", formatter_class=argparse.RawDescriptionHelpFormatter,
+                     description="Check, analyse and simulate the backstepping-like excitation/SVC design "
+                                 "of the paper (SMIB system with an SVC).",
+                     epilog="'smib-analysis COMMAND --help' describes a command and its options; "
+                            "'smib-analysis list' lists the controllers, cases, measurement models and "
+                            "readings they accept.\nexit codes: 0 ran, 1 environment failure, 2 bad input, "
+                            "130 SIGINT, 143 SIGTERM.")
     from . import __version__
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in COMMAND_MODULES:
         importlib.import_module(f"{__package__}.commands.{name}").register(sub)
-    no_cache = {"action": "store_true", "help": "do not read or write the persistent cache (smib_analysis.cache)"}
+    no_cache = {"action": "store_true", "help": "do not read or write the persistent cache of derivations"}
     parser.add_argument("--no-cache", **no_cache)
     for command in sub.choices.values():  # also accepted after the command name
         command.add_argument("--no-cache", **no_cache, default=argparse.SUPPRESS)
@@ -112,7 +119,10 @@ def _os_error(exc: OSError) -> str:
 def main(argv=None) -> int:
     """Run the CLI; returns the exit code (see the module docstring)."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version (0) and argparse's one-line errors (2): returned, as below
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else EXIT_INPUT)
     if args.no_cache:
         importlib.import_module(f"{__package__}.cache").set_enabled(False, environ=True)
     with _signals(), warnings.catch_warnings():
@@ -137,11 +147,13 @@ def _run(args) -> int:
     except KeyboardInterrupt:  # raised by other code (no handler installed, e.g. in a thread)
         _stderr("interrupted by SIGINT")
         return 128 + signal.SIGINT
-    except BrokenPipeError:
-        with contextlib.suppress(OSError):  # stdout is gone: no flush error at exit
+    except BrokenPipeError as exc:
+        if exc.filename:  # a named output file (a FIFO) whose reader went away: say which
+            _stderr(_os_error(exc))
+            return EXIT_FAILURE
+        with contextlib.suppress(OSError, ValueError):  # stdout is gone: no flush error at exit
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        _stderr("error: the output was closed before everything was written (broken pipe)")
-        return EXIT_FAILURE
+        return EXIT_FAILURE  # the reader stopped reading (`| head`): the usual quiet end
     except OSError as exc:
         _stderr(_os_error(exc))
         return EXIT_FAILURE

@@ -9,20 +9,23 @@ See :mod:`smib_analysis.cache` for the folder, the keys and ``SMIB_ANALYSIS_CACH
 
 from __future__ import annotations
 
+from . import options as O
+
 __all__ = ["register", "run", "ACTIONS"]
 
 
 def register(subparsers) -> None:
     """Add the ``cache`` sub-command with its ``info`` and ``clear`` actions."""
     p = subparsers.add_parser("cache", help="show or clear the persistent cache of symbolic derivations",
-                              description=__doc__.splitlines()[0])
+                              description="Show (info, the default) or empty (clear) the persistent cache of "
+                                          "symbolic derivations.")
     actions = p.add_subparsers(dest="action", metavar="ACTION", parser_class=type(p))
     pi = actions.add_parser("info", help="folder, entries and bytes per namespace")
-    pi.add_argument("--json", action="store_true", help="print JSON")
+    O.add_outputs(pi)
     pc = actions.add_parser("clear", help="delete the entries the package wrote (nothing else)")
     pc.add_argument("--namespace", default=None, help="only this namespace (e.g. model)")
     pc.add_argument("--stale", action="store_true", help="only entries of other versions or checkouts")
-    p.set_defaults(func=run, action="info", json=False)  # plain `smib-analysis cache`: info
+    p.set_defaults(func=run, action="info", json=None)  # plain `smib-analysis cache`: info
 
 
 def _size(n: int) -> str:
@@ -45,8 +48,12 @@ def _info(args) -> int:
 
     from ..cache import info
 
+    O.check_outputs(args.json)
     d = info().as_dict()
-    print(json.dumps(d, indent=1) if args.json else _info_table(d))
+    if args.json is not None:
+        O.emit(args.json, json.dumps(d, indent=1))
+    if O.wants_text(args.json):
+        print(_info_table(d))
     return 0
 
 

@@ -5,28 +5,46 @@ exactly at ``x_e`` in physical coordinates, see :mod:`smib_analysis.linear`; the
 same computation as the report's small-signal section, :func:`smib_analysis.pipeline.linear_analysis`):
 ``{"eigenvalues": [[re, im], ...] (1/s), "damping": [...] (-), "wn": [...] (rad/s),
 "participation": [[...], ...] ([state][eigenvalue], magnitude convention),
-"modes": [{"label", "eigenvalue", "wn", "zeta", "frequency_hz", "dominant_state", ...}]}``.
+"modes": [{"label", "eigenvalue", "wn", "zeta", "frequency_hz", "dominant_state", ...}], "states"}``.
 """
 
 from __future__ import annotations
 
-__all__ = ["register", "run"]
+from . import options as O
+
+__all__ = ["register", "run", "DESCRIPTION"]
+
+DESCRIPTION = """\
+Linear analysis at the equilibrium x_e: eigenvalues (1/s), damping ratios, natural
+frequencies (rad/s) and participation factors of the open loop and of every closed loop.
+
+Every system is linearised exactly in the physical states (delta, omega, E, B_L); the
+numerically designed controllers (LQR, linearised law, conventional) are designed at the
+analysed plant: the paper's parameters at the chosen T_r reading with the --set changes,
+as in the report's small-signal section.  Actuator limits are inactive at x_e.
+
+examples:
+  smib-analysis linear
+  smib-analysis linear --tr-reading first --measurement nominal --json
+"""
 
 
 def register(subparsers):
     """Add the ``linear`` sub-command."""
     p = subparsers.add_parser("linear", help="linear analysis at x_e: eigenvalues, damping, participation factors",
-                              description=__doc__.splitlines()[0])
-    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    p.add_argument("--tr-reading", default=None, metavar="{first,second}",
-                   help="which printed T_r to use: first = 0.2 s, second = 0.02 s (default: second)")
+                              description=DESCRIPTION, formatter_class=O.PlainFormatter)
+    O.add_readings(p, limits=False)
+    O.add_overrides(p, gains=False)
+    O.add_quiet(p)
+    O.add_outputs(p, json_help="print JSON instead of a table (or write it to FILE)")
     p.set_defaults(func=run)
 
 
-def _table(params, results):
-    lines = [f"Linearisation at x_e (T_r = {params.T_r} s), physical states (delta, omega, E, B_L)"]
+def _table(params, measurement, results, labels):
+    lines = [f"Linearisation at x_e (T_r = {params.T_r:g} s, measurement {measurement}), physical states "
+             f"(delta, omega, E, B_L)"]
     for name, r in results.items():
-        lines.append(f"\n{name}")
+        lines.append(f"\n{labels.get(name, name)} [{name}]")
         lines.append(f"  {'label':<18} {'eigenvalue (1/s)':>26} {'zeta':>7} {'wn rad/s':>9} {'f Hz':>6}  dominant")
         for m in r.modes:
             ev = m.eigenvalue
@@ -40,22 +58,22 @@ def run(args) -> int:
     """Print the modal analysis of every system (JSON with ``--json``)."""
     import json
 
+    from ..closedloop import DEFAULT_MEASUREMENT
     from ..controllers import available_controllers
-    from ..errors import check_choice
-    from ..parameters import DEFAULT_TR_READING, TR_READINGS, PlantParameters
     from ..pipeline import linear_analysis
+    from ..plotting import controller_label
 
-    if args.tr_reading is not None:
-        check_choice("--tr-reading", args.tr_reading, TR_READINGS)
-    params = PlantParameters.paper(DEFAULT_TR_READING if args.tr_reading is None else args.tr_reading)
-    results, _ = linear_analysis(params, available_controllers())
-    if args.json:
+    O.check_outputs(args.json)
+    params = O.plant_from(args)
+    measurement = args.measurement or DEFAULT_MEASUREMENT
+    results, _ = linear_analysis(params, available_controllers(), measurement=measurement)
+    if args.json is not None:
         payload = {}
         for name, r in results.items():
             d = r.as_dict()
             payload[name] = {k: d[k] for k in ("eigenvalues", "damping", "wn", "participation", "modes")}
             payload[name]["states"] = d["states"]
-        print(json.dumps(payload, indent=1))
-    else:
-        print(_table(params, results))
+        O.emit(args.json, json.dumps(payload, indent=1))
+    if O.wants_text(args.json):
+        print(_table(params, measurement, results, {n: controller_label(n) for n in results}))
     return 0

@@ -12,28 +12,63 @@ accepts the current directory, its parents, the home folder or ``/``.
 
 from __future__ import annotations
 
-__all__ = ["register", "run"]
+from . import options as O
+
+__all__ = ["register", "run", "DESCRIPTION", "config_of"]
+
+DESCRIPTION = """\
+Build the full analysis report: index.html, report.md, figures (PNG, SVG), data (CSV,
+JSON of every table and plotted trace) and config.toml (the options and library versions).
+
+The report is written atomically into --out (default reports/default): a failed or
+interrupted build keeps the previous report.  --out must be a new or empty folder or a
+previous report (marked .smib-report); --force also accepts an unmarked folder holding
+only a report's files, never the current folder, its parents, the home folder or /.
+--tr-reading, --measurement and --limits override the same keys of --config FILE.toml
+(keys and defaults: the module smib_analysis.config, or the config.toml of a report).
+
+examples:
+  smib-analysis report --out /tmp/report
+  smib-analysis report --tr-reading first --out /tmp/report-first
+"""
 
 
 def register(subparsers):
     """Add the ``report`` sub-command."""
     p = subparsers.add_parser("report", help="build the full analysis report (HTML, Markdown, figures, data)",
-                              description=__doc__.splitlines()[0])
-    p.add_argument("--config", metavar="FILE.toml", help="report options (see smib_analysis.config)")
+                              description=DESCRIPTION, formatter_class=O.PlainFormatter)
+    p.add_argument("--config", metavar="FILE.toml", help="report options (a TOML file)")
     p.add_argument("--out", metavar="DIR", default=None, help="output folder (default: reports/default)")
     p.add_argument("--force", action="store_true",
                    help="also replace an unmarked folder holding only a report's files (an older report)")
-    p.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
+    O.add_readings(p)
+    for a in p._actions:  # the report's own defaults: the config's (limits variant on by default)
+        if a.dest == "limits":
+            a.help = "actuator-limits variant: default (the documented bounds, the config's default) or off"
+        elif a.dest == "measurement":
+            a.help = "the report's default measurement model (the others are compared): " + \
+                     ", ".join(O.MEASUREMENT_NAMES) + " (default: the config's, measured)"
+    O.add_quiet(p)
     p.set_defaults(func=run)
+
+
+def config_of(args):
+    """The :class:`~smib_analysis.config.ReportConfig` of ``--config`` with the command-line readings applied."""
+    from dataclasses import replace
+
+    from ..config import ReportConfig, load_config
+    cfg = load_config(args.config) if args.config else ReportConfig()
+    changes = {k: getattr(args, k) for k in ("tr_reading", "measurement", "limits") if getattr(args, k) is not None}
+    return replace(cfg, **changes) if changes else cfg
 
 
 def run(args) -> int:
     """Build the report; prints the folder, the number of files and the wall time."""
     import sys
 
-    from ..report import DEFAULT_OUT, build_report, load_config
+    from ..report import DEFAULT_OUT, build_report
 
-    cfg = load_config(args.config) if args.config else None
+    cfg = config_of(args)
     info = build_report(cfg, DEFAULT_OUT if args.out is None else args.out, quiet=args.quiet, force=args.force)
     print(f"report written to {info.folder} ({len(info.files)} files, {info.seconds:.1f} s): "
           f"{info.folder}/index.html, {info.folder}/report.md", file=sys.stdout)

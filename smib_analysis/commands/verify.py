@@ -10,15 +10,29 @@ whatever it found.
 
 from __future__ import annotations
 
-__all__ = ["register", "run", "collect"]
+from . import options as O
+
+__all__ = ["register", "run", "collect", "DESCRIPTION"]
+
+DESCRIPTION = """\
+Check the paper's printed equations against the symbolic derivation (errata), one row
+per item, and the Lyapunov claims of the laws.
+
+Verdicts: consistent, misprint (with the correction), ambiguous or inconsistent; their
+counts close the table.  The exit code is 0 whenever the verification ran, whatever it found.
+
+examples:
+  smib-analysis verify
+  smib-analysis verify --json errata.json
+"""
 
 
 def register(subparsers):
     """Add the ``verify`` sub-command."""
     p = subparsers.add_parser("verify", help="check the printed equations against the derivation (errata)",
-                              description=__doc__.splitlines()[0])
-    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    p.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
+                              description=DESCRIPTION, formatter_class=O.PlainFormatter)
+    O.add_outputs(p, json_help="print JSON instead of a table (or write it to FILE)")
+    O.add_quiet(p)
     p.set_defaults(func=run)
 
 
@@ -57,6 +71,10 @@ def run(args) -> int:
     """Print the errata table (JSON with ``--json``); returns 0."""
     import json
 
-    data = collect(quiet=getattr(args, "quiet", False) or args.json)
-    print(json.dumps(data, indent=1) if args.json else _table(data))
+    O.check_outputs(args.json)
+    data = collect(quiet=getattr(args, "quiet", False))
+    if args.json is not None:
+        O.emit(args.json, json.dumps(data, indent=1))
+    if O.wants_text(args.json):
+        print(_table(data))
     return 0

@@ -252,6 +252,17 @@ class CCTResult:
         """JSON ``{"meta", "rows"}``; written atomically to ``path``."""
         return write_table(self.rows(), path, "json", self.meta)
 
+    def to_pandas(self):
+        """:meth:`rows` as a :class:`pandas.DataFrame` (the optional extra ``smib-analysis[pandas]``); ``attrs``: meta."""
+        from ..optional import require
+        df = require("pandas", "CCTResult.to_pandas()").DataFrame(self.rows())
+        df.attrs = dict(self.meta)
+        return df
+
+    def plot(self, fig=None, x="location"):
+        """The study's figure (:func:`plot_cct`, against ``x``: "location" or "P_m"); a :class:`matplotlib.figure.Figure`."""
+        return plot_cct(self, fig, x=x)
+
 
 def _check_search(tol, t_max):
     """``(tol, t_max)`` (s) within :mod:`smib_analysis.bounds` (a smaller tolerance would never end)."""
@@ -306,6 +317,8 @@ def plot_cct(result: CCTResult, fig=None, x="location"):
     Returns the :class:`matplotlib.figure.Figure` (explicit Figure/Axes, no pyplot state).
     """
     from matplotlib.figure import Figure
+
+    from ..plotting import controller_label
     fig = Figure(figsize=(7, 4)) if fig is None else fig
     ax = fig.add_subplot(1, 1, 1)
     styles = {"backstepping_like": "-", "immersion_invariance": "--", "backstepping": ":"}
@@ -318,9 +331,9 @@ def plot_cct(result: CCTResult, fig=None, x="location"):
                 continue
             if len(xs) > 1:
                 ax.plot([getattr(p, x) for p in pts], [p.cct for p in pts], styles.get(n, "-."), marker="o",
-                        label=f"{n} ({'reclose' if rc else 'no reclose'})")
+                        label=f"{controller_label(n)} ({'reclose' if rc else 'no reclose'})")
     if len(xs) <= 1:
-        labels = [f"{p.controller}\n{'R' if p.reclose else 'NR'}" for p in result.points]
+        labels = [f"{controller_label(p.controller)}\n{'R' if p.reclose else 'NR'}" for p in result.points]
         ax.bar(range(len(result.points)), [p.cct for p in result.points])
         ax.set_xticks(range(len(result.points)), labels, rotation=60, fontsize=7)
         ax.set_xlabel("controller (R: reclosing, NR: no reclosing)")

@@ -73,6 +73,17 @@ class RegionResult:
         """JSON ``{"meta", "rows"}``; atomic write to ``path``."""
         return write_table(self.rows(), path, "json", dict(self.meta, area_fraction=self.area_fraction()))
 
+    def to_pandas(self):
+        """:meth:`rows` as a :class:`pandas.DataFrame` (the optional extra ``smib-analysis[pandas]``); ``attrs``: meta."""
+        from ..optional import require
+        df = require("pandas", "RegionResult.to_pandas()").DataFrame(self.rows())
+        df.attrs = dict(self.meta)
+        return df
+
+    def plot(self, fig=None):
+        """The study's figure (:func:`plot_region`); a :class:`matplotlib.figure.Figure`."""
+        return plot_region(self, fig)
+
 
 def _job(job):
     """Worker: one batched integration of grid points ``pts`` from the loop's equilibrium ``eq``."""
@@ -134,6 +145,8 @@ def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAUL
 def plot_region(result: RegionResult, fig=None):
     """One panel per controller: converged grid points (filled) in the (delta_0 (rad), omega_0 - omega_s (rad/s)) plane."""
     from matplotlib.figure import Figure
+
+    from ..plotting import controller_label
     names = list(result.converged)
     ncol = min(4, len(names))
     nrow = -(-len(names) // ncol)
@@ -144,7 +157,7 @@ def plot_region(result: RegionResult, fig=None):
                       shading="nearest")
         if result.equilibrium[c] is not None:
             ax.plot(result.equilibrium[c][0], 0.0, "r+")
-        ax.set_title(c, fontsize=8)
+        ax.set_title(controller_label(c), fontsize=8)
         ax.set_xlabel("δ0 (rad)")
         ax.set_ylabel("ω0 − ω_s (rad/s)")
     fig.tight_layout()

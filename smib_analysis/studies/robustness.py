@@ -123,6 +123,17 @@ class RobustnessResult:
         """JSON ``{"meta" (with the stable fractions), "rows"}``; atomic write to ``path``."""
         return write_table(self.rows(), path, "json", dict(self.meta, fraction_stable=self.fraction_stable()))
 
+    def to_pandas(self):
+        """:meth:`rows` as a :class:`pandas.DataFrame` (the optional extra ``smib-analysis[pandas]``); ``attrs``: meta."""
+        from ..optional import require
+        df = require("pandas", "RobustnessResult.to_pandas()").DataFrame(self.rows())
+        df.attrs = dict(self.meta)
+        return df
+
+    def plot(self, fig=None):
+        """The study's figure (:func:`plot_robustness`); a :class:`matplotlib.figure.Figure`."""
+        return plot_robustness(self, fig)
+
 
 @dataclass(frozen=True)
 class _Chunk:
@@ -226,6 +237,8 @@ def robustness_study(controllers=None, *, n=100, seed=0, spread=DEFAULT_SPREAD, 
 def plot_robustness(result: RobustnessResult, fig=None):
     """Stable fraction per controller and case (bars) and the distribution of the peak ``|delta - delta_0|`` (rad)."""
     from matplotlib.figure import Figure
+
+    from ..plotting import controller_label
     fig = Figure(figsize=(9, 4)) if fig is None else fig
     ax1, ax2 = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
     fr = result.fraction_stable()
@@ -233,14 +246,15 @@ def plot_robustness(result: RobustnessResult, fig=None):
     for j, k in enumerate(result.cases):
         ax1.bar(np.arange(len(result.controllers)) + j * w, [fr[c][k] for c in result.controllers], w,
                 label=f"Case {k}")
-    ax1.set_xticks(np.arange(len(result.controllers)) + 0.4 - w / 2, result.controllers, rotation=60, fontsize=7)
+    names = [controller_label(c) for c in result.controllers]
+    ax1.set_xticks(np.arange(len(result.controllers)) + 0.4 - w / 2, names, rotation=60, fontsize=7)
     ax1.set_ylabel("fraction of draws stable (-)")
     ax1.set_ylim(0, 1.05)
     ax1.legend(fontsize=7)
     data = [result.metrics[(c, result.cases[0])]["delta_dev_max"] for c in result.controllers]
     data = [d[np.isfinite(d)] for d in data]
     ax2.boxplot([d if d.size else [np.nan] for d in data])
-    ax2.set_xticks(range(1, len(result.controllers) + 1), result.controllers, rotation=60, fontsize=7)
+    ax2.set_xticks(range(1, len(result.controllers) + 1), names, rotation=60, fontsize=7)
     ax2.set_ylabel(f"peak |δ − δ0| in Case {result.cases[0]} (rad)")
     fig.suptitle(f"robustness: {result.meta.get('n')} plants, ±{100 * result.meta.get('spread', 0):.0f} %")
     fig.tight_layout()

@@ -92,6 +92,27 @@ class SweepResult:
                     lines.append(f"{name},{v!r},{k},{lam.real!r},{lam.imag!r},{bool(self.converged[i, j])}")
         atomic_write(path, "\n".join(lines) + "\n")
 
+    def to_pandas(self):
+        """A :class:`pandas.DataFrame` of one row per (system, point, eigenvalue), as :meth:`to_csv`.
+
+        Columns ``system``, the parameter (its unit), ``k``, ``re_per_s`` (1/s), ``im_rad_per_s``
+        (rad/s), ``converged``; ``attrs``: parameter, unit, metadata.  Needs the optional extra
+        ``smib-analysis[pandas]``.
+        """
+        from ..optional import require
+        pd = require("pandas", "SweepResult.to_pandas()")
+        rows = [{"system": name, self.parameter: float(v), "k": k, "re_per_s": float(lam.real),
+                 "im_rad_per_s": float(lam.imag), "converged": bool(self.converged[i, j])}
+                for i, name in enumerate(self.systems) for j, v in enumerate(self.values)
+                for k, lam in enumerate(self.eigenvalues[i, j])]
+        df = pd.DataFrame(rows)
+        df.attrs = {"parameter": self.parameter, "unit": self.unit, **self.metadata}
+        return df
+
+    def plot(self, fig=None):
+        """The pole map and least-damped real part (:func:`plot_sweep`); a :class:`matplotlib.figure.Figure`."""
+        return plot_sweep(self, fig)
+
 
 def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, controllers=None,
                      measurement="measured", lag="corrected", convention="printed", e_dynamics="paper",
@@ -199,15 +220,16 @@ def plot_sweep(result: SweepResult, fig=None):
     """
     from matplotlib.figure import Figure
 
+    from ..plotting import controller_label
     fig = Figure(figsize=(10, 4.2)) if fig is None else fig
     ax_map, ax_re = fig.subplots(1, 2)
     for i, name in enumerate(result.systems):
         ls = _STYLES.get(name, "-")
         lam = result.eigenvalues[i]
-        line, = ax_re.plot(result.values, result.max_real[i], ls=ls, label=name)
+        line, = ax_re.plot(result.values, result.max_real[i], ls=ls, label=controller_label(name))
         for k in range(lam.shape[1]):
             ax_map.plot(lam[:, k].real, lam[:, k].imag, ls=ls, color=line.get_color(), lw=1,
-                        marker=".", ms=3, label=name if k == 0 else None)
+                        marker=".", ms=3, label=controller_label(name) if k == 0 else None)
     ax_map.axvline(0.0, color="k", lw=0.6)
     ax_map.set_xlabel("Re $\\lambda$ (1/s)")
     ax_map.set_ylabel("Im $\\lambda$ (rad/s)")

@@ -1,0 +1,115 @@
+"""``smib-analysis list``: what the other commands accept -- controllers, cases, measurement models, readings, options.
+
+Read from the registries themselves (:data:`smib_analysis.controllers.REGISTRY`,
+:data:`smib_analysis.scenarios.CASES`, :data:`smib_analysis.closedloop.MEASUREMENTS`,
+:data:`smib_analysis.parameters.TR_READINGS`, the model options of :mod:`smib_analysis.model`,
+:data:`smib_analysis.engines.METHODS`, the fields of :class:`~smib_analysis.parameters.PlantParameters`).
+``--json`` prints ``{"controllers": [{"name", "label", "provenance", "gains": {name: value}}], "cases": [...],
+"measurements": [...], "tr_readings": [...], "model_options": {...}, "methods": [...], "limits": {...},
+"parameters": [{"name", "value", "unit"}]}``.
+"""
+
+from __future__ import annotations
+
+import json
+
+from . import options as O
+
+__all__ = ["register", "run", "collect", "PARAMETER_UNITS", "DESCRIPTION"]
+
+DESCRIPTION = """\
+List what the other commands accept: the controllers (name, label, where the law comes
+from, gains), the paper's cases, the measurement models, the T_r readings, the model
+options, the integrators, the default actuator limits and the plant parameters with their
+paper values and units (for --set NAME=VALUE).
+
+examples:
+  smib-analysis list
+  smib-analysis list --json
+"""
+
+#: unit of each PlantParameters field
+PARAMETER_UNITS = {"f": "Hz", "D": "pu/(rad/s)", "H": "s", "T_d0": "s", "T_r": "s", "V_inf": "pu", "X_d": "pu",
+                   "X_d_prime": "pu", "X_T": "pu", "X_L": "pu", "delta_e": "rad", "P_m": "pu", "B_L0": "pu",
+                   "B_C": "pu"}
+
+
+def register(subparsers) -> None:
+    """Add the ``list`` sub-command."""
+    p = subparsers.add_parser("list", help="list controllers, cases, measurement models, readings and options",
+                              description=DESCRIPTION, formatter_class=O.PlainFormatter)
+    O.add_outputs(p)
+    p.set_defaults(func=run)
+
+
+def collect() -> dict:
+    """Everything :func:`run` prints, as plain data (see the module docstring)."""
+    import dataclasses
+
+    from .. import model
+    from ..closedloop import DEFAULT_MEASUREMENT, MEASUREMENTS
+    from ..controllers import REGISTRY
+    from ..engines import DEFAULT_METHOD, METHODS
+    from ..kernel import ModelOptions
+    from ..parameters import DEFAULT_TR_READING, TR_READINGS, PlantParameters
+    from ..saturation import Limits
+    from ..scenarios import CASES
+
+    ctrls = [{"name": "open_loop", "label": "Open loop", "gains": {},
+              "provenance": "no controller: the constant inputs u_f0, u_r0 that hold the equilibrium"}]
+    for name, cls in REGISTRY.items():
+        ctrls.append({"name": name, "label": cls.label or name, "provenance": cls.provenance,
+                      "gains": dataclasses.asdict(cls.gains_type())})
+    defaults = ModelOptions()
+    choices = {"lag": tuple(model.LAG_VARIANTS), "convention": tuple(model.SVC_CONVENTIONS),
+               "e_dynamics": tuple(model.E_DYNAMICS)}
+    p = PlantParameters.paper()
+    return {
+        "controllers": ctrls,
+        "cases": [{"name": k, "description": f().description, "t_end": f().t_end} for k, f in CASES.items()],
+        "measurements": [{"name": k, "description": m.description, "default": k == DEFAULT_MEASUREMENT}
+                         for k, m in MEASUREMENTS.items()],
+        "tr_readings": [{"name": k, "T_r": v, "default": k == DEFAULT_TR_READING} for k, v in TR_READINGS.items()],
+        "model_options": {k: {"choices": list(v), "default": getattr(defaults, k)} for k, v in choices.items()},
+        "methods": [{"name": m, "default": m == DEFAULT_METHOD} for m in METHODS],
+        "limits": dataclasses.asdict(Limits.default(p)),
+        "parameters": [{"name": f.name, "value": getattr(p, f.name), "unit": PARAMETER_UNITS[f.name]}
+                       for f in dataclasses.fields(p)],
+    }
+
+
+def _mark(d) -> str:
+    return " (default)" if d.get("default") else ""
+
+
+def _text(d: dict) -> str:
+    out = ["controllers (--controller NAME; --gain NAME=VALUE changes a gain):"]
+    for c in d["controllers"]:
+        gains = ", ".join(f"{k}={v:g}" for k, v in c["gains"].items())
+        out.append(f"  {c['name']:<29} {c['label']}: {c['provenance']}" + (f" [gains {gains}]" if gains else ""))
+    out.append("\ncases (--case):")
+    out += [f"  {c['name']:<29} {c['description']} ({c['t_end']:g} s)" for c in d["cases"]]
+    out.append("\nmeasurement models (--measurement):")
+    out += [f"  {m['name']:<29} {m['description']}{_mark(m)}" for m in d["measurements"]]
+    out.append("\nT_r readings (--tr-reading): the paper prints T_r twice")
+    out += [f"  {r['name']:<29} T_r = {r['T_r']:g} s{_mark(r)}" for r in d["tr_readings"]]
+    out.append("\nmodel options (Python API: ClosedLoop(..., lag=, convention=, e_dynamics=)):")
+    out += [f"  {k:<29} {', '.join(v['choices'])} (default {v['default']})" for k, v in d["model_options"].items()]
+    out.append("\nintegrators (--method): " + ", ".join(m["name"] + _mark(m) for m in d["methods"]))
+    lim = d["limits"]
+    out.append(f"default actuator limits (--limits): u_f in [{lim['uf_min']:g}, {lim['uf_max']:.4g}] pu, "
+               f"B_L in [{lim['bl_min']:g}, {lim['bl_max']:g}] pu")
+    out.append("\nplant parameters (--set NAME=VALUE; paper values at the default reading):")
+    out += [f"  {p['name']:<29} {p['value']:g} {p['unit']}" for p in d["parameters"]]
+    return "\n".join(out)
+
+
+def run(args) -> int:
+    """Print the lists (JSON with ``--json``); returns 0."""
+    O.check_outputs(args.json)
+    d = collect()
+    if args.json is not None:
+        O.emit(args.json, json.dumps(d, indent=1))
+    if O.wants_text(args.json):
+        print(_text(d))
+    return 0
