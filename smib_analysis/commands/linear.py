@@ -21,11 +21,13 @@ frequencies (rad/s) and participation factors of the open loop and of every clos
 Every system is linearised exactly in the physical states (delta, omega, E, B_L); the
 numerically designed controllers (LQR, linearised law, conventional) are designed at the
 analysed plant: the paper's parameters at the chosen T_r reading with the --set changes,
-as in the report's small-signal section.  Actuator limits are inactive at x_e.
+as in the report's small-signal section.  Actuator limits are inactive at x_e, and the
+three measurement models give the same linearisation there (at x_e of the pre-fault network
+the controller's rebuilt or oracle x equals the measured one), so neither option applies.
 
 examples:
   smib-analysis linear
-  smib-analysis linear --tr-reading first --measurement nominal --json
+  smib-analysis linear --tr-reading first --set H=3.5 --json
 """
 
 
@@ -33,7 +35,7 @@ def register(subparsers):
     """Add the ``linear`` sub-command."""
     p = subparsers.add_parser("linear", help="linear analysis at x_e: eigenvalues, damping, participation factors",
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
-    O.add_readings(p, limits=False)
+    O.add_readings(p, measurement=False, limits=False)
     O.add_overrides(p, gains=False)
     O.add_quiet(p)
     O.add_outputs(p, json_help="print JSON instead of a table (or write it to FILE)")
@@ -58,14 +60,13 @@ def run(args) -> int:
     """Print the modal analysis of every system (JSON with ``--json``)."""
     import json
 
-    from ..closedloop import DEFAULT_MEASUREMENT
+    from ..closedloop import DEFAULT_MEASUREMENT as measurement
     from ..controllers import available_controllers
     from ..pipeline import linear_analysis
     from ..plotting import controller_label
 
     O.check_outputs(args.json)
     params = O.plant_from(args)
-    measurement = args.measurement or DEFAULT_MEASUREMENT
     results, _ = linear_analysis(params, available_controllers(), measurement=measurement)
     if args.json is not None:
         payload = {}

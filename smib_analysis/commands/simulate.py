@@ -1,7 +1,8 @@
 """``smib-analysis simulate``: run a paper case (or a TOML scenario) under one controller.
 
 Prints a short summary, or with ``--json`` a JSON object ``{"case", "controller", "label",
-"measurement", "tr_reading", "limits", "status", "message", "metrics": {...}, "finding"}``
+"measurement", "tr_reading", "limits", "params", "gains", "integrator": {"method", "rtol", "atol",
+"dt_out"}, "status", "message", "metrics": {...}, "finding"}``
 (angles in rad, speed deviation in rad/s, voltages and powers in pu, times in s; see
 :func:`smib_analysis.metrics.result_metrics`; ``finding`` is ``null`` unless the run stopped
 in one of the study's findings, :mod:`smib_analysis.commands.findings`).  ``--csv FILE``
@@ -100,8 +101,9 @@ def run(args) -> int:
         from ..jsonsafe import clean
         out = {"case": scenario.name, "controller": o["controller"], "label": o["label"],
                "measurement": o["measurement"], "tr_reading": _reading(o),
-               "limits": o["limits"], "status": res.status, "message": res.message, "metrics": m,
-               "finding": found}
+               "limits": o["limits"], "params": o["params"], "gains": o["gains"],
+               "integrator": {k: o.get(k) for k in ("method", "rtol", "atol", "dt_out")},
+               "status": res.status, "message": res.message, "metrics": m, "finding": found}
         O.emit(args.json, json.dumps(clean(out), allow_nan=False))
     if not O.wants_text(args.csv, args.json):
         return 0
