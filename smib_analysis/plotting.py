@@ -10,8 +10,9 @@ style and colour (:data:`STYLES`).  Legends name a controller by its label
   :class:`~smib_analysis.engines.result.SimulationResult` attribute it reads;
 * :func:`draw_traces` -- one signal of several results (and of every lane of each) on one Axes;
 * :func:`signals_figure` -- a grid of panels, one signal each, with one shared legend;
-* :func:`figure_bytes`, :func:`save_figure` -- PNG or SVG bytes (no timestamp, so the same
-  figure gives the same file) and an atomic write through :func:`smib_analysis.fileio.atomic_write`.
+* :func:`figure_bytes`, :func:`save_figure` -- PNG or SVG bytes (no timestamp or software stamp:
+  a new figure of the same data gives the same bytes) and an atomic write through
+  :func:`smib_analysis.fileio.atomic_write`.
 """
 
 from __future__ import annotations
@@ -200,7 +201,7 @@ def figure_format(path) -> str:
 
 
 def figure_bytes(fig, fmt: str = "png", dpi: int = 110) -> bytes:
-    """The figure as PNG or SVG bytes, without a date or software stamp (the same figure, the same bytes)."""
+    """The figure as PNG or SVG bytes, without a date or software stamp (the same data, the same bytes)."""
     import matplotlib
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.backends.backend_svg import FigureCanvasSVG

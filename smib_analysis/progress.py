@@ -29,6 +29,17 @@ _UNKNOWN_DONE = "{desc}: done [elapsed {elapsed}]"
 _TTY_UNKNOWN = "{desc} [elapsed {elapsed}]"
 
 
+def _size(stream) -> tuple[int, int]:
+    """The terminal's ``(columns, lines)``; 80 x 24 for a size it does not report (a new pty says 0 x 0,
+    which tqdm would take for a screen too small to draw on)."""
+    import os
+    try:
+        cols, lines = os.get_terminal_size(stream.fileno())
+    except (AttributeError, ValueError, OSError):
+        cols, lines = 0, 0
+    return (cols if cols > 0 else 80), (lines if lines > 0 else 24)
+
+
 def _is_terminal(stream) -> bool:
     try:
         return bool(stream.isatty())
@@ -74,8 +85,10 @@ class Progress:
         self._t0 = time.perf_counter()
         if _is_terminal(self.stream):
             from tqdm import tqdm
+            cols, lines = _size(self.stream)
             self._bar = tqdm(total=self.total or None, desc=self.desc, file=self.stream, mininterval=0.2,
-                             bar_format=_BAR if self.total else _TTY_UNKNOWN, dynamic_ncols=True, leave=True)
+                             bar_format=_BAR if self.total else _TTY_UNKNOWN, ncols=min(cols, 100), nrows=lines,
+                             leave=True)
         else:
             self._line(force=True)
         return self
