@@ -18,7 +18,7 @@ A bolted fault at the fraction lambda of one line at 0.5 s, the line opened afte
 clearing time and (by default) reclosed 0.5 s later.  Stable: synchronism kept, no
 singular or resonance stop, and the state enters a small band about the post-fault
 equilibrium.  Plant and controller design: the paper's parameters at the chosen T_r
-reading with the --set changes (the same objects as the report's studies).
+reading with the --set changes; the controller sees the chosen measurement model.
 
 examples:
   smib-analysis cct --controller backstepping_like --controller lqr

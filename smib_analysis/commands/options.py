@@ -58,19 +58,21 @@ def controller_help(default: str | None = None, repeatable: bool = False) -> str
     return f"{what}: {_choices(CONTROLLER_NAMES, default)}; see 'smib-analysis list'"
 
 
-def add_readings(p, *, measurement: bool = True, limits: bool = True, measurement_note: str = "") -> None:
-    """``--tr-reading`` always; ``--measurement`` and ``--limits`` where the command supports them."""
+def add_readings(p, *, measurement: bool = True, limits: bool = True, measurement_help: str | None = None,
+                 limits_help: str | None = None) -> None:
+    """``--tr-reading`` always; ``--measurement`` and ``--limits`` where the command supports them (own help texts
+    where their default is not the simulation's)."""
     p.add_argument("--tr-reading", default=None, choices=TR_READING_NAMES,
                    help="which printed T_r: first = 0.2 s, second = 0.02 s (default: second)")
     if measurement:
         p.add_argument("--measurement", default=None, choices=MEASUREMENT_NAMES,
-                       help="what the controller measures: measured (default: actual P_e, P_svc, nominal law "
-                            "parameters), nominal (x rebuilt with the pre-fault network), oracle (the law "
-                            "also knows the actual network and P_m)" + measurement_note)
+                       help=measurement_help or "what the controller measures: measured (default: actual P_e, "
+                            "P_svc, nominal law parameters), nominal (x rebuilt with the pre-fault network), "
+                            "oracle (the law also knows the actual network and P_m)")
     if limits:
         p.add_argument("--limits", nargs="?", const="default", default=None, choices=LIMITS_CHOICES,
-                       help="actuator limits: default (the documented bounds; also a bare --limits) or off "
-                            "(default: off)")
+                       help=limits_help or "actuator limits: default (the documented bounds; also a bare "
+                            "--limits) or off (default: off)")
 
 
 def add_overrides(p, *, gains: bool = True) -> None:
@@ -167,7 +169,7 @@ def loop_from(args, controller: str, params=None):
     """The :class:`~smib_analysis.closedloop.ClosedLoop` of the options (plant = design parameters)."""
     from ..closedloop import DEFAULT_MEASUREMENT, ClosedLoop
     from ..errors import check_choice
-    check_choice("--controller", controller, CONTROLLER_NAMES + _registered())
+    check_choice("--controller", controller, ("open_loop", *_registered()))
     params = plant_from(args) if params is None else params
     measurement = getattr(args, "measurement", None) or DEFAULT_MEASUREMENT
     return ClosedLoop(controller, measurement, params, None, limits_from(args), gains=gains_from(args, controller))

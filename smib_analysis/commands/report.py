@@ -41,13 +41,10 @@ def register(subparsers):
     p.add_argument("--out", metavar="DIR", default=None, help="output folder (default: reports/default)")
     p.add_argument("--force", action="store_true",
                    help="also replace an unmarked folder holding only a report's files (an older report)")
-    O.add_readings(p)
-    for a in p._actions:  # the report's own defaults: the config's (limits variant on by default)
-        if a.dest == "limits":
-            a.help = "actuator-limits variant: default (the documented bounds, the config's default) or off"
-        elif a.dest == "measurement":
-            a.help = "the report's default measurement model (the others are compared): " + \
-                     ", ".join(O.MEASUREMENT_NAMES) + " (default: the config's, measured)"
+    O.add_readings(p, measurement_help="the report's default measurement model (the others are compared): "
+                                       + ", ".join(O.MEASUREMENT_NAMES) + " (default: the config's, measured)",
+                   limits_help="the actuator-limits variant: default (the documented bounds; the config's "
+                               "default; also a bare --limits) or off")
     O.add_quiet(p)
     p.set_defaults(func=run)
 
