@@ -19,6 +19,14 @@ from smib_analysis.simulate import simulate
 DENORMAL = 5e-324
 
 
+@pytest.fixture(autouse=True, scope="module")
+def _warm_open_loop():
+    """Compile the open loop once, so that the time limits of ``_refused`` measure the refusal, not the first
+    derivation in a fresh test worker (which the order pytest-xdist hands out tests in decides)."""
+    from smib_analysis.closedloop import ClosedLoop
+    ClosedLoop(None).functions()
+
+
 def _refused(call, *names, seconds=2.0):
     """``call()`` raises SmibInputError within ``seconds``; its message names every one of ``names``."""
     t0 = time.perf_counter()
