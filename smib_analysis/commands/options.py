@@ -30,7 +30,7 @@ TR_READING_NAMES = ("first", "second")
 #: closedloop.MEASUREMENTS
 MEASUREMENT_NAMES = ("measured", "nominal", "oracle")
 #: engines.METHODS
-METHOD_NAMES = ("LSODA", "DOP853", "RK45", "Radau", "BDF")
+METHOD_NAMES = ("LSODA", "DOP853", "RK45", "Radau", "BDF", "DOPRI5")
 #: "open_loop" and controllers.REGISTRY
 CONTROLLER_NAMES = ("open_loop", "backstepping_like", "backstepping", "backstepping_consistent",
                     "immersion_invariance", "linearised_backstepping_like", "lqr", "conventional")
@@ -91,7 +91,8 @@ def add_integrator(p) -> None:
     p.add_argument("--rtol", type=float, default=None, help="relative tolerance (default 1e-8)")
     p.add_argument("--atol", type=float, default=None, help="absolute tolerance, states' units (default 1e-10)")
     p.add_argument("--dt-out", type=float, default=None, metavar="S", help="output grid step in s (default 0.01)")
-    p.add_argument("--method", default=None, choices=METHOD_NAMES, help="integrator (default LSODA)")
+    p.add_argument("--method", default=None, choices=METHOD_NAMES,
+                   help="integrator (default LSODA; DOPRI5 = the compiled Dormand-Prince lane, about 1 ms a case)")
 
 
 def add_outputs(p, *, csv: bool = False, json_help: str = "print JSON (or write it to FILE)") -> None:
