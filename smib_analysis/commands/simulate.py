@@ -70,9 +70,13 @@ def _finding(args, scenario, res):
     from .findings import MEANINGS, alternatives, finding
     if not args.explain or res.status not in MEANINGS:
         return None
+    from ..engines import integrate
     outcomes = []
-    for text, alt in alternatives(args):
-        outcomes.append((text, str(_simulate(alt, scenario, args.controller).status)))
+    for text, alt in alternatives(args):  # the status is all a finding needs: no samples, no outputs
+        kw = {k: v for k, v in O.integrator_kwargs(alt).items() if k != "dt_out"}
+        r = integrate(O.loop_from(alt, args.controller), scenario, t_end=args.t_end, dt_out=None, outputs=False,
+                      **kw)
+        outcomes.append((text, str(r.status)))
     return finding(str(res.status), outcomes)
 
 
