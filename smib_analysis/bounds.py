@@ -26,13 +26,29 @@ Limits (units in the names' comments) and why:
     an event at 2.5 s just works.  Far above the float spacing of any allowed time
     (``3600 * 2.2e-16 = 8e-13`` s), far below any physical time constant.
 :data:`MAX_DRAWS` = 10 000
-    Robustness draws: each (controller, case) holds the sampled trajectories of its draws
-    (32 kB each on the 10 s grid): at most 160 MB per worker with 2 workers; about 5 min
-    for every registered controller at the measured 500 scenarios/s.
+    Robustness draws of a study held in memory (``out=None``): its result holds one row per
+    (controller, case, draw), about 1 kB each as Python objects, 180 MB for every registered
+    controller; about 5 min for all of them at the measured 500 scenarios/s on 2 cores.
 :data:`MAX_REGION_POINTS` = 40 401
-    Region-of-attraction grid points per controller (201 x 201).
+    Region-of-attraction grid points per controller held in memory (201 x 201).
 :data:`MAX_CCT_POINTS` = 1000
-    (location, P_m, reclose) configurations of one CCT study (each a bisection of ~12 runs).
+    (location, P_m, reclose) configurations of one CCT study held in memory (each a
+    bisection of ~12 runs).
+:data:`MAX_STREAMED_DRAWS` = 1 000 000, :data:`MAX_STREAMED_REGION_POINTS` = 1 002 001, :data:`MAX_STREAMED_CCT_POINTS` = 20 000
+    The same sizes for a study streamed to a folder (``out=`` / ``--out``,
+    :mod:`smib_analysis.studies.store`): memory stays bounded (one task's lanes at a time in
+    the parent), so what limits them is the disk and the time.  A robustness row is about
+    250 bytes of CSV: 10^6 draws of every registered controller in both cases are 18 x 10^6
+    rows, 4.5 GB, and 10 h of one core at 500 scenarios/s (minutes on a cluster).  A region
+    row is about 70 bytes: a 1001 x 1001 grid is 70 MB per controller.  A CCT configuration
+    is a bisection (~12 runs of ~20 s simulated): 20 000 configurations of 9 controllers
+    are about 2 x 10^6 runs.
+:data:`MAX_CHUNK_SIZE` = 2000
+    Lanes (draws, grid points, CCT configurations) of one task: a robustness task of 2000
+    lanes samples 2000 x 1001 states on the 10 s grid (64 MB) in its worker.
+:data:`MAX_TASKS` = 100 000
+    Tasks (= part files) of one study: the parent keeps the task list (about 100 bytes a
+    task) and a Dask scheduler handles 10^5 tasks comfortably.
 :data:`MIN_CCT_TOL` = 1e-6 s, :data:`MAX_CCT_T_MAX` = 60 s
     The bisection tolerance and the longest clearing time searched: a smaller tolerance
     would reach the float spacing and never end; a fault lasting a minute is not a fault.
@@ -71,9 +87,10 @@ from .errors import SmibInputError, check_real
 
 __all__ = [
     "MAX_T_END", "MAX_OUTPUT_SAMPLES", "MAX_EVENTS", "EVENT_TOL", "MAX_DRAWS", "MAX_REGION_POINTS",
-    "MAX_CCT_POINTS", "MIN_CCT_TOL", "MAX_CCT_T_MAX", "MIN_TIME_BUDGET", "MAX_TIME_BUDGET", "MIN_MAX_STEP",
+    "MAX_CCT_POINTS", "MAX_STREAMED_DRAWS", "MAX_STREAMED_REGION_POINTS", "MAX_STREAMED_CCT_POINTS",
+    "MAX_CHUNK_SIZE", "MAX_TASKS", "MIN_CCT_TOL", "MAX_CCT_T_MAX", "MIN_TIME_BUDGET", "MAX_TIME_BUDGET", "MIN_MAX_STEP",
     "NFEV_BUDGET_FLOOR", "NFEV_PER_SECOND", "MAX_PARAMETER", "MIN_POSITIVE_PARAMETER", "MAX_WORKERS",
-    "MAX_INPUT_BYTES", "LIMITS", "check_count", "check_horizon", "check_samples", "check_events", "check_time_budget",
+    "MAX_INPUT_BYTES", "LIMITS", "check_count", "check_study_size", "check_horizon", "check_samples", "check_events", "check_time_budget",
     "check_max_step", "check_parameter", "nfev_budget",
 ]
 
@@ -84,6 +101,11 @@ EVENT_TOL = 1e-9
 MAX_DRAWS = 10_000
 MAX_REGION_POINTS = 201 * 201
 MAX_CCT_POINTS = 1000
+MAX_STREAMED_DRAWS = 1_000_000
+MAX_STREAMED_REGION_POINTS = 1001 * 1001
+MAX_STREAMED_CCT_POINTS = 20_000
+MAX_CHUNK_SIZE = 2000
+MAX_TASKS = 100_000
 MIN_CCT_TOL = 1e-6
 MAX_CCT_T_MAX = 60.0
 MIN_TIME_BUDGET = 1e-3
@@ -100,6 +122,8 @@ MAX_INPUT_BYTES = 1 << 20
 LIMITS = {name: (globals()[name], unit) for name, unit in (
     ("MAX_T_END", "s"), ("MAX_OUTPUT_SAMPLES", "samples"), ("MAX_EVENTS", "events"), ("EVENT_TOL", "s"),
     ("MAX_DRAWS", "draws"), ("MAX_REGION_POINTS", "grid points"), ("MAX_CCT_POINTS", "configurations"),
+    ("MAX_STREAMED_DRAWS", "draws"), ("MAX_STREAMED_REGION_POINTS", "grid points"),
+    ("MAX_STREAMED_CCT_POINTS", "configurations"), ("MAX_CHUNK_SIZE", "lanes per task"), ("MAX_TASKS", "tasks"),
     ("MIN_CCT_TOL", "s"), ("MAX_CCT_T_MAX", "s"), ("MIN_TIME_BUDGET", "s"), ("MAX_TIME_BUDGET", "s"),
     ("MIN_MAX_STEP", "s"), ("NFEV_BUDGET_FLOOR", "evaluations"), ("NFEV_PER_SECOND", "evaluations/s"),
     ("MAX_PARAMETER", "(pu, s, Hz)"), ("MIN_POSITIVE_PARAMETER", "(pu, s, Hz)"), ("MAX_WORKERS", "processes"),
@@ -127,6 +151,24 @@ def check_count(field: str, value: object, limit: str, *, lo: int = 1) -> int:
     if n != value or not lo <= n <= hi:
         raise SmibInputError(field, value, allowed)
     return n
+
+
+def check_study_size(field: str, value: object, limit: str, streamed_limit: str, streamed: bool, *,
+                     lo: int = 1) -> int:
+    """A study size checked against ``limit`` (in memory) or ``streamed_limit`` (streamed to a folder).
+
+    In memory, the message also says how large the study may be when streamed (``out=`` / ``--out``).
+    """
+    if streamed:
+        return check_count(field, value, streamed_limit, lo=lo)
+    try:
+        return check_count(field, value, limit, lo=lo)
+    except SmibInputError as exc:
+        above = isinstance(value, Real) and not isinstance(value, bool) and value > LIMITS[limit][0]
+        if above and value <= LIMITS[streamed_limit][0]:
+            raise SmibInputError(field, value, f"{exc.allowed} in memory; up to {_limit(streamed_limit)} "
+                                               "streamed to a folder (out= / --out)") from None
+        raise
 
 
 def check_horizon(field: str, t_end: object) -> float:

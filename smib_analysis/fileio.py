@@ -29,6 +29,10 @@ folder, ``/``.  A symlink is resolved and the real folder judged.  A lock file
 at once.  Leftover ``.NAME.tmp-*`` / ``.NAME.old-*`` siblings of an interrupted build are
 removed by the next build of the same folder (a previous report set aside by an
 interrupted :func:`replace_folder` is first moved back).
+
+Study folders (:class:`StudyFolder`, the streamed parts of a study): written only if new or
+empty (then marked with :data:`STUDY_MARKER`), or, to resume, if they carry that marker;
+nothing in them is ever deleted; the same lock and protected folders as a report's.
 """
 
 from __future__ import annotations
@@ -51,7 +55,7 @@ except ImportError:  # pragma: no cover - no locking on platforms without fcntl
     fcntl = None
 
 __all__ = ["atomic_write", "check_output", "read_text", "ReportFolder", "replace_folder", "write_marker",
-           "read_marker", "MARKER", "file_kind"]
+           "read_marker", "MARKER", "file_kind", "StudyFolder", "STUDY_MARKER", "read_study_marker", "append_line"]
 
 #: name of the marker file of a report folder
 MARKER = ".smib-report"
@@ -445,3 +449,115 @@ class ReportFolder:
         hint = "; --force accepts it if it is a report of a version before the marker" if legacy else ""
         self._refuse(f"a new or empty folder or a previous smib-analysis report (it holds {len(entries)} entries "
                      f"and no {MARKER} marker; nothing in it is replaced{hint})")
+
+
+# ------------------------------------------------------------------ study folders (streamed results)
+#: name of the marker file of a study folder (:class:`StudyFolder`)
+STUDY_MARKER = ".smib-study"
+_STUDY_FORMAT = "smib-analysis study"
+
+
+def read_study_marker(folder) -> dict | None:
+    """The :data:`STUDY_MARKER` of ``folder`` as a dict (``format``, ``version``), or ``None`` if absent or invalid."""
+    path = os.path.join(folder, STUDY_MARKER)
+    try:
+        if not stat.S_ISREG(os.lstat(path).st_mode):
+            return None
+        data = json.loads(read_text(path, "study marker"))
+    except (OSError, ValueError, RecursionError):
+        return None
+    return data if isinstance(data, dict) and data.get("format") == _STUDY_FORMAT else None
+
+
+def append_line(path, line: str, *, what: str = "journal") -> None:
+    """Append ``line`` (one line of text, without its newline) to ``path`` and flush it to the disk.
+
+    The file is created if missing (never a symlink, FIFO or device: refused); a line cut
+    by a crash is recognised by its reader (no newline, or not valid).
+    """
+    p = _path(path, what)
+    if "\n" in line:
+        raise ValueError("append_line writes one line")
+    flags = os.O_WRONLY | os.O_APPEND | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | os.O_CLOEXEC
+    try:
+        fd = os.open(p, flags, 0o666)
+    except OSError as exc:
+        raise SmibInputError(what, p, f"a regular file that can be appended to ({exc.strerror})") from None
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise SmibInputError(what, p, "a regular file")
+        data = memoryview((line + "\n").encode("utf-8"))
+        while data:
+            data = data[os.write(fd, data):]
+        os.fsync(fd)
+    except OSError as exc:
+        raise _named(exc, p) from None
+    finally:
+        os.close(fd)
+
+
+class StudyFolder(ReportFolder):
+    """The guard of a streamed study's output folder: ``with StudyFolder(out, resume=False) as sf: ...``.
+
+    The package writes into a folder only if it does not exist or is empty (it is then
+    created and marked with :data:`STUDY_MARKER`), or -- with ``resume`` -- if it carries
+    that marker (a study this package started).  ``resume`` requires the marker: a new,
+    empty or unmarked folder is refused, and so is a marked folder without ``resume`` (it
+    holds a study: continue it or choose another folder).  Never the current directory, its
+    parents, the home folder or ``/``.  Nothing in the folder is deleted.  A lock file
+    ``.NAME.lock`` beside it makes a second concurrent run into the same folder fail at once.
+
+    Parameters
+    ----------
+    out : str or os.PathLike
+        The folder.
+    resume : bool
+        Continue the study in a marked folder.
+    what : str
+        How error messages name the folder (the CLI option).
+    """
+
+    def __init__(self, out, *, resume: bool = False, what: str = "out"):
+        super().__init__(out, what=what)
+        self.resume = bool(resume)
+
+    def __enter__(self) -> "StudyFolder":
+        if self.target in _protected():
+            self._refuse(f"a folder other than the current directory, its parents, the home folder and / "
+                         f"(it is {self.target!r})")
+        super().__enter__()
+        try:
+            if not os.path.isdir(self.target):
+                os.mkdir(self.target)
+            if read_study_marker(self.target) is None:
+                from . import __version__
+                text = json.dumps({"format": _STUDY_FORMAT, "version": __version__})
+                atomic_write(os.path.join(self.target, STUDY_MARKER), text + "\n", what="study marker", fsync=False)
+        except OSError as exc:
+            self._unlock()
+            self._refuse(f"a folder that can be created and written ({exc.strerror})")
+        except BaseException:
+            self._unlock()
+            raise
+        return self
+
+    def _leftovers(self) -> list[str]:  # a study folder has no temporary siblings
+        return []
+
+    def _restore_set_aside(self) -> None:
+        return None
+
+    def _judge(self) -> None:
+        exists = os.path.lexists(self.target)
+        kind = file_kind(os.lstat(self.target).st_mode) if exists else "new"
+        if kind not in ("new", "folder"):
+            self._refuse(f"a folder (it is a {kind}; it is not replaced)")
+        marked = kind == "folder" and read_study_marker(self.target) is not None
+        if self.resume and not marked:
+            state = "does not exist" if kind == "new" else f"has no {STUDY_MARKER} marker"
+            self._refuse(f"with --resume, a study folder this package wrote (it {state})")
+        if marked and not self.resume:
+            self._refuse("a new or empty folder (it holds a study: --resume continues it, or choose another folder)")
+        if kind == "folder" and not marked and os.listdir(self.target):
+            self._refuse(f"a new or empty folder (it holds {len(os.listdir(self.target))} entries and no "
+                         f"{STUDY_MARKER} marker; nothing in it is replaced)")

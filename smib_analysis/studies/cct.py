@@ -42,6 +42,8 @@ settling band entered after the last event).
 
 from __future__ import annotations
 
+import csv
+import io
 import math
 from dataclasses import dataclass, field
 
@@ -53,10 +55,13 @@ from ..engines import integrate
 from ..errors import SmibInputError, check_real
 from ..parameters import PlantParameters
 from ..scenarios import Event, Scenario
-from ..executor import DEFAULT_WORKERS, parallel_map
-from .common import STABLE_MARGIN, loops_for, warm, write_table
+from ..executor import DEFAULT_WORKERS, resolve_executor
+from .common import STABLE_MARGIN, loops_for, write_table
+from .cct_tasks import COLUMNS, PARSERS, CCTTask, cct_records, summarize_cct
+from .runner import Plan, check_chunk, run_plan
 
-__all__ = ["critical_clearing_time", "is_stable", "cct_study", "CCTPoint", "CCTResult", "plot_cct", "cct_scenario",
+__all__ = ["critical_clearing_time", "is_stable", "cct_study", "load_cct", "CCTPoint", "CCTResult", "plot_cct",
+           "cct_scenario", "CHUNK", "COLUMNS",
            "BAND", "RECLOSE_DELAY", "SETTLE_TIME", "T_FAULT", "T_MIN", "T_MAX", "TOL", "RUN_METHOD", "RUN_RTOL", "RUN_ATOL"]
 
 #: settling band about the post-fault equilibrium (rad, rad/s, pu, pu)
@@ -230,11 +235,21 @@ class CCTResult:
     ----------
     points : list of CCTPoint
     meta : dict
-        Criterion, band (rad, rad/s, pu, pu), tolerance (s), fault time (s), reclose delay (s), wall time (s).
+        Criterion, band (rad, rad/s, pu, pu), tolerance (s), fault time (s), reclose delay (s),
+        configurations, chunk size (the same on every executor).
+    timing : dict
+        How it ran: wall time (s), tasks, executor and workers.
     """
 
     points: list
     meta: dict = field(default_factory=dict)
+    timing: dict = field(default_factory=dict)
+
+    def summary(self) -> dict:
+        """``{"cct": per controller points, censored, min and max CCT (s), "meta"}`` (as a streamed run gives it)."""
+        names = list(dict.fromkeys(p.controller for p in self.points))
+        cells = list(csv.reader(io.StringIO(self.to_csv())))[1:]  # the text a streamed run reads back
+        return dict(summarize_cct(cells, names), meta=self.meta)
 
     def rows(self) -> list[dict]:
         """One dict per point."""
@@ -246,7 +261,7 @@ class CCTResult:
 
     def to_csv(self, path=None) -> str:
         """CSV (one row per point; times in s, P_m in pu); written atomically to ``path``."""
-        return write_table(self.rows(), path, "csv")
+        return write_table(self.rows(), path, "csv", columns=COLUMNS)
 
     def to_json(self, path=None) -> str:
         """JSON ``{"meta", "rows"}``; written atomically to ``path``."""
@@ -264,40 +279,72 @@ def _check_search(tol, t_max):
     return tol, t_max
 
 
-def _job(job):
-    controller, configs = job
-    return [critical_clearing_time(controller, **cfg) for cfg in configs]
+#: configurations per task (fixed: the split must not depend on the number of workers)
+CHUNK = 2
+
+
+def _job(task: CCTTask) -> list:
+    """Worker: the CCT of each configuration of the task (a :class:`CCTPoint` each)."""
+    return [critical_clearing_time(task.controller, location=lam, P_m=pm, reclose=rc, params=task.params,
+                                   measurement=task.measurement, tol=task.tol, t_max=task.t_max)
+            for lam, pm, rc in task.configs]
 
 
 def cct_study(controllers=None, *, locations=(0.5,), pms=(None,), reclose=(True, False), params=None,
-              measurement="measured", tol=TOL, t_max=T_MAX, workers=DEFAULT_WORKERS, quiet=True) -> CCTResult:
+              measurement="measured", tol=TOL, t_max=T_MAX, workers=DEFAULT_WORKERS, executor=None, scheduler=None,
+              out=None, resume=False, chunk_size=None, quiet=True):
     """CCT for every controller (default: the registry and the open loop) over locations, ``P_m`` and reclosing.
 
-    Work is split by controller (each process compiles a controller's right-hand
-    side once) over ``workers`` processes, with a progress bar unless ``quiet``.
+    At most :data:`~smib_analysis.bounds.MAX_CCT_POINTS` configurations ``locations x pms x
+    reclose`` in memory (:data:`~smib_analysis.bounds.MAX_STREAMED_CCT_POINTS` with ``out``).
+    Tasks of :data:`CHUNK` configurations of one controller (``chunk_size``); each worker
+    compiles a controller's right-hand side once.  ``workers``, ``executor``, ``scheduler``,
+    ``out``, ``resume`` as in :func:`~smib_analysis.studies.robustness.robustness_study`.
+
+    Returns
+    -------
+    CCTResult or StreamedStudy
+        In memory, the points ordered by controller, location, ``P_m`` and reclosing first;
+        or, with ``out``, the summary from the parts (:func:`load_cct` reads them back).
     """
-    import time
     from ..controllers import available_controllers
-    from ..progress import Progress
     names = ["open_loop", *available_controllers()] if controllers is None else list(controllers)
     _check_search(tol, t_max)
-    bounds.check_count("locations x pms x reclose", len(locations) * len(pms) * len(reclose), "MAX_CCT_POINTS")
-    configs = [dict(location=lam, P_m=pm, reclose=rc, params=params, measurement=measurement, tol=tol, t_max=t_max)
-               for lam in locations for pm in pms for rc in reclose]
-    chunks = max(1, math.ceil(2 * workers / max(1, len(names)))) if len(configs) > 1 else 1
-    jobs = [(n, configs[i::chunks]) for n in names for i in range(chunks) if configs[i::chunks]]
-    warm(loops_for(names, measurement, params).values(), backends=("math",))
-    t = time.perf_counter()
-    with Progress(len(names) * len(configs), "CCT", quiet) as prog:
-        parts = parallel_map(_job, jobs, workers=workers, progress=prog)
-    pts = [p for part in parts for p in part]
-    order = {n: i for i, n in enumerate(names)}
-    pts.sort(key=lambda p: (order[p.controller], p.location, p.P_m, not p.reclose))
+    n_cfg = bounds.check_study_size("locations x pms x reclose", len(locations) * len(pms) * len(reclose),
+                                    "MAX_CCT_POINTS", "MAX_STREAMED_CCT_POINTS", out is not None)
+    base = PlantParameters() if params is None else params
+    cfgs = sorted([(check_real("lambda", lam, lo=0.0, hi=1.0, lo_open=False, hi_open=False),
+                    base.P_m if pm is None else check_real("P_m", pm, lo=0.0), bool(rc))
+                   for lam in locations for pm in pms for rc in reclose], key=lambda c: (c[0], c[1], not c[2]))
+    chunk = check_chunk(chunk_size, CHUNK)
+    bounds.check_count("tasks", len(names) * math.ceil(len(cfgs) / chunk), "MAX_TASKS")
+    ex = resolve_executor(executor, workers, scheduler)
+    tasks = [CCTTask(c, tuple(cfgs[i:i + chunk]), params, measurement, float(tol), float(t_max))
+             for c in names for i in range(0, len(cfgs), chunk)]
     meta = {"criterion": "synchronism kept, no singular/resonance stop, enters BAND about the post-fault "
                          "equilibrium before the horizon", "band": BAND, "tol_s": tol, "t_fault_s": T_FAULT,
             "reclose_delay_s": RECLOSE_DELAY, "settle_s": SETTLE_TIME, "t_max_s": t_max,
-            "measurement": measurement, "wall_time_s": time.perf_counter() - t}
-    return CCTResult(pts, meta)
+            "measurement": measurement, "configurations": n_cfg, "chunk_size": chunk}
+    parameters = dict(meta, controllers=names, points=[list(c) for c in cfgs], params=base.as_dict())
+    plan = Plan("cct", parameters, tasks, _job, cct_records, COLUMNS, PARSERS,
+                lambda cells: dict(summarize_cct(cells, names), meta=meta), describe=CCTTask.describe,
+                loops=list(loops_for(names, measurement, params).values()), scenarios=len(names) * len(cfgs))
+    if out is not None:
+        return run_plan(plan, ex, out=out, resume=resume, quiet=quiet)
+    parts, timing = run_plan(plan, ex, resume=resume, quiet=quiet)
+    return CCTResult([p for part in parts for p in part], meta, timing)
+
+
+def load_cct(study) -> CCTResult:
+    """A streamed CCT study (:class:`~.runner.StreamedStudy`) read back from its parts, in memory.
+
+    Refused above :data:`~smib_analysis.bounds.MAX_CCT_POINTS` configurations.
+    """
+    p = study.parameters
+    bounds.check_count("locations x pms x reclose", len(p["points"]), "MAX_CCT_POINTS")
+    meta = {k: v for k, v in p.items() if k not in ("controllers", "points", "params")}
+    meta["band"] = tuple(meta["band"])
+    return CCTResult([CCTPoint(**r) for r in study.iter_rows()], meta, dict(study.timing))
 
 
 def plot_cct(result: CCTResult, fig=None, x="location"):

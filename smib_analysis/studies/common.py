@@ -3,19 +3,17 @@
 Equilibria, Jacobians and stop tests come from :class:`~smib_analysis.closedloop.ClosedLoop`;
 local asymptotic stability is judged by the eigenvalues of the loop's exact Jacobian
 (largest real part below ``-STABLE_MARGIN``).  Parallel work goes through
-:func:`smib_analysis.executor.parallel_map`.
+an :class:`smib_analysis.executor.Executor` (:mod:`smib_analysis.studies.runner`).
 """
 
 from __future__ import annotations
 
-import csv
-import io
 import json
-import math
 
 from ..closedloop import ClosedLoop
 from ..fileio import atomic_write
 from ..jsonsafe import clean
+from .store import render_rows
 
 __all__ = ["write_table", "STABLE_MARGIN", "warm", "loops_for"]
 
@@ -39,18 +37,17 @@ def warm(loops, backends=("math", "numpy")) -> None:
             loop.functions(b)
 
 
-def write_table(rows: list[dict], path=None, fmt="csv", meta=None) -> str:
-    """Rows as CSV (header = keys of the first row) or JSON ``{"meta", "rows"}``; atomic write to ``path``."""
+def write_table(rows: list[dict], path=None, fmt="csv", meta=None, columns=None) -> str:
+    """Rows as CSV (header = ``columns``, default the keys of the first row) or JSON ``{"meta", "rows"}``.
+
+    CSV cells: non-finite floats empty (:func:`smib_analysis.studies.store.render_rows`, the parts' formatter);
+    written atomically to ``path`` when given.
+    """
     if fmt == "json":
         text = json.dumps(clean({"meta": meta or {}, "rows": rows}), allow_nan=False, indent=1)
     else:
-        buf = io.StringIO()
-        keys = list(rows[0]) if rows else []
-        w = csv.DictWriter(buf, fieldnames=keys, lineterminator="\n")
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("" if isinstance(v, float) and not math.isfinite(v) else v) for k, v in r.items()})
-        text = buf.getvalue()
+        keys = list(columns) if columns is not None else (list(rows[0]) if rows else [])
+        text = render_rows(rows, keys)
     if path is not None:
         atomic_write(path, text)
     return text

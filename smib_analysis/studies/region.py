@@ -5,13 +5,14 @@ Grid: ``delta_0`` (rad) and ``omega_0 - omega_s`` (rad/s) on a rectangular grid,
 healthy pre-fault network, nominal ``P_m``, no events, horizon ``t_end`` (default 10 s).
 Converged: the state enters :data:`~.cct.BAND` about the equilibrium before ``t_end``
 with no stop (synchronism, singular set, resonance, failure); all grid points of a
-controller are lanes of one vectorised integration (:func:`smib_analysis.engines.integrate`, ``engine="batch"``),
-split over the worker processes.
+controller are lanes of vectorised integrations (:func:`smib_analysis.engines.integrate`, ``engine="batch"``),
+in tasks of :data:`CHUNK` points (fixed: never split by the number of workers) on the chosen executor
+(:mod:`smib_analysis.studies.runner`); held in memory, or streamed to a study folder (``out=``).
 """
 
 from __future__ import annotations
 
-import time
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -19,17 +20,27 @@ import numpy as np
 from .. import bounds
 from ..closedloop import ClosedLoop
 from ..engines import integrate
+from ..errors import check_real
+from ..executor import DEFAULT_WORKERS, resolve_executor
+from ..fileio import atomic_write
 from ..parameters import PlantParameters
 from ..scenarios import Scenario
 from .cct import BAND
-from ..executor import DEFAULT_WORKERS, parallel_map
-from .common import loops_for, warm, write_table
+from .common import loops_for, write_table
+from .runner import Plan, check_chunk, run_plan
+from .store import render_records
 
-__all__ = ["region_study", "RegionResult", "plot_region", "DEFAULT_DELTA_RANGE", "DEFAULT_OMEGA_RANGE"]
+__all__ = ["region_study", "RegionResult", "plot_region", "load_region", "DEFAULT_DELTA_RANGE",
+           "DEFAULT_OMEGA_RANGE", "CHUNK", "COLUMNS"]
 
 #: default delta_0 range (rad) and omega_0 - omega_s range (rad/s)
 DEFAULT_DELTA_RANGE = (0.05, 3.09)
 DEFAULT_OMEGA_RANGE = (-15.0, 15.0)
+#: grid points per task (fixed: the split must not depend on the number of workers)
+CHUNK = 500
+#: the columns of the study's table
+COLUMNS = ("controller", "delta0", "omega0", "converged", "status")
+_PARSERS = (str, float, float, {"True": True, "False": False}.get, str)
 
 
 @dataclass
@@ -46,6 +57,9 @@ class RegionResult:
     status : dict controller -> ndarray of str (nw, nd)
     equilibrium : dict controller -> ndarray (4,)
     meta : dict
+        The study's parameters (horizon (s), band, points, grid, chunk size).
+    timing : dict
+        How it ran: wall time (s), tasks, executor.
     """
 
     delta0: np.ndarray
@@ -54,81 +68,175 @@ class RegionResult:
     status: dict
     equilibrium: dict
     meta: dict = field(default_factory=dict)
+    timing: dict = field(default_factory=dict)
 
     def area_fraction(self) -> dict:
         """Fraction of grid points that converge, per controller."""
         return {c: float(np.mean(v)) for c, v in self.converged.items()}
 
+    def summary(self) -> dict:
+        """``{"area_fraction", "status_counts", "meta"}``: what a streamed run computes from its parts."""
+        counts = {c: dict(zip(*np.unique(s.astype(str), return_counts=True))) for c, s in self.status.items()}
+        return {"area_fraction": self.area_fraction(),
+                "status_counts": {c: {str(k): int(v) for k, v in sorted(d.items())} for c, d in counts.items()},
+                "meta": self.meta}
+
+    def records(self) -> list[list]:
+        """One list per (controller, grid point) in the columns' order (``COLUMNS``)."""
+        d0, w0 = self.delta0.tolist(), self.omega0.tolist()
+        return [[c, d, w, bool(self.converged[c][i, j]), str(self.status[c][i, j])]
+                for c in self.converged for i, w in enumerate(w0) for j, d in enumerate(d0)]
+
     def rows(self) -> list[dict]:
-        """One row per (controller, grid point)."""
-        return [{"controller": c, "delta0": float(d), "omega0": float(w), "converged": bool(self.converged[c][i, j]),
-                 "status": str(self.status[c][i, j])}
-                for c in self.converged for i, w in enumerate(self.omega0) for j, d in enumerate(self.delta0)]
+        """One row (dict) per (controller, grid point)."""
+        return [dict(zip(COLUMNS, r)) for r in self.records()]
 
     def to_csv(self, path=None) -> str:
         """CSV (rad, rad/s); atomic write to ``path``."""
-        return write_table(self.rows(), path, "csv")
+        text = render_records(self.records(), COLUMNS)
+        if path is not None:
+            atomic_write(path, text)
+        return text
 
     def to_json(self, path=None) -> str:
         """JSON ``{"meta", "rows"}``; atomic write to ``path``."""
         return write_table(self.rows(), path, "json", dict(self.meta, area_fraction=self.area_fraction()))
 
 
-def _job(job):
-    """Worker: one batched integration of grid points ``pts`` from the loop's equilibrium ``eq``."""
-    name, params, pts, t_end, eq = job
-    loop = ClosedLoop(name, "measured", params)
-    y0 = np.array([[d, w, eq[2], eq[3]] for d, w in pts])
-    res = integrate(loop, Scenario("region", (), t_end), engine="batch", y0=y0, dt_out=None, outputs=False,
+@dataclass(frozen=True)
+class _Task:
+    """Grid points ``start .. stop - 1`` (omega-major) of one controller (parameters only)."""
+
+    controller: str
+    params: PlantParameters
+    grid: tuple  # (delta_lo, delta_hi, nd, omega_lo, omega_hi, nw)
+    t_end: float
+    start: int
+    stop: int
+
+    @property
+    def size(self) -> int:
+        """Scenarios in the task."""
+        return self.stop - self.start
+
+    def describe(self) -> str:
+        """The chunk and its parameters, for error messages."""
+        return (f"region: controller {self.controller!r}, grid points {self.start}-{self.stop - 1} of "
+                f"{self.grid[2]} x {self.grid[5]}, t_end {self.t_end!r} s")
+
+
+def _axes(grid):
+    dlo, dhi, nd, wlo, whi, nw = grid
+    return np.linspace(dlo, dhi, nd), np.linspace(wlo, whi, nw)
+
+
+def _job(task: _Task) -> dict:
+    """Worker: the loop's equilibrium, then one batched integration of the task's grid points."""
+    loop = ClosedLoop(task.controller, "measured", task.params)
+    eq = loop.find_equilibrium()
+    if eq is None:
+        return {"status": ["no equilibrium"] * task.size, "equilibrium": None}
+    d0, w0 = _axes(task.grid)
+    nd = len(d0)
+    y0 = np.array([[d0[k % nd], w0[k // nd], eq[2], eq[3]] for k in range(task.start, task.stop)])
+    res = integrate(loop, Scenario("region", (), task.t_end), engine="batch", y0=y0, dt_out=None, outputs=False,
                     band=np.asarray(BAND), target=eq)
-    return name, [str(s) for s in np.atleast_1d(res.status)]
+    return {"status": [str(s) for s in np.atleast_1d(res.status)], "equilibrium": np.asarray(eq, float)}
+
+
+def _records(task: _Task, res: dict) -> list[list]:
+    d0, w0 = (a.tolist() for a in _axes(task.grid))
+    nd = len(d0)
+    return [[task.controller, d0[k % nd], w0[k // nd], s == "settled", s]
+            for k, s in zip(range(task.start, task.stop), res["status"])]
+
+
+def _extra(task: _Task, res: dict) -> dict:
+    return {"equilibrium": res["equilibrium"]}
+
+
+def _summarize(cells, names, points) -> dict:
+    conv, counts = {c: 0 for c in names}, {c: {} for c in names}
+    for c, _, _, ok, s in cells:
+        conv[c] += ok == "True"
+        counts[c][s] = counts[c].get(s, 0) + 1
+    return {"area_fraction": {c: conv[c] / points for c in names},
+            "status_counts": {c: dict(sorted(counts[c].items())) for c in names}}
 
 
 def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAULT_DELTA_RANGE,
-                 omega_range=DEFAULT_OMEGA_RANGE, t_end=10.0, params=None, workers=DEFAULT_WORKERS,
-                 quiet=True) -> RegionResult:
+                 omega_range=DEFAULT_OMEGA_RANGE, t_end=10.0, params=None, workers=DEFAULT_WORKERS, executor=None,
+                 scheduler=None, out=None, resume=False, chunk_size=None, quiet=True):
     """Region-of-attraction slices (see the module docstring) for ``controllers`` (default: open loop + registry).
 
     At most :data:`~smib_analysis.bounds.MAX_REGION_POINTS` grid points ``n_delta * n_omega``
-    and a horizon ``t_end`` (s) of at most :data:`~smib_analysis.bounds.MAX_T_END`.
+    in memory (:data:`~smib_analysis.bounds.MAX_STREAMED_REGION_POINTS` with ``out``) and a
+    horizon ``t_end`` (s) of at most :data:`~smib_analysis.bounds.MAX_T_END`.  ``workers``,
+    ``executor``, ``scheduler``, ``out``, ``resume``, ``chunk_size`` (grid points per task,
+    default :data:`CHUNK`) as in :func:`~smib_analysis.studies.robustness.robustness_study`.
+
+    Returns
+    -------
+    RegionResult or StreamedStudy
+        In memory; or, with ``out``, the summary from the parts (:func:`load_region` reads them back).
     """
     from ..controllers import available_controllers
-    from ..errors import check_real
-    from ..progress import Progress
     names = ["open_loop", *available_controllers()] if controllers is None else list(controllers)
     p = PlantParameters() if params is None else params
-    nd, nw = int(check_real("n_delta", n_delta, lo=1.0, lo_open=False)), int(check_real("n_omega", n_omega, lo=1.0, lo_open=False))
-    bounds.check_count("n_delta * n_omega", nd * nw, "MAX_REGION_POINTS")
+    nd = int(check_real("n_delta", n_delta, lo=1.0, lo_open=False))
+    nw = int(check_real("n_omega", n_omega, lo=1.0, lo_open=False))
+    points = bounds.check_study_size("n_delta * n_omega", nd * nw, "MAX_REGION_POINTS", "MAX_STREAMED_REGION_POINTS",
+                                     out is not None)
     t_end = bounds.check_horizon("t_end", t_end)
-    d0 = np.linspace(*delta_range, nd)
-    w0 = np.linspace(*omega_range, nw)
-    pts = [(d, w) for w in w0 for d in d0]
-    t = time.perf_counter()
-    loops = loops_for(names, params=p)
-    warm(loops.values())
-    eqs, jobs = {}, []
-    for c, loop in loops.items():
-        e = loop.find_equilibrium()
-        eqs[c] = e
-        if e is not None:
-            for i in range(max(1, workers)):
-                if pts[i::workers]:
-                    jobs.append((c, p, pts[i::workers], float(t_end), e))
-    with Progress(len(pts) * len(names), "region", quiet) as prog:
-        parts = parallel_map(_job, jobs, workers=workers, progress=prog)
-    conv, stat = {}, {}
-    for c in names:
-        stat[c] = np.full(len(pts), "no equilibrium", dtype=object)
+    grid = (*(check_real("delta_range", v) for v in delta_range), nd,
+            *(check_real("omega_range", v) for v in omega_range), nw)
+    grid = (float(grid[0]), float(grid[1]), nd, float(grid[3]), float(grid[4]), nw)
+    chunk = check_chunk(chunk_size, CHUNK)
+    bounds.check_count("tasks", len(names) * math.ceil(points / chunk), "MAX_TASKS")
+    ex = resolve_executor(executor, workers, scheduler)
+    tasks = [_Task(c, p, grid, float(t_end), s, min(points, s + chunk)) for c in names for s in range(0, points, chunk)]
+    meta = {"t_end_s": float(t_end), "band": BAND, "points": points, "delta_range": list(grid[:2]), "n_delta": nd,
+            "omega_range": list(grid[3:5]), "n_omega": nw, "chunk_size": chunk}
+    plan = Plan("region", dict(meta, controllers=names, params=p.as_dict()), tasks, _job, _records, COLUMNS, _PARSERS,
+                lambda cells: dict(_summarize(cells, names, points), meta=meta), describe=_Task.describe,
+                extra=_extra, loops=list(loops_for(names, params=p).values()),
+                scenarios=points * len(names))
+    if out is not None:
+        return run_plan(plan, ex, out=out, resume=resume, quiet=quiet)
+    parts, timing = run_plan(plan, ex, resume=resume, quiet=quiet)
+    d0, w0 = _axes(grid)
+    stat = {c: np.full(points, "no equilibrium", dtype=object) for c in names}
+    eqs = {}
+    for task, res in zip(tasks, parts):
+        stat[task.controller][task.start:task.stop] = res["status"]
+        eqs.setdefault(task.controller, res["equilibrium"])
+    stat = {c: v.reshape(nw, nd) for c, v in stat.items()}
+    return RegionResult(d0, w0, {c: v == "settled" for c, v in stat.items()}, stat, eqs, meta, timing)
+
+
+def load_region(study) -> RegionResult:
+    """A streamed region study (:class:`~.runner.StreamedStudy`) read back from its parts, in memory.
+
+    Refused above :data:`~smib_analysis.bounds.MAX_REGION_POINTS` grid points.
+    """
+    p = study.parameters
+    points = bounds.check_count("n_delta * n_omega", p["points"], "MAX_REGION_POINTS")
+    nd, nw, names = p["n_delta"], p["n_omega"], p["controllers"]
+    d0, w0 = _axes((*p["delta_range"], nd, *p["omega_range"], nw))
+    stat = {c: np.full(points, "", dtype=object) for c in names}
     k = {c: 0 for c in names}
-    for (c, _, sub, _, _), (_, sts) in zip(jobs, parts):
-        i = k[c]
-        stat[c][i::workers] = sts
+    for c, _, _, _, s in study.iter_cells():
+        stat[c][k[c]] = s
         k[c] += 1
-    for c in names:
-        stat[c] = stat[c].reshape(nw, nd)
-        conv[c] = stat[c] == "settled"
-    meta = {"t_end_s": t_end, "band": BAND, "wall_time_s": time.perf_counter() - t, "points": len(pts)}
-    return RegionResult(d0, w0, conv, stat, eqs, meta)
+    per = math.ceil(points / p["chunk_size"])
+    eqs = {}
+    for i, c in enumerate(names):
+        e = study.extra(i * per)["equilibrium"]
+        eqs[c] = None if e is None else np.asarray(e, float)
+    stat = {c: v.reshape(nw, nd) for c, v in stat.items()}
+    meta = {k: v for k, v in p.items() if k not in ("controllers", "params")}
+    meta["band"] = tuple(meta["band"])
+    return RegionResult(d0, w0, {c: v == "settled" for c, v in stat.items()}, stat, eqs, meta, dict(study.timing))
 
 
 def plot_region(result: RegionResult, fig=None):

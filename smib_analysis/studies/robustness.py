@@ -1,11 +1,14 @@
 """Robustness to plant-parameter error: the plant is drawn around nominal, the controllers keep the nominal values.
 
-Draws (:func:`draw_plants`): each of ``H, D, X'_d, X_d, T'_0, X_L, V_inf`` is
-multiplied by an independent factor uniform in ``[1 - spread, 1 + spread]``
-(default spread 0.3, a seeded :class:`numpy.random.Generator`, ``default_rng(seed)``);
-a draw with ``X_d <= X'_d`` is rejected and drawn again (so the accepted draws
-are uniform on the box restricted to ``X_d > X'_d``).  The other parameters
-(``f, T_r, X_T, delta_e, P_m, B_L0, B_C``) stay nominal.
+Draws (:func:`draw_factors`, :func:`draw_plants`): each of ``H, D, X'_d, X_d, T'_0, X_L,
+V_inf`` is multiplied by an independent factor uniform in ``[1 - spread, 1 + spread]``
+(default spread 0.3); a draw with ``X_d <= X'_d`` is rejected and drawn again (so the
+accepted draws are uniform on the box restricted to ``X_d > X'_d``).  The other
+parameters (``f, T_r, X_T, delta_e, P_m, B_L0, B_C``) stay nominal.  Draw ``i`` has its own
+generator, seeded by the ``i``-th child of ``numpy.random.SeedSequence(seed)`` (the
+children ``SeedSequence(seed).spawn(n)`` gives), so a draw does not depend on how the
+draws are split into tasks, on the number of workers or on the executor: a study gives
+the same bytes on 1 worker, 2 local processes or a Dask cluster of any size.
 
 Initial state: the pre-fault steady state a real system would sit at -- the
 closed-loop equilibrium of the drawn plant under the controller designed at the
@@ -21,37 +24,43 @@ equilibrium (both cases end on the pre-fault network and ``P_m``).  Metrics on t
 0.01 s grid: largest ``|delta - delta_0|`` (rad), largest ``|omega - omega_s|`` (rad/s),
 the 2 % settling time of ``delta`` (s, :func:`smib_analysis.metrics.settling_time`).
 
-All draws of one controller and case run as lanes of one vectorised integration
-(:func:`smib_analysis.engines.integrate` with ``engine="batch"``), split over the worker processes.
+Tasks: the draws of one controller and case in chunks of :data:`CHUNK` draws (fixed, so
+the split never depends on the workers), each one vectorised integration
+(:func:`smib_analysis.engines.integrate` with ``engine="batch"``) on the chosen executor
+(:mod:`smib_analysis.studies.runner`); held in memory, or streamed to a study folder
+(``out=``) with one CSV part per task.
 """
 
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import bounds
-from ..closedloop import ClosedLoop
-from ..engines import integrate
 from ..errors import SmibInputError, check_real
+from ..executor import DEFAULT_WORKERS, resolve_executor
 from ..parameters import PlantParameters
-from ..scenarios import get_case
-from .cct import BAND
-from ..executor import DEFAULT_WORKERS, parallel_map
-from .common import loops_for, warm, write_table
+from .common import loops_for, write_table
+from .robustness_tasks import (COLUMNS, DEFAULT_SPREAD, DRAWN, METRICS, PARSERS, SEEDING, Chunk, assemble_rows,
+                               chunk_records, draw_factors, payload_records, run_chunk, summarize_cells)
+from .store import render_records
+from .runner import Plan, check_chunk, run_plan
 
-__all__ = ["draw_plants", "robustness_study", "RobustnessResult", "plot_robustness", "DRAWN", "CASES",
-           "DEFAULT_SPREAD"]
+__all__ = ["draw_factors", "draw_plants", "robustness_study", "RobustnessResult", "plot_robustness", "DRAWN",
+           "CASES", "DEFAULT_SPREAD", "CHUNK", "load_robustness"]
 
-#: the parameters drawn (PlantParameters field names)
-DRAWN = ("H", "D", "X_d_prime", "X_d", "T_d0", "X_L", "V_inf")
 #: paper cases simulated
 CASES = ("1", "2")
-DEFAULT_SPREAD = 0.3
-_METRICS = ("delta_dev_max", "omega_dev_max", "settling_time_delta")
+#: draws per task (fixed: the split must not depend on the number of workers)
+CHUNK = 250
+
+
+def _check_seed(seed) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise SmibInputError("seed", seed, "a non-negative integer")
+    return int(seed)
 
 
 def draw_plants(n: int, seed: int = 0, spread: float = DEFAULT_SPREAD, nominal=None) -> list[PlantParameters]:
@@ -60,16 +69,8 @@ def draw_plants(n: int, seed: int = 0, spread: float = DEFAULT_SPREAD, nominal=N
     n = bounds.check_count("n", n, "MAX_DRAWS")
     spread = check_real("spread", spread, lo=0.0, hi=1.0, lo_open=False, hi_open=True)
     nom = PlantParameters() if nominal is None else nominal
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise SmibInputError("seed", seed, "a non-negative integer")
-    rng = np.random.default_rng(seed)
-    out = []
-    while len(out) < n:
-        f = rng.uniform(1.0 - spread, 1.0 + spread, size=len(DRAWN))
-        vals = {k: getattr(nom, k) * fk for k, fk in zip(DRAWN, f)}
-        if vals["X_d"] > vals["X_d_prime"]:
-            out.append(nom.replace(**vals))
-    return out
+    f = draw_factors(0, n, _check_seed(seed), spread, nom)
+    return [nom.replace(**{k: getattr(nom, k) * fk for k, fk in zip(DRAWN, row)}) for row in f]
 
 
 @dataclass
@@ -87,7 +88,10 @@ class RobustnessResult:
     metrics : dict (controller, case) -> dict name -> ndarray (n,)
         ``delta_dev_max`` (rad), ``omega_dev_max`` (rad/s), ``settling_time_delta`` (s); nan when not stable.
     meta : dict
-        seed, spread, n, wall time (s), scenarios per second.
+        The study's parameters: seed, spread, n, drawn, distribution, seeding, chunk size,
+        scenarios (the same on every executor).
+    timing : dict
+        How it ran: wall time (s), scenarios per second, tasks, executor and workers.
     """
 
     controllers: list
@@ -97,85 +101,67 @@ class RobustnessResult:
     status: dict
     metrics: dict
     meta: dict = field(default_factory=dict)
+    timing: dict = field(default_factory=dict)
 
     def fraction_stable(self) -> dict:
         """``{controller: {case: fraction of draws stable}}``."""
         return {c: {k: float(np.mean(self.stable[(c, k)])) for k in self.cases} for c in self.controllers}
 
-    def rows(self) -> list[dict]:
-        """One row per (controller, case, draw)."""
+    def summary(self) -> dict:
+        """``{"fraction_stable", "status_counts", "meta"}``: what a streamed run computes from its parts."""
+        counts = {c: {k: _counts(self.status[(c, k)]) for k in self.cases} for c in self.controllers}
+        return {"fraction_stable": self.fraction_stable(), "status_counts": counts, "meta": self.meta}
+
+    def records(self) -> list[list]:
+        """One list per (controller, case, draw), in the columns' order (``COLUMNS``)."""
         out = []
         for c in self.controllers:
             for k in self.cases:
-                for i in range(self.factors.shape[0]):
-                    r = {"controller": c, "case": k, "draw": i, "stable": bool(self.stable[(c, k)][i]),
-                         "status": self.status[(c, k)][i]}
-                    r.update({f"factor_{d}": float(self.factors[i, j]) for j, d in enumerate(DRAWN)})
-                    r.update({m: float(self.metrics[(c, k)][m][i]) for m in _METRICS})
-                    out.append(r)
+                payload = {"factors": self.factors, "stable": self.stable[(c, k)], "status": self.status[(c, k)],
+                           "metrics": self.metrics[(c, k)]}
+                out.extend(payload_records(c, k, 0, payload))
         return out
+
+    def rows(self) -> list[dict]:
+        """One row (dict) per (controller, case, draw)."""
+        return [dict(zip(COLUMNS, r)) for r in self.records()]
 
     def to_csv(self, path=None) -> str:
         """CSV of :meth:`rows` (angles rad, speeds rad/s, times s); atomic write to ``path``."""
-        return write_table(self.rows(), path, "csv")
+        text = render_records(self.records(), COLUMNS)
+        if path is not None:
+            from ..fileio import atomic_write
+            atomic_write(path, text)
+        return text
 
     def to_json(self, path=None) -> str:
         """JSON ``{"meta" (with the stable fractions), "rows"}``; atomic write to ``path``."""
         return write_table(self.rows(), path, "json", dict(self.meta, fraction_stable=self.fraction_stable()))
 
 
-@dataclass(frozen=True)
-class _Chunk:
-    """One task: the draws ``index`` of one controller and case (parameters only, no compiled code)."""
-
-    controller: str
-    case: str
-    nominal: PlantParameters
-    plants: tuple
-    index: tuple
-    measurement: str = "measured"
-
-    @property
-    def size(self) -> int:
-        """Scenarios in the task (for the progress count)."""
-        return len(self.index)
+def _counts(statuses) -> dict:
+    out = {}
+    for s in statuses:
+        out[s] = out.get(s, 0) + 1
+    return dict(sorted(out.items()))
 
 
-def _job(chunk: _Chunk):
-    """Worker: equilibria and one batched integration of the chunk's draws."""
-    from ..metrics import settling_time
-    loop = ClosedLoop(chunk.controller, chunk.measurement, chunk.nominal)
-    n = len(chunk.index)
-    stable = np.zeros(n, bool)
-    status = ["no equilibrium"] * n
-    mets = {m: np.full(n, np.nan) for m in _METRICS}
-    lanes, y0 = [], []
-    for j, i in enumerate(chunk.index):
-        e = loop.with_plant(chunk.plants[i]).find_equilibrium()
-        if e is not None:
-            lanes.append(j)
-            y0.append(e)
-    if lanes:
-        plants = [chunk.plants[chunk.index[j]] for j in lanes]
-        res = integrate(loop, get_case(chunk.case), engine="batch", plants=plants, y0=np.array(y0), dt_out=0.01,
-                        outputs=False)
-        band = np.asarray(BAND)
-        for q, j in enumerate(lanes):
-            ln = res.lane(q)
-            st = ln.status
-            dev = ln.final - (y0[q] + [0.0, plants[q].omega_s, 0.0, 0.0])
-            good = st == "ok" and bool(np.all(np.abs(dev) <= band))
-            status[j] = st if st != "ok" or good else "not settled"
-            stable[j] = good
-            if good:
-                mets["delta_dev_max"][j] = float(np.max(np.abs(ln.delta - y0[q][0])))
-                mets["omega_dev_max"][j] = float(np.max(np.abs(ln.speed_deviation)))
-                mets["settling_time_delta"][j] = settling_time(ln.t, ln.delta, 0.02, t0=0.5)
-    return chunk, stable, status, mets
+def _plan(names, cases, n, seed, spread, nom, measurement, chunk) -> Plan:
+    tasks = [Chunk(c, k, nom, seed, spread, s, min(n, s + chunk), measurement)
+             for c in names for k in cases for s in range(0, n, chunk)]
+    meta = {"seed": seed, "spread": spread, "n": n, "drawn": DRAWN, "distribution": "uniform factors",
+            "seeding": SEEDING, "chunk_size": chunk, "measurement": measurement,
+            "scenarios": n * len(names) * len(cases)}
+    params = dict(meta, controllers=list(names), cases=list(cases), nominal=nom.as_dict())
+    return Plan("robustness", params, tasks, run_chunk, chunk_records, COLUMNS, PARSERS,
+                lambda cells: dict(summarize_cells(cells, names, cases, n), meta=meta),
+                describe=Chunk.describe, loops=list(loops_for(names, measurement, nom).values()),
+                scenarios=meta["scenarios"])
 
 
 def robustness_study(controllers=None, *, n=100, seed=0, spread=DEFAULT_SPREAD, cases=CASES, nominal=None,
-                     workers=DEFAULT_WORKERS, quiet=True) -> RobustnessResult:
+                     measurement="measured", workers=DEFAULT_WORKERS, executor=None, scheduler=None, out=None,
+                     resume=False, chunk_size=None, quiet=True):
     """Fraction of drawn plants each controller keeps stable in each case, and the metrics' distribution.
 
     Parameters
@@ -183,44 +169,83 @@ def robustness_study(controllers=None, *, n=100, seed=0, spread=DEFAULT_SPREAD, 
     controllers : list of str, optional
         Default: the open loop and every registered controller.
     n, seed, spread : int, int, float
-        Draws (at most :data:`~smib_analysis.bounds.MAX_DRAWS`), generator seed, relative
-        half-width of the uniform factors.
+        Draws (at most :data:`~smib_analysis.bounds.MAX_DRAWS` in memory,
+        :data:`~smib_analysis.bounds.MAX_STREAMED_DRAWS` with ``out``), the study's seed,
+        the relative half-width of the uniform factors.
     cases : sequence of str
         Paper cases ("1", "2").
+    nominal : PlantParameters, optional
+        Design parameters and centre of the draws (default: the paper's).
     workers : int
-        Processes; each (controller, case) is split into ``workers`` chunks of lanes.
+        Local processes, or the workers of the ``LocalCluster`` a Dask run starts.
+    executor : {"processes", "serial", "dask"} or Executor, optional
+        Where the tasks run (default the local pool; see :class:`smib_analysis.executor.Executor`).
+    scheduler : str, optional
+        Dask scheduler address (default ``$DASK_SCHEDULER_ADDRESS``, else a ``LocalCluster``).
+    out : str or os.PathLike, optional
+        Stream the rows to this study folder (:mod:`smib_analysis.studies.store`).
+    resume : bool
+        With ``out``: skip the tasks already on disk (same parameters required).
+    chunk_size : int, optional
+        Draws per task (default :data:`CHUNK`; a parameter of the study).
+
+    Returns
+    -------
+    RobustnessResult or StreamedStudy
+        In memory; or, with ``out``, the summary computed from the parts
+        (:func:`load_robustness` reads a streamed study back into a :class:`RobustnessResult`).
     """
     from ..controllers import available_controllers
-    from ..progress import Progress
     names = ["open_loop", *available_controllers()] if controllers is None else list(controllers)
+    cases = [str(c) for c in cases]
     for c in cases:
-        if str(c) not in CASES:
+        if c not in CASES:
             raise SmibInputError("case", c, "one of " + ", ".join(CASES))
+    check_real("n", n, lo=0.0)
+    n = bounds.check_study_size("n", n, "MAX_DRAWS", "MAX_STREAMED_DRAWS", out is not None)
+    spread = check_real("spread", spread, lo=0.0, hi=1.0, lo_open=False, hi_open=True)
+    seed = _check_seed(seed)
+    chunk = check_chunk(chunk_size, CHUNK)
+    bounds.check_count("tasks", len(names) * len(cases) * math.ceil(n / chunk), "MAX_TASKS")
     nom = PlantParameters() if nominal is None else nominal
-    plants = draw_plants(n, seed, spread, nom)
-    factors = np.array([[getattr(p, d) / getattr(nom, d) for d in DRAWN] for p in plants]).reshape(len(plants), -1)
-    chunks = max(1, int(workers))
-    jobs = [_Chunk(c, str(k), nom, tuple(plants), tuple(range(n))[i::chunks]) for c in names for k in cases
-            for i in range(chunks) if tuple(range(n))[i::chunks]]
-    t = time.perf_counter()
-    warm(loops_for(names, params=nom).values())
-    with Progress(n * len(names) * len(cases), "robustness", quiet) as prog:
-        parts = parallel_map(_job, jobs, workers=workers, progress=prog)
-    wall = time.perf_counter() - t
-    stable = {(c, str(k)): np.zeros(n, bool) for c in names for k in cases}
-    status = {(c, str(k)): [""] * n for c in names for k in cases}
-    mets = {(c, str(k)): {m: np.full(n, np.nan) for m in _METRICS} for c in names for k in cases}
-    for chunk, st, sts, ms in parts:
-        key = (chunk.controller, chunk.case)
-        for j, i in enumerate(chunk.index):
-            stable[key][i] = st[j]
-            status[key][i] = sts[j]
-            for m in _METRICS:
-                mets[key][m][i] = ms[m][j]
-    nsc = n * len(names) * len(cases)
-    meta = {"seed": seed, "spread": spread, "n": n, "drawn": DRAWN, "distribution": "uniform factors",
-            "wall_time_s": wall, "scenarios": nsc, "scenarios_per_s": nsc / wall if wall > 0 else math.inf}
-    return RobustnessResult(names, [str(k) for k in cases], factors, stable, status, mets, meta)
+    ex = resolve_executor(executor, workers, scheduler)
+    plan = _plan(names, cases, n, seed, spread, nom, measurement, chunk)
+    if out is not None:
+        return run_plan(plan, ex, out=out, resume=resume, quiet=quiet)
+    parts, timing = run_plan(plan, ex, resume=resume, quiet=quiet)
+    return _assemble(plan, names, cases, n, parts, timing)
+
+
+def _assemble(plan, names, cases, n, parts, timing) -> RobustnessResult:
+    factors = np.full((n, len(DRAWN)), np.nan)
+    stable = {(c, k): np.zeros(n, bool) for c in names for k in cases}
+    status = {(c, k): [""] * n for c in names for k in cases}
+    mets = {(c, k): {m: np.full(n, np.nan) for m in METRICS} for c in names for k in cases}
+    for task, p in zip(plan.tasks, parts):
+        key, sl = (task.controller, task.case), slice(task.start, task.stop)
+        factors[sl] = p["factors"]
+        stable[key][sl] = p["stable"]
+        status[key][sl] = p["status"]
+        for m in METRICS:
+            mets[key][m][sl] = p["metrics"][m]
+    meta = plan.parameters.copy()
+    for k in ("controllers", "cases", "nominal"):
+        meta.pop(k)
+    return RobustnessResult(names, list(cases), factors, stable, status, mets, meta, timing)
+
+
+def load_robustness(study) -> RobustnessResult:
+    """A streamed robustness study (:class:`~.runner.StreamedStudy`) read back from its parts, in memory.
+
+    Refused above :data:`~smib_analysis.bounds.MAX_DRAWS` draws (the in-memory limit).
+    """
+    p = study.parameters
+    n = bounds.check_count("n", p["n"], "MAX_DRAWS")
+    names, cases = p["controllers"], p["cases"]
+    factors, stable, status, mets = assemble_rows(study.iter_rows(), names, cases, n, len(DRAWN))
+    meta = {k: v for k, v in p.items() if k not in ("controllers", "cases", "nominal")}
+    meta["drawn"] = tuple(meta["drawn"])
+    return RobustnessResult(list(names), list(cases), factors, stable, status, mets, meta, dict(study.timing))
 
 
 def plot_robustness(result: RobustnessResult, fig=None):

@@ -1,0 +1,134 @@
+"""The Dask backend of :class:`smib_analysis.executor.Executor` (the optional extra ``smib-analysis[dask]``).
+
+A :class:`DaskSession` is a ``distributed.Client`` on an existing scheduler (an address,
+``tcp://host:8786``) or on a ``LocalCluster`` it starts: ``workers`` worker processes
+with one thread each (the tasks are Python and NumPy code that holds the GIL: threads
+would not run them in parallel), no dashboard, Dask's own logging silenced below
+errors.  The session shuts down a cluster it started when it closes, also after an
+interruption.
+
+:meth:`DaskSession.iterate` submits the tasks in a sliding window of :data:`WINDOW`
+tasks (the client never holds more futures than that, whatever the study's size),
+yields each result as it finishes and releases it at once.  Tasks are not retried when
+they raise (a task's exception is deterministic: it is handed back with the worker's
+traceback); a task whose worker *dies* is re-run on another worker by the scheduler, up
+to its ``distributed.scheduler.allowed-failures`` (3 by default) before it is reported as
+failed.
+
+Worker processes of a ``LocalCluster`` are started with ``spawn``: a script that runs a
+study on Dask must keep its work under ``if __name__ == "__main__":``.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import logging
+import traceback
+import uuid
+
+from .errors import SmibInputError
+
+__all__ = ["require", "available", "DaskSession", "WINDOW", "CONNECT_TIMEOUT", "INSTALL_HINT"]
+
+#: tasks in flight at once (submitted and not yet collected)
+WINDOW = 512
+#: seconds to wait for a scheduler given by address
+CONNECT_TIMEOUT = 10.0
+INSTALL_HINT = 'the optional extra: pip install "smib-analysis[dask]"'
+
+
+def available() -> bool:
+    """True when ``dask`` and ``distributed`` can be imported."""
+    try:
+        return all(importlib.util.find_spec(m) is not None for m in ("dask", "distributed"))
+    except (ImportError, ValueError):  # a module set to None in sys.modules
+        return False
+
+
+def require() -> None:
+    """Raise a one-line :class:`SmibInputError` when Dask is not installed."""
+    if not available():
+        raise SmibInputError("executor", "dask", f"only with Dask installed ({INSTALL_HINT})")
+
+
+class DaskSession:
+    """A Dask client (and the ``LocalCluster`` it started, if any); see the module docstring.
+
+    Parameters
+    ----------
+    scheduler : str or None
+        Address of an existing scheduler; ``None`` starts a ``LocalCluster``.
+    workers : int
+        Worker processes of the ``LocalCluster`` (ignored with a scheduler).
+    """
+
+    def __init__(self, scheduler: str | None, workers: int):
+        from distributed import Client, LocalCluster
+        self.cluster, self.scheduler = None, scheduler
+        if scheduler is not None:
+            try:
+                self.client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise SmibInputError("scheduler", scheduler, "the address of a running Dask scheduler (connecting "
+                                     f"failed: {' '.join(str(exc).split())[:200]})") from None
+            return
+        self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                    dashboard_address=None, silence_logs=logging.ERROR)
+        try:
+            self.client = Client(self.cluster, set_as_default=False)
+        except BaseException:
+            self.cluster.close()
+            raise
+
+    def describe(self) -> dict:
+        """``{"scheduler": address, "dask_workers": n, "local_cluster": bool}`` at this moment."""
+        try:
+            n = len(self.client.scheduler_info().get("workers", {}))
+        except Exception:  # noqa: BLE001 - a description only
+            n = None
+        return {"scheduler": self.client.scheduler.address, "dask_workers": n, "local_cluster": self.cluster is not None}
+
+    def close(self) -> None:
+        """Close the client, then the ``LocalCluster`` it started (if any)."""
+        try:
+            self.client.close(timeout=5)
+        finally:
+            if self.cluster is not None:
+                self.cluster.close(timeout=10)
+
+    def iterate(self, fn, jobs):
+        """Run ``fn(job)`` as Dask tasks; yields ``(index, ok, result or exception)`` as they finish."""
+        from distributed import KilledWorker, as_completed
+        token = uuid.uuid4().hex[:12]
+        name = getattr(fn, "__name__", "task").strip("_") or "task"
+        pending, order = {}, iter(range(len(jobs)))
+        done = as_completed(loop=self.client.loop)
+
+        def submit() -> None:
+            i = next(order, None)
+            if i is not None:
+                f = self.client.submit(fn, jobs[i], key=f"smib-{name}-{token}-{i}", pure=False, retries=0)
+                pending[f] = i
+                done.add(f)
+        try:
+            for _ in range(WINDOW):
+                submit()
+            for f in done:
+                i = pending.pop(f)
+                if f.status == "finished":
+                    val = f.result()
+                    f.release()
+                    yield i, True, val
+                    submit()
+                    continue
+                exc = f.exception() if f.status == "error" else RuntimeError(f"the task was {f.status}")
+                if isinstance(exc, KilledWorker):
+                    exc = ChildProcessError(f"its Dask worker died each time it ran it ({exc})")
+                tb = f.traceback() if f.status == "error" else None
+                if tb is not None and hasattr(exc, "add_note"):
+                    exc.add_note("in a Dask worker:\n" + "".join(traceback.format_tb(tb)).rstrip())
+                yield i, False, exc
+                return
+        finally:
+            if pending:
+                self.client.cancel(list(pending), force=True)
