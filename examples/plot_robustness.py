@@ -27,7 +27,7 @@ OUT = Path(os.environ.get("SMIB_EXAMPLES_OUT", "."))  # where the figures and ta
 
 result = robustness_study(["open_loop", "lqr", "backstepping_like"], n=16, seed=1, spread=0.3)
 print("drawn parameters:", DRAWN)
-print(f"{result.meta['scenarios']} scenarios in {result.meta['wall_time_s']:.2f} s")
+print(f"{result.meta['scenarios']} scenarios in {result.timing['wall_time_s']:.2f} s")
 for controller, by_case in result.fraction_stable().items():
     print(f"{controller:20s}", "  ".join(f"Case {k}: {f:5.0%}" for k, f in by_case.items()))
 

@@ -5,7 +5,8 @@ A :class:`DaskSession` is a ``distributed.Client`` on an existing scheduler (an 
 with one thread each (the tasks are Python and NumPy code that holds the GIL: threads
 would not run them in parallel), no dashboard, Dask's own logging silenced below
 errors.  The session shuts down a cluster it started when it closes, also after an
-interruption.
+interruption (a SIGINT or SIGTERM that arrives while the cluster starts is delivered once it
+is up, so that it can be shut down cleanly).
 
 :meth:`DaskSession.iterate` submits the tasks in a sliding window of :data:`WINDOW`
 tasks (the client never holds more futures than that, whatever the study's size),
@@ -21,8 +22,11 @@ study on Dask must keep its work under ``if __name__ == "__main__":``.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import logging
+import signal
+import threading
 import traceback
 import uuid
 
@@ -51,6 +55,29 @@ def require() -> None:
         raise SmibInputError("executor", "dask", f"only with Dask installed ({INSTALL_HINT})")
 
 
+@contextlib.contextmanager
+def _deferred_signals():
+    """SIGINT / SIGTERM received inside are delivered when it ends (main thread only; a second one at once)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    got, old = [], {}
+
+    def defer(signum, frame):
+        if got and callable(old[signum]):
+            old[signum](signum, frame)
+        got.append(signum)
+    for s in (signal.SIGINT, signal.SIGTERM):
+        old[s] = signal.signal(s, defer)
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        if got:
+            signal.raise_signal(got[0])
+
+
 class DaskSession:
     """A Dask client (and the ``LocalCluster`` it started, if any); see the module docstring.
 
@@ -64,7 +91,7 @@ class DaskSession:
 
     def __init__(self, scheduler: str | None, workers: int):
         from distributed import Client, LocalCluster
-        self.cluster, self.scheduler = None, scheduler
+        self.cluster, self.client, self.scheduler = None, None, scheduler
         if scheduler is not None:
             try:
                 self.client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
@@ -72,12 +99,13 @@ class DaskSession:
                 raise SmibInputError("scheduler", scheduler, "the address of a running Dask scheduler (connecting "
                                      f"failed: {' '.join(str(exc).split())[:200]})") from None
             return
-        self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                    dashboard_address=None, silence_logs=logging.ERROR)
         try:
-            self.client = Client(self.cluster, set_as_default=False)
+            with _deferred_signals():  # a cluster half started cannot be shut down cleanly
+                self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                            dashboard_address=None, silence_logs=logging.ERROR)
+                self.client = Client(self.cluster, set_as_default=False)
         except BaseException:
-            self.cluster.close()
+            self.close()
             raise
 
     def describe(self) -> dict:
@@ -91,7 +119,8 @@ class DaskSession:
     def close(self) -> None:
         """Close the client, then the ``LocalCluster`` it started (if any)."""
         try:
-            self.client.close(timeout=5)
+            if self.client is not None:
+                self.client.close(timeout=5)
         finally:
             if self.cluster is not None:
                 self.cluster.close(timeout=10)
