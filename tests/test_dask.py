@@ -14,6 +14,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 from smib_analysis.cli import main as cli_main
@@ -68,6 +69,9 @@ def test_studies_on_a_local_cluster_equal_the_local_pool(cluster):
     assert G.region_study(["open_loop"], executor=dask, **kw).to_csv() == G.region_study(["open_loop"], **kw).to_csv()
     kw = dict(locations=(0.5,), reclose=(True, False), chunk_size=1)
     assert C.cct_study(["open_loop"], executor=dask, **kw).to_csv() == C.cct_study(["open_loop"], **kw).to_csv()
+    from smib_analysis.studies.sweeps import eigenvalue_sweep
+    a, b = (eigenvalue_sweep("H", [3.0, 6.0], controllers=[], executor=e) for e in (dask, "serial"))
+    assert np.array_equal(a.eigenvalues, b.eigenvalues) and a.systems == ("open_loop",)
 
 
 def test_streamed_study_on_dask_writes_the_same_parts(cluster, tmp_path):

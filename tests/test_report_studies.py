@@ -80,3 +80,18 @@ def test_small_build_has_the_studies_section(tmp_path):
     claims = json.load(open(os.path.join(folder, "data", "claims.json")))
     assert any(c["key"] == "abstract_enhance_transient" and c["verdict"] != "not evaluated" for c in claims)
     assert "studies" in info.data.timings
+
+
+def test_summary_runs_every_study_on_the_executor_it_is_given():
+    from smib_analysis.executor import Executor
+    from smib_analysis.studies.summary import summary
+    ex = Executor("serial")
+    res = summary(controllers=["open_loop"], n_draws=2, grid=2, executor=ex)
+    assert {k: r.timing["executor"] for k, r in res.items()} == {"cct": "serial", "robustness": "serial",
+                                                                    "region": "serial"}
+    local = summary(controllers=["open_loop"], n_draws=2, grid=2, workers=2)
+    assert res["robustness"].timing["tasks"] == 2 and local["robustness"].timing["executor"] == "processes"
+    for k in res:
+        assert res[k].to_csv() == local[k].to_csv()
+    with pytest.raises(SmibInputError, match="executor"):
+        summary(controllers=["open_loop"], executor="threads")

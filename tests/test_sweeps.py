@@ -52,3 +52,10 @@ def test_sweep_rejects_bad_input():
         eigenvalue_sweep("V_inf")
     with pytest.raises(SmibInputError):
         eigenvalue_sweep("X_L", [-0.1], controllers=[])
+
+
+def test_sweep_is_the_same_on_local_processes(pm_sweep):
+    ctrls = [get_controller(n) for n in ("backstepping_like", "lqr")]
+    par = eigenvalue_sweep("P_m", [0.9, 1.0, 1.1], controllers=ctrls, executor="processes", workers=2)
+    assert np.array_equal(par.eigenvalues, pm_sweep.eigenvalues, equal_nan=True)
+    assert np.array_equal(par.equilibria, pm_sweep.equilibria) and par.metadata == pm_sweep.metadata

@@ -95,7 +95,7 @@ class SweepResult:
 
 def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, controllers=None,
                      measurement="measured", lag="corrected", convention="printed", e_dynamics="paper",
-                     quiet=True) -> SweepResult:
+                     quiet=True, executor="serial", workers=None, scheduler=None) -> SweepResult:
     """Closed-loop eigenvalues of every controller as one plant parameter moves.
 
     Parameters
@@ -115,12 +115,19 @@ def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, contro
         As in :func:`smib_analysis.linear.closed_loop_statespace`.
     quiet : bool
         No progress messages on stderr when true.
+    executor : {"serial", "processes", "dask"} or Executor
+        Where the systems are swept, one task per system (the continuation runs along
+        each system's points); default ``"serial"``: a sweep is linear algebra, cheap, and
+        runs in this process as before.
+    workers, scheduler
+        As in :class:`smib_analysis.executor.Executor`.
 
     Returns
     -------
     SweepResult
+        The same on every executor.
     """
-    from .. import linear
+    from ..executor import DEFAULT_WORKERS, resolve_executor
     from ..parameters import PlantParameters
     from ..progress import Progress
 
@@ -132,38 +139,76 @@ def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, contro
         lo, hi, _ = SWEEPS[parameter]
         values = np.linspace(lo, hi, n)
     values = np.array([check_real(parameter, float(v)) for v in np.atleast_1d(values)])
-    plants = [nominal.replace(**{parameter: float(v)}) for v in values]  # validated there
+    for v in values:
+        nominal.replace(**{parameter: float(v)})  # validated there, before any work
     if controllers is None:
         from ..controllers import REGISTRY
 
         controllers = [cls() for cls in REGISTRY.values()]
     systems = ("open_loop",) + tuple(c.name for c in controllers)
+    ex = resolve_executor(executor, DEFAULT_WORKERS if workers is None else workers, scheduler)
+    opts = (("lag", lag), ("convention", convention), ("e_dynamics", e_dynamics))
+    tasks = [_System(c, parameter, tuple(values.tolist()), nominal, measurement, opts)
+             for c in [None] + list(controllers)]
     ev = np.full((len(systems), len(values), 4), np.nan + 0j)
     eq = np.full((len(systems), len(values), 4), np.nan)
     ok = np.zeros((len(systems), len(values)), dtype=bool)
-    opts = dict(lag=lag, convention=convention, e_dynamics=e_dynamics)
-    # continue from the nominal point outwards
-    order = np.argsort(np.abs(values - getattr(nominal, parameter)), kind="stable")
-    with Progress(len(systems) * len(values), f"eigenvalue sweep over {parameter}", quiet) as prog:
-        for i, c in enumerate([None] + list(controllers)):
-            for j in order:
-                solved = np.flatnonzero(ok[i])
-                # continuation: start from the solved point nearest in value, then from the design point
-                guesses = [eq[i, solved[np.argmin(np.abs(values[solved] - values[j]))]]] if solved.size else []
-                x = _solve(linear, c, plants[j], nominal, measurement, opts, guesses + [None])
-                prog.step()
-                if x is None:
-                    continue
-                if c is None:
-                    sys = linear.open_loop_statespace(plants[j], design_params=nominal, at=x, **opts)
-                else:
-                    sys = linear.closed_loop_statespace(c, plants[j], design_params=nominal,
-                                                        measurement=measurement, at=x, **opts)
-                lam = np.linalg.eigvals(sys.A)
-                ev[i, j] = lam[np.lexsort((-lam.imag, -lam.real))]
-                eq[i, j], ok[i, j] = x, True
-    meta = {"nominal": nominal.as_dict(), "measurement": measurement, **opts}
+    with ex, Progress(ex.progress_total(tasks), f"eigenvalue sweep over {parameter}", quiet) as prog:
+        for i, (e, x, k) in ex.imap(_sweep_system, tasks, progress=prog, describe=_System.describe):
+            ev[i], eq[i], ok[i] = e, x, k
+    meta = {"nominal": nominal.as_dict(), "measurement": measurement, **dict(opts)}
     return SweepResult(parameter, SWEEPS[parameter][2], values, systems, ev, eq, ok, meta)
+
+
+@dataclass(frozen=True)
+class _System:
+    """One task: the sweep of one system (``controller`` None: the open loop); parameters only."""
+
+    controller: object
+    parameter: str
+    values: tuple
+    nominal: object
+    measurement: str
+    opts: tuple
+
+    @property
+    def size(self) -> int:
+        """Points of the sweep."""
+        return len(self.values)
+
+    def describe(self) -> str:
+        """The task and its parameters, for error messages."""
+        name = "open_loop" if self.controller is None else self.controller.name
+        return f"eigenvalue sweep: {name}, {self.parameter} over {len(self.values)} values"
+
+
+def _sweep_system(task: _System):
+    """Worker: eigenvalues (n, 4), equilibria (n, 4) and converged (n,) along the sweep, from the nominal outwards."""
+    from .. import linear
+    c, values, nominal = task.controller, np.array(task.values), task.nominal
+    opts = dict(task.opts)
+    ev = np.full((len(values), 4), np.nan + 0j)
+    eq = np.full((len(values), 4), np.nan)
+    ok = np.zeros(len(values), dtype=bool)
+    # continue from the nominal point outwards
+    order = np.argsort(np.abs(values - getattr(nominal, task.parameter)), kind="stable")
+    for j in order:
+        plant = nominal.replace(**{task.parameter: float(values[j])})
+        solved = np.flatnonzero(ok)
+        # continuation: start from the solved point nearest in value, then from the design point
+        guesses = [eq[solved[np.argmin(np.abs(values[solved] - values[j]))]]] if solved.size else []
+        x = _solve(linear, c, plant, nominal, task.measurement, opts, guesses + [None])
+        if x is None:
+            continue
+        if c is None:
+            sys = linear.open_loop_statespace(plant, design_params=nominal, at=x, **opts)
+        else:
+            sys = linear.closed_loop_statespace(c, plant, design_params=nominal, measurement=task.measurement,
+                                                at=x, **opts)
+        lam = np.linalg.eigvals(sys.A)
+        ev[j] = lam[np.lexsort((-lam.imag, -lam.real))]
+        eq[j], ok[j] = x, True
+    return ev, eq, ok
 
 
 def _solve(linear, c, plant, nominal, measurement, opts, guesses):
