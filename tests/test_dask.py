@@ -17,6 +17,7 @@ import time
 import numpy as np
 import pytest
 
+from smib_analysis import executor_dask
 from smib_analysis.cli import main as cli_main
 from smib_analysis.errors import SmibInputError
 from smib_analysis.executor import Executor, TaskError
@@ -24,12 +25,13 @@ from smib_analysis.studies import cct as C
 from smib_analysis.studies import region as G
 from smib_analysis.studies import robustness as R
 
-distributed = pytest.importorskip("distributed")
+needs_dask = pytest.mark.skipif(not executor_dask.available(), reason='needs the extra "smib-analysis[dask]"')
 
 
 @pytest.fixture(scope="module")
 def cluster():
     import logging
+    distributed = pytest.importorskip("distributed")
     lc = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                                   silence_logs=logging.ERROR)
     client = distributed.Client(lc, set_as_default=False)
@@ -116,6 +118,7 @@ def _alive(pid):
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="uses /proc")
+@needs_dask
 def test_cli_starts_and_shuts_down_its_local_cluster():
     cmd = [sys.executable, "-m", "smib_analysis.cli", "sweep", "--n", "6", "--controller", "open_loop", "--seed",
            "1", "--executor", "dask", "--json"]
@@ -127,6 +130,7 @@ def test_cli_starts_and_shuts_down_its_local_cluster():
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="uses /proc")
 @pytest.mark.parametrize("sig, code, name", [(signal.SIGINT, 130, "SIGINT"), (signal.SIGTERM, 143, "SIGTERM")])
+@needs_dask
 def test_an_interrupted_dask_command_shuts_its_cluster_down(sig, code, name):
     """Also when the signal arrives while the LocalCluster starts (it is delivered once the cluster is up)."""
     p = subprocess.Popen([sys.executable, "-m", "smib_analysis.cli", "sweep", "--n", "4000", "--controller",
@@ -216,6 +220,7 @@ def test_without_the_extra_asking_for_dask_is_one_line(monkeypatch, capsys):
     assert code == 2 and len(err.strip().splitlines()) == 1 and "smib-analysis[dask]" in err
 
 
+@needs_dask
 def test_an_unreachable_scheduler_is_one_line(monkeypatch, capsys):
     from smib_analysis import executor_dask
     monkeypatch.setattr(executor_dask, "CONNECT_TIMEOUT", 1.0)
