@@ -16,7 +16,7 @@ import sympy as sp
 
 from .symbols import DEFINITIONS
 
-__all__ = ["compile_expressions", "MODULES", "FLAVOURS", "function_source", "module_source", "load_module", "compiled_module"]
+__all__ = ["compile_expressions", "MODULES", "FLAVOURS", "function_source", "module_source", "load_module", "compiled_module", "stats"]
 
 #: allowed backends: ``"math"`` (fast scalar code) and ``"numpy"`` (arrays, broadcasting)
 MODULES = ("math", "numpy")
@@ -207,6 +207,11 @@ def load_module(source: str):
         raise
     _LOADED[digest] = mod
     return mod
+
+
+def stats() -> dict:
+    """What this process has compiled: ``{"expressions": lambdify'd functions, "modules": generated modules loaded}``."""
+    return {"expressions": _compile.cache_info().currsize, "modules": len(_LOADED)}
 
 
 def compiled_module(key_parts, build, flavour: str = "math", signature: str | None = None):

@@ -7,6 +7,7 @@ and the findings note is checked against runs of the Python API made here.
 
 import io
 import json
+import re
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -146,7 +147,7 @@ def test_progress_stays_on_stderr_under_json(capsys):
     code, out, err = run_cli(["sweep", "--study", "region", "--n", "2", "--controller", "open_loop", "--json"],
                              capsys)
     assert code == 0 and json.loads(out)["area_fraction"]["open_loop"] >= 0.0
-    assert "region: 4/4 (100 %)" in err and "\r" not in err
+    assert re.search(r"region[^:]*: 4/4 \(100 %\)", err) and "\r" not in err
     code, out, err = run_cli(["sweep", "--study", "region", "--n", "2", "--controller", "open_loop", "--json",
                               "--quiet"], capsys)
     assert code == 0 and err == ""

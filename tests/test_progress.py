@@ -98,7 +98,16 @@ class _Recorder(P.Progress):
 
 @pytest.fixture
 def recorder(monkeypatch):
+    """Every module that holds the Progress class (imported by name, perhaps by an earlier test) gets the recorder."""
+    import importlib
+    import sys
     _Recorder.log = []
+    for name in ("smib_analysis.studies.runner", "smib_analysis.studies.sweeps", "smib_analysis.studies.cct",
+                 "smib_analysis.studies.region", "smib_analysis.studies.robustness"):
+        importlib.import_module(name)
+    for mod in [m for n, m in list(sys.modules.items()) if n.startswith("smib_analysis") and m is not None]:
+        if getattr(mod, "Progress", None) is P.Progress:
+            monkeypatch.setattr(mod, "Progress", _Recorder)
     monkeypatch.setattr(P, "Progress", _Recorder)
     return _Recorder.log
 
@@ -113,9 +122,10 @@ def test_every_study_counts_to_its_total(recorder):
     cct_study(["open_loop"], reclose=(True, False), quiet=True)
     from smib_analysis.controllers import get_controller
     eigenvalue_sweep("P_m", n=3, controllers=[get_controller("lqr")], quiet=True)
-    got = {desc: (total, done) for desc, total, done in recorder}
+    # the label names the study first (the executor and the unit may follow in parentheses)
+    got = {desc.split(" (")[0]: (total, done) for desc, total, done in recorder}
     # totals derived from the study sizes: points x controllers, draws x controllers x cases, ...
     assert got["region"] == (24, 24)
     assert got["robustness"] == (3, 3)
-    assert got["CCT"] == (2, 2)
+    assert got["cct"] == (2, 2)
     assert got["eigenvalue sweep over P_m"] == (6, 6)

@@ -68,3 +68,8 @@ def test_oracle_sweep_is_computed_not_silently_nan():
     ss = linear.closed_loop_statespace(ctrl, plant, design_params=PlantParameters.paper(), measurement="oracle")
     lam = np.linalg.eigvals(ss.A)
     np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(r.eigenvalues[1, 1]), atol=1e-9)
+def test_sweep_is_the_same_on_local_processes(pm_sweep):
+    ctrls = [get_controller(n) for n in ("backstepping_like", "lqr")]
+    par = eigenvalue_sweep("P_m", [0.9, 1.0, 1.1], controllers=ctrls, executor="processes", workers=2)
+    assert np.array_equal(par.eigenvalues, pm_sweep.eigenvalues, equal_nan=True)
+    assert np.array_equal(par.equilibria, pm_sweep.equilibria) and par.metadata == pm_sweep.metadata

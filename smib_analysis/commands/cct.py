@@ -1,6 +1,10 @@
 """``smib-analysis cct``: critical clearing time per controller (see :mod:`smib_analysis.studies.cct`).
 
-``--json`` prints ``{controller: {"cct": seconds, "reclose": bool, "censored": bool, "reason": str}}``.
+``--lambda`` and ``--pm`` take one value or several (a CCT map over fault location x P_m).
+``--json`` prints, for one configuration, ``{controller: {"cct": seconds, "reclose": bool, "censored":
+bool, "reason": str}}``; for several, ``{"cct": {controller: points, censored, min and max CCT (s)},
+"meta": {...}}`` plus, held in memory, ``"points"`` (one row per controller and configuration).
+The executor and streaming options (``--executor dask``, ``--out DIR``, ``--resume``) are those of ``sweep``.
 """
 
 from __future__ import annotations
@@ -30,9 +34,10 @@ def register(subparsers) -> None:
     """Add the ``cct`` sub-command."""
     p = subparsers.add_parser("cct", help="critical clearing time of each controller (bisection, 1 ms)",
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
-    p.add_argument("--lambda", dest="location", type=float, default=0.5,
-                   help="fault location on the line, 0..1 (default 0.5)")
-    p.add_argument("--pm", type=float, default=None, help="operating-point P_m in pu (default: the paper's 1.0)")
+    p.add_argument("--lambda", dest="location", type=float, nargs="+", default=[0.5],
+                   help="fault location(s) on the line, 0..1 (default 0.5); several make a CCT map")
+    p.add_argument("--pm", type=float, nargs="+", default=[None],
+                   help="operating-point P_m in pu, one or several (default: the paper's 1.0)")
     p.add_argument("--reclose", dest="reclose", action="store_true", default=True,
                    help="reclose 0.5 s after clearing (default)")
     p.add_argument("--no-reclose", dest="reclose", action="store_false", help="leave the faulted line open")
@@ -42,37 +47,59 @@ def register(subparsers) -> None:
     O.add_overrides(p, gains=False)
     O.add_quiet(p)
     O.add_outputs(p, csv=True)
+    O.add_executor(p, "configurations")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    """Compute and print the CCTs; returns 0."""
+    """Compute and print the CCTs; returns 0 (1 when a task failed)."""
     from ..closedloop import DEFAULT_MEASUREMENT
     from ..controllers import available_controllers
     from ..errors import check_choice, check_real
-    from ..studies.cct import cct_study
+    from ..executor import TaskError
+    from ..jsonsafe import clean
+    from ..studies import cct as C
     names = args.controller
     for n in names or ():
         check_choice("controller", n, ("open_loop", *available_controllers()))
-    check_real("lambda", args.location, lo=0.0, hi=1.0, lo_open=False, hi_open=False)
-    if args.pm is not None:
-        check_real("pm", args.pm, lo=0.0)
+    for lam in args.location:
+        check_real("lambda", lam, lo=0.0, hi=1.0, lo_open=False, hi_open=False)
+    for pm in args.pm:
+        if pm is not None:
+            check_real("pm", pm, lo=0.0)
     O.check_outputs(args.csv, args.json)
     params = O.plant_from(args)
-    res = cct_study(names, locations=(args.location,), pms=(args.pm,), reclose=(args.reclose,), params=params,
-                    measurement=args.measurement or DEFAULT_MEASUREMENT, quiet=args.quiet)
+    ex = O.executor_from(args)
+    try:
+        res = C.cct_study(names, locations=tuple(args.location), pms=tuple(args.pm), reclose=(args.reclose,),
+                          params=params, measurement=args.measurement or DEFAULT_MEASUREMENT, executor=ex,
+                          out=args.out, resume=args.resume, chunk_size=args.chunk_size, quiet=args.quiet)
+    except TaskError as exc:
+        return O.task_failed(exc)
+    single = len(args.location) * len(args.pm) == 1
+    points = (C.load_cct(res) if single else None) if args.out else res
     if args.csv is not None:
-        O.emit(args.csv, res.to_csv())
+        O.emit(args.csv, (C.load_cct(res) if args.out else res).to_csv())
     if args.json is not None:
-        out = {p.controller: {"cct": p.cct, "reclose": p.reclose, "censored": p.censored, "reason": p.reason}
-               for p in res.points}
-        O.emit(args.json, json.dumps(out))
+        if single:
+            out = {p.controller: {"cct": p.cct, "reclose": p.reclose, "censored": p.censored, "reason": p.reason}
+                   for p in points.points}
+        else:
+            out = res.summary if args.out else dict(res.summary(), points=res.rows())
+        O.emit(args.json, json.dumps(clean(out), allow_nan=False))
     if not O.wants_text(args.csv, args.json):
         return 0
     from ..plotting import controller_label
-    print(f"T_r = {params.T_r:g} s | measurement {res.meta['measurement']} | lambda {args.location:g}")
-    for p in res.points:
-        flag = " (>=, stable at the search limit)" if p.censored else ""
-        print(f"{controller_label(p.controller):32s} CCT {p.cct:.3f} s{flag}  "
-              f"[{'reclose' if p.reclose else 'no reclose'}; beyond: {p.reason}]")
+    print(f"T_r = {params.T_r:g} s | measurement {args.measurement or DEFAULT_MEASUREMENT}")
+    if points is not None:
+        for p in points.points:
+            flag = " (>=, stable at the search limit)" if p.censored else ""
+            where = f" at lambda {p.location:g}, P_m {p.P_m:g} pu"
+            print(f"{controller_label(p.controller):32s} CCT {p.cct:.3f} s{flag}{where}  "
+                  f"[{'reclose' if p.reclose else 'no reclose'}; beyond: {p.reason}]")
+    else:
+        for c, s in res.summary["cct"].items():
+            print(f"{controller_label(c):32s} CCT {s['cct_min_s']:.3f} .. {s['cct_max_s']:.3f} s over {s['points']} "
+                  f"configurations ({s['censored']} at the search limit)")
+        print(f"parts, manifest and summary in {res.folder}")
     return 0

@@ -186,6 +186,50 @@ def integrator_kwargs(args) -> dict:
     return {k: getattr(args, k) for k in ("rtol", "atol", "dt_out", "method") if getattr(args, k, None) is not None}
 
 
+# ------------------------------------------------------------------ executors (sweep, cct)
+def add_executor(p, chunk_what: str) -> None:
+    """The executor and streaming options shared by ``sweep`` and ``cct`` (:mod:`smib_analysis.executor`)."""
+    p.add_argument("--executor", default="processes", choices=("processes", "serial", "dask"),
+                   help="where the tasks run: local processes (default), serial, or dask (the [dask] extra)")
+    p.add_argument("--workers", type=int, default=2,
+                   help="local processes, or LocalCluster workers with dask (default 2)")
+    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="dask: an existing scheduler (default $DASK_SCHEDULER_ADDRESS, else a LocalCluster)")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="stream the rows to DIR: one CSV part per task, manifest.json, summary.json")
+    p.add_argument("--resume", action="store_true", help="with --out: skip the tasks already on disk")
+    p.add_argument("--chunk-size", type=int, default=None, help=f"{chunk_what} per task (a study parameter)")
+
+
+def executor_from(args):
+    """The :class:`~smib_analysis.executor.Executor` of the options (checked before any work)."""
+    from ..errors import SmibInputError
+    from ..executor import Executor
+    if args.resume and not args.out:
+        raise SmibInputError("resume", True, "only with --out DIR (the folder of the study to continue)")
+    if args.out:
+        from ..fileio import StudyFolder
+        StudyFolder(args.out, resume=args.resume)  # the path itself is judged when the study opens it
+    return Executor(args.executor, workers=args.workers, scheduler=args.scheduler)
+
+
+def task_failed(exc) -> int:
+    """Print a failed task (:class:`~smib_analysis.executor.TaskError`) as one line on stderr; returns 1."""
+    import sys
+    print(f"smib-analysis: error: {' '.join(str(exc).split())}", file=sys.stderr, flush=True)
+    return 1
+
+
+def print_timing(t: dict, folder) -> None:
+    """One line: scenarios, wall time, rate, tasks and where they ran (and the folder of a streamed study)."""
+    where = t["executor"] + (f" on {t['scheduler']}" if t.get("scheduler") else f", {t['workers']} workers")
+    skipped = f", {t['tasks_skipped']} tasks already on disk" if t.get("tasks_skipped") else ""
+    print(f"{t['scenarios']} scenarios in {t['wall_time_s']:.2f} s ({t['scenarios_per_s']:.0f}/s; {t['tasks']} "
+          f"tasks on {where}{skipped})")
+    if folder:
+        print(f"parts, manifest and summary in {folder}")
+
+
 # ------------------------------------------------------------------ outputs
 def check_outputs(*paths) -> None:
     """Judge output files before any computation (:func:`smib_analysis.fileio.check_output`); ``-`` once at most."""

@@ -1,7 +1,12 @@
 """``smib-analysis sweep``: robustness (drawn plants) or region-of-attraction study.
 
-``--json`` prints, for ``robustness``: ``{"fraction_stable": {controller: {case: f}}, "meta": {...}}``;
-for ``region``: ``{"area_fraction": {controller: f}, "meta": {...}}``.
+``--json`` prints, for ``robustness``: ``{"fraction_stable": {controller: {case: f}}, "status_counts": ...,
+"meta": {...}}``; for ``region``: ``{"area_fraction": {controller: f}, "status_counts": ..., "meta": {...}}``
+-- the same on every executor (the timing is printed without ``--json`` only).
+
+``--executor dask`` runs the tasks on Dask: on ``--scheduler ADDRESS`` (or ``$DASK_SCHEDULER_ADDRESS``),
+else on a LocalCluster of ``--workers`` processes started and shut down by the command.  ``--out DIR``
+streams one CSV part per task into DIR (a new or empty folder; ``--resume`` continues a study there).
 """
 
 from __future__ import annotations
@@ -48,32 +53,52 @@ def register(subparsers) -> None:
     O.add_overrides(p, gains=False)
     O.add_quiet(p)
     O.add_outputs(p, csv=True)
+    O.add_executor(p, "draws (robustness) or grid points (region)")
     p.set_defaults(func=run)
 
 
+def _csv_fits(args) -> None:
+    """With --out, --csv holds the whole table in memory: refused before the study above the in-memory limit."""
+    from .. import bounds
+    from ..errors import SmibInputError
+    size, limit = (args.n, "MAX_DRAWS") if args.study == "robustness" else (args.n * args.n, "MAX_REGION_POINTS")
+    if size > bounds.LIMITS[limit][0]:
+        raise SmibInputError("csv", args.csv, f"a table of at most {limit} = {bounds.LIMITS[limit][0]} rows per "
+                                              "controller (with --out the parts in DIR are the table)")
+
+
 def run(args) -> int:
-    """Run the study and print its summary; returns 0."""
+    """Run the study and print its summary; returns 0 (1 when a task failed)."""
     from ..controllers import available_controllers
     from ..errors import check_choice, check_real
+    from ..executor import TaskError
     from ..jsonsafe import clean
     check_choice("study", args.study, STUDIES)
     check_real("n", args.n, lo=0.0)
     for n in args.controller or ():
         check_choice("controller", n, ("open_loop", *available_controllers()))
     O.check_outputs(args.csv, args.json)  # judged before the sweep (smib_analysis.fileio)
+    if args.csv is not None and args.out:
+        _csv_fits(args)
     params = O.plant_from(args)
-    if args.study == "robustness":
-        from ..studies.robustness import robustness_study
-        res = robustness_study(args.controller, n=args.n, seed=args.seed, spread=args.spread, nominal=params,
-                               quiet=args.quiet)
-        summary = {"fraction_stable": res.fraction_stable(), "meta": res.meta}
-    else:
-        from ..studies.region import region_study
-        res = region_study(args.controller, n_delta=args.n, n_omega=args.n, params=params, quiet=args.quiet)
-        summary = {"area_fraction": res.area_fraction(), "meta": res.meta}
+    ex = O.executor_from(args)
+    common = dict(executor=ex, out=args.out, resume=args.resume, chunk_size=args.chunk_size, quiet=args.quiet)
+    try:
+        if args.study == "robustness":
+            from ..studies import robustness as R
+            res = R.robustness_study(args.controller, n=args.n, seed=args.seed, spread=args.spread, nominal=params,
+                                     **common)
+            load = R.load_robustness
+        else:
+            from ..studies import region as G
+            res = G.region_study(args.controller, n_delta=args.n, n_omega=args.n, params=params, **common)
+            load = G.load_region
+    except TaskError as exc:
+        return O.task_failed(exc)
+    summary = dict(res.summary if args.out else res.summary())
     summary["meta"] = dict(summary["meta"], T_r=params.T_r, measurement="measured")
     if args.csv is not None:
-        O.emit(args.csv, res.to_csv())
+        O.emit(args.csv, (load(res) if args.out else res).to_csv())
     if args.json is not None:
         O.emit(args.json, json.dumps(clean(summary), allow_nan=False))
     if not O.wants_text(args.csv, args.json):
@@ -84,4 +109,5 @@ def run(args) -> int:
     for c, v in summary[key].items():
         text = ", ".join(f"Case {k}: {f:.3f}" for k, f in v.items()) if isinstance(v, dict) else f"{v:.3f}"
         print(f"{controller_label(c):32s} {text}")
+    O.print_timing(res.timing, res.folder if args.out else None)
     return 0
