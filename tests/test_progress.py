@@ -105,10 +105,10 @@ def recorder(monkeypatch):
     for name in ("smib_analysis.studies.runner", "smib_analysis.studies.sweeps", "smib_analysis.studies.cct",
                  "smib_analysis.studies.region", "smib_analysis.studies.robustness"):
         importlib.import_module(name)
+    real = P.Progress
     for mod in [m for n, m in list(sys.modules.items()) if n.startswith("smib_analysis") and m is not None]:
-        if getattr(mod, "Progress", None) is P.Progress:
+        if getattr(mod, "Progress", None) is real:
             monkeypatch.setattr(mod, "Progress", _Recorder)
-    monkeypatch.setattr(P, "Progress", _Recorder)
     return _Recorder.log
 
 
