@@ -3,21 +3,38 @@
 A report configuration file is a TOML table with only these keys (every one optional)::
 
     title = "smib-analysis report"
+    # --- the default reading (what the headline figures and tables show) and the other readings:
+    # the claims are judged on every variant, the product of every axis's values (smib_analysis.claims.readings)
     tr_reading = "second"          # which printed T_r: "second" (0.02 s) or "first" (0.2 s)
+    compare_tr_readings = "all"    # or a list: the other T_r readings (axis tr_reading)
+    measurement = "measured"       # the default measurement model (smib_analysis.simulate.MEASUREMENTS)
+    compare_measurements = "all"   # or a list: the other measurement models (axis measurement)
+    limits = "default"             # the actuator limits of the "limits on" reading: "default" (Limits.default),
+                                   # a table {uf_min = .., uf_max = .., bl_min = .., bl_max = ..} (pu), or
+                                   # "off" (no limits axis); the default reading has no limits (as the paper)
+    lag = "corrected"              # model options of the default reading (smib_analysis.model) ...
+    convention = "printed"
+    e_dynamics = "paper"
+    compare_lag = []               # ... and their other values as further axes (default: none; "all" = every one)
+    compare_convention = []
+    compare_e_dynamics = []
+    figure_horizon = 5.0           # horizon (s) of the paper's Figures 3-6 up to which the claims are judged,
+                                   # in (2.5, t_end]; default 5 s or t_end if shorter. Not printed in the
+                                   # paper's text: see smib_analysis.claims.criteria.FIGURE_HORIZON
+    # --- simulations
     t_end = 10.0                   # simulation horizon (s), in (2.5, MAX_T_END = 3600]
     dt_out = 0.01                  # output grid of the simulations (s), in (0, 0.1]; at most
                                    # MAX_OUTPUT_SAMPLES = 500000 samples per run
     cases = ["1", "2"]             # the paper's cases to simulate
     controllers = "all"            # or a list of registry names: the metrics / linear-vs-nonlinear set
-    paper_controllers = "all"      # or a list: the Figures 3-6 set ("all" = the registered ones of
-                                   # backstepping_like, immersion_invariance, backstepping)
-    measurement = "measured"       # the default measurement model (smib_analysis.simulate.MEASUREMENTS)
-    compare_measurements = "all"   # or a list: the other measurement models shown
-    limits = "default"             # "default" (Limits.default), "off", or a table
-                                   # {uf_min = .., uf_max = .., bl_min = .., bl_max = ..} (pu)
+                                   # (simulated at the default reading)
+    paper_controllers = "all"      # or a list: the Figures 3-6 set, simulated under every reading ("all" = the
+                                   # registered ones of backstepping_like, immersion_invariance, backstepping)
     sweeps = true                  # operating-point sweeps of the small-signal section
-    studies = true                 # the studies section: critical clearing time, robustness, regions
-                                   # of attraction (smib_analysis.studies.summary)
+    studies = true                 # the studies section at the default reading: critical clearing time,
+                                   # robustness, regions of attraction; the CCT of the proposed law and the open
+                                   # loop is also computed at every T_r reading x measurement model (no limits)
+                                   # for the claim "enhance transient stability"
     studies_controllers = "all"    # or a list of registry names / "open_loop" ("all" = the open loop
                                    # and the paper_controllers)
     studies_draws = 6              # robustness: plants drawn (integer, 1-1000)
@@ -51,13 +68,25 @@ from .errors import SmibInputError, check_choice, check_real
 from .tomlio import read_toml
 
 __all__ = ["ReportConfig", "load_config", "config_from_dict", "to_toml", "PAPER_CONTROLLERS",
-           "LIMIT_KEYS", "library_versions"]
+           "LIMIT_KEYS", "library_versions", "DEFAULT_READING_REASON"]
 
 #: the three controllers of the paper's Figures 3-6, in the captions' order of line styles
 PAPER_CONTROLLERS = ("backstepping_like", "immersion_invariance", "backstepping")
 #: keys of a custom limits table (pu)
 LIMIT_KEYS = ("uf_min", "uf_max", "bl_min", "bl_max")
 _CASES = ("1", "2")
+#: why the default reading is the default (shown in the report and the README)
+DEFAULT_READING_REASON = (
+    "T_r = 0.02 s (the second printed value: one to two cycles at 60 Hz, the usual order of a thyristor-controlled "
+    "reactor's firing and measurement lag), the 'measured' model (the controller receives the actual P_e and P_svc, "
+    "what a real controller measures, with its design parameters and the nominal P_m), no actuator limits (the "
+    "paper has none) and the model options the controllers are derived on (stable SVC lag, printed SVC "
+    "convention, the paper's E dynamics)")
+#: the axes and the config fields naming their default value and the other values
+_AXIS_FIELDS = {"tr_reading": ("tr_reading", "compare_tr_readings"),
+                "measurement": ("measurement", "compare_measurements"),
+                "lag": ("lag", "compare_lag"), "convention": ("convention", "compare_convention"),
+                "e_dynamics": ("e_dynamics", "compare_e_dynamics")}
 
 
 def _registry_names():
@@ -88,6 +117,8 @@ class ReportConfig:
 
     title: str = "smib-analysis report"
     tr_reading: str = "second"
+    compare_tr_readings: tuple | None = None
+    figure_horizon: float | None = None
     t_end: float = 10.0
     dt_out: float = 0.01
     cases: tuple = _CASES
@@ -96,6 +127,12 @@ class ReportConfig:
     measurement: str = field(default_factory=_default_measurement)
     compare_measurements: tuple | None = None
     limits: object = "default"
+    lag: str = "corrected"
+    convention: str = "printed"
+    e_dynamics: str = "paper"
+    compare_lag: tuple | None = ()
+    compare_convention: tuple | None = ()
+    compare_e_dynamics: tuple | None = ()
     sweeps: bool = True
     studies: bool = True
     studies_controllers: tuple | None = None
@@ -111,8 +148,18 @@ class ReportConfig:
 
         if not isinstance(self.title, str):
             raise SmibInputError("title", self.title, "a string")
-        check_choice("tr_reading", self.tr_reading, TR_READINGS)
+        from .claims.readings import axis_choices
+
+        for axis, (name, compare) in _AXIS_FIELDS.items():
+            choices = axis_choices(axis)
+            check_choice(name, getattr(self, name), choices)
+            object.__setattr__(self, compare, _names(compare, getattr(self, compare), choices, allow_empty=True))
         object.__setattr__(self, "t_end", bounds.check_horizon("t_end", check_real("t_end", self.t_end, lo=2.5)))
+        if self.figure_horizon is None:
+            from .claims.criteria import FIGURE_HORIZON
+            object.__setattr__(self, "figure_horizon", min(FIGURE_HORIZON, self.t_end))
+        object.__setattr__(self, "figure_horizon", check_real("figure_horizon", self.figure_horizon, lo=2.5,
+                                                              hi=self.t_end, hi_open=False))
         object.__setattr__(self, "dt_out", check_real("dt_out", self.dt_out, lo=0.0, hi=0.1, hi_open=False))
         bounds.check_samples(self.t_end, self.dt_out, 3)
         object.__setattr__(self, "cases", _names("cases", self.cases, _CASES, allow_all=False))
@@ -120,10 +167,6 @@ class ReportConfig:
         object.__setattr__(self, "controllers", _names("controllers", self.controllers, names))
         object.__setattr__(self, "paper_controllers",
                            _names("paper_controllers", self.paper_controllers, names, allow_empty=True))
-        models, _ = _measurements()
-        check_choice("measurement", self.measurement, models)
-        object.__setattr__(self, "compare_measurements",
-                           _names("compare_measurements", self.compare_measurements, models, allow_empty=True))
         object.__setattr__(self, "limits", _limits(self.limits))
         if not isinstance(self.sweeps, bool):
             raise SmibInputError("sweeps", self.sweeps, "true or false")
@@ -148,24 +191,40 @@ class ReportConfig:
 
     def resolved(self) -> "ReportConfig":
         """A copy with "all" replaced by the explicit registry / measurement lists."""
+        from .claims.readings import axis_choices
+
         ctrls = self.controllers if self.controllers is not None else _registry_names()
-        comp = self.compare_measurements
-        if comp is None:
-            comp = tuple(m for m in _measurements()[0] if m != self.measurement)
-        comp = tuple(m for m in comp if m != self.measurement)
+        others = {}
+        for axis, (name, compare) in _AXIS_FIELDS.items():
+            comp = getattr(self, compare)
+            comp = axis_choices(axis) if comp is None else comp
+            others[compare] = tuple(v for v in comp if v != getattr(self, name))
         paper = self.paper_controllers
         if paper is None:
             paper = tuple(c for c in PAPER_CONTROLLERS if c in _registry_names())
         studies = self.studies_controllers
         if studies is None:
             studies = ("open_loop", *paper)
-        return replace(self, controllers=tuple(ctrls), paper_controllers=tuple(paper), compare_measurements=comp,
-                       studies_controllers=tuple(studies))
+        return replace(self, controllers=tuple(ctrls), paper_controllers=tuple(paper),
+                       studies_controllers=tuple(studies), **others)
+
+    def axis_values(self) -> dict:
+        """``{axis: (default value, other values...)}`` of every axis (resolve first for "all")."""
+        cfg = self.resolved()
+        out = {axis: (getattr(cfg, name), *getattr(cfg, compare)) for axis, (name, compare) in _AXIS_FIELDS.items()}
+        out["limits"] = ("off",) if cfg.limits == "off" else ("off", "on")
+        return out
+
+    def readings(self) -> list:
+        """Every variant (:class:`~smib_analysis.claims.readings.Reading`), the default reading first."""
+        from .claims.readings import product
+        return product(self.axis_values())
 
     def as_dict(self) -> dict:
         """Plain data (``None`` for "all")."""
         out = {f.name: getattr(self, f.name) for f in fields(self)}
-        for k in ("cases", "controllers", "paper_controllers", "compare_measurements", "studies_controllers"):
+        for k in ("cases", "controllers", "paper_controllers", "compare_measurements", "studies_controllers",
+                  "compare_tr_readings", "compare_lag", "compare_convention", "compare_e_dynamics"):
             if out[k] is not None:
                 out[k] = list(out[k])
         if isinstance(out["limits"], dict):

@@ -17,6 +17,20 @@ sums to 1 for each mode; the complex factors are kept in
 Damping ratio and natural frequency follow :func:`control.damp`:
 ``wn = |lambda|`` (rad/s) and ``zeta = -Re(lambda)/|lambda|``.
 
+Repeated eigenvalues: eigenvalues closer than :data:`REPEATED_TOL` (relative) are
+one *repeated* eigenvalue (law (16) has ``(s + 10)^2 (s^2 + 11 s + 13)``).  Their
+individual eigenvectors are not unique (any basis of the eigenspace, or of the
+generalised eigenspace of a Jordan block, will do), so neither are per-eigenvalue
+participation factors: two builds could print different numbers for the same
+system.  What *is* unique is the spectral projector ``P`` onto the invariant subspace
+of the repeated eigenvalue (``P A = A P``, ``P^2 = P``); its diagonal ``P_kk`` is the
+participation of state ``k`` in that subspace (for a simple eigenvalue it is
+``phi_ki psi_ik``; the ``P_kk`` sum to the multiplicity).  For a repeated eigenvalue
+every column of :attr:`ModalResult.participation` is that subspace participation,
+``|P_kk| / sum_k |P_kk|``, and the complex one ``P_kk / m``; the mode is listed once
+with its :attr:`Mode.multiplicity`.  ``P`` is computed from ordered Schur forms of
+``A`` and ``A^T`` (well conditioned also for a defective eigenvalue).
+
 Mode labels come from :data:`STATE_LABELS` (state name -> label); the label of a
 mode is the label whose states together have the largest participation.  A
 complex pair is one mode (listed once, with ``Im lambda > 0``).
@@ -28,7 +42,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["STATE_LABELS", "ModalResult", "Mode", "modal_analysis"]
+__all__ = ["STATE_LABELS", "ModalResult", "Mode", "modal_analysis", "REPEATED_TOL", "spectral_projector"]
+
+#: eigenvalues closer than this (relative to max(1, |lambda|)) are one repeated eigenvalue.  A double
+#: eigenvalue of a Jordan block is split by rounding to about sqrt(eps) |lambda| ~ 1e-8 |lambda|; closer
+#: than 1e-6 the per-eigenvalue participation is ill-conditioned anyway.
+REPEATED_TOL = 1e-6
 
 #: physical (and paper) state name -> the kind of mode it indicates
 STATE_LABELS: dict[str, str] = {
@@ -45,7 +64,8 @@ class Mode:
     Attributes
     ----------
     label : str
-        From :data:`STATE_LABELS`, or ``"unlabelled"`` for an unknown state name.
+        From :data:`STATE_LABELS`, or ``"unlabelled"`` for an unknown state name; ``"mixed (a, b)"``
+        when two labels have equal participation.
     eigenvalue : complex
         (1/s), with ``Im >= 0`` for a pair.
     wn : float
@@ -55,9 +75,13 @@ class Mode:
     frequency_hz : float
         Damped frequency ``Im lambda / 2 pi`` (Hz).
     dominant_state : str
-        State with the largest participation factor.
+        State with the largest participation factor (of the invariant subspace for a repeated
+        eigenvalue); states with equal participation (within 1e-6) are all named, ``"a = b"``.
     indices : tuple of int
-        Indices of the eigenvalue(s) in :attr:`ModalResult.eigenvalues`.
+        Indices of the eigenvalue(s) in :attr:`ModalResult.eigenvalues` (a pair's two, a repeated
+        eigenvalue's copies, and their conjugates).
+    multiplicity : int
+        Algebraic multiplicity of :attr:`eigenvalue` (1: simple).
     """
 
     label: str
@@ -67,12 +91,24 @@ class Mode:
     frequency_hz: float
     dominant_state: str
     indices: tuple
+    multiplicity: int = 1
+
+    @property
+    def repeated(self) -> bool:
+        """``True`` for a repeated eigenvalue (participation defined for its invariant subspace only)."""
+        return self.multiplicity > 1
+
+    @property
+    def oscillatory(self) -> bool:
+        """``True`` for a complex pair."""
+        return self.eigenvalue.imag != 0.0
 
     def as_dict(self) -> dict:
         """JSON-friendly form (eigenvalue as ``[re, im]``)."""
         return {"label": self.label, "eigenvalue": [self.eigenvalue.real, self.eigenvalue.imag],
                 "wn": self.wn, "zeta": self.zeta, "frequency_hz": self.frequency_hz,
-                "dominant_state": self.dominant_state, "indices": list(self.indices)}
+                "dominant_state": self.dominant_state, "indices": list(self.indices),
+                "multiplicity": self.multiplicity}
 
 
 @dataclass(frozen=True)
@@ -85,12 +121,13 @@ class ModalResult:
     eigenvalues : ndarray (n,), complex (1/s), sorted by decreasing real part
     wn : ndarray (n,) natural frequency (rad/s)
     zeta : ndarray (n,) damping ratio (-)
-    right : ndarray (n, n) right eigenvectors (columns)
+    right : ndarray (n, n) right eigenvectors (columns; not unique for a repeated eigenvalue)
     left : ndarray (n, n) left eigenvectors (rows), ``left @ right = I``
-    participation : ndarray (n, n) magnitude-normalised factors, columns sum to 1
-    participation_complex : ndarray (n, n) ``phi_ki psi_ik``, columns sum to 1
+    participation : ndarray (n, n) magnitude-normalised factors, columns sum to 1 (a repeated
+        eigenvalue's columns: its invariant subspace's, see the module docstring)
+    participation_complex : ndarray (n, n) ``phi_ki psi_ik`` (``P_kk / m`` for a repeated one), columns sum to 1
     labels : tuple of str, one per eigenvalue
-    modes : tuple of Mode, a complex pair once
+    modes : tuple of Mode, a complex pair and a repeated eigenvalue once
     """
 
     states: tuple
@@ -113,12 +150,24 @@ class ModalResult:
                 "modes": [m.as_dict() for m in self.modes]}
 
 
+#: participations closer than this are a tie (the dominant state / label names all of them)
+_TIE = 1e-6
+
+
 def _label(states, column):
     totals: dict[str, float] = {}
     for name, p in zip(states, column):
         lab = STATE_LABELS.get(name, "unlabelled")
         totals[lab] = totals.get(lab, 0.0) + p
-    return max(totals, key=totals.get)
+    top = max(totals.values())
+    best = [k for k, v in totals.items() if v >= top - _TIE]
+    return best[0] if len(best) == 1 else "mixed (" + ", ".join(best) + ")"
+
+
+def _dominant(states, column):
+    """The state of largest participation; equal ones (within 1e-6) joined by ' = '."""
+    top = float(np.max(column))
+    return " = ".join(s for s, p in zip(states, column) if p >= top - _TIE)
 
 
 def modal_analysis(sys, states=None, pair_tol=1e-9) -> ModalResult:
@@ -159,6 +208,12 @@ def modal_analysis(sys, states=None, pair_tol=1e-9) -> ModalResult:
     lam, vr = lam[order], vr[:, order]
     left = np.linalg.inv(vr)  # rows psi_i with psi_i A = lambda_i psi_i, psi_i phi_j = delta_ij
     pc = vr * left.T          # pc[k, i] = phi_ki psi_ik
+    groups = _clusters(lam)
+    for g in groups:
+        if len(g) > 1:
+            diag = np.diag(spectral_projector(A, lam, g))
+            for i in g:
+                pc[:, i] = (diag.real if np.isrealobj(pc) else diag) / len(g)
     mag = np.abs(pc)
     part = mag / mag.sum(axis=0, keepdims=True)
     wn = np.abs(lam)
@@ -166,18 +221,83 @@ def modal_analysis(sys, states=None, pair_tol=1e-9) -> ModalResult:
         zeta = np.where(wn > 0, -lam.real / np.where(wn > 0, wn, 1.0), -1.0)
     labels = [_label(states, part[:, i]) for i in range(n)]
     modes, used = [], set()
-    for i in range(n):
+    for g in groups:
+        i = g[0]
         if i in used:
             continue
-        idx = (i,)
+        idx = tuple(g)
         if abs(lam[i].imag) > pair_tol * max(1.0, abs(lam[i])):
-            partner = [j for j in range(n) if j not in used and j != i
-                       and abs(lam[j] - np.conj(lam[i])) <= 1e-7 * max(1.0, abs(lam[i]))]
+            partner = [h for h in groups if h[0] not in used and h is not g and len(h) == len(g)
+                       and abs(np.mean(lam[list(h)]) - np.conj(np.mean(lam[list(g)]))) <= 1e-7 * max(1.0, abs(lam[i]))]
             if partner:
-                idx = (i, partner[0])
-                labels[partner[0]] = labels[i]
+                idx = tuple(g) + tuple(partner[0])
+                for j in partner[0]:
+                    labels[j] = labels[i]
         used.update(idx)
-        z = lam[i] if lam[i].imag >= 0 else np.conj(lam[i])
-        modes.append(Mode(labels[i], complex(z), float(wn[i]), float(zeta[i]), float(abs(z.imag) / (2 * np.pi)),
-                          states[int(np.argmax(part[:, i]))], idx))
+        for j in g:
+            labels[j] = labels[i]
+        z = complex(np.mean(lam[list(g)]))
+        z = z if z.imag >= 0 else z.conjugate()
+        if abs(z.imag) <= pair_tol * max(1.0, abs(z)) and len(idx) == len(g):
+            z = complex(z.real, 0.0)
+        w = abs(z)
+        modes.append(Mode(labels[i], z, float(w), float(-z.real / w) if w > 0 else -1.0,
+                          float(abs(z.imag) / (2 * np.pi)), _dominant(states, part[:, i]), idx, len(g)))
     return ModalResult(states, lam, wn, zeta, vr, left, part, pc, tuple(labels), tuple(modes))
+
+
+def _clusters(lam, tol=REPEATED_TOL) -> list:
+    """Index groups of eigenvalues closer than ``tol`` (relative, transitively), in index order."""
+    n = len(lam)
+    root = list(range(n))
+
+    def find(i):
+        while root[i] != i:
+            i = root[i]
+        return i
+    for i in range(n):
+        for j in range(i + 1, n):
+            if abs(lam[i] - lam[j]) <= tol * max(1.0, abs(lam[i]), abs(lam[j])):
+                root[find(j)] = find(i)
+    groups = {}
+    for i in range(n):
+        groups.setdefault(find(i), []).append(i)
+    return sorted(groups.values())
+
+
+def spectral_projector(A, eigenvalues, indices) -> np.ndarray:
+    """The spectral projector of ``A`` onto the invariant subspace of ``eigenvalues[indices]``.
+
+    ``P = Q1 (Y1^T Q1)^{-1} Y1^T`` with ``Q1`` (``Y1``) an orthonormal basis of the right (left)
+    invariant subspace from an ordered complex Schur form of ``A`` (``A^T``).  ``P`` is unique:
+    it does not depend on how the eigenvectors of a repeated eigenvalue are chosen.
+
+    Parameters
+    ----------
+    A : array (n, n)
+    eigenvalues : array (n,) of complex
+        All eigenvalues of ``A``.
+    indices : sequence of int
+        The group (a repeated eigenvalue's copies), separated from the others.
+    """
+    import scipy.linalg
+
+    A = np.asarray(A, float)
+    lam = np.asarray(eigenvalues, complex)
+    sel = lam[list(indices)]
+    centre = complex(np.mean(sel))
+    others = np.delete(lam, list(indices))
+    spread = float(np.max(np.abs(sel - centre)))
+    radius = 0.5 * float(np.min(np.abs(others - centre))) if others.size else np.inf
+    radius = max(radius, 2.0 * spread)
+
+    def inside(z):
+        return abs(z - centre) <= radius
+    bases = []
+    for M in (A, A.T):
+        _, Z, sdim = scipy.linalg.schur(M.astype(complex), output="complex", sort=inside)
+        if sdim != len(indices):
+            raise ValueError(f"ordered Schur form found {sdim} eigenvalues near {centre}, expected {len(indices)}")
+        bases.append(Z[:, :sdim])
+    Q1, Y1 = bases
+    return Q1 @ np.linalg.solve(Y1.T @ Q1, Y1.T)

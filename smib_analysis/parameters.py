@@ -34,10 +34,32 @@ __all__ = [
 TR_READINGS: dict[str, float] = {"first": 0.2, "second": 0.02}
 
 #: Default reading of ``T_r``: 0.02 s, one to two cycles at 60 Hz, the usual
-#: order of a thyristor-controlled reactor's firing and measurement lag.  In
-#: every closed loop of this package the states (delta, omega, E, B_L) do not
-#: depend on ``T_r`` (the laws command ``u_r/T_r``); ``T_r`` changes the open
-#: loop SVC pole (-1/T_r) and the size of ``u_r`` itself.
+#: order of a thyristor-controlled reactor's firing and measurement lag.
+#:
+#: What does and does not depend on ``T_r`` (measured with the paper's cases,
+#: default integrator, 10 s; ``tests/test_tr_reading.py`` re-measures it):
+#:
+#: * independent: the equilibrium ``x_e`` (``B_L = B_C``, ``u_r0 = B_C - B_L0``);
+#:   the small-signal poles of every closed loop at ``x_e`` (law (16): -10, -10,
+#:   -9.6533, -1.3467 1/s at both readings); the open loop's trajectories in both
+#:   cases (its ``u_r0 = 0`` keeps ``B_L = B_C``: difference 0);
+#: * independent within the integration tolerance, under the ``nominal`` and
+#:   ``oracle`` measurement models, for laws (16), (19) and the I&I
+#:   reconstruction in both cases: the laws command ``u_r = T_r v2`` and cancel
+#:   the lag ``-(B_L - B_L0)/T_r`` exactly, so max |state(0.2 s) - state(0.02 s)|
+#:   <= 2e-7 (rad, rad/s, pu); and under ``measured`` in Case 2 (the pre-fault
+#:   network throughout): <= 8e-9;
+#: * dependent: under ``measured`` once the network changes (Case 1), the law
+#:   rebuilds the lag term from the measured ``P_svc`` with its pre-fault network
+#:   formulas, i.e. from a wrong ``B_L``, and the error is scaled by ``1/T_r``:
+#:   law (16) completes Case 1 at ``T_r = 0.2`` s (delta_max 0.876 rad) but stops
+#:   in network resonance at 1.305 s at 0.02 s (the I&I reconstruction likewise,
+#:   at 1.085 s; before the stop omega - omega_s differs by up to 6.3 and 7.6
+#:   rad/s); law (19) completes at both, its B_L differing by up to 0.50 pu;
+#: * dependent by construction: the open loop's SVC pole ``-1/T_r`` (-5 or -50
+#:   1/s) and the SVC input ``u_r = T_r v2`` the laws command.
+#:
+#: The report judges every claim under both readings (:mod:`smib_analysis.claims.readings`).
 DEFAULT_TR_READING = "second"
 
 

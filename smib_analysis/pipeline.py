@@ -17,14 +17,22 @@ unless ``quiet``):
 ``sweeps``
     operating-point eigenvalue sweeps (:mod:`smib_analysis.studies.sweeps`);
 ``simulations``
-    every variant (default options, each other measurement model, actuator limits) x case
-    x controller, as :class:`SimulationJob` s on :func:`smib_analysis.executor.parallel_map`;
+    every variant -- a point of the product of the configured readings
+    (:meth:`ReportConfig.readings`: ``T_r`` reading x measurement model x limits x the model
+    options turned on) -- x case x controller, as :class:`SimulationJob` s on
+    :func:`smib_analysis.executor.parallel_map` (every controller at the default reading, the
+    paper's three under every reading), and each variant's small-signal summary of the paper's
+    controllers (:class:`LinearJob`);
 ``studies``
-    critical clearing time, robustness, regions of attraction
-    (:func:`smib_analysis.studies.summary.summary`);
+    critical clearing time, robustness, regions of attraction at the default reading (the
+    expensive step: it stays at one reading), and the CCT of the proposed law and the open loop
+    under every ``T_r`` reading x measurement model (cheap: about 2 s each), for the claim
+    "enhance transient stability";
 ``claims``
-    per-variant evidence (:mod:`smib_analysis.claims.evidence`) and the claims ledger
-    (:func:`smib_analysis.claims.evaluate_claims`).
+    per-variant evidence (:mod:`smib_analysis.claims.evidence`) up to the figures' horizon, the
+    verdicts on every variant (:func:`smib_analysis.claims.evaluate_claims`), the same at ``t_end``
+    (the horizon's effect) and the reading closest to the paper's figures
+    (:func:`smib_analysis.claims.closest_reading`).
 
 The CLI's commands call the same functions (:func:`linear_analysis`,
 :func:`verification`), so a command and the report compute the same thing for the
@@ -38,10 +46,11 @@ from dataclasses import dataclass, field
 
 from . import claims as C
 from .executor import parallel_map
+from .pipeline_jobs import LinearJob, SimulationJob, group_jobs, run_group
 from .progress import Progress
 
-__all__ = ["Evidence", "Pipeline", "SimulationJob", "run_pipeline", "linear_analysis", "verification",
-           "variants_of", "STEPS"]
+__all__ = ["Evidence", "Pipeline", "SimulationJob", "LinearJob", "run_pipeline", "linear_analysis",
+           "verification", "variants_of", "STEPS"]
 
 #: names of the timed steps, in order
 STEPS = ("parameters", "errata", "lyapunov", "linear", "sweeps", "simulations", "studies", "claims")
@@ -65,6 +74,11 @@ class Evidence:
     sweeps: dict = field(default_factory=dict)
     studies: dict = field(default_factory=dict)
     variants: dict = field(default_factory=dict)
+    default_variant: str = ""
+    variant_linear: dict = field(default_factory=dict)
+    claim_cct: dict = field(default_factory=dict)
+    claims_at_t_end: list = field(default_factory=list)
+    closest: object = None
     sims: dict = field(default_factory=dict)
     metrics: dict = field(default_factory=dict)
     complexity: dict = field(default_factory=dict)
@@ -74,73 +88,9 @@ class Evidence:
     notes: list = field(default_factory=list)
 
 
-@dataclass(frozen=True)
-class SimulationJob:
-    """One simulation of the pipeline (parameters only: it pickles to a worker).
-
-    ``limits`` is ``"off"``, ``"default"`` or a dict of :class:`~smib_analysis.saturation.Limits`
-    fields (pu); ``run_budget`` the wall-clock seconds (s) before the ``fallback`` method is tried.
-    """
-
-    variant: str
-    case: str
-    controller: str
-    tr_reading: str
-    measurement: str
-    limits: object
-    t_end: float
-    dt_out: float
-    method: str
-    fallback: str | None
-    run_budget: float
-
-    def run(self):
-        """Simulate; past ``run_budget`` or on ``status == "failed"``, re-run with ``fallback``.
-
-        The fallback result is kept unless it fails too; ``result.options["fallback_from"]``
-        then says why the first method was abandoned.
-        """
-        from .parameters import PlantParameters
-        from .saturation import Limits
-        from .simulate import simulate
-
-        lim = None if self.limits == "off" else (True if self.limits == "default" else Limits(**self.limits))
-        kw = dict(measurement=self.measurement, limits=lim, t_end=self.t_end, dt_out=self.dt_out)
-        p = PlantParameters.paper(self.tr_reading)
-        budget = None if self.fallback is None else self.run_budget
-        r = simulate(self.case, self.controller, p, method=self.method, wall_budget=budget, **kw)
-        if self.fallback is None or self.fallback == self.method or r.status != "failed":
-            return r
-        r2 = simulate(self.case, self.controller, p, method=self.fallback, **kw)
-        if r2.status == "failed":
-            return r
-        r2.options["fallback_from"] = f"{self.method} failed ({r.message})"
-        return r2
-
-
-@dataclass(frozen=True)
-class _Group:
-    """The jobs of one controller: one task, so that its law is compiled once in the worker."""
-
-    jobs: tuple
-
-    @property
-    def size(self) -> int:
-        return len(self.jobs)
-
-
-def _run_group(group: _Group) -> list:
-    return [j.run() for j in group.jobs]
-
-
 def variants_of(config) -> dict:
-    """``{variant name: {"measurement", "limits", "option"}}``: the default and one per changed option."""
-    out = {"default": {"measurement": config.measurement, "limits": "off", "option": None}}
-    for m in config.compare_measurements:
-        out[f"measurement={m}"] = {"measurement": m, "limits": "off", "option": "measurement"}
-    if config.limits != "off":
-        out["limits"] = {"measurement": config.measurement, "limits": config.limits, "option": "limits"}
-    return out
+    """``{variant key: Reading}``: every point of the product of the configured readings, the default first."""
+    return {r.key: r for r in config.readings()}
 
 
 def linear_analysis(params, controllers, *, measurement: str = "measured") -> tuple[dict, dict]:
@@ -242,12 +192,12 @@ class Pipeline:
         from .modal import modal_analysis
         d, ctrls = self.data, [self.controllers[n] for n in self.names]
         with Progress(len(self.names) + 3, "linearisation and modal analysis", self.quiet) as prog:
-            d.modal, d.linear = linear_analysis(self.plant, ctrls)
+            d.modal, d.linear = linear_analysis(self.plant, ctrls, measurement=self.config.measurement)
             prog.step(len(self.names) + 1)
             for r, s in linear.open_loop_by_tr_reading().items():
                 d.modal_by_reading[r] = modal_analysis(s)
                 prog.step()
-        d.complexity = {n: C.law_complexity(c) for n, c in self.controllers.items()}
+        d.complexity = {n: C.complexity_proxies(c) for n, c in self.controllers.items()}
 
     def sweeps(self):
         if not self.config.sweeps:
@@ -258,55 +208,103 @@ class Pipeline:
             self.data.sweeps[par] = eigenvalue_sweep(par, nominal=self.plant, controllers=ctrls,
                                                      measurement=self.config.measurement, quiet=self.quiet)
 
-    def jobs(self) -> list:
-        """The :class:`SimulationJob` s of every variant x case x controller."""
+    def _job_fields(self, r):
         cfg = self.config
-        self.data.variants = variants_of(cfg)
-        return [SimulationJob(vname, case, n, cfg.tr_reading, v["measurement"], v["limits"], cfg.t_end,
-                              cfg.dt_out, cfg.method, cfg.fallback_method, cfg.run_budget)
-                for vname, v in self.data.variants.items() for case in cfg.cases for n in self.names]
+        lim = "off" if r.limits == "off" else cfg.limits
+        return dict(tr_reading=r.tr_reading, measurement=r.measurement, limits=lim, lag=r.lag,
+                    convention=r.convention, e_dynamics=r.e_dynamics)
+
+    def jobs(self) -> list:
+        """The :class:`SimulationJob` s (every controller at the default reading, the paper's under every
+        reading) and the :class:`LinearJob` s of the paper's controllers under every reading."""
+        cfg, d = self.config, self.data
+        d.variants = variants_of(cfg)
+        d.default_variant = next(iter(d.variants))
+        out = []
+        for key, r in d.variants.items():
+            names = self.names if key == d.default_variant else tuple(cfg.paper_controllers)
+            f = self._job_fields(r)
+            out += [SimulationJob(key, case, n, f["tr_reading"], f["measurement"], f["limits"], cfg.t_end,
+                                  cfg.dt_out, cfg.method, cfg.fallback_method, cfg.run_budget, f["lag"],
+                                  f["convention"], f["e_dynamics"]) for case in cfg.cases for n in names]
+            out += [LinearJob(key, n, **f) for n in cfg.paper_controllers]
+        return out
 
     def simulations(self):
         d = self.data
         jobs = self.jobs()
-        groups = {}
-        for j in jobs:
-            groups.setdefault(j.controller, []).append(j)
-        tasks = [_Group(tuple(g)) for g in groups.values()]
-        with Progress(len(jobs), "simulations", self.quiet) as prog:
-            parts = parallel_map(_run_group, tasks, workers=self.config.workers, progress=prog)
+        tasks = group_jobs(jobs)
+        with Progress(len(jobs), "simulations (every reading)", self.quiet) as prog:
+            parts = parallel_map(run_group, tasks, workers=self.config.workers, progress=prog)
+        sims, lin = {}, {}
         for task, results in zip(tasks, parts):
             for j, r in zip(task.jobs, results):
-                d.sims.setdefault(j.variant, {}).setdefault(j.case, {})[j.controller] = r
+                if isinstance(j, LinearJob):
+                    lin.setdefault(j.variant, {})[j.controller] = r
+                    continue
+                sims.setdefault(j.variant, {}).setdefault(j.case, {})[j.controller] = r
                 if "fallback_from" in r.options:
                     d.notes.append(f"{j.variant}, case {j.case}, {j.controller}: {r.options['fallback_from']}; "
                                    f"re-run with {r.options['method']}")
         # in the configured order (variant, case, controller), whatever order the workers finished in
-        d.sims = {v: {c: {n: d.sims[v][c][n] for n in self.names} for c in self.config.cases} for v in d.variants}
+        order = list(self.names)
+        d.sims = {v: {c: {n: sims[v][c][n] for n in order if n in sims[v][c]} for c in self.config.cases}
+                  for v in d.variants}
+        d.variant_linear = {v: {n: s for n, s in lin.get(v, {}).items() if s is not None} for v in d.variants}
         d.metrics = {v: {c: {n: C.run_metrics(r) for n, r in by.items()} for c, by in bc.items()}
                      for v, bc in d.sims.items()}
 
     def studies(self):
         if not self.config.studies:
             return
-        from .studies.summary import summary
-        with Progress(0, "studies (CCT, robustness, region of attraction)", self.quiet):
-            self.data.studies = summary(quick=True, quiet=self.quiet,
-                                        controllers=list(self.config.studies_controllers),
-                                        n_draws=self.config.studies_draws, grid=self.config.studies_grid)
+        from .studies.cct import cct_study
+        from .studies.region import region_study
+        from .studies.robustness import robustness_study
+        cfg, d = self.config, self.data
+        names = list(cfg.studies_controllers)
+        with Progress(0, "studies at the default reading (CCT, robustness, region of attraction)", self.quiet):
+            d.studies = {"cct": cct_study(names, params=self.plant, measurement=cfg.measurement, quiet=True,
+                                          workers=cfg.workers),
+                         "robustness": robustness_study(names, n=cfg.studies_draws, seed=0, nominal=self.plant,
+                                                        quiet=True, workers=cfg.workers),
+                         "region": region_study(names, n_delta=cfg.studies_grid, n_omega=cfg.studies_grid,
+                                                params=self.plant, quiet=True, workers=cfg.workers)}
+        # the CCT claim under every T_r reading x measurement model (no limits: the CCT study has none)
+        pair = [n for n in ("open_loop", C.PROPOSED) if n == "open_loop" or n in self.controllers]
+        combos = {(r.tr_reading, r.measurement) for r in d.variants.values()}
+        with Progress(len(combos), "CCT of the proposed law and the open loop under every reading", self.quiet) as p:
+            for tr, meas in sorted(combos):
+                if (tr, meas) == (cfg.tr_reading, cfg.measurement) and set(pair) <= set(names):
+                    d.claim_cct[(tr, meas)] = d.studies["cct"]
+                else:
+                    d.claim_cct[(tr, meas)] = cct_study(pair, params=d.params[tr], measurement=meas, quiet=True,
+                                                        workers=cfg.workers)
+                p.step()
+
+    def _evidence(self, horizon):
+        from .claims.readings import model_defaults
+        d, md = self.data, model_defaults()
+        out = {}
+        for key, r in d.variants.items():
+            symbolic = all(r.get(a) == md[a] for a in ("lag", "convention", "e_dynamics"))
+            ev = C.variant_evidence(d.sims[key], horizon, d.variant_linear.get(key, {}),
+                                    d.lyapunov_evidence if symbolic else None,
+                                    d.complexity if symbolic else None)
+            cct = d.claim_cct.get((r.tr_reading, r.measurement))
+            if cct is not None and r.limits == "off" and symbolic:
+                ev["studies"] = C.study_evidence({"cct": cct})
+            out[key] = ev
+        return out
 
     def claims(self):
-        d = self.data
-        lin = {n: C.linear_summary(m) for n, m in d.modal.items()}
-        eq = d.equilibria[self.config.tr_reading]
-        eq_d = {"V_t": eq.V_t, "E": eq.E, "delta": eq.delta, "P_E": eq.P_E}
-        for vname in d.variants:
-            d.evidence[vname] = C.variant_evidence(d.metrics[vname], d.sims[vname], lin, d.lyapunov_evidence,
-                                                   d.complexity, eq_d)
-        if d.studies:  # the studies run with the default options only
-            d.evidence["default"]["studies"] = C.study_evidence(d.studies)
-        d.claims = C.evaluate_claims(d.evidence, {k: v["option"] for k, v in d.variants.items()},
-                                     claims=C.CLAIMS + C.STUDY_CLAIMS)
+        d, cfg = self.data, self.config
+        claims = C.CLAIMS + C.STUDY_CLAIMS
+        d.evidence = self._evidence(cfg.figure_horizon)
+        d.claims = C.evaluate_claims(d.evidence, d.variants, claims=claims, default=d.default_variant)
+        if cfg.t_end > cfg.figure_horizon:
+            d.claims_at_t_end = C.evaluate_claims(self._evidence(cfg.t_end), d.variants, claims=claims,
+                                                  default=d.default_variant)
+        d.closest = C.closest_reading(d.claims, d.variants)
 
 
 def run_pipeline(config=None, quiet: bool = False) -> Evidence:

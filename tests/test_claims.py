@@ -1,163 +1,225 @@
-"""The claims ledger: verdicts follow from the evidence (change a number, the verdict changes)."""
+"""The claims ledger: each verdict follows from the evidence, flips when the evidence crosses its tolerance,
+and does not flip on round-off."""
 
 import copy
 import math
 
 import pytest
 
-from smib_analysis.claims import ledger as C
+from smib_analysis.claims import CLAIMS, criteria as K, evaluate_claims
+from smib_analysis.claims.checks import BS, II, PROPOSED
+from smib_analysis.claims.evidence import SIGNALS
 
-PROPOSED, II, BS = C.PROPOSED, C.II, C.BS
+KEYS = [c.key for c in CLAIMS]
 
 
-def _run(status="ok", settle=1.0, peak=0.3, final=0.0, vt_peak=0.05):
-    """Metrics of one run, with the keys of smib_analysis.metrics.result_metrics used by the claims."""
-    m = {"status": status, "synchronism": status == "ok" if status in ("ok", "lost_synchronism") else None,
-         "settling_time_delta": settle}
-    for sig in ("omega", "pe", "vt"):
-        m[f"{sig}_settling_2"] = settle
-    for k in ("delta", "omega", "vt", "pe", "e", "bl"):
-        m[f"{k}_final_offset"] = final
-    m["delta_peak_deviation"] = peak
-    m["omega_peak_deviation"] = 2 * peak
-    m["vt_peak_deviation"] = -vt_peak
-    m["pe_peak_deviation"] = peak
+def _run(settle=1.0, peak=0.3, vt_open=0.05, vt_other=0.03, status="ok"):
+    """Window metrics of one run (the keys of smib_analysis.claims.evidence.window_metrics)."""
+    m = {"status": status, "completed": status == "ok", "t_stop": 10.0, "message": "", "reached_horizon": True,
+         "horizon": K.FIGURE_HORIZON, "delta_max": 0.5 + peak, "delta_min": 0.45, "vt_dev_open": vt_open,
+         "vt_dev_other": vt_other}
+    for s in SIGNALS:
+        m[f"{s}_settle"] = settle
+        m[f"{s}_peak"] = peak
+        m[f"{s}_final"] = 1e-5
     return m
 
 
 def _evidence():
-    """A world in which every claim of the paper is true."""
-    cases = {}
-    for case in ("1", "2"):
-        cases[case] = {PROPOSED: _run(settle=1.0, peak=0.2, vt_peak=0.02),
-                       II: _run(settle=1.05, peak=0.21, vt_peak=0.02),
-                       BS: _run(settle=3.0, peak=0.5, vt_peak=0.08)}
-    return {"cases": cases,
+    """A world in which every claim of the paper is true (numbers far from every threshold)."""
+    cases = {c: {PROPOSED: _run(settle=1.0, peak=0.2, vt_other=0.02), II: _run(settle=1.05, peak=0.21, vt_other=0.02),
+                 BS: _run(settle=3.0, peak=0.5, vt_other=0.08)} for c in ("1", "2")}
+    px = {"operations": 100, "terms": 50, "operations_cse": 30, "design_constants": 3, "full_state_model": 1}
+    big = {k: (v * 3 if k != "full_state_model" else 1) for k, v in px.items()}
+    return {"cases": cases, "horizon": K.FIGURE_HORIZON,
             "similarity": {c: {"signals": {"delta": 0.01, "V_t": 0.05}, "max": 0.05} for c in ("1", "2")},
             "linear": {PROPOSED: {"max_real": -1.3, "min_damping": 0.9}, II: {"max_real": -1.0, "min_damping": 0.8},
                        BS: {"max_real": -0.5, "min_damping": 0.3}},
             "lyapunov": {PROPOSED: {"rate_claim_holds": True}, BS: {"rate_claim_holds": True}},
-            "complexity": {PROPOSED: 100, II: 500, BS: 300},
+            "complexity": {PROPOSED: px, II: dict(big), BS: dict(big)},
             "equilibrium": {"V_t": 0.98967}}
 
 
-def _verdicts(ev, variants=None, **more):
-    evidence = {"default": ev, **more}
-    return {r.key: r for r in C.evaluate_claims(evidence, variants)}
+def _verdicts(ev):
+    return {r.key: r for r in evaluate_claims({"only": ev}, claims=CLAIMS)}
+
+
+def _verdict(ev, key):
+    return _verdicts(ev)[key].verdict
 
 
 def test_every_claim_supported_in_the_ideal_world():
-    res = _verdicts(_evidence())
-    bad = {k: (r.verdict, r.evidence) for k, r in res.items() if r.verdict != "supported"}
+    bad = {k: (r.verdict, r.evidence) for k, r in _verdicts(_evidence()).items() if r.verdict != "supported"}
     assert not bad
 
 
 def test_claim_keys_unique_and_documented():
-    keys = [c.key for c in C.CLAIMS]
-    assert len(keys) == len(set(keys))
-    for c in C.CLAIMS:
+    assert len(KEYS) == len(set(KEYS))
+    for c in CLAIMS:
         assert c.quote and c.criterion and c.source
 
 
-# (claim key, mutation of the evidence that must make it fail)
-MUTATIONS = [
-    ("stated_vt", lambda e: e["equilibrium"].update(V_t=0.9890)),
-    ("abstract_regulation", lambda e: e["cases"]["2"][PROPOSED].update(vt_final_offset=0.01)),
-    ("abstract_stability", lambda e: e["cases"]["1"][PROPOSED].update(status="lost_synchronism",
-                                                                       synchronism=False)),
-    ("abstract_stability", lambda e: e["linear"][PROPOSED].update(max_real=0.2)),
-    ("abstract_simpler", lambda e: e["complexity"].update({PROPOSED: 400})),
-    ("abstract_good_dynamics", lambda e: e["cases"]["1"][PROPOSED].update(settling_time_delta=2.0)),
-    ("theorem3_asymptotic", lambda e: e["linear"][PROPOSED].update(max_real=1e-3)),
-    ("eq17", lambda e: e["lyapunov"][PROPOSED].update(rate_claim_holds=False)),
-    ("eq18_limits", lambda e: e["cases"]["1"][PROPOSED].update(pe_final_offset=-0.01)),
-    ("theorem4_rate", lambda e: e["lyapunov"][BS].update(rate_claim_holds=False)),
-    ("theorem4_stable", lambda e: e["linear"][BS].update(max_real=0.0)),
-    ("case1_return", lambda e: e["cases"]["1"][BS].update(bl_final_offset=0.002)),
-    ("case1_return", lambda e: e["cases"]["1"][II].update(status="resonance", synchronism=None)),
-    ("case1_similar_over_bs", lambda e: e["cases"]["1"][II].update(settling_time_delta=3.5)),
-    ("case1_similar_over_bs", lambda e: e["similarity"]["1"].update(max=0.3)),
-    ("case1_greatly_better", lambda e: e["cases"]["1"][PROPOSED].update(settling_time_delta=1.6)),
-    ("case1_greatly_better", lambda e: e["linear"][BS].update(min_damping=0.95)),
-    ("case1_overshoot", lambda e: e["cases"]["1"][PROPOSED].update(omega_peak_deviation=-1.5)),
-    ("case2_settle", lambda e: e["cases"]["2"][II].update(e_final_offset=0.005)),
-    ("case2_vt_regulated", lambda e: e["cases"]["2"][PROPOSED].update(omega_final_offset=0.002)),
-    ("case2_damps", lambda e: e["cases"]["2"][PROPOSED].update(vt_settling_2=math.nan)),
-    ("case2_vt_close", lambda e: e["cases"]["2"][PROPOSED].update(vt_peak_deviation=0.1)),
-    ("case2_identical_ii", lambda e: e["similarity"]["2"].update(max=0.11)),
-    ("case2_better_than_ii", lambda e: e["cases"]["2"][II].update(settling_time_delta=0.9)),
-    ("requirements", lambda e: e["linear"][PROPOSED].update(max_real=0.5)),
-    ("quick", lambda e: e["cases"]["1"][PROPOSED].update(pe_settling_2=C.QUICK + 0.1)),
-    ("slightly_differ", lambda e: e["similarity"]["1"].update(max=math.inf)),
-    ("outperforms_bs", lambda e: e["cases"]["2"][PROPOSED].update(delta_peak_deviation=-0.6)),
-    ("conclusion_large_disturbance", lambda e: e["cases"]["1"][PROPOSED].update(delta_final_offset=0.01)),
-    ("conclusion_stable_equilibrium", lambda e: e["cases"]["2"][PROPOSED].update(e_final_offset=0.01)),
-    ("conclusion_vs_ii_bs", lambda e: e["cases"]["2"][BS].update(settling_time_delta=1.5)),
-    ("conclusion_vt", lambda e: e["cases"]["1"][PROPOSED].update(vt_final_offset=-2e-3)),
+def _set(case, ctrl, **kw):
+    return lambda e, x: e["cases"][case][ctrl].update({k: (x if v is None else v(x)) for k, v in kw.items()})
+
+
+def _lin(ctrl, key):
+    return lambda e, x: e["linear"][ctrl].update({key: x})
+
+
+def _sim(case):
+    return lambda e, x: e["similarity"][case].update(max=x)
+
+
+def _rel(case, ctrl, key, other, factor=1.0):
+    """Set ``key`` of ``ctrl`` to ``x`` times the same key of ``other`` (times ``factor``)."""
+    def f(e, x):
+        e["cases"][case][ctrl][key] = x * factor * e["cases"][case][other][key]
+    return f
+
+
+def _lyap(ctrl):
+    return lambda e, x: e["lyapunov"][ctrl].update(rate_claim_holds=x)
+
+
+_BELOW, _ABOVE = 1 - 1e-3, 1 + 1e-3
+_WIN = 1 - 2 * K.TIE_REL          # clearly better: beyond the tie tolerance
+# (claim, set(evidence, x), x under which it holds, x under which it fails): the two values straddle the
+# claim's tolerance closely, so the verdict flips exactly where the evidence crosses it
+CROSSINGS = [
+    ("stated_vt", lambda e, x: e["equilibrium"].update(V_t=x), K.STATED_VT - 0.99 * K.VT_ROUND,
+     K.STATED_VT - 1.01 * K.VT_ROUND),
+    ("abstract_regulation", _set("1", PROPOSED, vt_dev_open=None), K.VT_BAND_OPEN * _BELOW, K.VT_BAND_OPEN * _ABOVE),
+    ("abstract_stability", _lin(PROPOSED, "max_real"), -1e-9, 1e-9),
+    ("abstract_good_dynamics", _rel("2", PROPOSED, "delta_settle", II, K.COMPARABLE), 1.0, 1 + 2 * K.TIE_REL),
+    ("theorem3_asymptotic", _lin(PROPOSED, "max_real"), -1e-9, 1e-9),
+    ("eq17", _lyap(PROPOSED), True, False),
+    ("eq18_limits", _set("2", PROPOSED, P_E_settle=None), K.FIGURE_HORIZON - 0.5, math.inf),
+    ("theorem4_rate", _lyap(BS), True, False),
+    ("theorem4_stable", _lin(BS, "max_real"), -1e-9, 1e-9),
+    ("case1_return", _set("1", II, delta_max=None), K.REGION[1] * _BELOW, K.REGION[1] * _ABOVE),
+    ("case1_similar_over_bs", _rel("1", II, "delta_settle", BS), _WIN, 1.0),
+    ("case1_greatly_better", _rel("1", PROPOSED, "delta_settle", BS, K.GREATLY), _WIN, 1.0),
+    ("case1_overshoot", _rel("1", PROPOSED, "omega_peak", BS), _WIN, 1.0),
+    ("case2_settle", _set("2", BS, delta_min=None), 1e-6, -1e-6),
+    ("case2_vt_regulated", _set("2", PROPOSED, vt_dev_other=None), K.VT_BAND * _BELOW, K.VT_BAND * _ABOVE),
+    ("case2_damps", _rel("2", PROPOSED, "V_t_settle", BS), _WIN, 1.0),
+    ("case2_vt_close", _rel("2", PROPOSED, "V_t_peak", BS), _WIN, 1.0),
+    ("case2_identical_ii", _sim("2"), K.ALMOST_IDENTICAL * _BELOW, K.ALMOST_IDENTICAL * _ABOVE),
+    ("case2_better_than_ii", _rel("2", PROPOSED, "delta_settle", II), _WIN, 1.0),
+    ("requirements", _lin(PROPOSED, "max_real"), -1e-9, 1e-9),
+    ("quick", _set("1", PROPOSED, P_E_settle=None), K.QUICK * _BELOW, K.QUICK * _ABOVE),
+    ("slightly_differ", _sim("1"), K.SLIGHTLY_DIFFER * _BELOW, K.SLIGHTLY_DIFFER * _ABOVE),
+    ("outperforms_bs", _rel("2", PROPOSED, "delta_peak", BS), _WIN, 1.0),
+    ("conclusion_large_disturbance", _set("1", PROPOSED, vt_dev_other=None), K.VT_BAND * _BELOW,
+     K.VT_BAND * _ABOVE),
+    ("conclusion_stable_equilibrium", _set("1", PROPOSED, E_settle=None), 2.0, math.inf),
+    ("conclusion_vs_ii_bs", _rel("1", PROPOSED, "delta_settle", BS, K.GREATLY), _WIN, 1.0),
+    ("conclusion_vt", _set("2", PROPOSED, vt_dev_other=None), K.VT_BAND * _BELOW, K.VT_BAND * _ABOVE),
 ]
 
 
-def test_mutations_cover_every_claim():
-    assert {k for k, _ in MUTATIONS} == {c.key for c in C.CLAIMS}
+def test_crossings_cover_every_claim_but_simplicity():
+    assert {k for k, *_ in CROSSINGS} == set(KEYS) - {"abstract_simpler"}
 
 
-@pytest.mark.parametrize("key, mutate", MUTATIONS, ids=[f"{k}-{i}" for i, (k, _) in enumerate(MUTATIONS)])
-def test_changing_a_metric_changes_the_verdict(key, mutate):
+@pytest.mark.parametrize("key, setter, ok, bad", CROSSINGS, ids=[c[0] for c in CROSSINGS])
+def test_verdict_flips_where_the_evidence_crosses_the_tolerance(key, setter, ok, bad):
+    good, worse = _evidence(), _evidence()
+    setter(good, ok)
+    setter(worse, bad)
+    assert _verdict(good, key) == "supported", _verdicts(good)[key].evidence
+    assert _verdict(worse, key) == "not supported", _verdicts(worse)[key].evidence
+
+
+# comparisons of two computed numbers: equal up to round-off is a tie, whichever side the round-off falls
+COMPARISONS = [(k, s) for k, s, ok, bad in CROSSINGS if ok == _WIN and bad == 1.0]
+
+
+@pytest.mark.parametrize("key, setter", COMPARISONS, ids=[c[0] for c in COMPARISONS])
+def test_round_off_does_not_flip_a_comparison(key, setter):
+    verdicts = set()
+    for x in (1 - 1e-8, 1.0, 1 + 1e-8):
+        ev = _evidence()
+        setter(ev, x)
+        verdicts.add(_verdict(ev, key))
+    assert verdicts == {"not supported"}
+
+
+def test_the_settling_times_of_two_laws_with_identical_poles_tie():
+    # the old ledger's strict '<' made "better dynamic performance than I&I" flip between two builds
+    for mine, theirs in ((5.054627399, 5.054627435), (5.054627435, 5.054627399)):
+        ev = _evidence()
+        ev["cases"]["2"][PROPOSED]["delta_settle"], ev["cases"]["2"][II]["delta_settle"] = mine, theirs
+        r = _verdicts(ev)["case2_better_than_ii"]
+        assert r.verdict == "not supported" and "(tie)" in r.evidence
+
+
+def test_simplicity_is_not_measurable_unless_the_proxies_agree():
     ev = _evidence()
-    assert _verdicts(ev)[key].verdict == "supported"
-    bad = copy.deepcopy(ev)
-    mutate(bad)
-    assert _verdicts(bad)[key].verdict == "not supported"
+    assert _verdict(ev, "abstract_simpler") == "supported"
+    # against backstepping every proxy a tie (700 vs 693 operations, ...): no clear difference
+    ev["complexity"][BS] = {"operations": 99, "terms": 51, "operations_cse": 31, "design_constants": 3,
+                            "full_state_model": 1}
+    r = _verdicts(ev)["abstract_simpler"]
+    assert r.verdict == "not measurable" and "no clear difference" in r.evidence
+    # the proxies contradict each other: still not measurable
+    ev["complexity"][BS] = {"operations": 300, "terms": 150, "operations_cse": 10, "design_constants": 3,
+                            "full_state_model": 1}
+    assert _verdict(ev, "abstract_simpler") == "not measurable"
+    # clearly more complex on a majority, none against: not supported
+    ev["complexity"][BS] = {"operations": 50, "terms": 20, "operations_cse": 10, "design_constants": 2,
+                            "full_state_model": 1}
+    assert _verdict(ev, "abstract_simpler") == "not supported"
 
 
-def test_thresholds_are_used_not_typed():
-    # "almost identical" flips exactly at ALMOST_IDENTICAL
+def test_clearly_fewer_is_the_margin():
     ev = _evidence()
-    ev["similarity"]["2"]["max"] = C.ALMOST_IDENTICAL
-    assert _verdicts(ev)["case2_identical_ii"].verdict == "supported"
-    ev["similarity"]["2"]["max"] = C.ALMOST_IDENTICAL * 1.0001
-    assert _verdicts(ev)["case2_identical_ii"].verdict == "not supported"
+    for k in ("operations", "terms", "operations_cse"):
+        ev["complexity"][BS][k] = ev["complexity"][PROPOSED][k] / (1 - K.SIMPLER_MARGIN)
+    ev["complexity"][BS]["design_constants"] = 3
+    assert _verdict(ev, "abstract_simpler") == "supported"       # exactly at the margin: fewer
+    for k in ("operations", "terms", "operations_cse"):
+        ev["complexity"][BS][k] *= 0.99
+    assert _verdict(ev, "abstract_simpler") == "not measurable"  # just inside it: a tie
 
 
-def test_unsettled_run_counts_as_slowest():
+def test_a_run_that_stopped_fails_every_return_claim():
     ev = _evidence()
-    ev["cases"]["1"][BS]["settling_time_delta"] = math.nan       # backstepping never settles
-    assert _verdicts(ev)["case1_greatly_better"].verdict == "supported"
-    ev["cases"]["1"][PROPOSED]["settling_time_delta"] = math.nan  # neither settles: no winner
-    assert _verdicts(ev)["case1_greatly_better"].verdict == "not supported"
+    ev["cases"]["1"][II].update(status="resonance", completed=False, t_stop=1.08)
+    for key in ("case1_return",):
+        r = _verdicts(ev)[key]
+        assert r.verdict == "not supported" and "resonance at 1.08 s" in r.evidence
 
 
-def test_verdict_depends_on_the_option_that_flips_it():
+def test_the_transient_is_judged_not_only_the_final_value():
     ev = _evidence()
-    other = copy.deepcopy(ev)
-    other["cases"]["1"][PROPOSED].update(status="lost_synchronism", synchronism=False)
-    same = copy.deepcopy(ev)
-    res = _verdicts(ev, {"measurement=nominal": "measurement", "limits": "limits"},
-                    **{"measurement=nominal": other, "limits": same})
-    assert res["abstract_stability"].verdict == "depends on measurement"
-    assert res["theorem3_asymptotic"].verdict == "supported"
-    res = _verdicts(ev, {"measurement=nominal": "measurement", "limits": "limits"},
-                    **{"measurement=nominal": other, "limits": other})
-    assert res["abstract_stability"].verdict == "depends on measurement and limits"
-    res = _verdicts(ev, {"limits": "limits"}, limits=other)
-    assert res["case1_return"].verdict == "depends on limits"
-    assert "limits: fails" in res["case1_return"].evidence
+    ev["cases"]["1"][PROPOSED]["vt_dev_open"] = 0.7   # V_t 1.7 pu while the line is open, settled at the end
+    assert _verdict(ev, "conclusion_large_disturbance") == "not supported"
+    assert "line open 0.7 pu" in _verdicts(ev)["conclusion_large_disturbance"].evidence
+    ev = _evidence()
+    ev["cases"]["1"][PROPOSED]["delta_max"] = 1.85    # beyond the region of operation, back at the end
+    assert _verdict(ev, "conclusion_stable_equilibrium") == "not supported"
 
 
-def test_missing_evidence_is_not_evaluated():
+def test_missing_evidence_is_not_evaluated_never_dropped():
     ev = _evidence()
     del ev["cases"]["2"]
-    ev["lyapunov"] = {}
+    del ev["lyapunov"]
     res = _verdicts(ev)
-    assert res["case2_settle"].verdict == "not evaluated"
-    assert res["eq17"].verdict == "not evaluated"
+    assert res["case2_settle"].verdict == "not evaluated" and res["eq17"].verdict == "not evaluated"
     assert "missing evidence" in res["eq17"].evidence
     assert res["case1_return"].verdict == "supported"
+    # on two variants, one without the evidence: the cell says so and the verdict says 'where evaluated'
+    full = _evidence()
+    out = {r.key: r for r in evaluate_claims({"a": full, "b": ev}, claims=CLAIMS)}
+    assert out["eq17"].cells["b"].outcome == "not evaluated"
+    assert out["eq17"].verdict == "supported where evaluated" and out["eq17"].coverage == (1, 2)
 
 
 def test_evidence_quotes_the_measured_numbers():
     ev = _evidence()
-    ev["cases"]["1"][PROPOSED]["settling_time_delta"] = 1.2345
+    ev["cases"]["1"][PROPOSED]["delta_settle"] = 1.2345
     text = _verdicts(ev)["case1_overshoot"].evidence
     assert "1.234 s" in text or "1.235 s" in text
 
@@ -165,12 +227,13 @@ def test_evidence_quotes_the_measured_numbers():
 def test_stated_vt_claim_on_the_computed_equilibrium():
     from smib_analysis import PlantParameters
 
-    vt = PlantParameters.paper().equilibrium().V_t
     ev = _evidence()
-    ev["equilibrium"]["V_t"] = vt
-    assert _verdicts(ev)["stated_vt"].verdict == "supported"
+    ev["equilibrium"]["V_t"] = PlantParameters.paper().equilibrium().V_t
+    assert _verdict(ev, "stated_vt") == "supported"
 
 
-def test_default_variant_required():
-    with pytest.raises(ValueError):
-        C.evaluate_claims({"limits": _evidence()})
+def test_verdicts_do_not_depend_on_the_order_of_the_evidence():
+    ev = copy.deepcopy(_evidence())
+    a = [r.verdict for r in evaluate_claims({"x": ev}, claims=CLAIMS)]
+    b = [r.verdict for r in evaluate_claims({"x": copy.deepcopy(ev)}, claims=tuple(CLAIMS))]
+    assert a == b

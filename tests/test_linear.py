@@ -98,7 +98,7 @@ def test_participation_factors_of_each_mode_sum_to_one(name):
 @pytest.mark.parametrize("name", ["open_loop", "lqr", "conventional"])
 def test_electromechanical_mode_is_dominated_by_delta_or_omega(name):
     r = modal_analysis(_system(name)[0])
-    pairs = [m for m in r.modes if len(m.indices) == 2]
+    pairs = [m for m in r.modes if m.oscillatory]
     assert len(pairs) == 1
     em = pairs[0]
     assert em.label == "electromechanical"

@@ -79,7 +79,9 @@ def test_replace_folder_keeps_old_until_new_in_place(tmp_path):
 
 
 # ------------------------------------------------------------------ full build (reduced)
-_SMALL = dict(t_end=4.0, compare_measurements=("nominal",), sweeps=False, studies=False, workers=2)
+_SMALL = dict(t_end=4.0, figure_horizon=4.0, compare_measurements=("nominal",), sweeps=False, studies=False,
+              workers=2)
+DEFAULT = "tr-second_measured_lim-off"
 
 
 @pytest.fixture(scope="module")
@@ -122,15 +124,14 @@ def test_every_referenced_file_exists(built):
     for case in ("1", "2"):
         for kind in ("states", "power_voltage"):
             for ext in ("png", "svg"):
-                assert f"figures/default_case{case}_{kind}.{ext}" in refs
+                assert f"figures/{DEFAULT}_case{case}_{kind}.{ext}" in refs
 
 
 @pytest.mark.slow
 def test_controller_tables_name_every_registered_controller(built):
     doc_tables = {t["key"]: t for t in _tables(built.folder)}
     names = set(available_controllers())
-    for key in ("controllers", "small_signal_summary", "metrics_default_case1", "metrics_default_case2",
-                "metrics_measurement-nominal_case1"):
+    for key in ("controllers", "small_signal_summary", f"metrics_{DEFAULT}_case1", f"metrics_{DEFAULT}_case2"):
         t = doc_tables[key]
         col = t["columns"].index("registry name")
         assert names <= {r[col] for r in t["rows"]}, key
@@ -171,8 +172,10 @@ def test_traces_of_plotted_runs_exported(built):
     data = os.listdir(os.path.join(built.folder, "data"))
     for n in built.data.config.paper_controllers:
         for case in ("1", "2"):
-            assert f"trace_default_case{case}_{n}.csv" in data
-            assert f"trace_measurement-nominal_case{case}_{n}.csv" in data
+            for v in built.data.variants:
+                assert f"trace_{v}_case{case}_{n}.csv" in data
+    for n in built.data.config.controllers:
+        assert f"trace_{DEFAULT}_case1_{n}.csv" in data
 
 
 @pytest.mark.slow
@@ -208,3 +211,63 @@ def test_rebuild_replaces_the_report(built, monkeypatch):
         built.data.config = dataclasses.replace(cfg, title=ReportConfig().title)
     assert "<title>second build</title>" in open(os.path.join(built.folder, "index.html"), encoding="utf-8").read()
     assert sorted(os.listdir(os.path.dirname(built.folder))) == [os.path.basename(built.folder)]
+
+
+@pytest.mark.slow
+def test_verdict_matrix_covers_every_variant_and_claim(built):
+    import json
+
+    d = built.data
+    assert len(d.variants) == 2 * 2 * 2                    # T_r x (measured, nominal) x limits
+    t = json.load(open(os.path.join(built.folder, "data", "verdict_matrix.json"), encoding="utf-8"))
+    assert len(t["columns"]) == len(d.variants) + 2
+    assert [r[0] for r in t["rows"]] == [c.key for c in d.claims]
+    for c in d.claims:
+        assert set(c.cells) == set(d.variants)           # no variant dropped
+    claims = json.load(open(os.path.join(built.folder, "data", "claims.json"), encoding="utf-8"))
+    assert all(len(c["cells"]) == len(d.variants) for c in claims)
+    html = open(os.path.join(built.folder, "index.html"), encoding="utf-8").read()
+    assert html.index('id="verdict_matrix"') < html.index('<section id="model">')   # at the top
+
+
+@pytest.mark.slow
+def test_default_reading_and_why_are_stated(built):
+    from smib_analysis.config import DEFAULT_READING_REASON
+    md = open(os.path.join(built.folder, "report.md"), encoding="utf-8").read()
+    assert "Default reading: T_r = 0.02 s, measured, no limits" in md and DEFAULT_READING_REASON in md
+    assert "Reading closest to the paper's Figures 3-6" in md
+
+
+def _svg_titles(folder, stem):
+    return open(os.path.join(folder, "figures", f"{stem}.svg"), encoding="utf-8").read()
+
+
+@pytest.mark.slow
+def test_every_paper_figure_states_its_reading(built):
+    d = built.data
+    shown = [d.default_variant] + ([d.closest.variant] if d.closest and d.closest.variant != d.default_variant
+                                   else [])
+    for v in shown:
+        words = d.variants[v].label.split(", ")
+        for case in ("1", "2"):
+            for kind in ("states", "power_voltage"):
+                svg = _svg_titles(built.folder, f"{v}_case{case}_{kind}")
+                assert all(w in svg for w in words), (v, words)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("reading, shown", [("first", "T_r = 0.2 s"), ("second", "T_r = 0.02 s")])
+def test_a_report_at_each_tr_reading_states_it_in_its_figures(tmp_path, reading, shown):
+    cfg = ReportConfig(tr_reading=reading, compare_tr_readings=[], compare_measurements=[], limits="off", t_end=3.0,
+                       figure_horizon=3.0, cases=("2",), controllers=("backstepping_like",), sweeps=False,
+                       studies=False, workers=1)
+    info = B.build_report(cfg, tmp_path / "r", quiet=True)
+    key = f"tr-{reading}_measured_lim-off"
+    assert list(info.data.variants) == [key]
+    for kind in ("states", "power_voltage"):
+        svg = _svg_titles(info.folder, f"{key}_case2_{kind}")
+        assert shown in svg and "measured" in svg and "no limits" in svg
+    other = "T_r = 0.02 s" if reading == "first" else "T_r = 0.2 s"
+    md = open(os.path.join(info.folder, "report.md"), encoding="utf-8").read()
+    caps = [ln for ln in md.splitlines() if ln.startswith("*Figure 5")]
+    assert caps and all(shown in c and other not in c for c in caps)

@@ -80,3 +80,14 @@ def test_small_build_has_the_studies_section(tmp_path):
     claims = json.load(open(os.path.join(folder, "data", "claims.json")))
     assert any(c["key"] == "abstract_enhance_transient" and c["verdict"] != "not evaluated" for c in claims)
     assert "studies" in info.data.timings
+    # the CCT claim is judged under both T_r readings, from the CCTs of the table 'study_cct_by_reading'
+    by = json.load(open(os.path.join(folder, "data", "study_cct_by_reading.json")))["rows"]
+    cct = next(c for c in claims if c["key"] == "abstract_enhance_transient")
+    assert len(cct["cells"]) == 2 and all(c["outcome"] != "not evaluated" for c in cct["cells"].values())
+    for tr, key in (("0.2", "tr-first_measured_lim-off"), ("0.02", "tr-second_measured_lim-off")):
+        rows = [r for r in by if r[0] == f"T_r = {tr} s"]
+        prop = [r[4] for r in rows if r[2] != "Open loop"]
+        ol = [r[4] for r in rows if r[2] == "Open loop"]
+        value = [float(str(v).lstrip("≥ ")) for v in prop]
+        holds = all(p_ >= o + 1e-3 or str(v).startswith("≥") for p_, o, v in zip(value, ol, prop))
+        assert cct["cells"][key]["outcome"] == ("holds" if holds else "fails")

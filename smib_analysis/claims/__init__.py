@@ -1,16 +1,24 @@
-"""The claims ledger: every claim of the paper judged against the computed evidence.
+"""The claims ledger: every claim of the paper judged against the computed evidence, under every reading.
 
-:mod:`.evidence` reads the evidence off results objects (no physics is recomputed),
-:mod:`.ledger` holds the claims of the abstract, Sections 2-5 and the theorems with their
-quantitative criteria and turns per-variant results into verdicts, :mod:`.studies` the
-claims that the studies (critical clearing time) decide.
+:mod:`.readings` names the variant axes (``T_r`` reading, measurement model, limits, model
+options) and their product; :mod:`.evidence` reads the evidence off results objects (no
+physics is recomputed); :mod:`.criteria` holds every threshold and tolerance;
+:mod:`.verdicts` is the framework (claim, cell, verdict, "depends on <axes>");
+:mod:`.checks` and :mod:`.ledger` are the paper's claims; :mod:`.studies` the claims the
+studies (critical clearing time) decide; :mod:`.closest` picks the reading closest to the
+paper's figures.
 """
 
-from .evidence import law_complexity, linear_summary, run_metrics, similarity, variant_evidence
-from .ledger import (BS, CLAIMS, II, PROPOSED, VERDICTS, Claim, ClaimResult, MissingEvidence,
-                     evaluate_claims)
+from .checks import BS, II, PROPOSED
+from .closest import closest_reading
+from .evidence import (complexity_proxies, law_complexity, linear_summary, run_metrics, similarity,
+                       variant_evidence, window_metrics)
+from .ledger import CLAIMS, FIGURE_CLAIMS
+from .readings import AXIS_LABELS, AXIS_ORDER, Reading, product
 from .studies import STUDY_CLAIMS, study_evidence
+from .verdicts import NOT_MEASURABLE, VERDICTS, Cell, Claim, ClaimResult, MissingEvidence, evaluate_claims
 
-__all__ = ["Claim", "ClaimResult", "MissingEvidence", "CLAIMS", "STUDY_CLAIMS", "VERDICTS", "evaluate_claims",
-           "run_metrics", "similarity", "linear_summary", "law_complexity", "variant_evidence", "study_evidence",
-           "PROPOSED", "II", "BS"]
+__all__ = ["Claim", "ClaimResult", "Cell", "MissingEvidence", "NOT_MEASURABLE", "CLAIMS", "STUDY_CLAIMS",
+           "FIGURE_CLAIMS", "VERDICTS", "evaluate_claims", "run_metrics", "window_metrics", "similarity",
+           "linear_summary", "law_complexity", "complexity_proxies", "variant_evidence", "study_evidence",
+           "closest_reading", "Reading", "product", "AXIS_ORDER", "AXIS_LABELS", "PROPOSED", "II", "BS"]

@@ -1,13 +1,16 @@
 """Evidence for the claims ledger, read off results objects (no physics is recomputed here).
 
-* :func:`run_metrics` -- :func:`smib_analysis.metrics.result_metrics` plus the same
-  signal metrics (:func:`smib_analysis.metrics.signal_metrics`) of ``E`` (``e_*``)
-  and ``B_L`` (``bl_*``), so that "returns to the pre-fault state" can be judged on
-  all four states;
-* :func:`similarity` -- relative distance of two time histories;
+* :func:`window_metrics` -- what the time-domain claims read from one run, up to the
+  figures' horizon: completion, peak deviations, settling times (band of
+  :mod:`.criteria`, with its absolute floor), offsets at the horizon, the power angle's
+  range and the ``V_t`` excursions per network stage;
+* :func:`similarity` -- relative distance of two time histories up to the horizon;
 * :func:`linear_summary` -- least stable real part and least damping ratio of a modal result;
-* :func:`law_complexity` -- SymPy operation count of a controller's law;
-* :func:`variant_evidence` -- the dict one claims evaluation reads (see :mod:`.claims`).
+* :func:`law_complexity` -- several proxies of a law's complexity;
+* :func:`variant_evidence` -- the dict one variant's claims read (see :mod:`.ledger`).
+
+Also :func:`run_metrics` (the general metrics of :mod:`smib_analysis.metrics` plus those of
+``E`` and ``B_L``), shown in the report's metrics tables.
 """
 
 from __future__ import annotations
@@ -16,17 +19,28 @@ import math
 
 import numpy as np
 
-__all__ = ["run_metrics", "similarity", "SIMILARITY_SIGNALS", "linear_summary", "law_complexity",
-           "variant_evidence"]
+from . import criteria as K
 
-#: signals compared by :func:`similarity`: name -> (getter, key of the reference in ``result.equilibrium``)
-SIMILARITY_SIGNALS = {
+__all__ = ["run_metrics", "window_metrics", "settle_time", "similarity", "SIGNALS", "linear_summary",
+           "law_complexity", "complexity_proxies", "variant_evidence", "PROXIES"]
+
+#: the signals of the claims: name -> (getter, key of the pre-event value in ``result.equilibrium``)
+SIGNALS = {
     "delta": (lambda r: r.delta, "delta"),
     "omega": (lambda r: r.speed_deviation, None),
     "E": (lambda r: r.E, "E"),
     "B_L": (lambda r: r.B_L, "B_L"),
     "P_E": (lambda r: r.P_E, "P_E"),
     "V_t": (lambda r: r.V_t, "V_t"),
+}
+#: complexity proxies: key -> (description, unit)
+PROXIES = {
+    "operations": ("SymPy count_ops of the law as derived (both inputs)", "operations"),
+    "terms": ("additive terms at every level of the law's expression tree", "terms"),
+    "operations_cse": ("operations after common-subexpression elimination (what a code generator evaluates)",
+                       "operations"),
+    "design_constants": ("design constants (gains) to choose", "constants"),
+    "full_state_model": ("needs every state x1..x4 and the full model f(x), g(x) (1 = yes)", "-"),
 }
 
 
@@ -43,12 +57,82 @@ def run_metrics(result) -> dict:
     return m
 
 
-def similarity(a, b) -> dict:
-    """Relative distance of two runs on the same grid, per signal of :data:`SIMILARITY_SIGNALS`.
+def settle_time(t, y, y0: float, t0: float, horizon: float, floor: float, band: float = K.SETTLE_BAND,
+                stopped: bool = False) -> float:
+    """Settling time (s, from ``t0``) into ``max(band * A, floor)`` about ``y0`` (see :mod:`.criteria`).
 
-    ``d = ||y_a - y_b||_2 / max(||y_a - y_0||_2, ||y_b - y_0||_2)`` with ``y_0`` the
-    pre-event equilibrium value; 0 means identical histories, 1 a difference as large
-    as the response itself.  A run that stopped early, or grids that differ, give ``inf``.
+    ``A`` is the largest ``|y - y0|`` on ``[t0, horizon]``; ``inf`` when the signal is outside the
+    band at the horizon, leaves it in the last :data:`~.criteria.UNSETTLED_TAIL` of the window,
+    or the run stopped before the horizon (``stopped``).
+    """
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    m = (t >= t0) & (t <= horizon + 1e-9)
+    t, y = t[m], y[m]
+    if stopped or t.size < 2 or not np.all(np.isfinite(y)):
+        return math.inf
+    dev = np.abs(y - y0)
+    lim = max(band * float(dev.max()), floor)
+    out = np.nonzero(dev > lim)[0]
+    if out.size == 0:
+        return 0.0
+    i = out[-1]
+    if i == t.size - 1:
+        return math.inf
+    d0, d1 = dev[i], dev[i + 1]
+    ts = t[i] + (t[i + 1] - t[i]) * (d0 - lim) / (d0 - d1) if d0 != d1 else t[i + 1]
+    if ts > t[-1] - K.UNSETTLED_TAIL * (t[-1] - t[0]):
+        return math.inf
+    return float(ts - t0)
+
+
+def _stage_dev(result, vt0, t0, horizon, stages, exclude=False):
+    """max |V_t - V_t0| (pu) on [t0, horizon] in the segments whose stage is (not) in ``stages``; None if none."""
+    t, vt, seg = np.asarray(result.t, float), np.asarray(result.V_t, float), np.asarray(result.segment, int)
+    names = np.array([s["stage"] for s in result.segments], dtype=object)
+    inside = np.isin(names[seg], list(stages))
+    sel = (t >= t0) & (t <= horizon + 1e-9) & (~inside if exclude else inside)
+    return float(np.max(np.abs(vt[sel] - vt0))) if sel.any() else None
+
+
+def window_metrics(result, horizon: float) -> dict:
+    """What the time-domain claims read from ``result`` up to ``horizon`` (s).
+
+    Keys: ``status``, ``message``, ``t_stop`` (s), ``completed`` (reached its ``t_end`` with
+    status ``ok``), ``reached_horizon``; per signal ``s`` of :data:`SIGNALS`: ``s_peak`` (signed
+    largest deviation from the pre-event value after the first event), ``s_settle`` (s,
+    :func:`settle_time`), ``s_final`` (offset at the last sample up to the horizon); ``delta_max``,
+    ``delta_min`` (rad, whole run up to the horizon); ``vt_dev_open`` (max ``|V_t - V_t0|`` while
+    the line is open, ``None`` without such a stage) and ``vt_dev_other`` (after the first event,
+    outside the fault and the open line), in pu.
+    """
+    t = np.asarray(result.t, float)
+    t0 = result.events[0]["t"] if result.events else 0.0
+    reached = bool(result.t_stop >= horizon - 1e-9)
+    out = {"status": result.status, "message": result.message, "t_stop": float(result.t_stop),
+           "completed": result.status == "ok", "reached_horizon": reached, "horizon": float(horizon)}
+    w = t <= horizon + 1e-9
+    eq = result.equilibrium
+    for name, (get, ref) in SIGNALS.items():
+        y = np.asarray(get(result), float)
+        y0 = 0.0 if ref is None else float(eq[ref])
+        after = w & (t >= t0)
+        d = y[after] - y0
+        out[f"{name}_peak"] = float(d[np.argmax(np.abs(d))]) if d.size else math.nan
+        out[f"{name}_final"] = float(y[w][-1] - y0) if w.any() else math.nan
+        out[f"{name}_settle"] = settle_time(t, y, y0, t0, horizon, K.SETTLE_FLOOR[name], stopped=not reached)
+    dw = np.asarray(result.delta, float)[w]
+    out["delta_max"], out["delta_min"] = float(np.max(dw)), float(np.min(dw))
+    out["vt_dev_open"] = _stage_dev(result, eq["V_t"], t0, horizon, ("line_open",))
+    out["vt_dev_other"] = _stage_dev(result, eq["V_t"], t0, horizon, ("fault", "line_open"), exclude=True)
+    return out
+
+
+def similarity(a, b, horizon: float | None = None) -> dict:
+    """Relative distance of two runs on the same grid up to ``horizon`` (s), per signal of :data:`SIGNALS`.
+
+    ``d = ||y_a - y_b||_2 / max(||y_a - y_0||_2, ||y_b - y_0||_2)`` with ``y_0`` the pre-event
+    value; 0 means identical histories, 1 a difference as large as the response itself.  A run
+    that did not complete, or grids that differ, give ``inf``.
 
     Returns
     -------
@@ -56,13 +140,14 @@ def similarity(a, b) -> dict:
         ``{"signals": {name: d}, "max": max d}``.
     """
     same = (a.status == "ok" and b.status == "ok" and a.t.shape == b.t.shape and np.allclose(a.t, b.t))
+    w = None if not same else (np.ones(a.t.shape, bool) if horizon is None else a.t <= horizon + 1e-9)
     out = {}
-    for name, (get, ref) in SIMILARITY_SIGNALS.items():
+    for name, (get, ref) in SIGNALS.items():
         if not same:
             out[name] = math.inf
             continue
         y0 = 0.0 if ref is None else a.equilibrium[ref]
-        ya, yb = np.asarray(get(a), float), np.asarray(get(b), float)
+        ya, yb = np.asarray(get(a), float)[w], np.asarray(get(b), float)[w]
         scale = max(np.linalg.norm(ya - y0), np.linalg.norm(yb - y0))
         out[name] = float(np.linalg.norm(ya - yb) / scale) if scale > 0 else 0.0
     return {"signals": out, "max": max(out.values()) if out else math.inf}
@@ -74,6 +159,22 @@ def linear_summary(modal) -> dict:
     return {"max_real": float(np.max(lam.real)), "min_damping": float(np.min(modal.zeta))}
 
 
+def complexity_proxies(controller) -> dict:
+    """The :data:`PROXIES` of ``controller``'s law (``controller.law()``, both components)."""
+    import sympy as sp
+
+    from .. import symbols as S
+
+    law = list(controller.law())
+    reps, reduced = sp.cse(law)
+    used = set().union(*(e.free_symbols for e in law))
+    return {"operations": int(sum(sp.count_ops(e) for e in law)),
+            "terms": int(sum(len(a.args) for e in law for a in sp.preorder_traversal(e) if a.is_Add)),
+            "operations_cse": int(sum(sp.count_ops(r) for _, r in reps) + sum(sp.count_ops(r) for r in reduced)),
+            "design_constants": len(controller.gains.values()),
+            "full_state_model": int(set(S.X) <= used)}
+
+
 def law_complexity(controller) -> int:
     """Number of SymPy operations (``count_ops``) of ``controller.law()`` (both components)."""
     import sympy as sp
@@ -81,22 +182,32 @@ def law_complexity(controller) -> int:
     return int(sum(sp.count_ops(e) for e in controller.law()))
 
 
-def variant_evidence(metrics: dict, sims: dict, linear: dict, lyapunov: dict, complexity: dict,
-                     equilibrium: dict, pair=("backstepping_like", "immersion_invariance")) -> dict:
+def variant_evidence(sims: dict, horizon: float, linear: dict, lyapunov: dict | None, complexity: dict | None,
+                     pair=("backstepping_like", "immersion_invariance")) -> dict:
     """The evidence dict of one variant (see :mod:`smib_analysis.claims.ledger`).
 
     Parameters
     ----------
-    metrics : dict
-        ``{case: {controller: run_metrics}}``.
     sims : dict
-        ``{case: {controller: SimulationResult}}`` (for :func:`similarity` of ``pair``).
-    linear, lyapunov, complexity, equilibrium : dict
-        Variant-independent evidence.
+        ``{case: {controller: SimulationResult}}`` of this variant.
+    horizon : float
+        The figures' horizon (s) up to which the time-domain claims are judged.
+    linear : dict
+        ``{controller: linear_summary}`` of this variant's closed loops at ``x_e``.
+    lyapunov, complexity : dict or None
+        The symbolic evidence, for variants of the model it was derived on (``None``: absent).
     """
-    sim = {}
+    cases, sim, eq = {}, {}, None
     for case, by in sims.items():
+        cases[case] = {n: window_metrics(r, horizon) for n, r in by.items()}
         if pair[0] in by and pair[1] in by:
-            sim[case] = similarity(by[pair[0]], by[pair[1]])
-    return {"cases": metrics, "similarity": sim, "linear": linear, "lyapunov": lyapunov,
-            "complexity": complexity, "equilibrium": equilibrium}
+            sim[case] = similarity(by[pair[0]], by[pair[1]], horizon)
+        for r in by.values():
+            eq = eq or dict(r.equilibrium)
+    out = {"cases": cases, "similarity": sim, "linear": linear, "horizon": float(horizon),
+           "equilibrium": eq or {}}
+    if lyapunov is not None:
+        out["lyapunov"] = lyapunov
+    if complexity is not None:
+        out["complexity"] = complexity
+    return out

@@ -10,7 +10,9 @@ A censored CCT (stable at the search's upper end ``t_max``) counts as ``>= t_max
 when both the proposed law's and the open loop's are censored the comparison cannot
 be made and the claim is not evaluated.
 
-Evidence (added to the default variant only: the studies use the default options)::
+Evidence (added to every variant whose reading the CCT was computed at: each ``T_r`` reading x
+measurement model, without actuator limits -- the CCT study has none -- and on the default model
+options; other variants are "not evaluated")::
 
     {"studies": {"cct": {controller: {"reclose": (cct (s), censored, reason),
                                        "no_reclose": (...)}},
@@ -19,7 +21,8 @@ Evidence (added to the default variant only: the studies use the default options
 
 from __future__ import annotations
 
-from .ledger import PROPOSED, Claim, MissingEvidence
+from .checks import PROPOSED
+from .verdicts import Claim, MissingEvidence
 
 __all__ = ["STUDY_CLAIMS", "study_evidence", "c_enhances_transient_stability"]
 

@@ -21,8 +21,9 @@ Layout of a report folder::
     report.md       the same content in Markdown
     figures/        every figure as PNG and SVG
     data/           every table (CSV + JSON), every plotted trace (CSV),
-                    simulations.json (options, status, metrics of every run),
-                    claims.json, sweep_<parameter>.json, study_<name>.csv/.json (per-point
+                    simulations.json (the variants, options, status, metrics of every run),
+                    claims.json (every claim's verdict and its cell under every variant),
+                    claims_per_variant.csv, sweep_<parameter>.json, study_<name>.csv/.json (per-point
                     data of the studies)
     config.toml     the exact options and the library versions
     .smib-report    the marker: package version and the list of every file above
@@ -86,7 +87,10 @@ def _write_data(folder, data, doc, traces):
             for n, r in by.items():
                 runs.append({"variant": vname, "case": case, "controller": n, **r.as_dict(signals=False),
                              "metrics": data.metrics[vname][case][n]})
-    files.append(_write(folder, "data/simulations.json", _json({"variants": data.variants, "runs": runs})))
+    variants = {k: r.as_dict() for k, r in data.variants.items()}
+    files.append(_write(folder, "data/simulations.json", _json({"variants": variants,
+                                                               "default_variant": data.default_variant,
+                                                               "runs": runs})))
     files.append(_write(folder, "data/claims.json", _json([c.as_dict() for c in data.claims])))
     for name, res in (getattr(data, "studies", None) or {}).items():
         files.append(_write(folder, f"data/study_{name}.csv", res.to_csv()))

@@ -18,7 +18,11 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Table", "fmt", "parameters_table", "equilibrium_table", "errata_table", "lyapunov_table", "modal_table",
-           "participation_table", "metrics_table", "claims_table"]
+           "participation_table", "metrics_table", "claims_table", "verdict_matrix", "dependence_table",
+           "complexity_table", "criteria_table", "CELL_MARKS"]
+
+#: how a cell of the verdict matrix shows its outcome
+CELL_MARKS = {"holds": "✓", "fails": "✗", "not measurable": "n/m", "not evaluated": "n/e"}
 
 
 def fmt(v, digits: int = 5) -> str:
@@ -215,20 +219,30 @@ def lyapunov_table(records) -> Table:
 
 
 def modal_table(name: str, label: str, modal) -> Table:
-    """Eigenvalues, damping and dominant state of every mode of one linear model (:class:`ModalResult`)."""
-    rows = [(m.label, m.eigenvalue, m.wn, m.zeta, m.frequency_hz, m.dominant_state) for m in modal.modes]
+    """Eigenvalues, multiplicity, damping and dominant state of every mode of one linear model (:class:`ModalResult`)."""
+    rows = [(m.label, m.eigenvalue, m.multiplicity, m.wn, m.zeta, m.frequency_hz,
+             m.dominant_state + (" (of the invariant subspace)" if m.repeated else "")) for m in modal.modes]
+    note = ("A repeated eigenvalue (multiplicity > 1) has no unique eigenvectors: its participation and dominant "
+            "state are those of its invariant subspace (spectral projector, smib_analysis.modal)."
+            if any(m.repeated for m in modal.modes) else "")
     return Table(f"modes_{name}", f"Modes of the linearisation at x_e: {label}",
-                 ("mode", "eigenvalue (1/s)", "ω_n (rad/s)", "ζ (-)", "f_d (Hz)", "dominant state"), rows)
+                 ("mode", "eigenvalue (1/s)", "multiplicity", "ω_n (rad/s)", "ζ (-)", "f_d (Hz)", "dominant state"),
+                 rows, note=note)
 
 
 def participation_table(name: str, label: str, modal) -> Table:
-    """Magnitude-normalised participation factors ``[state, mode]`` of one linear model."""
-    cols = [fmt(modal.eigenvalues[m.indices[0]] if modal.eigenvalues[m.indices[0]].imag >= 0
-                else np.conj(modal.eigenvalues[m.indices[0]]), 4) for m in modal.modes]
+    """Magnitude-normalised participation factors ``[state, mode]`` of one linear model.
+
+    A repeated eigenvalue is one column: the participation of its invariant subspace (unique), not
+    of its (arbitrary) individual eigenvectors.
+    """
+    cols = [f"λ = {fmt(m.eigenvalue, 4)}" + (f" (×{m.multiplicity}, invariant subspace)" if m.repeated else "")
+            for m in modal.modes]
     rows = [(s, *[float(modal.participation[k, m.indices[0]]) for m in modal.modes])
             for k, s in enumerate(modal.states)]
-    return Table(f"participation_{name}", f"Participation factors: {label}", ("state", *[f"λ = {c}" for c in cols]),
-                 rows, note="p_ki = |φ_ki ψ_ik| / Σ_k |φ_ki ψ_ik| (each column sums to 1).")
+    return Table(f"participation_{name}", f"Participation factors: {label}", ("state", *cols), rows,
+                 note="p_ki = |φ_ki ψ_ik| / Σ_k |φ_ki ψ_ik| (each column sums to 1); for a repeated eigenvalue "
+                      "|P_kk| / Σ_k |P_kk| with P the spectral projector onto its invariant subspace.")
 
 
 def metrics_table(key: str, title: str, metrics_by_controller: dict, columns: list, labels: dict,
@@ -240,7 +254,67 @@ def metrics_table(key: str, title: str, metrics_by_controller: dict, columns: li
 
 def claims_table(ledger) -> Table:
     """The claims ledger (:func:`smib_analysis.claims.evaluate_claims` output)."""
-    rows = [(c.key, c.source, c.quote, c.criterion, c.verdict, c.evidence) for c in ledger]
-    return Table("claims", "Claims ledger", ("claim", "source", "the paper says", "criterion", "verdict", "evidence"),
-                 rows, note="Verdicts are computed from the metrics (smib_analysis.claims); "
-                 "'depends on X' means the verdict changes across option X.")
+    rows = [(c.key, c.source, c.quote, c.criterion, c.verdict, f"{c.coverage[0]} of {c.coverage[1]}", c.evidence)
+            for c in ledger]
+    return Table("claims", "Claims ledger", ("claim", "source", "the paper says", "criterion", "verdict",
+                                             "variants evaluated", "evidence at the default reading"),
+                 rows, note="Verdicts are computed from the evidence of every variant (smib_analysis.claims); "
+                 "'depends on X' names the smallest set of reading axes whose values decide the outcome.")
+
+
+def verdict_matrix(ledger, variants: dict, marks: dict | None = None) -> Table:
+    """Claims x variants: the outcome of every cell (:data:`CELL_MARKS`) and the verdict.
+
+    Parameters
+    ----------
+    ledger : sequence of ClaimResult
+    variants : dict
+        ``{variant: Reading}`` in the column order.
+    marks : dict, optional
+        ``{variant: suffix}`` appended to a column's header (e.g. ``" (default)"``).
+    """
+    marks = marks or {}
+    cols = [f"{r.short}{marks.get(v, '')}" for v, r in variants.items()]
+    rows = [(c.key, *[CELL_MARKS[c.cells[v].outcome] if v in c.cells else CELL_MARKS["not evaluated"]
+                      for v in variants], c.verdict) for c in ledger]
+    return Table("verdict_matrix", "Verdict matrix: every claim under every reading",
+                 ("claim", *cols, "verdict"), rows,
+                 note="✓ holds, ✗ fails, n/m not measurable, n/e not evaluated (the variant lacks the evidence). "
+                      "Columns: T_r / measurement model / actuator limits (and any model option turned on).")
+
+
+def dependence_table(ledger, labels: dict, text) -> Table:
+    """For each claim whose verdict depends on readings: which combination of their values gives which outcome.
+
+    ``labels`` maps axis -> label; ``text(axis, value)`` gives a reading's words.  The outcomes are
+    listed from the rarest; the most common one, when it covers more than half of the combinations,
+    reads "every other reading".
+    """
+    rows = []
+    for c in ledger:
+        if not c.depends_on:
+            continue
+        groups = {}
+        for combo, outcome in c.by_reading:
+            groups.setdefault(outcome, []).append(", ".join(text(a, v) for a, v in zip(c.depends_on, combo)))
+        ordered = sorted(groups.items(), key=lambda kv: len(kv[1]))
+        axes = " × ".join(labels.get(a, a) for a in c.depends_on)
+        for i, (outcome, combos) in enumerate(ordered):
+            last = i == len(ordered) - 1 and len(ordered) > 1 and len(combos) > len(c.by_reading) / 2
+            rows.append((c.key, axes, outcome, f"every other reading ({len(combos)})" if last else "; ".join(combos)))
+    return Table("claims_by_reading", "Claims whose verdict depends on the reading: which reading gives which verdict",
+                 ("claim", "depends on", "outcome", "under"), rows)
+
+
+def complexity_table(proxies: dict, descriptions: dict, labels: dict) -> Table:
+    """The complexity proxies of each controller's law (``{controller: {proxy: count}}``)."""
+    keys = list(descriptions)
+    rows = [(labels.get(n, n), n, *[p.get(k) for k in keys]) for n, p in proxies.items()]
+    return Table("complexity", "Design simplicity: proxies of each law", ("controller", "registry name", *keys), rows,
+                 note="; ".join(f"{k}: {d}" for k, (d, _) in descriptions.items()))
+
+
+def criteria_table(criteria) -> Table:
+    """The named thresholds and tolerances of the claims (:data:`smib_analysis.claims.criteria.CRITERIA`)."""
+    return Table("claim_criteria", "Thresholds and tolerances of the criteria", ("constant", "value", "unit", "meaning"),
+                 [tuple(c) for c in criteria])
