@@ -87,9 +87,9 @@ def _write_data(folder, data, doc, traces):
             for n, r in by.items():
                 runs.append({"variant": vname, "case": case, "controller": n, **r.as_dict(signals=False),
                              "metrics": data.metrics[vname][case][n]})
-    variants = {k: r.as_dict() for k, r in data.variants.items()}
+    variants = {k: (r.as_dict() if hasattr(r, "as_dict") else r) for k, r in data.variants.items()}
     files.append(_write(folder, "data/simulations.json", _json({"variants": variants,
-                                                               "default_variant": data.default_variant,
+                                                               "default_variant": getattr(data, "default_variant", None),
                                                                "runs": runs})))
     files.append(_write(folder, "data/claims.json", _json([c.as_dict() for c in data.claims])))
     for name, res in (getattr(data, "studies", None) or {}).items():

@@ -31,6 +31,12 @@ class _Ctx:
         self.traces: dict[str, str] = {}
         os.makedirs(os.path.join(folder, "figures"), exist_ok=True)
 
+    @property
+    def reading(self) -> str:
+        """The default reading in words (for captions)."""
+        d = self.data
+        return d.variants[d.default_variant].label if d.variants else f"T_r reading '{self.cfg.tr_reading}'"
+
     def figure(self, sec, fig, stem, caption):
         files = plots.save_figure(fig, os.path.join(self.folder, "figures"), stem)
         return sec.add(FigureRef(stem, caption, files))
@@ -141,8 +147,9 @@ def _sec_linear(doc, ctx):
         "subspace, which is unique.")
     names = ["open_loop"] + list(ctx.cfg.controllers)
     eig = {n: d.modal[n].eigenvalues for n in names if n in d.modal}
-    ctx.figure(s, plots.fig_pole_map(eig, d.labels, "Poles at x_e: open loop and every controller"), "pole_map",
-               "Eigenvalues of the open loop and of every closed loop at x_e.")
+    ctx.figure(s, plots.fig_pole_map(eig, d.labels, f"Poles at x_e: open loop and every controller ({ctx.reading})"),
+               "pole_map", f"Eigenvalues of the open loop and of every closed loop at x_e ({ctx.reading}). Law (16) "
+               "and the I&I reconstruction have identical poles by construction: their markers coincide.")
     rows = []
     for n in names:
         m = d.modal.get(n)
@@ -168,7 +175,8 @@ def _sec_linear(doc, ctx):
             "closed-loop equilibrium is re-solved and linearised at each point (smib_analysis.studies.sweeps).")
     for par, sw in d.sweeps.items():
         ctx.figure(s, plots.fig_sweep(sw, d.labels), f"sweep_{par}",
-                   f"Least-damped eigenvalue and least damping ratio as the plant's {par} ({sw.unit}) moves.")
+                   f"Least-damped eigenvalue and least damping ratio as the plant's {par} ({sw.unit}) moves "
+                   f"({ctx.reading}).")
         rows = []
         for i, n in enumerate(sw.systems):
             for j, v in enumerate(sw.values):
@@ -214,7 +222,7 @@ def _sec_studies(doc, ctx):
                   note="CCT = largest clearing time found stable; the true CCT lies in [CCT, CCT + tolerance). "
                        "A CCT of 0 means even t_c = 0.001 s is unstable (the reason is given)."))
     ctx.figure(s, _study_plot("cct", cct), "study_cct", "Critical clearing time per controller (R: reclosing, "
-               "NR: no reclosing).")
+               f"NR: no reclosing; {ctx.reading}).")
     if d.claim_cct:
         from ..parameters import TR_READINGS
         rows = []
@@ -236,7 +244,8 @@ def _sec_studies(doc, ctx):
                   ("controller", "registry name", *[f"case {k} (-)" for k in rob.cases]),
                   [(lab(c), c, *[fr[c][k] for k in rob.cases]) for c in rob.controllers]))
     ctx.figure(s, _study_plot("robustness", rob), "study_robustness",
-               "Robustness: stable fraction per controller and case; spread of the peak |δ − δ0| in Case 1.")
+               "Robustness: stable fraction per controller and case; spread of the peak |δ − δ0| in Case 1 "
+               f"(nominal T_r = {d.params[cfg.tr_reading].T_r:g} s, measured, no limits).")
     s.p(f"Regions of attraction: initial (δ0, ω0 − ω_s) on a {len(reg.delta0)} × {len(reg.omega0)} grid over "
         f"δ0 ∈ [{reg.delta0[0]:g}, {reg.delta0[-1]:g}] rad, ω0 − ω_s ∈ [{reg.omega0[0]:g}, {reg.omega0[-1]:g}] "
         "rad/s, E and B_L at the closed-loop equilibrium, healthy network; converged = enters the band about the "
@@ -246,7 +255,8 @@ def _sec_studies(doc, ctx):
                   ("controller", "registry name", "area fraction (-)", "grid points"),
                   [(lab(c), c, area[c], int(reg.converged[c].size)) for c in reg.converged]))
     ctx.figure(s, _study_plot("region", reg), "study_region",
-               "Region-of-attraction slices: converged initial conditions (dark), equilibrium (+).")
+               "Region-of-attraction slices: converged initial conditions (dark), equilibrium (+) "
+               f"(T_r = {d.params[cfg.tr_reading].T_r:g} s, measured, no limits).")
 
 
 def _study_plot(name, result):
