@@ -26,7 +26,7 @@ unless ``quiet``):
 ``studies``
     critical clearing time, robustness, regions of attraction at the default reading (the
     expensive step: it stays at one reading), and the CCT of the proposed law and the open loop
-    under every ``T_r`` reading x measurement model (cheap: about 2 s each), for the claim
+    under every ``T_r`` reading x measurement model (one pool; about 30 s cold), for the claim
     "enhance transient stability";
 ``claims``
     per-variant evidence (:mod:`smib_analysis.claims.evidence`) up to the figures' horizon, the
@@ -46,10 +46,10 @@ from dataclasses import dataclass, field
 
 from . import claims as C
 from .executor import parallel_map
-from .pipeline_jobs import LinearJob, SimulationJob, group_jobs, run_group
+from .pipeline_jobs import CCTJob, LinearJob, SimulationJob, group_jobs, run_group
 from .progress import Progress
 
-__all__ = ["Evidence", "Pipeline", "SimulationJob", "LinearJob", "run_pipeline", "linear_analysis",
+__all__ = ["Evidence", "Pipeline", "SimulationJob", "LinearJob", "CCTJob", "run_pipeline", "linear_analysis",
            "verification", "variants_of", "STEPS"]
 
 #: names of the timed steps, in order
@@ -269,17 +269,41 @@ class Pipeline:
                                                         quiet=True, workers=cfg.workers),
                          "region": region_study(names, n_delta=cfg.studies_grid, n_omega=cfg.studies_grid,
                                                 params=self.plant, quiet=True, workers=cfg.workers)}
-        # the CCT claim under every T_r reading x measurement model (no limits: the CCT study has none)
-        pair = [n for n in ("open_loop", C.PROPOSED) if n == "open_loop" or n in self.controllers]
-        combos = {(r.tr_reading, r.measurement) for r in d.variants.values()}
-        with Progress(len(combos), "CCT of the proposed law and the open loop under every reading", self.quiet) as p:
-            for tr, meas in sorted(combos):
-                if (tr, meas) == (cfg.tr_reading, cfg.measurement) and set(pair) <= set(names):
-                    d.claim_cct[(tr, meas)] = d.studies["cct"]
-                else:
-                    d.claim_cct[(tr, meas)] = cct_study(pair, params=d.params[tr], measurement=meas, quiet=True,
-                                                        workers=cfg.workers)
-                p.step()
+        self._claim_ccts()
+
+    def _claim_ccts(self):
+        """The CCTs of the claim 'enhance transient stability' under every T_r reading x measurement model.
+
+        No limits (the CCT study has none).  The proposed law at each (T_r, measurement), the open
+        loop at each T_r (it has no controller, so no measurement model enters it); what the
+        default study computed is reused.  One process pool for all of them.
+        """
+        from .studies.cct import TOL, CCTResult
+        cfg, d = self.config, self.data
+        if C.PROPOSED not in self.controllers:
+            return
+        combos = sorted({(r.tr_reading, r.measurement) for r in d.variants.values()})
+        have = {(p.controller, cfg.tr_reading, cfg.measurement, p.reclose): p for p in d.studies["cct"].points}
+        have.update({("open_loop", cfg.tr_reading, m, p.reclose): p for m in {m for _, m in combos}
+                     for p in d.studies["cct"].points if p.controller == "open_loop"})
+        wanted = [(n, tr, meas, rc) for tr, meas in combos for n in ("open_loop", C.PROPOSED) for rc in (True, False)]
+        jobs = {}
+        for n, tr, meas, rc in wanted:
+            key = (n, tr, meas if n != "open_loop" else "measured", rc)
+            if (n, tr, meas, rc) not in have and key not in jobs:
+                jobs[key] = CCTJob(n, tr, key[2], rc)
+        tasks = group_jobs(list(jobs.values()), key=lambda j: (j.controller, j.measurement))
+        with Progress(len(jobs), "CCT of the proposed law and the open loop under every reading", self.quiet) as p:
+            parts = parallel_map(run_group, tasks, workers=cfg.workers, progress=p)
+        done = {(j.controller, j.tr_reading, j.measurement, j.reclose): pt
+                for task, part in zip(tasks, parts) for j, pt in zip(task.jobs, part)}
+        for tr, meas in combos:
+            pts = []
+            for n in ("open_loop", C.PROPOSED):
+                for rc in (True, False):
+                    pt = have.get((n, tr, meas, rc)) or done.get((n, tr, meas if n != "open_loop" else "measured", rc))
+                    pts.append(pt)
+            d.claim_cct[(tr, meas)] = CCTResult(pts, {"tol_s": TOL, "measurement": meas, "tr_reading": tr})
 
     def _evidence(self, horizon):
         from .claims.readings import model_defaults

@@ -3,7 +3,7 @@
 :class:`SimulationJob` builds one variant's :class:`~smib_analysis.closedloop.ClosedLoop`
 (``T_r`` reading, measurement model, limits, ``lag``, ``convention``, ``e_dynamics``) and runs
 one case through :func:`smib_analysis.simulate.simulate`; :class:`LinearJob` gives the same
-loop's small-signal summary at ``x_e``.  :func:`group_jobs` puts the jobs of one controller in
+loop's small-signal summary at ``x_e``; :class:`CCTJob` one critical clearing time at one reading.  :func:`group_jobs` puts the jobs of one controller in
 one task, so that its law is compiled once per worker.
 """
 
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["SimulationJob", "LinearJob", "group_jobs", "run_group"]
+__all__ = ["SimulationJob", "LinearJob", "CCTJob", "group_jobs", "run_group"]
 
 
 def _limits_arg(limits):
@@ -104,6 +104,23 @@ class LinearJob:
 
 
 @dataclass(frozen=True)
+class CCTJob:
+    """One critical clearing time (:func:`smib_analysis.studies.cct.critical_clearing_time`) at one reading."""
+
+    controller: str
+    tr_reading: str
+    measurement: str
+    reclose: bool
+
+    def run(self):
+        """The :class:`~smib_analysis.studies.cct.CCTPoint` (bolted fault at mid-line, the study's defaults)."""
+        from .parameters import PlantParameters
+        from .studies.cct import critical_clearing_time
+        return critical_clearing_time(self.controller, reclose=self.reclose,
+                                      params=PlantParameters.paper(self.tr_reading), measurement=self.measurement)
+
+
+@dataclass(frozen=True)
 class _Group:
     """The jobs of one controller: one task, so that its law is compiled once in the worker."""
 
@@ -119,9 +136,9 @@ def run_group(group: _Group) -> list:
     return [j.run() for j in group.jobs]
 
 
-def group_jobs(jobs) -> list:
-    """The jobs in one task per controller (its law compiled once per worker), in first-seen order."""
+def group_jobs(jobs, key=lambda j: j.controller) -> list:
+    """The jobs in one task per ``key`` (default the controller: its law compiled once per worker), in first-seen order."""
     groups = {}
     for j in jobs:
-        groups.setdefault(j.controller, []).append(j)
+        groups.setdefault(key(j), []).append(j)
     return [_Group(tuple(g)) for g in groups.values()]
