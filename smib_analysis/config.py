@@ -39,7 +39,10 @@ A report configuration file is a TOML table with only these keys (every one opti
                                    # and the paper_controllers)
     studies_draws = 6              # robustness: plants drawn (integer, 1-1000)
     studies_grid = 5               # region of attraction: grid points per axis (integer, 2-101)
-    workers = 2                    # processes for the simulations (1 = in-process; at most 64)
+    workers = 2                    # processes for the simulations and studies (1 = in-process; at most 64)
+    executor = "processes"         # where the studies run: "processes", "serial" or "dask" (the [dask] extra)
+    scheduler = ""                 # dask: an existing scheduler's address ("" = $DASK_SCHEDULER_ADDRESS, else
+                                   # a LocalCluster started for the build)
     method = "LSODA"               # integrator (smib_analysis.simulate.METHODS)
     fallback_method = "RK45"       # re-run with this one if a run exceeds run_budget or the
                                    # integrator fails ("none": no fallback)
@@ -139,6 +142,8 @@ class ReportConfig:
     studies_draws: int = 6
     studies_grid: int = 5
     workers: int = 2
+    executor: str = "processes"
+    scheduler: str = ""
     method: str = "LSODA"
     fallback_method: str | None = "RK45"
     run_budget: float = 30.0
@@ -188,6 +193,9 @@ class ReportConfig:
         if isinstance(self.workers, bool) or not isinstance(self.workers, int):
             raise SmibInputError("workers", self.workers, f"an integer in [1, {bounds.MAX_WORKERS}]")
         bounds.check_count("workers", self.workers, "MAX_WORKERS")
+        check_choice("executor", self.executor, ("processes", "serial", "dask"))
+        if not isinstance(self.scheduler, str) or any(c.isspace() for c in self.scheduler):
+            raise SmibInputError("scheduler", self.scheduler, 'an address such as "tcp://host:8786", or ""')
 
     def resolved(self) -> "ReportConfig":
         """A copy with "all" replaced by the explicit registry / measurement lists."""

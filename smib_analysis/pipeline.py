@@ -277,15 +277,17 @@ class Pipeline:
         from .studies.cct import cct_study
         from .studies.region import region_study
         from .studies.robustness import robustness_study
+        from .executor import Executor
         cfg, d = self.config, self.data
         names = list(cfg.studies_controllers)
-        with Progress(0, "studies at the default reading (CCT, robustness, region of attraction)", self.quiet):
+        ex = Executor(cfg.executor, workers=cfg.workers, scheduler=cfg.scheduler or None)
+        with ex, Progress(0, "studies at the default reading (CCT, robustness, region of attraction)", self.quiet):
             d.studies = {"cct": cct_study(names, params=self.plant, measurement=cfg.measurement, quiet=True,
-                                          workers=cfg.workers),
+                                          executor=ex),
                          "robustness": robustness_study(names, n=cfg.studies_draws, seed=0, nominal=self.plant,
-                                                        quiet=True, workers=cfg.workers),
+                                                        quiet=True, executor=ex),
                          "region": region_study(names, n_delta=cfg.studies_grid, n_omega=cfg.studies_grid,
-                                                params=self.plant, quiet=True, workers=cfg.workers)}
+                                                params=self.plant, quiet=True, executor=ex)}
         self._claim_ccts()
 
     def _claim_ccts(self):
