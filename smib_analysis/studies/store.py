@@ -46,9 +46,9 @@ _MAX_META_BYTES = 64 << 20
 
 
 def render_records(records, columns=None) -> str:
-    """CSV text of ``records`` (lists in column order; a header line first when ``columns`` is given).
+    r"""CSV text of ``records`` (lists in column order; a header line first when ``columns`` is given).
 
-    Non-finite floats are empty cells, lines end with ``\n``.  The one formatter of the studies'
+    Non-finite floats are empty cells, lines end with ``"\n"``.  The one formatter of the studies'
     tables: ``to_csv`` and the parts use it, so they agree byte for byte.
     """
     buf = io.StringIO()
