@@ -32,7 +32,8 @@ Stages (:data:`STAGES`):
 
 The equivalents are computed by nodal analysis (numpy, :func:`thevenin`), not
 typed in.  "Measured" powers of a stage (what a measurement of the actual
-network would give):
+network would give; computed by :class:`smib_analysis.closedloop.ClosedLoop` from the
+model's expressions at the stage's parameter vector, :func:`stage_parameter_vector`):
 
 * ``P_e`` := the power the generator would deliver with zero net SVC
   susceptance in the actual stage network, ``E V_th sin(delta)/(X_1 + X_th)``;
@@ -56,7 +57,6 @@ _I_XL, _I_V, _I_PM = (PARAMETER_FIELDS.index(f) for f in ("X_L", "V_inf", "P_m")
 __all__ = [
     "Stage", "STAGES", "stage", "prefault", "fault", "line_open", "reclosed",
     "thevenin", "line_reactance", "stage_parameter_vector",
-    "electrical_power", "excitation_power", "svc_power", "svc_bus_voltage",
 ]
 
 
@@ -226,32 +226,3 @@ def stage_parameter_vector(params, st: Stage, P_m: float | None = None) -> tuple
     if P_m is not None:
         vec[_I_PM] = float(P_m)
     return tuple(vec)
-
-
-# ---------------------------------------------------------------- stage powers
-def _den(params, st, B_L):
-    x1 = params.X1
-    return x1 + st.X_th - x1 * st.X_th * (B_L - params.B_C)
-
-
-def electrical_power(params, st: Stage, delta, E, B_L):
-    """``P_E = E V_th sin(delta)/(X_1 + X_th - X_1 X_th (B_L - B_C))`` (pu); delta in rad, E, B_L in pu."""
-    return E * st.V_th * np.sin(delta) / _den(params, st, B_L)
-
-
-def excitation_power(params, st: Stage, delta, E):
-    """``P_e = E V_th sin(delta)/(X_1 + X_th)`` (pu): the power with zero net SVC susceptance."""
-    return E * st.V_th * np.sin(delta) / (params.X1 + st.X_th)
-
-
-def svc_power(params, st: Stage, delta, E, B_L):
-    """``P_svc = P_E - P_e`` (pu), the part of ``P_E`` due to the SVC in the stage network."""
-    return electrical_power(params, st, delta, E, B_L) - excitation_power(params, st, delta, E)
-
-
-def svc_bus_voltage(params, st: Stage, delta, E, B_L):
-    """``V_t = |X_th E e^{j delta} + X_1 V_th| / (X_1 + X_th - X_1 X_th B_sh)`` (pu), KCL at the SVC bus."""
-    x1, xt = params.X1, st.X_th
-    re = xt * E * np.cos(delta) + x1 * st.V_th
-    im = xt * E * np.sin(delta)
-    return np.hypot(re, im) / np.abs(_den(params, st, B_L))

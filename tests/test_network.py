@@ -7,8 +7,15 @@ import pytest
 
 from smib_analysis import PlantParameters, SmibInputError
 from smib_analysis import network as N
+from smib_analysis.closedloop import ClosedLoop
 
 P = PlantParameters()
+_LOOP = ClosedLoop(None)
+
+
+def _out(st, d, E, BL):
+    """The closed loop's outputs (P_E, P_e, P_svc, V_t from the model's expressions) in stage ``st``."""
+    return _LOOP.outputs((d, 0.0, E, BL), N.stage_parameter_vector(P, st), _LOOP.law_vector())
 
 
 def full_nodal(p, lam, xf, delta, E, B_L, faulted=True):
@@ -43,8 +50,9 @@ def test_fault_thevenin_matches_full_nodal_solution(lam, xf):
     for _ in range(5):
         d, E, BL = rng.uniform(0.1, 3.0), rng.uniform(0.5, 2.0), rng.uniform(0.0, 0.8)
         pe_ref, vt_ref = full_nodal(P, lam, xf, d, E, BL)
-        assert N.electrical_power(P, st, d, E, BL) == pytest.approx(pe_ref, rel=1e-12, abs=1e-13)
-        assert N.svc_bus_voltage(P, st, d, E, BL) == pytest.approx(vt_ref, rel=1e-12, abs=1e-13)
+        o = _out(st, d, E, BL)
+        assert o["P_E"] == pytest.approx(pe_ref, rel=1e-12, abs=1e-13)
+        assert o["V_t"] == pytest.approx(vt_ref, rel=1e-12, abs=1e-13)
 
 
 def test_midline_bolted_fault_hand_values():
@@ -57,8 +65,8 @@ def test_midline_bolted_fault_hand_values():
 def test_fault_at_svc_bus_and_at_infinite_bus():
     st0 = N.fault(P, 0.0, 0.0)
     assert st0.V_th == 0.0 and st0.X_th == 0.0
-    assert N.electrical_power(P, st0, 0.5, 1.0, 0.3) == 0.0
-    assert N.svc_bus_voltage(P, st0, 0.5, 1.0, 0.3) == 0.0
+    o = _out(st0, 0.5, 1.0, 0.3)
+    assert o["P_E"] == 0.0 and o["V_t"] == 0.0
     st0f = N.fault(P, 0.0, 0.1)  # shunt 0.1 at the SVC bus, lines 0.2 to V
     assert st0f.V_th == pytest.approx(0.1 / 0.3) and st0f.X_th == pytest.approx(0.02 / 0.3)
     st1 = N.fault(P, 1.0, 0.0)
@@ -75,13 +83,15 @@ def test_prefault_powers_match_model_and_equilibrium():
     from smib_analysis import model, symbols as S
     from smib_analysis.codegen import compile_expressions
     st, eq = N.prefault(P), P.equilibrium()
-    assert N.electrical_power(P, st, eq.delta, eq.E, eq.B_L) == pytest.approx(P.P_m, rel=1e-12)
-    assert N.svc_bus_voltage(P, st, eq.delta, eq.E, eq.B_L) == pytest.approx(eq.V_t, rel=1e-12)
+    o = _out(st, eq.delta, eq.E, eq.B_L)
+    assert o["P_E"] == pytest.approx(P.P_m, rel=1e-12)
+    assert o["V_t"] == pytest.approx(eq.V_t, rel=1e-12)
     xm = compile_expressions(model.state_map(), [S.PHYS, S.PARAM_ORDER], "math")
     for d, E, BL in [(0.3, 1.1, 0.1), (1.2, 0.9, 0.6)]:
         x = xm((d, 377.0, E, BL), S.parameter_vector(P))
-        assert N.excitation_power(P, st, d, E) == pytest.approx(x[2], rel=1e-12)
-        assert N.svc_power(P, st, d, E, BL) == pytest.approx(x[3], rel=1e-12, abs=1e-14)
+        o = _out(st, d, E, BL)
+        assert o["P_e"] == pytest.approx(x[2], rel=1e-12)
+        assert o["P_svc"] == pytest.approx(x[3], rel=1e-12, abs=1e-14)
 
 
 def test_stage_vector_gives_stage_power_in_generated_plant():
@@ -91,7 +101,8 @@ def test_stage_vector_gives_stage_power_in_generated_plant():
     for st in (N.fault(P, 0.5), N.fault(P, 0.3, 0.1), N.line_open(P), N.fault(P, 0.0)):
         d, w, E, BL = 0.7, P.omega_s, 1.2, 0.4
         dy = f((d, w, E, BL), (1.0, 0.0), N.stage_parameter_vector(P, st, P_m=1.1))
-        assert dy[1] == pytest.approx((1.1 - N.electrical_power(P, st, d, E, BL)) / P.M, rel=1e-12)
+        pe = E * st.V_th * math.sin(d) / (P.X1 + st.X_th - P.X1 * st.X_th * (BL - P.B_C))  # by hand
+        assert dy[1] == pytest.approx((1.1 - pe) / P.M, rel=1e-12)
         # dE/dt with the stage's I_d = (E - V_th cos d)/(X1 + X_th)
         i_d = (E - st.V_th * math.cos(d)) / (P.X1 + st.X_th)
         assert dy[2] == pytest.approx((-E - (P.X_d - P.X_d_prime) * i_d + 1.0) / P.T_d0, rel=1e-12)
