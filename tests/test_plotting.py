@@ -53,6 +53,7 @@ def test_multi_lane_result_draws_one_line_per_lane():
     fig = res.plot(signals=["delta", "E"])
     axes = [a for a in fig.axes if a.get_visible()]
     assert len(axes) == 2 and all(len(a.get_legend_handles_labels()[0]) == 2 for a in axes)
+    pytest.importorskip("pandas")
     df = res.to_pandas()
     assert list(df.columns[:2]) == ["lane", "t"]
     assert (df.groupby("lane").size().to_numpy() == res.n_samples).all()
