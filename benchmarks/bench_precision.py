@@ -145,6 +145,14 @@ def _plot(table, out):
         print(f"   diagram: {path}")
 
 
+def _batch_chunk(chunk):
+    loop = ClosedLoop("backstepping_like")
+    for case in ("1", "2"):
+        integrate(loop, case, engine="batch", plants=[p for p, _ in chunk], y0=np.array([y for _, y in chunk]),
+                  dt_out=0.01, outputs=False)
+    return len(chunk)
+
+
 def _subprocess_time(args, env):
     t = time.perf_counter()
     r = subprocess.run(args, env=env, capture_output=True, text=True)
@@ -172,8 +180,20 @@ def targets(reps, quick):
                   + ("" if same else f" (reference: {ref.status})"))
     print(f"   => every case, compiled DOPRI5 at rtol 1e-6: worst {1e3 * worst_t:.2f} ms | <= 5 ms; "
           f"worst error {worst_e:.1e} rad | <= 1e-4 rad")
+    from smib_analysis.executor import parallel_map
     from smib_analysis.studies.common import loops_for, warm
-    from smib_analysis.studies.robustness import robustness_study
+    from smib_analysis.studies.robustness import draw_plants, robustness_study
+    plants = draw_plants(400 if quick else 1000, seed=3)
+    loop = ClosedLoop("backstepping_like")
+    lanes = [(p, y) for p in plants if (y := loop.with_plant(p).find_equilibrium()) is not None]
+    warm([loop])
+    integrate(loop, "1", engine="batch", plants=[lanes[0][0]], y0=lanes[0][1])  # compile
+    chunks = [lanes[i::2] for i in range(2)]
+    t = time.perf_counter()
+    parallel_map(_batch_chunk, chunks, workers=2)
+    rate = 2 * len(lanes) / (time.perf_counter() - t)
+    print(f"   => batch engine alone (integrate, engine='batch'), law (16), Cases 1 and 2 of {len(lanes)} plants "
+          f"on 2 processes: {rate:.0f} scenarios/s | >= 1000 /s")
     n = 200 if quick else 1000
     rates = {}
     for name in names:
