@@ -72,7 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
         importlib.import_module(f"{__package__}.commands.{name}").register(sub)
     no_cache = {"action": "store_true", "help": "do not read or write the persistent cache of derivations"}
     parser.add_argument("--no-cache", **no_cache)
-    for command in sub.choices.values():  # also accepted after the command name
+    for command in {id(c): c for c in sub.choices.values()}.values():  # also after the command (aliases once)
         command.add_argument("--no-cache", **no_cache, default=argparse.SUPPRESS)
     return parser
 

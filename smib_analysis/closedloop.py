@@ -187,9 +187,9 @@ def resolve_controller(controller, gains=None, design_parameters=None):
         if gains is not None:
             raise SmibInputError("gains", gains, "none for the open loop")
         return None
-    from .controllers import REGISTRY, Controller, get_controller
-    if isinstance(controller, str):
-        check_choice("controller", controller, (OPEN_LOOP, *REGISTRY))
+    from .controllers import Controller, get_controller, known_controllers
+    if isinstance(controller, str):  # a registry name or a user controller registered in this process
+        check_choice("controller", controller, (OPEN_LOOP, *known_controllers()))
         return get_controller(controller, gains, design_parameters)
     if not isinstance(controller, Controller):
         raise SmibInputError("controller", controller, "a registered name, 'open_loop', None or a Controller")

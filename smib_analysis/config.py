@@ -51,6 +51,13 @@ A report configuration file is a TOML table with only these keys (every one opti
 
     [versions]                     # optional, informational: written by the report, ignored on input
 
+A user's own controllers are never named in a file: ``smib-analysis report --controller SPEC``
+(or :func:`smib_analysis.controllers.load_controller` in Python) imports and registers one, and
+the field ``user_controllers`` (Python only, names of controllers registered in this process)
+adds it to the report: :meth:`ReportConfig.resolved` appends it to ``controllers``,
+``paper_controllers`` and ``studies_controllers``, so that it stands beside the paper's laws in
+every section.  ``config.toml`` lists the registry names only, and the user's specs as comments.
+
 Nothing is evaluated: every value is checked as a number, a boolean or a
 choice from a registry, and an unknown key or bad value raises
 :class:`~smib_analysis.errors.SmibInputError` naming it -- sizes against the limits of
@@ -96,6 +103,26 @@ def _registry_names():
     from .controllers import available_controllers
 
     return available_controllers()
+
+
+def _user_names(value) -> tuple:
+    """``user_controllers``: names of user controllers registered in this process, as their references."""
+    from .controllers import plugins
+
+    if value is None or isinstance(value, str) or not isinstance(value, (list, tuple)):
+        raise SmibInputError("user_controllers", value, "a list of names of user controllers loaded in this "
+                                                        "process (smib-analysis report --controller SPEC)")
+    out = []
+    for i, v in enumerate(value):
+        if not plugins.is_user_controller(v):
+            raise SmibInputError(f"user_controllers[{i}]", v, "the name of a user controller loaded in this process "
+                                 "(--controller SPEC on the command line, load_controller() in Python); loaded: "
+                                 + (", ".join(plugins.user_controller_names()) or "none"))
+        ref = plugins.resolve(v)
+        if ref in out:
+            raise SmibInputError(f"user_controllers[{i}]", v, "each name once")
+        out.append(ref)
+    return tuple(out)
 
 
 def _measurements():
@@ -147,6 +174,7 @@ class ReportConfig:
     method: str = "LSODA"
     fallback_method: str | None = "RK45"
     run_budget: float = 30.0
+    user_controllers: tuple = ()
 
     def __post_init__(self):
         from .parameters import TR_READINGS
@@ -168,7 +196,8 @@ class ReportConfig:
         object.__setattr__(self, "dt_out", check_real("dt_out", self.dt_out, lo=0.0, hi=0.1, hi_open=False))
         bounds.check_samples(self.t_end, self.dt_out, 3)
         object.__setattr__(self, "cases", _names("cases", self.cases, _CASES, allow_all=False))
-        names = _registry_names()
+        object.__setattr__(self, "user_controllers", _user_names(self.user_controllers))
+        names = _registry_names() + self.user_controllers
         object.__setattr__(self, "controllers", _names("controllers", self.controllers, names))
         object.__setattr__(self, "paper_controllers",
                            _names("paper_controllers", self.paper_controllers, names, allow_empty=True))
@@ -213,8 +242,12 @@ class ReportConfig:
         studies = self.studies_controllers
         if studies is None:
             studies = ("open_loop", *paper)
-        return replace(self, controllers=tuple(ctrls), paper_controllers=tuple(paper),
-                       studies_controllers=tuple(studies), **others)
+        user = tuple(self.user_controllers)
+
+        def plus(names):  # the user's controllers beside the paper's, in every list (idempotent)
+            return tuple(names) + tuple(u for u in user if u not in names)
+        return replace(self, controllers=plus(ctrls), paper_controllers=plus(paper),
+                       studies_controllers=plus(studies), **others)
 
     def axis_values(self) -> dict:
         """``{axis: (default value, other values...)}`` of every axis (resolve first for "all")."""
@@ -232,7 +265,8 @@ class ReportConfig:
         """Plain data (``None`` for "all")."""
         out = {f.name: getattr(self, f.name) for f in fields(self)}
         for k in ("cases", "controllers", "paper_controllers", "compare_measurements", "studies_controllers",
-                  "compare_tr_readings", "compare_lag", "compare_convention", "compare_e_dynamics"):
+                  "compare_tr_readings", "compare_lag", "compare_convention", "compare_e_dynamics",
+                  "user_controllers"):
             if out[k] is not None:
                 out[k] = list(out[k])
         if isinstance(out["limits"], dict):
@@ -283,7 +317,8 @@ def _limits(value):
     return lim
 
 
-_KEYS = {f.name for f in fields(ReportConfig)}
+#: the keys a configuration file may hold (``user_controllers`` only from the command line / Python)
+_KEYS = {f.name for f in fields(ReportConfig)} - {"user_controllers"}
 
 
 def config_from_dict(data: dict, source: str = "config") -> ReportConfig:
@@ -294,6 +329,9 @@ def config_from_dict(data: dict, source: str = "config") -> ReportConfig:
     versions = data.pop("versions", {})
     if not isinstance(versions, dict):
         raise SmibInputError(f"{source}: versions", versions, "a table (informational; ignored)")
+    if "user_controllers" in data:
+        raise SmibInputError(f"{source}: key", "user_controllers", "a key of the file: a user's controller is given "
+                             "on the command line (report --controller SPEC), never in a file")
     for k in data:
         if k not in _KEYS:
             raise SmibInputError(f"{source}: key", k, "one of " + ", ".join(sorted(_KEYS | {"versions"})))
@@ -353,7 +391,15 @@ def to_toml(config: ReportConfig, versions: dict | None = None) -> str:
     what built the report; it is not an option).
     """
     lines = ["# Options used to build this report (smib-analysis report --config config.toml rebuilds it)."]
+    user = [str(u) for u in config.user_controllers]
+    if user:
+        lines.append("# With the user's controllers (not options of this file; give them again on the command line):")
+        lines += [f"#   --controller {getattr(u, 'spec', u)}    ({u})" for u in config.user_controllers]
     for k, v in config.as_dict().items():
+        if k == "user_controllers":
+            continue
+        if isinstance(v, list) and user:
+            v = [x for x in v if str(x) not in user]
         if v is None:
             v = "none" if k == "fallback_method" else "all"
         lines.append(f"{k} = {_toml_value(v)}")

@@ -32,7 +32,14 @@ unless ``quiet``):
     per-variant evidence (:mod:`smib_analysis.claims.evidence`) up to the figures' horizon, the
     verdicts on every variant (:func:`smib_analysis.claims.evaluate_claims`), the same at ``t_end``
     (the horizon's effect) and the reading closest to the paper's figures
-    (:func:`smib_analysis.claims.closest_reading`).
+    (:func:`smib_analysis.claims.closest_reading`); the user's controllers against the paper's laws
+    (:mod:`smib_analysis.claims.user`).
+
+A user's controllers (``config.user_controllers``, brought in by ``report --controller SPEC``) are in
+the resolved config's ``controllers``, ``paper_controllers`` and ``studies_controllers``: they go
+through every step beside the paper's laws (linearisation and sweeps, both cases under every reading,
+the studies, the CCT under every ``T_r`` reading x measurement model), and the ``lyapunov`` step adds
+their symbolic checks (:func:`smib_analysis.checks.user.user_checks`).
 
 The CLI's commands call the same functions (:func:`linear_analysis`,
 :func:`verification`), so a command and the report compute the same thing for the
@@ -86,6 +93,11 @@ class Evidence:
     claims: list = field(default_factory=list)
     timings: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
+    user_controllers: tuple = ()
+    user_specs: dict = field(default_factory=dict)
+    user_checks: list = field(default_factory=list)
+    user_evidence: dict = field(default_factory=dict)
+    user_claims: dict = field(default_factory=dict)
 
 
 def variants_of(config) -> dict:
@@ -185,6 +197,8 @@ class Pipeline:
         d = self.data
         d.labels = {"open_loop": "Open loop", **{n: c.label or n for n, c in self.controllers.items()}}
         d.provenance = {n: c.provenance for n, c in self.controllers.items()}
+        d.user_controllers = tuple(self.config.user_controllers)
+        d.user_specs = {str(n): getattr(n, "spec", "") for n in d.user_controllers}
         missing = [n for n in (C.PROPOSED, C.II, C.BS) if n not in self.controllers]
         if missing:
             d.notes.append("not in the controller registry of this version: " + ", ".join(missing))
@@ -202,6 +216,13 @@ class Pipeline:
     def lyapunov(self):
         from .checks.lyapunov import lyapunov_evidence
         self.data.lyapunov = _lyapunov_records(self.quiet, "Lyapunov checks")
+        if self.data.user_controllers:
+            from .checks.user import user_checks
+            with Progress(len(self.data.user_controllers), "checks of the user's controllers", self.quiet) as prog:
+                for n in self.data.user_controllers:
+                    self.data.user_checks += user_checks(self.controllers[n])
+                    prog.step()
+            self.data.lyapunov = list(self.data.lyapunov) + self.data.user_checks
         self.data.lyapunov_evidence = lyapunov_evidence(self.data.lyapunov)
 
     def linear(self):
@@ -305,7 +326,8 @@ class Pipeline:
         have = {(p.controller, cfg.tr_reading, cfg.measurement, p.reclose): p for p in d.studies["cct"].points}
         have.update({("open_loop", cfg.tr_reading, m, p.reclose): p for m in {m for _, m in combos}
                      for p in d.studies["cct"].points if p.controller == "open_loop"})
-        wanted = [(n, tr, meas, rc) for tr, meas in combos for n in ("open_loop", C.PROPOSED) for rc in (True, False)]
+        laws = ("open_loop", C.PROPOSED, *d.user_controllers)
+        wanted = [(n, tr, meas, rc) for tr, meas in combos for n in laws for rc in (True, False)]
         jobs = {}
         for n, tr, meas, rc in wanted:
             key = (n, tr, meas if n != "open_loop" else "measured", rc)
@@ -318,7 +340,7 @@ class Pipeline:
                 for task, part in zip(tasks, parts) for j, pt in zip(task.jobs, part)}
         for tr, meas in combos:
             pts = []
-            for n in ("open_loop", C.PROPOSED):
+            for n in laws:
                 for rc in (True, False):
                     pt = have.get((n, tr, meas, rc)) or done.get((n, tr, meas if n != "open_loop" else "measured", rc))
                     pts.append(pt)
@@ -348,6 +370,30 @@ class Pipeline:
             d.claims_at_t_end = C.evaluate_claims(self._evidence(cfg.t_end), d.variants, claims=claims,
                                                   default=d.default_variant)
         d.closest = C.closest_reading(d.claims, d.variants)
+        self._user_claims()
+
+    def _user_claims(self):
+        """Each user controller against the paper's laws in the report, on every variant (:mod:`smib_analysis.claims.user`)."""
+        from .claims.readings import model_defaults
+        d, cfg, md = self.data, self.config, model_defaults()
+        if not d.user_controllers:
+            return
+        lyap = C.lyapunov_summary(d.user_checks)
+        for key, r in d.variants.items():
+            symbolic = all(r.get(a) == md[a] for a in ("lag", "convention", "e_dynamics"))
+            studies = {}
+            if r.limits == "off" and symbolic and (r.tr_reading, r.measurement) in d.claim_cct:
+                studies = C.user_study_evidence(cct=d.claim_cct[(r.tr_reading, r.measurement)])
+            if key == d.default_variant and d.studies:
+                default = C.user_study_evidence(d.studies["cct"], d.studies["robustness"], d.studies["region"])
+                default["cct"] = {**studies.get("cct", {}), **default["cct"]}
+                studies = default
+            d.user_evidence[key] = C.user_variant_evidence(d.evidence[key], d.sims[key], cfg.figure_horizon, studies,
+                                                           lyap if symbolic else None)
+        paper = tuple(n for n in C.PAPER_LAWS if n in self.controllers)
+        for n in d.user_controllers:
+            claims = C.user_claims(str(n), d.labels.get(n, str(n)), paper, d.labels)
+            d.user_claims[n] = C.evaluate_claims(d.user_evidence, d.variants, claims=claims, default=d.default_variant)
 
 
 def run_pipeline(config=None, quiet: bool = False) -> Evidence:

@@ -3,7 +3,8 @@
 Every figure of the package is drawn on an explicit :class:`matplotlib.figure.Figure`
 (no pyplot state).  Line styles follow the paper's Figures 3-6 (solid: backstepping-like
 law (16), dashed: I&I, dotted: backstepping (19)); the other designs get their own
-style and colour (:data:`STYLES`).  Legends name a controller by its label
+style and colour (:data:`STYLES`), and a user's controllers heavier lines in colours of their own
+(:data:`USER_STYLES`, or the ``style`` their class declares).  Legends name a controller by its label
 (``"Backstepping-like (16)"``), never by its registry key.
 
 * :data:`SIGNALS` -- signal name -> axis label with its unit and the
@@ -25,7 +26,7 @@ import numpy as np
 
 from .errors import SmibInputError
 
-__all__ = ["STYLES", "style", "SIGNALS", "STATE_SIGNALS", "POWER_SIGNALS", "DEFAULT_SIGNALS", "LABELS",
+__all__ = ["STYLES", "USER_STYLES", "style", "SIGNALS", "STATE_SIGNALS", "POWER_SIGNALS", "DEFAULT_SIGNALS", "LABELS",
            "controller_label", "trace_label", "draw_traces", "signals_figure", "figure_bytes", "save_figure",
            "figure_format", "FIGURE_FORMATS"]
 
@@ -42,6 +43,16 @@ STYLES: dict[str, dict] = {
 }
 _FALLBACK = [{"linestyle": ls, "color": c, "linewidth": 1.2}
              for ls, c in zip(["-", "--", "-.", ":"] * 3, ["#8e44ad", "#d35400", "#2c3e50", "#16a085"] * 3)]
+#: styles of the user's controllers (:mod:`smib_analysis.controllers.declare`), in the order they were loaded,
+#: unless the class declares its own ``style``: heavier lines in colours no registry law uses
+USER_STYLES: tuple = (
+    {"linestyle": (0, (7, 2)), "color": "#e67e22", "linewidth": 2.2},
+    {"linestyle": (0, (7, 2, 1, 2)), "color": "#d81b60", "linewidth": 2.2},
+    {"linestyle": (0, (3, 1.5)), "color": "#00a0b0", "linewidth": 2.2},
+    {"linestyle": (0, (9, 2, 2, 2, 2, 2)), "color": "#6d4c41", "linewidth": 2.2},
+    {"linestyle": (0, (1.5, 1.5)), "color": "#5e35b1", "linewidth": 2.4},
+    {"linestyle": (0, (10, 3)), "color": "#827717", "linewidth": 2.2},
+)
 
 #: registry name -> legend label, for results that carry no label of their own
 LABELS: dict[str, str] = {"open_loop": "Open loop"}
@@ -68,19 +79,36 @@ DEFAULT_SIGNALS = STATE_SIGNALS + POWER_SIGNALS
 FIGURE_FORMATS = ("png", "svg")
 
 
+def _user_style(name):
+    from .controllers.plugins import controller_class, is_user_controller, user_controller_names
+    if not is_user_controller(name):
+        return None
+    declared = getattr(controller_class(name), "style", None)
+    if declared:
+        return {**USER_STYLES[0], **declared}
+    order = [str(n) for n in user_controller_names()]
+    return dict(USER_STYLES[order.index(str(name)) % len(USER_STYLES)])
+
+
 def style(name: str) -> dict:
-    """Line properties of a registry name (a stable fallback for unknown names)."""
+    """Line properties of a registry name or a user controller (:data:`USER_STYLES`); a stable fallback otherwise."""
     if name in STYLES:
         return dict(STYLES[name])
+    user = _user_style(name)
+    if user is not None:
+        return user
     return dict(_FALLBACK[sum(map(ord, str(name))) % len(_FALLBACK)])
 
 
 def controller_label(name: str) -> str:
-    """The label of a registry name (``"lqr"`` -> ``"LQR"``); the name itself if it is not registered."""
+    """The label of a registry name (``"lqr"`` -> ``"LQR"``) or of a user controller; the name itself otherwise."""
     if name in LABELS:
         return LABELS[name]
     from .controllers import REGISTRY
+    from .controllers.plugins import controller_class, is_user_controller
     cls = REGISTRY.get(name)
+    if cls is None and is_user_controller(name):
+        cls = controller_class(name)
     return (cls.label or name) if cls is not None else str(name)
 
 

@@ -23,10 +23,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["CheckRecord", "VERDICTS", "CONSISTENT", "MISPRINT", "AMBIGUOUS", "INCONSISTENT"]
+__all__ = ["CheckRecord", "VERDICTS", "CONSISTENT", "MISPRINT", "AMBIGUOUS", "INCONSISTENT", "EVIDENCE_RATE",
+           "EVIDENCE_DEFINITE"]
 
 CONSISTENT, MISPRINT, AMBIGUOUS, INCONSISTENT = "consistent", "misprint", "ambiguous", "inconsistent"
 VERDICTS = (CONSISTENT, MISPRINT, AMBIGUOUS, INCONSISTENT)
+#: evidence keys a Lyapunov record may carry in ``details["evidence"]`` (read by the claims ledger)
+EVIDENCE_RATE, EVIDENCE_DEFINITE = "rate_claim_holds", "positive_definite"
 
 
 @dataclass(frozen=True)

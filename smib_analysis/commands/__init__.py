@@ -8,4 +8,4 @@ from :mod:`smib_analysis.commands.options`.  Modules import heavy code inside
 
 #: module names under smib_analysis.commands, in the order shown by --help
 COMMAND_MODULES: tuple[str, ...] = ("list", "simulate", "linear", "verify", "cct", "sweep", "report",
-                                     "cache")
+                                     "new_controller", "cache")

@@ -41,7 +41,7 @@ def register(subparsers) -> None:
     p.add_argument("--reclose", dest="reclose", action="store_true", default=True,
                    help="reclose 0.5 s after clearing (default)")
     p.add_argument("--no-reclose", dest="reclose", action="store_false", help="leave the faulted line open")
-    p.add_argument("--controller", action="append", default=None, metavar="NAME",
+    p.add_argument("--controller", action="append", default=None, metavar="NAME|SPEC",
                    help=O.controller_help(repeatable=True))
     O.add_readings(p, limits=False)
     O.add_overrides(p, gains=False)
@@ -54,14 +54,11 @@ def register(subparsers) -> None:
 def run(args) -> int:
     """Compute and print the CCTs; returns 0 (1 when a task failed)."""
     from ..closedloop import DEFAULT_MEASUREMENT
-    from ..controllers import available_controllers
-    from ..errors import check_choice, check_real
+    from ..errors import check_real
     from ..executor import TaskError
     from ..jsonsafe import clean
     from ..studies import cct as C
-    names = args.controller
-    for n in names or ():
-        check_choice("controller", n, ("open_loop", *available_controllers()))
+    names = O.controller_names(args.controller)
     for lam in args.location:
         check_real("lambda", lam, lo=0.0, hi=1.0, lo_open=False, hi_open=False)
     for pm in args.pm:

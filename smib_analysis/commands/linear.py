@@ -1,6 +1,6 @@
 """``smib-analysis linear``: eigenvalues, damping, participation factors of the open loop and every closed loop.
 
-Output per system (``open_loop`` and each registry controller, all linearised
+Output per system (``open_loop`` and each registry controller, or those of ``--controller``, all linearised
 exactly at ``x_e`` in physical coordinates, see :mod:`smib_analysis.linear`; the
 same computation as the report's small-signal section, :func:`smib_analysis.pipeline.linear_analysis`):
 ``{"eigenvalues": [[re, im], ...] (1/s), "damping": [...] (-), "wn": [...] (rad/s),
@@ -28,6 +28,7 @@ the controller's rebuilt or oracle x equals the measured one), so neither option
 examples:
   smib-analysis linear
   smib-analysis linear --tr-reading first --set H=3.5 --json
+  smib-analysis linear --controller lqr --controller examples/controllers/pss_avr.py:PssAvr
 """
 
 
@@ -37,6 +38,8 @@ def register(subparsers):
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
     O.add_readings(p, measurement=False, limits=False)
     O.add_overrides(p, gains=False)
+    O.add_user_controllers(p, "a closed loop to analyse besides the open loop (default: every registry "
+                              "controller)", names=True)
     O.add_quiet(p)
     O.add_outputs(p, json_help="print JSON instead of a table (or write it to FILE)")
     p.set_defaults(func=run)
@@ -67,7 +70,8 @@ def run(args) -> int:
 
     O.check_outputs(args.json)
     params = O.plant_from(args)
-    results, _ = linear_analysis(params, available_controllers(), measurement=measurement)
+    names = O.controller_names(args.controller, open_loop=False) or available_controllers()
+    results, _ = linear_analysis(params, names, measurement=measurement)
     if args.json is not None:
         payload = {}
         for name, r in results.items():

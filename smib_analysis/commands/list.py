@@ -4,7 +4,13 @@ Read from the registries themselves (:data:`smib_analysis.controllers.REGISTRY`,
 :data:`smib_analysis.scenarios.CASES`, :data:`smib_analysis.closedloop.MEASUREMENTS`,
 :data:`smib_analysis.parameters.TR_READINGS`, the model options of :mod:`smib_analysis.model`,
 :data:`smib_analysis.engines.METHODS`, the fields of :class:`~smib_analysis.parameters.PlantParameters`).
-``--json`` prints ``{"controllers": [{"name", "label", "provenance", "gains": {name: value}}], "cases": [...],
+Installed controller plug-ins (entry-point group ``smib_analysis.controllers``,
+:mod:`smib_analysis.controllers.plugins`) are listed with their entry point; each is imported to show
+its label (a plug-in that fails to import is listed with its error).  ``--controller SPEC`` adds a
+user controller of a file or module (imported and checked now).
+``--json`` prints ``{"controllers": [{"name", "label", "provenance", "gains": {name: value}}],
+"user_controllers": [{"name", "label", "provenance", "gains", "spec", "states"}], "plugins": [{"name",
+"value", "distribution", "label" or "error"}], "cases": [...],
 "measurements": [...], "tr_readings": [...], "model_options": {...}, "methods": [...], "limits": {...},
 "parameters": [{"name", "value", "unit"}]}``.
 """
@@ -23,9 +29,13 @@ from, gains), the paper's cases, the measurement models, the T_r readings, the m
 options, the integrators, the default actuator limits and the plant parameters with their
 paper values and units (for --set NAME=VALUE).
 
+Installed controller plug-ins (entry-point group smib_analysis.controllers) are listed
+too; --controller path/to/file.py:ClassName adds a controller of your own (checked now).
+
 examples:
   smib-analysis list
   smib-analysis list --json
+  smib-analysis list --controller examples/controllers/pss_avr.py:PssAvr
 """
 
 #: unit of each PlantParameters field
@@ -39,11 +49,34 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("list", help="list controllers, cases, measurement models, readings and options",
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
     O.add_outputs(p)
+    O.add_user_controllers(p, "also list this controller of your own (imported and checked now)")
     p.set_defaults(func=run)
 
 
-def collect() -> dict:
-    """Everything :func:`run` prints, as plain data (see the module docstring)."""
+def _user_entry(name) -> dict:
+    import dataclasses
+
+    from ..controllers.plugins import controller_class
+    cls = controller_class(name)
+    return {"name": str(name), "label": cls.label, "provenance": cls.provenance, "states": cls.states,
+            "gains": dataclasses.asdict(cls.gains_type()), "spec": getattr(name, "spec", "")}
+
+
+def _plugins() -> list:
+    from ..controllers import plugins
+    from ..errors import SmibInputError
+    out = []
+    for ep in plugins.installed_plugins():
+        try:
+            entry = dict(ep, label=plugins.controller_class(plugins.resolve(ep["name"])).label)
+        except SmibInputError as exc:
+            entry = dict(ep, error=str(exc))
+        out.append(entry)
+    return out
+
+
+def collect(user=()) -> dict:
+    """Everything :func:`run` prints, as plain data (see the module docstring); ``user``: user controller names."""
     import dataclasses
 
     from .. import model
@@ -64,8 +97,12 @@ def collect() -> dict:
     choices = {"lag": tuple(model.LAG_VARIANTS), "convention": tuple(model.SVC_CONVENTIONS),
                "e_dynamics": tuple(model.E_DYNAMICS)}
     p = PlantParameters.paper()
+    plug = _plugins()
+    names = list(dict.fromkeys([*user, *(p["name"] for p in plug if "error" not in p)]))
     return {
         "controllers": ctrls,
+        "user_controllers": [_user_entry(n) for n in names],
+        "plugins": plug,
         "cases": [{"name": k, "description": f().description, "t_end": f().t_end} for k, f in CASES.items()],
         "measurements": [{"name": k, "description": m.description, "default": k == DEFAULT_MEASUREMENT}
                          for k, m in MEASUREMENTS.items()],
@@ -83,10 +120,22 @@ def _mark(d) -> str:
 
 
 def _text(d: dict) -> str:
-    out = ["controllers (--controller NAME; --gain NAME=VALUE changes a gain):"]
+    out = ["controllers (--controller NAME; --gain NAME=VALUE changes a gain; your own: --controller "
+           "path/to/file.py:ClassName, see smib-analysis new-controller):"]
     for c in d["controllers"]:
         gains = ", ".join(f"{k}={v:g}" for k, v in c["gains"].items())
         out.append(f"  {c['name']:<29} {c['label']}: {c['provenance']}" + (f" [gains {gains}]" if gains else ""))
+    if d["user_controllers"]:
+        out.append("\nyour controllers (--controller NAME or SPEC):")
+        for c in d["user_controllers"]:
+            gains = ", ".join(f"{k}={v:g}" for k, v in c["gains"].items())
+            out.append(f"  {c['name']:<29} {c['label']}: {c['provenance']}" + (f" [gains {gains}]" if gains else "")
+                       + f" ({c['states']} states; {c['spec']})")
+    from ..controllers.plugins import ENTRY_POINT_GROUP
+    out.append(f"\ninstalled controller plug-ins (entry-point group {ENTRY_POINT_GROUP}):" + ("" if d["plugins"] else " none"))
+    for p in d["plugins"]:
+        state = f"error: {p['error']}" if "error" in p else p["label"]
+        out.append(f"  {p['name']:<29} {p['value']} ({p['distribution'] or 'unknown distribution'}): {state}")
     out.append("\ncases (--case):")
     out += [f"  {c['name']:<29} {c['description']} ({c['t_end']:g} s)" for c in d["cases"]]
     out.append("\nmeasurement models (--measurement):")
@@ -107,7 +156,7 @@ def _text(d: dict) -> str:
 def run(args) -> int:
     """Print the lists (JSON with ``--json``); returns 0."""
     O.check_outputs(args.json)
-    d = collect()
+    d = collect(O.user_controllers_from(args))
     if args.json is not None:
         O.emit(args.json, json.dumps(d, indent=1))
     if O.wants_text(args.json):

@@ -22,7 +22,8 @@ import sys
 
 __all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_NAMES", "CASE_NAMES",
            "PARAMETER_NAMES", "LIMITS_CHOICES", "STDOUT", "add_readings", "add_overrides", "add_integrator",
-           "add_outputs", "add_quiet", "controller_help", "parse_assignments", "plant_from", "gains_from",
+           "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
+           "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
            "limits_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs", "PlainFormatter"]
 
 #: parameters.TR_READINGS (first = 0.2 s, second = 0.02 s, the default)
@@ -52,10 +53,62 @@ def _choices(names, default=None) -> str:
     return ", ".join(f"{n} (default)" if n == default else n for n in names)
 
 
+#: what ``--controller`` accepts besides the names (smib_analysis.controllers.plugins)
+SPEC_WORDS = ("path/to/file.py:ClassName, package.module:ClassName (a UserController subclass: "
+              "docs/user_controllers.md) or an installed plug-in's name")
+
+
 def controller_help(default: str | None = None, repeatable: bool = False) -> str:
-    """The ``--controller`` help: the allowed names (``smib-analysis list`` describes them)."""
+    """The ``--controller`` help: the allowed names and specs (``smib-analysis list`` describes them)."""
     what = "controller (repeatable; default: all)" if repeatable else "controller"
-    return f"{what}: {_choices(CONTROLLER_NAMES, default)}; see 'smib-analysis list'"
+    return f"{what}: {_choices(CONTROLLER_NAMES, default)}, or {SPEC_WORDS}; see 'smib-analysis list'"
+
+
+def add_user_controllers(p, what: str, names: bool = False) -> None:
+    """``--controller SPEC`` (repeatable; ``names``: registry names too) on a command without a controller option."""
+    p.add_argument("--controller", action="append", default=None, metavar="NAME|SPEC" if names else "SPEC",
+                   help=f"{what} (repeatable): " + ("a registry name, " if names else "") + SPEC_WORDS)
+
+
+def controller_name(text, *, open_loop: bool = True) -> str:
+    """The controller name of a ``--controller`` value: a registry name, ``open_loop`` or a user controller.
+
+    A spec or a plug-in's name is imported now (:func:`smib_analysis.controllers.plugins.resolve`): the
+    user's explicit choice on the command line.
+    """
+    from ..controllers import resolve_controller_name
+    from ..errors import SmibInputError
+    name = resolve_controller_name(text)
+    if name == "open_loop" and not open_loop:
+        raise SmibInputError("--controller", text, "a controller (not the open loop)")
+    return name
+
+
+def controller_names(items, *, open_loop: bool = True):
+    """:func:`controller_name` of each ``--controller`` value (``None`` stays ``None``: the command's default)."""
+    if items is None:
+        return None
+    from ..errors import SmibInputError
+    out = []
+    for t in items:
+        n = controller_name(t, open_loop=open_loop)
+        if n in out:
+            raise SmibInputError("--controller", t, "each controller once")
+        out.append(n)
+    return out
+
+
+def user_controllers_from(args) -> tuple:
+    """The user controllers among ``--controller`` (loaded now), refusing registry names."""
+    from ..controllers.plugins import is_user_controller
+    from ..errors import SmibInputError
+    out = []
+    for t, n in zip(args.controller or (), controller_names(args.controller, open_loop=False) or ()):
+        if not is_user_controller(n):
+            raise SmibInputError("--controller", t, f"{SPEC_WORDS} (the registry's controllers are chosen in the "
+                                                    "report config: controllers, paper_controllers, studies_controllers)")
+        out.append(n)
+    return tuple(out)
 
 
 def add_readings(p, *, measurement: bool = True, limits: bool = True, measurement_help: str | None = None,
@@ -143,7 +196,7 @@ def plant_from(args):
 
 
 def gains_from(args, controller: str):
-    """The gains of ``controller`` (registry name) with the ``--gain`` changes, or ``None`` without any."""
+    """The gains of ``controller`` (registry or user controller) with the ``--gain`` changes, or ``None`` without any."""
     import dataclasses
 
     from ..errors import SmibInputError
@@ -151,9 +204,11 @@ def gains_from(args, controller: str):
     if not changes:
         return None
     from ..controllers import REGISTRY
-    if controller not in REGISTRY:
+    from ..controllers.plugins import controller_class, is_user_controller
+    cls = REGISTRY.get(controller) or (controller_class(controller) if is_user_controller(controller) else None)
+    if cls is None:
         raise SmibInputError("--gain", ", ".join(changes), f"none for {controller!r} (it has no gains)")
-    gt = REGISTRY[controller].gains_type
+    gt = cls.gains_type
     names = [f.name for f in dataclasses.fields(gt)]
     for k in changes:
         if k not in names:
@@ -169,16 +224,10 @@ def limits_from(args):
 def loop_from(args, controller: str, params=None):
     """The :class:`~smib_analysis.closedloop.ClosedLoop` of the options (plant = design parameters)."""
     from ..closedloop import DEFAULT_MEASUREMENT, ClosedLoop
-    from ..errors import check_choice
-    check_choice("--controller", controller, ("open_loop", *_registered()))
+    controller = controller_name(controller)
     params = plant_from(args) if params is None else params
     measurement = getattr(args, "measurement", None) or DEFAULT_MEASUREMENT
     return ClosedLoop(controller, measurement, params, None, limits_from(args), gains=gains_from(args, controller))
-
-
-def _registered() -> tuple:
-    from ..controllers import available_controllers
-    return available_controllers()
 
 
 def integrator_kwargs(args) -> dict:

@@ -30,6 +30,7 @@ only a report's files, never the current folder, its parents, the home folder or
 examples:
   smib-analysis report --out /tmp/report
   smib-analysis report --tr-reading first --out /tmp/report-first
+  smib-analysis report --controller examples/controllers/pole_placement.py:PolePlacement --out /tmp/report-pp
 """
 
 
@@ -45,17 +46,25 @@ def register(subparsers):
                                        + ", ".join(O.MEASUREMENT_NAMES) + " (default: the config's, measured)",
                    limits_help="the actuator-limits variant: default (the documented bounds; the config's "
                                "default; also a bare --limits) or off")
+    O.add_user_controllers(p, "a controller of your own, beside the paper's laws in every section and judged "
+                              "against them in 'Your controller vs the paper's'")
     O.add_quiet(p)
     p.set_defaults(func=run)
 
 
 def config_of(args):
-    """The :class:`~smib_analysis.config.ReportConfig` of ``--config`` with the command-line readings applied."""
+    """The :class:`~smib_analysis.config.ReportConfig` of ``--config`` with the command-line readings applied.
+
+    ``--controller SPEC`` (imported and checked now) becomes ``user_controllers``: never a key of the file.
+    """
     from dataclasses import replace
 
     from ..config import ReportConfig, load_config
     cfg = load_config(args.config) if args.config else ReportConfig()
     changes = {k: getattr(args, k) for k in ("tr_reading", "measurement", "limits") if getattr(args, k) is not None}
+    user = O.user_controllers_from(args)
+    if user:
+        changes["user_controllers"] = user
     return replace(cfg, **changes) if changes else cfg
 
 

@@ -44,7 +44,7 @@ def register(subparsers) -> None:
     src.add_argument("--case", default=None, choices=O.CASE_NAMES,
                      help="paper case: 1 (temporary fault, default) or 2 (P_m +20 %%)")
     src.add_argument("--scenario", metavar="FILE.toml", help="a scenario file (format: examples/scenarios/)")
-    p.add_argument("--controller", default="backstepping_like", metavar="NAME",
+    p.add_argument("--controller", default="backstepping_like", metavar="NAME|SPEC",
                    help=O.controller_help("backstepping_like"))
     O.add_readings(p)
     O.add_overrides(p)

@@ -47,7 +47,7 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="generator seed (robustness; default 0)")
     p.add_argument("--spread", type=float, default=0.3, help="relative half-width of the draws (robustness; "
                                                              "default 0.3)")
-    p.add_argument("--controller", action="append", default=None, metavar="NAME",
+    p.add_argument("--controller", action="append", default=None, metavar="NAME|SPEC",
                    help=O.controller_help(repeatable=True))
     O.add_readings(p, measurement=False, limits=False)
     O.add_overrides(p, gains=False)
@@ -69,14 +69,12 @@ def _csv_fits(args) -> None:
 
 def run(args) -> int:
     """Run the study and print its summary; returns 0 (1 when a task failed)."""
-    from ..controllers import available_controllers
     from ..errors import check_choice, check_real
     from ..executor import TaskError
     from ..jsonsafe import clean
     check_choice("study", args.study, STUDIES)
     check_real("n", args.n, lo=0.0)
-    for n in args.controller or ():
-        check_choice("controller", n, ("open_loop", *available_controllers()))
+    names = O.controller_names(args.controller)
     O.check_outputs(args.csv, args.json)  # judged before the sweep (smib_analysis.fileio)
     if args.csv is not None and args.out:
         _csv_fits(args)
@@ -86,12 +84,12 @@ def run(args) -> int:
     try:
         if args.study == "robustness":
             from ..studies import robustness as R
-            res = R.robustness_study(args.controller, n=args.n, seed=args.seed, spread=args.spread, nominal=params,
+            res = R.robustness_study(names, n=args.n, seed=args.seed, spread=args.spread, nominal=params,
                                      **common)
             load = R.load_robustness
         else:
             from ..studies import region as G
-            res = G.region_study(args.controller, n_delta=args.n, n_omega=args.n, params=params, **common)
+            res = G.region_study(names, n_delta=args.n, n_omega=args.n, params=params, **common)
             load = G.load_region
     except TaskError as exc:
         return O.task_failed(exc)

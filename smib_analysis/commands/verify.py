@@ -24,6 +24,7 @@ counts close the table.  The exit code is 0 whenever the verification ran, whate
 examples:
   smib-analysis verify
   smib-analysis verify --json errata.json
+  smib-analysis verify --controller examples/controllers/pole_placement.py:PolePlacement
 """
 
 
@@ -32,15 +33,30 @@ def register(subparsers):
     p = subparsers.add_parser("verify", help="check the printed equations against the derivation (errata)",
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
     O.add_outputs(p, json_help="print JSON instead of a table (or write it to FILE)")
+    O.add_user_controllers(p, "show the Lyapunov checks of this controller only; for a user controller, its "
+                              "checks (declaration, V, dV/dt)", names=True)
     O.add_quiet(p)
     p.set_defaults(func=run)
 
 
-def collect(quiet: bool = True) -> dict:
-    """Run the errata checks and the Lyapunov checks (:func:`smib_analysis.pipeline.verification`); JSON-ready dict."""
+def collect(quiet: bool = True, controllers=None) -> dict:
+    """Run the errata checks and the Lyapunov checks (:func:`smib_analysis.pipeline.verification`); JSON-ready dict.
+
+    ``controllers`` (names, as :func:`~smib_analysis.commands.options.controller_names` gives them): keep
+    the Lyapunov records of these only, and add the checks of the user controllers among them
+    (:func:`smib_analysis.checks.user.user_checks`).
+    """
     from ..pipeline import verification
 
     records, lyap = verification(quiet)
+    if controllers is not None:
+        from ..checks.user import user_checks
+        from ..controllers import get_controller
+        from ..controllers.plugins import is_user_controller
+        lyap = [r for r in lyap if r.controller in controllers]
+        for n in controllers:
+            if is_user_controller(n):
+                lyap += user_checks(get_controller(n))
     return {"errata": [r.as_dict() for r in records], "lyapunov": [r.as_dict() for r in lyap]}
 
 
@@ -64,6 +80,10 @@ def _table(data: dict) -> str:
     if "lyapunov" in data:
         held = sum(r["verdict"] == "consistent" for r in data["lyapunov"])
         lines.append(f"lyapunov: {len(data['lyapunov'])} checks, {held} hold (see --json)")
+        for r in data["lyapunov"]:
+            if r["equation"] == "declaration":  # a user controller's checks: shown in full
+                lines.append(f"  {r['controller']}: {r['item']}: {'holds' if r['verdict'] == 'consistent' else 'FAILS'}"
+                             f" ({_short(r['note'], 140)})")
     return "\n".join(lines)
 
 
@@ -72,7 +92,8 @@ def run(args) -> int:
     import json
 
     O.check_outputs(args.json)
-    data = collect(quiet=getattr(args, "quiet", False))
+    names = O.controller_names(getattr(args, "controller", None), open_loop=False)
+    data = collect(quiet=getattr(args, "quiet", False), controllers=names)
     if args.json is not None:
         O.emit(args.json, json.dumps(data, indent=1))
     if O.wants_text(args.json):

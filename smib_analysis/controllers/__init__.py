@@ -1,4 +1,4 @@
-"""Controller registry: name -> factory.
+"""Controller registry: name -> factory; a user's controllers (:mod:`.declare`, :mod:`.plugins`) beside it.
 
 >>> from smib_analysis.controllers import get_controller
 >>> get_controller("backstepping_like").gains
@@ -11,12 +11,14 @@ from ..errors import check_choice
 from .backstepping_like import BacksteppingLike, BacksteppingLikeGains
 from .backstepping import Backstepping, BacksteppingConsistent, BacksteppingGains
 from .base import Controller, Gains
+from .declare import Design, UserController
 from .immersion_invariance import IIGains, ImmersionInvariance
 from .linear import Conventional, LinearisedBacksteppingLike, Lqr
 
 __all__ = ["REGISTRY", "get_controller", "available_controllers", "Controller", "Gains",
            "BacksteppingLike", "BacksteppingLikeGains", "Backstepping", "BacksteppingConsistent",
-           "BacksteppingGains", "ImmersionInvariance", "IIGains"]
+           "BacksteppingGains", "ImmersionInvariance", "IIGains", "UserController", "Design", "load_controller",
+           "known_controllers", "resolve_controller_name"]
 
 #: registry key -> controller class (call with optional gains)
 REGISTRY: dict[str, type[Controller]] = {
@@ -35,14 +37,42 @@ def available_controllers() -> tuple[str, ...]:
     return tuple(REGISTRY)
 
 
+def known_controllers() -> tuple[str, ...]:
+    """The registry's names and those of the user controllers registered in this process (:mod:`.plugins`)."""
+    from .plugins import user_controller_names
+    return (*REGISTRY, *user_controller_names())
+
+
+def load_controller(spec: str) -> type:
+    """Import, check and register a user's controller class from ``path/file.py:Class`` or ``module:Class``.
+
+    See :func:`smib_analysis.controllers.plugins.load_controller`; returns the class (its ``name`` is
+    then accepted wherever a controller name is).
+    """
+    from .plugins import load_controller as load
+    return load(spec)
+
+
+def resolve_controller_name(text: str) -> str:
+    """A registry name, ``"open_loop"`` or a user controller's name from a name or a spec (:func:`.plugins.resolve`)."""
+    from .plugins import resolve
+    return resolve(text)
+
+
 def get_controller(name: str, gains=None, design_parameters=None) -> Controller:
-    """Instantiate the registered controller ``name`` (with its paper gains unless ``gains`` is given).
+    """Instantiate the controller ``name`` (with its paper gains unless ``gains`` is given).
+
+    ``name`` is a registry name or the name of a user controller registered in this process
+    (:func:`load_controller`, ``--controller SPEC``).
 
     ``design_parameters`` (a :class:`~smib_analysis.parameters.PlantParameters`) is the plant a
     design that is computed numerically at fixed parameters (:attr:`Controller.numeric_design`: LQR,
     the linearised law, the conventional regulators) is designed at; the symbolic laws take their
     parameters when they are evaluated and ignore it.
     """
+    from .plugins import controller_class, is_user_controller
+    if is_user_controller(name) and name not in REGISTRY:
+        return controller_class(name)(gains)
     check_choice("controller", name, REGISTRY)
     cls = REGISTRY[name]
     if cls.numeric_design and design_parameters is not None:

@@ -38,7 +38,8 @@ def style(name: str) -> dict:
     """Line properties of a registry name (a stable fallback for unknown names)."""
     if name in STYLES:
         return dict(STYLES[name])
-    return dict(_FALLBACK[sum(map(ord, name)) % len(_FALLBACK)])
+    from ..plotting import style as shared_style  # a user's controller: its own style (smib_analysis.plotting)
+    return shared_style(name)
 
 
 def _figure(nrows, ncols, size):

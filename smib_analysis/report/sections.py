@@ -16,6 +16,7 @@ from . import plots
 from . import tables as T
 from . import verdicts as V
 from .document import Document, FigureRef, Preformatted
+from .user_section import user_controllers_section
 
 __all__ = ["make_document", "METRIC_COLUMNS", "STATED", "SECTIONS"]
 
@@ -278,7 +279,8 @@ def _sec_claims(doc, ctx):
 
 
 SECTIONS = (_sec_summary, _sec_model, _sec_parameters, _sec_errata, _sec_lyapunov, _sec_linear, F.figures_sections,
-            F.linear_vs_nonlinear_section, F.metrics_section, _sec_studies, _sec_claims, _sec_repro)
+            F.linear_vs_nonlinear_section, F.metrics_section, _sec_studies, _sec_claims, user_controllers_section,
+            _sec_repro)
 
 
 def make_document(data, folder, progress=None):

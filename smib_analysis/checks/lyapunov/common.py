@@ -21,7 +21,7 @@ from ...controllers import immersion_invariance as ii
 from ...controllers.base import GENERIC_SYMBOLS
 from ..engine import compare
 from ..numeric import as_basic, sample_env
-from ..record import CONSISTENT, INCONSISTENT, CheckRecord
+from ..record import CONSISTENT, EVIDENCE_DEFINITE, EVIDENCE_RATE, INCONSISTENT, CheckRecord
 
 __all__ = ["lyapunov_env", "delta_sq", "identity", "fact", "short", "printed_fg", "gains", "NU1",
            "EVIDENCE_RATE", "EVIDENCE_DEFINITE", "THETA"]
@@ -30,8 +30,6 @@ __all__ = ["lyapunov_env", "delta_sq", "identity", "fact", "short", "printed_fg"
 THETA = S.x1 + S.delta_e
 #: an opaque first input ``u_f/T'_0`` (pu/s) for claims that hold for any ``v1``
 NU1 = sp.Symbol("nu1", real=True)
-#: evidence keys read by the claims ledger (``details["evidence"]``)
-EVIDENCE_RATE, EVIDENCE_DEFINITE = "rate_claim_holds", "positive_definite"
 
 _CONTROLLERS = ("backstepping_like", "backstepping", "immersion_invariance")
 

@@ -1,0 +1,212 @@
+"""``smib-analysis new-controller NAME``: write a commented template of a user controller that runs as is.
+
+The template (:data:`TEMPLATE`) declares a :class:`~smib_analysis.controllers.declare.UserController`
+that reproduces the paper's law (16) with other gains, its Lyapunov function V3 of (11) and the
+claimed rate (17); it loads with ``--controller FILE:ClassName`` and ``python FILE`` simulates Case 1.
+
+The file is new: an existing path (a file, a folder, a symlink, anything) is never overwritten, the
+folder must exist and the name must end in ``.py``.  The text is written into a temporary file beside
+it and linked to the name in one step, so a reader never sees half a file and a file created at the
+same moment by someone else is not replaced.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+
+from . import options as O
+
+__all__ = ["register", "run", "DESCRIPTION", "TEMPLATE", "render", "class_name", "write_new_file"]
+
+DESCRIPTION = """\
+Write a commented template of your own controller into a new Python file: law (16) of the
+paper with other gains (c1 = 5, c2 = c3 = 8), its Lyapunov function V3 and the claimed rate
+(17).  It runs as is; edit the law, the gains, V and the texts, then use it on any command:
+
+  smib-analysis simulate --controller FILE.py:ClassName
+  smib-analysis report --controller FILE.py:ClassName --out /tmp/my-report
+
+NAME is the controller's name (lower-case letters, digits, _; not a registry name); the
+class is NAME in CamelCase.  The file (default NAME.py) must not exist: nothing is ever
+overwritten.  The declaration is described in docs/user_controllers.md.
+
+examples:
+  smib-analysis new-controller my_law
+  smib-analysis new-controller my_law --out controllers/my_law.py
+"""
+
+#: the template: ``{name}``, ``{cls}`` are filled in by :func:`render`
+TEMPLATE = '''"""{cls}: the paper's law (16) with other gains -- a template of smib-analysis new-controller.
+
+Use it on any command (the class is imported from this file and checked first):
+
+    smib-analysis simulate --case 1 --controller {file}:{cls}
+    smib-analysis report --controller {file}:{cls} --out /tmp/report-{name}
+
+or run this file (python {file}) to simulate Case 1.  Everything below is plain SymPy: the law,
+V and the claimed rate are expressions of the states d.x, the gains d.k.<name> and the plant
+parameters d.p.<name> (PlantParameters field names: M, D, P_m, T_d0, T_r, V_inf, X_d, ...).
+The package checks the declaration when the class is used (the law's shape and symbols, that
+u(x_e) holds the plant at x_e, that V is positive definite near x_e) and studies it beside the
+paper's laws: symbolic checks of V and dV/dt, linearisation, both cases under every reading,
+CCT, robustness, regions of attraction and the claims "your controller vs the paper's".
+"""
+
+from smib_analysis.controllers.declare import UserController
+
+
+class {cls}(UserController):
+    """Law (16) of the paper: backstepping-like coordinated excitation and SVC control."""
+
+    # --- who it is (name: lower-case identifier, not a registry name; label: legends and tables)
+    name = "{name}"
+    label = "{cls}: law (16), c1 = 5, c2 = c3 = 8"
+    provenance = "template of smib-analysis new-controller: the paper's law (16) with other gains"
+
+    # --- the states the law is written in: "paper" (x1 = delta - delta_e, x2 = omega - omega_s,
+    # x3 = P_e, x4 = P_svc) returning [u_f/T'_0, u_r/T_r] (pu/s); or "physical" (delta, omega, E,
+    # B_L) returning [u_f, u_r] (pu).  Either way the ABSOLUTE input, not a deviation from x_e's.
+    states = "paper"
+
+    # --- the gains and their default values (positive; 1/s here).  --gain c1=4 changes one.
+    gains = {{"c1": 5.0, "c2": 8.0, "c3": 8.0}}
+
+    def pq(self, d):
+        """(P, Q) of (12) (rad/s^2)."""
+        x1, x2, x3, x4 = d.x
+        k, p = d.k, d.p
+        common = (k.c1 + 1) * x1 / 2 + (k.c1 + 1 - p.D / p.M) * x2 / 2
+        return common + (p.P_m - x3) / p.M, common - x4 / p.M
+
+    def feedback(self, d):
+        """The law (16): [u_f/T'_0, u_r/T_r] (pu/s) from f, g of (3) (d.f, d.g: the model it is designed on)."""
+        x1, x2, x3, x4 = d.x
+        k, p = d.k, d.p
+        P, Q = self.pq(d)
+        x2_dot = (p.P_m - p.D * x2 - x3 - x4) / p.M                       # row 2 of (6)
+        common = k.c1 * x1 + (k.c1 + 3) * x2 / 2 + (k.c1 + 1 - p.D / p.M) * x2_dot / 2
+        P_t, Q_t = k.c2 * P + common, k.c3 * Q + common                    # P~, Q~ of (14)
+        v1 = (-d.f[2] + p.M * P_t) / d.g[2, 0]                             # u_f / T'_0
+        v2 = (-d.f[3] - d.g[3, 0] * v1 + p.M * Q_t) / d.g[3, 1]            # u_r / T_r
+        return [v1, v2]
+
+    def lyapunov_candidate(self, d):
+        """V3 of (11), or return None to declare no candidate."""
+        x1, x2, x3, x4 = d.x
+        P, Q = self.pq(d)
+        return (x1 ** 2 + (d.k.c1 * x1 + x2) ** 2 + P ** 2 + Q ** 2) / 2
+
+    def rate_claim(self, d):
+        """The dV/dt the design claims, (17) (optional: delete this method if you claim none)."""
+        x1, x2, x3, x4 = d.x
+        k = d.k
+        P, Q = self.pq(d)
+        return -k.c1 * x1 ** 2 - (k.c1 * x1 + x2) ** 2 - k.c2 * P ** 2 - k.c3 * Q ** 2
+
+
+if __name__ == "__main__":
+    from smib_analysis import ClosedLoop, PlantParameters, get_case, simulate
+
+    ctrl = {cls}()
+    loop = ClosedLoop(ctrl, "measured", PlantParameters.paper())
+    result = simulate(get_case("1"), loop)
+    print(ctrl)
+    print(f"Case 1: {{result.status}} ({{result.message}}); max delta {{result.delta.max():.4f}} rad")
+'''
+
+
+def class_name(name: str) -> str:
+    """``my_law`` -> ``MyLaw`` (a letter is prepended when the result would not start with one)."""
+    out = "".join(part[:1].upper() + part[1:] for part in name.split("_") if part)
+    return out if out[:1].isalpha() else "C" + out
+
+
+def render(name: str, file: str) -> str:
+    """The template for the controller ``name`` in ``file`` (the name is checked first)."""
+    from ..controllers.declare import NAME_RE
+    from ..controllers import REGISTRY
+    from ..errors import SmibInputError
+    if not isinstance(name, str) or not NAME_RE.match(name):
+        raise SmibInputError("NAME", name, "a name of lower-case letters, digits and _, starting with a letter "
+                                           "(at most 40 characters)")
+    if name in REGISTRY or name == "open_loop":
+        raise SmibInputError("NAME", name, "a name that is not a registry controller or 'open_loop'")
+    return TEMPLATE.format(name=name, cls=class_name(name), file=file)
+
+
+def write_new_file(path, text: str) -> str:
+    """Write ``text`` into the new file ``path`` (module docstring); returns the path.
+
+    Raises
+    ------
+    SmibInputError
+        For an existing path (never overwritten), a missing folder, a name not ending in ``.py``.
+    """
+    from ..errors import SmibInputError
+    p = os.fsdecode(os.fspath(path))
+    if not p or "\0" in p:
+        raise SmibInputError("--out", p, "a file name ending in .py")
+    if not p.endswith(".py"):
+        raise SmibInputError("--out", p, "a file name ending in .py (it is imported as Python)")
+    if os.path.lexists(p):
+        kind = "folder" if os.path.isdir(p) else "file"
+        raise SmibInputError("--out", p, f"a new file (a {kind} of that name exists; it is never overwritten)")
+    folder = os.path.dirname(os.path.abspath(p))
+    if not os.path.isdir(folder):
+        raise SmibInputError("--out", p, "a file in an existing folder")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(p)}.tmp-", dir=folder)
+    except OSError as exc:
+        raise SmibInputError("--out", p, f"a file in a writable folder ({exc.strerror})") from None
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        mask = os.umask(0o022)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
+        try:
+            os.link(tmp, p)  # fails if the name appeared meanwhile: never replaces
+        except FileExistsError:
+            raise SmibInputError("--out", p, "a new file (it was created meanwhile; it is not overwritten)") from None
+        except OSError:  # a file system without hard links: exclusive creation instead
+            try:
+                fd2 = os.open(p, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+            except FileExistsError:
+                raise SmibInputError("--out", p, "a new file (it exists; it is not overwritten)") from None
+            with os.fdopen(fd2, "w", encoding="utf-8", newline="") as fh:
+                fh.write(text)
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+    return p
+
+
+def register(subparsers) -> None:
+    """Add the ``new-controller`` sub-command."""
+    p = subparsers.add_parser("new-controller", aliases=["new_controller"],
+                              help="write a template of your own controller (law (16), other gains) into a new file",
+                              description=DESCRIPTION, formatter_class=O.PlainFormatter)
+    p.add_argument("name", metavar="NAME", nargs="?", default=None,
+                   help="the controller's name (lower-case letters, digits, _; required)")
+    p.add_argument("--out", metavar="FILE.py", default=None, help="the new file (default: NAME.py here; never "
+                                                                  "overwritten)")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    """Write the template; prints the file and how to use it; returns 0."""
+    if args.name is None:
+        from ..errors import SmibInputError
+        raise SmibInputError("NAME", None, "a controller name, e.g. smib-analysis new-controller my_law")
+    out = args.out if args.out is not None else f"{args.name}.py"
+    text = render(args.name, out)
+    write_new_file(out, text)
+    cls = class_name(args.name)
+    print(f"wrote {out} (class {cls}: law (16) with c1 = 5, c2 = c3 = 8); use it with\n"
+          f"  smib-analysis simulate --controller {out}:{cls}\n"
+          f"  smib-analysis report --controller {out}:{cls} --out /tmp/report-{args.name}")
+    return 0
