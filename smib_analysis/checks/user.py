@@ -62,7 +62,7 @@ EQUATION = "declaration"
 CHECK_KEYS = ("equilibrium", "positive_definite", "rate_negative", "rate_claim")
 #: relative residual of ``f(x_e) + g(x_e) u(x_e)`` accepted when the exact test does not decide (-)
 EQUILIBRIUM_TOL = 1e-9
-_XE = {S.x1: 0, S.x2: 0, S.x3: S.P_m, S.x4: 0}
+_XE = {S.x1: sp.Integer(0), S.x2: sp.Integer(0), S.x3: S.P_m, S.x4: sp.Integer(0)}
 _BAD_ATOMS = (AppliedUndef, sp.Derivative, sp.Integral, sp.Subs)
 
 
@@ -274,8 +274,8 @@ def rate_definiteness(ctrl, exact: bool = True, seed: int = 0) -> Definiteness:
         for r in _readings():
             vals = _exact(_paper_values(r))
             F = _closed_loop(ctrl, vals, gains)
-            A = F.jacobian(sp.Matrix(S.X)).xreplace(_XE)
-            H = sp.hessian(Ve.xreplace(vals), S.X).xreplace(_XE)
+            A = F.jacobian(sp.Matrix(S.X)).xreplace(_XE).xreplace(vals)  # x3 = P_m at x_e: substituted again
+            H = sp.hessian(Ve.xreplace(vals), S.X).xreplace(_XE).xreplace(vals)
             Q = A.T * H + H * A
             verdicts.append(_exact_minors(-Q))
             eig = np.linalg.eigvalsh(np.array(Q.evalf(), dtype=float))

@@ -205,14 +205,14 @@ def _robust(u, p):
     def check(ev):
         a, b = _study(ev, "robustness", u), _study(ev, "robustness", p)
         return all_parts([(f"case {c} stable fraction: {u} {a[c]:.3g} vs {p} {b[c]:.3g}",
-                           not K.better(1.0 - b[c], 1.0 - a[c])) for c in sorted(a) if c in b])
+                           not K.better(a[c], b[c])) for c in sorted(a) if c in b])  # not smaller beyond a tie
     return check
 
 
 def _region(u, p):
     def check(ev):
         a, b = _study(ev, "region", u), _study(ev, "region", p)
-        return f"area fraction: {u} {a:.3g} vs {p} {b:.3g}", not K.better(1.0 - b, 1.0 - a)
+        return f"area fraction: {u} {a:.3g} vs {p} {b:.3g}", not K.better(a, b)
     return check
 
 

@@ -110,10 +110,14 @@ if __name__ == "__main__":
     from smib_analysis import ClosedLoop, PlantParameters, get_case, simulate
 
     ctrl = {cls}()
-    loop = ClosedLoop(ctrl, "measured", PlantParameters.paper())
-    result = simulate(get_case("1"), loop)
     print(ctrl)
-    print(f"Case 1: {{result.status}} ({{result.message}}); max delta {{result.delta.max():.4f}} rad")
+    # law (16) stops in network resonance in Case 1 at the default T_r = 0.02 s under the "measured" model
+    # (one of the package's findings: smib-analysis simulate --case 1 explains it); at T_r = 0.2 s it completes
+    for case, reading in (("2", "second"), ("1", "first")):
+        loop = ClosedLoop(ctrl, "measured", PlantParameters.paper(reading))
+        result = simulate(get_case(case), loop)
+        print(f"Case {{case}} (T_r reading {{reading}}): {{result.status}} ({{result.message}}); "
+              f"max delta {{result.delta.max():.4f}} rad")
 '''
 
 

@@ -78,7 +78,7 @@ NAME_RE = re.compile(r"[a-z][a-z0-9_]{0,39}\Z")
 STYLE_KEYS = ("linestyle", "color", "linewidth")
 _HEX = re.compile(r"#[0-9a-fA-F]{6}\Z")
 #: the equilibrium in the paper states: x1 = x2 = x4 = 0, x3 = P_m
-X_E = {S.x1: 0, S.x2: 0, S.x3: S.P_m, S.x4: 0}
+X_E = {S.x1: sp.Integer(0), S.x2: sp.Integer(0), S.x3: S.P_m, S.x4: sp.Integer(0)}
 _RESERVED = ({str(s) for s in (*S.X, *S.PHYS, *S.PARAM_ORDER, *S.DEFINITIONS, S.M, S.omega_s, S.t, S.u_f, S.u_r,
                                S.v1, S.v2)} | set(S.PARAMETER_SYMBOLS) | {"F3", "F4", "G31", "G41", "G42"})
 _CHECKED: dict = {}
@@ -257,9 +257,9 @@ class UserController(Controller):
             from .linear import terminal_voltage_x
             x_e, vt, pe = dict(X_E), terminal_voltage_x(), S.x3 + S.x4
         params = dict(S.PARAMETER_SYMBOLS)
-        return Design(self.states, STATE_SETS[self.states], Names(f"gains of {self.name}",
-                                                                  zip(self._gain_names(), self.gain_symbols)),
-                      Names("plant parameters", params), f, g, x_e, v_e,
+        return Design(self.states, STATE_SETS[self.states],
+                      Names(f"controller {self.name}: gain d.k", zip(self._gain_names(), self.gain_symbols)),
+                      Names(f"controller {self.name}: plant parameter d.p", params), f, g, x_e, v_e,
                       sp.ImmutableMatrix([S.T0 * v_e[0], S.T_r * v_e[1]]), vt, pe)
 
     @property
