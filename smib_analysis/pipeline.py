@@ -373,23 +373,13 @@ class Pipeline:
         self._user_claims()
 
     def _user_claims(self):
-        """Each user controller against the paper's laws in the report, on every variant (:mod:`smib_analysis.claims.user`)."""
-        from .claims.readings import model_defaults
-        d, cfg, md = self.data, self.config, model_defaults()
+        """Each user controller against the paper's laws, on every variant (:mod:`smib_analysis.claims.user`)."""
+        d = self.data
         if not d.user_controllers:
             return
-        lyap = C.lyapunov_summary(d.user_checks)
-        for key, r in d.variants.items():
-            symbolic = all(r.get(a) == md[a] for a in ("lag", "convention", "e_dynamics"))
-            studies = {}
-            if r.limits == "off" and symbolic and (r.tr_reading, r.measurement) in d.claim_cct:
-                studies = C.user_study_evidence(cct=d.claim_cct[(r.tr_reading, r.measurement)])
-            if key == d.default_variant and d.studies:
-                default = C.user_study_evidence(d.studies["cct"], d.studies["robustness"], d.studies["region"])
-                default["cct"] = {**studies.get("cct", {}), **default["cct"]}
-                studies = default
-            d.user_evidence[key] = C.user_variant_evidence(d.evidence[key], d.sims[key], cfg.figure_horizon, studies,
-                                                           lyap if symbolic else None)
+        d.user_evidence = C.user_evidence_by_variant(d.variants, d.evidence, d.sims, self.config.figure_horizon,
+                                                     d.claim_cct, d.studies, d.default_variant,
+                                                     C.lyapunov_summary(d.user_checks))
         paper = tuple(n for n in C.PAPER_LAWS if n in self.controllers)
         for n in d.user_controllers:
             claims = C.user_claims(str(n), d.labels.get(n, str(n)), paper, d.labels)

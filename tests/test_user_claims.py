@@ -75,7 +75,8 @@ def _cct(u, p, tol=1e-3):
 
 @pytest.mark.parametrize("mine, paper, outcome", [
     ((1.3, False, "x"), (1.0, False, "x"), "holds"), ((1.0005, False, "x"), (1.0, False, "x"), "fails"),
-    ((2.0, True, "stable"), (1.0, False, "x"), "holds"), ((2.0, True, "stable"), (2.0, True, "stable"), "not evaluated"),
+    ((2.0, True, "stable"), (1.0, False, "x"), "holds"),
+    ((2.0, True, "stable"), (2.0, True, "stable"), "not evaluated"),
     ((0.9, False, "x"), (1.0, False, "x"), "fails")])
 def test_cct(mine, paper, outcome):
     assert _outcome(_ev(studies=_cct(mine, paper)), "cct") == outcome

@@ -95,7 +95,8 @@ def test_pole_placement_puts_the_poles_where_it_says():
     from smib_analysis.linear import statespace
     from smib_analysis.modal import modal_analysis
     cls = load_controller(f"{EXAMPLES}/pole_placement.py:PolePlacement")
-    lam = np.sort(modal_analysis(statespace(ClosedLoop(cls.name, "measured", PlantParameters.paper()))).eigenvalues.real)
+    loop = ClosedLoop(cls.name, "measured", PlantParameters.paper())
+    lam = np.sort(modal_analysis(statespace(loop)).eigenvalues.real)
     assert np.allclose(lam, [-20.0, -5.0, -3.0, -2.0], atol=1e-7)
     faster = cls(cls.gains_type(p1=4.0, p2=6.0, p3=8.0, p4=30.0))
     lam = np.sort(modal_analysis(statespace(ClosedLoop(faster, "measured", PlantParameters.paper()))).eigenvalues.real)
@@ -256,3 +257,20 @@ def test_a_loaded_controller_pickles_as_its_spec_and_runs_in_a_fresh_process(tmp
     assert out.returncode == 0, out.stderr.decode()
     theirs = [float(v) for v in out.stdout.decode().strip().split(",")]
     assert np.allclose(theirs, loop.rhs(y), rtol=1e-14, atol=0)
+
+
+# ------------------------------------------------------------------ figures
+def test_user_controllers_get_their_own_style_and_label(tmp_path):
+    from smib_analysis.plotting import STYLES, controller_label, style
+    from smib_analysis.report import plots
+    a = load_controller(write_controller(tmp_path, _GOOD))
+    b = load_controller(write_controller(tmp_path, _GOOD))
+    sa, sb = style(a.name), style(b.name)
+    registry = [(s["linestyle"], s["color"]) for s in STYLES.values()]
+    assert (sa["linestyle"], sa["color"]) not in registry and (sb["linestyle"], sb["color"]) not in registry
+    assert (sa["linestyle"], sa["color"]) != (sb["linestyle"], sb["color"])
+    assert sa["linewidth"] > max(s["linewidth"] for s in STYLES.values())
+    assert plots.style(a.name) == sa and style(a.name) == sa  # the report's figures use the same style
+    assert controller_label(a.name) == f"Test controller {a.name}"
+    own = load_controller(write_controller(tmp_path, _GOOD, extra='style = {"color": "#123456", "linewidth": 3.0}'))
+    assert style(own.name)["color"] == "#123456" and style(own.name)["linewidth"] == 3.0

@@ -11,8 +11,8 @@ Two kinds:
   (:func:`rate_definiteness`) and, when the design claims a rate, the identity
   ``dV/dt = claimed`` (the engine's zero test, :func:`smib_analysis.checks.engine.compare`).
 
-Local definiteness at ``x_e`` (the rule, for ``V`` and for ``-dV/dt``)
----------------------------------------------------------------------
+Local definiteness at x_e (the rule, for V and for -dV/dt)
+----------------------------------------------------------
 ``E`` is positive definite near ``x_e`` when ``E(x_e) = 0``, ``grad E(x_e) = 0`` and the Hessian
 ``H = d^2E/dx^2 (x_e)`` is positive definite.  Decided, in this order, and the record says by which:
 
@@ -97,7 +97,8 @@ def check_expressions(ctrl, what: str, value, n: int) -> list:
     else:
         items = [value] if n == 1 else None
     if items is None or len(items) != n:
-        got = getattr(value, "shape", None) or (len(value) if isinstance(value, (list, tuple)) else type(value).__name__)
+        got = getattr(value, "shape", None) or (len(value) if isinstance(value, (list, tuple))
+                                                else type(value).__name__)
         raise SmibInputError(f"{where}: shape", got, shape)
     out = []
     for i, e in enumerate(items):
@@ -158,7 +159,8 @@ def check_equilibrium(ctrl, law) -> dict:
     fe = [S.expand_definitions(f[i]).xreplace(_XE) for i in (2, 3)]
     gu = [S.expand_definitions(sum(g[i, j] * law[j] for j in range(2))).xreplace(_XE).xreplace(gains) for i in (2, 3)]
     for i in (0, 1):  # the law itself must be finite at x_e with the paper's parameters
-        val = complex(sp.N(S.expand_definitions(law[i]).xreplace(_XE).xreplace(gains).xreplace(_paper_values("second"))))
+        at = S.expand_definitions(law[i]).xreplace(_XE).xreplace(gains)
+        val = complex(sp.N(at.xreplace(_paper_values("second"))))
         if not (np.isfinite(val.real) and abs(val.imag) < 1e-12 * max(1.0, abs(val.real))):
             raise SmibInputError(f"controller {ctrl.name}: law[{i}] at x_e", str(val),
                                  "a finite real value at the paper's parameters (a division by zero at x_e?)")
@@ -250,7 +252,8 @@ def definiteness(expr, gains: dict, sign: int = 1, exact: bool = True) -> Defini
         parts.append(f"T_r reading {r}: scaled Hessian eigenvalues " + ", ".join(f"{sign * e:.4g}" for e in eig)
                      + f", |value| {abs(v0):.2g}, |gradient| {g:.2g}")
     return Definiteness(bool(holds), "numeric at the paper's parameters", "; ".join(parts)
-                        + f" ({word} definite needs every eigenvalue of that sign, beyond {TOLERANCE:g} of the largest)")
+                        + f" ({word} definite needs every eigenvalue of that sign, beyond {TOLERANCE:g} of the "
+                          "largest)")
 
 
 def closed_loop_vector(law, lag: str = "corrected", convention: str = "printed") -> sp.Matrix:
@@ -282,8 +285,8 @@ def rate_definiteness(ctrl, exact: bool = True, seed: int = 0) -> Definiteness:
             notes.append(f"T_r reading {r}: " + ", ".join(f"{e:.4g}" for e in eig))
         if all(v is True for v in verdicts):
             return Definiteness(True, "exact at the paper's parameters",
-                                "the Hessian of dV/dt at x_e, A^T H + H A, is negative definite (every leading minor of "
-                                "its negative decided positive by SymPy, exact arithmetic, both T_r readings); "
+                                "the Hessian of dV/dt at x_e, A^T H + H A, is negative definite (every leading minor "
+                                "of its negative decided positive by SymPy, exact arithmetic, both T_r readings); "
                                 "eigenvalues " + "; ".join(notes))
     rng = np.random.default_rng(seed)
     u = rng.normal(size=(N_SAMPLES, 4))
@@ -318,7 +321,7 @@ def _fact(ctrl, claim, holds, note, check, method=None, evidence=None, residual=
 
 
 def _rate_env() -> dict:
-    """The sample of the claimed-rate identity: :func:`~smib_analysis.checks.numeric.sample_env` (200 points, seed 1)."""
+    """The sample of the claimed-rate identity: :func:`~smib_analysis.checks.numeric.sample_env` (200, seed 1)."""
     if not _ENV:
         _ENV.append(sample_env(200, 1))
     return _ENV[0]

@@ -16,11 +16,13 @@ from .evidence import (complexity_proxies, law_complexity, linear_summary, run_m
 from .ledger import CLAIMS, FIGURE_CLAIMS
 from .readings import AXIS_LABELS, AXIS_ORDER, Reading, product
 from .studies import STUDY_CLAIMS, study_evidence
-from .user import PAPER_LAWS, lyapunov_summary, user_claims, user_study_evidence, user_variant_evidence
+from .user import (PAPER_LAWS, lyapunov_summary, user_claims, user_evidence_by_variant, user_study_evidence,
+                   user_variant_evidence)
 from .verdicts import NOT_MEASURABLE, VERDICTS, Cell, Claim, ClaimResult, MissingEvidence, evaluate_claims
 
 __all__ = ["Claim", "ClaimResult", "Cell", "MissingEvidence", "NOT_MEASURABLE", "CLAIMS", "STUDY_CLAIMS",
            "FIGURE_CLAIMS", "VERDICTS", "evaluate_claims", "run_metrics", "window_metrics", "similarity",
            "linear_summary", "law_complexity", "complexity_proxies", "variant_evidence", "study_evidence",
            "closest_reading", "Reading", "product", "AXIS_ORDER", "AXIS_LABELS", "PROPOSED", "II", "BS",
-           "PAPER_LAWS", "user_claims", "user_variant_evidence", "user_study_evidence", "lyapunov_summary"]
+           "PAPER_LAWS", "user_claims", "user_variant_evidence", "user_evidence_by_variant", "user_study_evidence",
+           "lyapunov_summary"]

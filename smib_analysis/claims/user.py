@@ -6,20 +6,29 @@ For each user controller ``U`` (:mod:`smib_analysis.controllers.declare`) and ea
 as the paper's claims (``supported``, ``depends on <readings>``, ``not evaluated`` where a variant
 lacks the evidence).  Every comparison uses :mod:`.criteria` (and the checks of :mod:`.checks`):
 
-``returns``        every case: the run completes, δ, ω, E, B_L settle into their band by the horizon,
-                   0 < δ < π/2 throughout (the criterion of the paper's "return to the pre-fault state");
-``stable``         max Re λ < 0 of the exact linearisation at ``x_e`` (the paper's Theorem 3 criterion);
-``lyapunov``       the declared ``V`` is positive definite and ``dV/dt`` negative definite near ``x_e``
-                   (:mod:`smib_analysis.checks.user`; default model options only);
-``settling``       δ settles faster than ``P``'s in every case, beyond the tie tolerance ``TIE_REL``;
-``overshoot``      smaller peak ``|Δδ|`` and ``|Δω|`` than ``P``'s in every case (tie tolerance);
-``effort``         smaller ``∫|u_f − u_f0| dt`` and not larger ``∫|B_L − B_L0| dt`` up to the horizon
-                   (tie tolerance; a run that stops before the horizon has infinite effort, the worst);
-``cct``            a larger critical clearing time than ``P``'s by at least the bisection tolerance, with
-                   and without reclosing (the criterion of the claim "enhance transient stability");
-``robustness``     in every case, a stable fraction of the drawn plants not smaller than ``P``'s beyond
-                   the tie tolerance ("at least as robust": fractions of a few draws tie often);
-``region``         a region-of-attraction area fraction not smaller than ``P``'s beyond the tie tolerance.
+``returns``
+    every case: the run completes, δ, ω, E, B_L settle into their band by the horizon, 0 < δ < π/2
+    throughout (the criterion of the paper's "return to the pre-fault state");
+``stable``
+    max Re λ < 0 of the exact linearisation at ``x_e`` (the paper's Theorem 3 criterion);
+``lyapunov``
+    the declared ``V`` is positive definite and ``dV/dt`` negative definite near ``x_e``
+    (:mod:`smib_analysis.checks.user`; default model options only);
+``settling``
+    δ settles faster than ``P``'s in every case, beyond the tie tolerance ``TIE_REL``;
+``overshoot``
+    smaller peak ``|Δδ|`` and ``|Δω|`` than ``P``'s in every case (tie tolerance);
+``effort``
+    smaller ``∫|u_f − u_f0| dt`` and not larger ``∫|B_L − B_L0| dt`` up to the horizon (tie tolerance;
+    a run that stops before the horizon has infinite effort, the worst);
+``cct``
+    a larger critical clearing time than ``P``'s by at least the bisection tolerance, with and without
+    reclosing (the criterion of the claim "enhance transient stability");
+``robustness``
+    in every case, a stable fraction of the drawn plants not smaller than ``P``'s beyond the tie
+    tolerance ("at least as robust": fractions of a few draws tie often);
+``region``
+    a region-of-attraction area fraction not smaller than ``P``'s beyond the tie tolerance.
 
 Evidence of one variant (:func:`user_variant_evidence`): the paper's evidence dict
 (:func:`~.evidence.variant_evidence`) plus ``"effort"`` ``{case: {controller: {"u_f", "B_L"}}}`` (pu·s),
@@ -40,7 +49,7 @@ from .checks import BS, II, PROPOSED
 from .verdicts import Claim, MissingEvidence, all_parts
 
 __all__ = ["PAPER_LAWS", "user_claims", "user_variant_evidence", "effort_evidence", "user_study_evidence",
-           "lyapunov_summary", "CLAIM_KINDS"]
+           "lyapunov_summary", "user_evidence_by_variant", "CLAIM_KINDS"]
 
 #: the paper's laws a user controller is compared with (those in the report)
 PAPER_LAWS = (PROPOSED, II, BS)
@@ -105,6 +114,31 @@ def user_variant_evidence(ev: dict, sims: dict, horizon: float, studies: dict | 
         out["user_studies"] = studies
     if lyapunov is not None:
         out["user_lyapunov"] = lyapunov
+    return out
+
+
+def user_evidence_by_variant(variants: dict, evidence: dict, sims: dict, horizon: float, claim_cct: dict,
+                             studies: dict, default: str, lyapunov: dict) -> dict:
+    """``{variant: evidence}`` of the user claims from one pipeline run's results (no physics recomputed).
+
+    The CCT of each ``(T_r reading, measurement)`` in ``claim_cct`` goes to the variants of that reading
+    without limits on the default model options; the default study (``studies``: CCT, robustness,
+    region, every studies controller) to the default variant; the symbolic ``lyapunov`` summary to the
+    variants of the default model options.
+    """
+    from .readings import model_defaults
+    md = model_defaults()
+    out = {}
+    for key, r in variants.items():
+        symbolic = all(r.get(a) == md[a] for a in ("lag", "convention", "e_dynamics"))
+        st = {}
+        if r.limits == "off" and symbolic and (r.tr_reading, r.measurement) in claim_cct:
+            st = user_study_evidence(cct=claim_cct[(r.tr_reading, r.measurement)])
+        if key == default and studies:
+            full = user_study_evidence(studies["cct"], studies["robustness"], studies["region"])
+            full["cct"] = {**st.get("cct", {}), **full["cct"]}
+            st = full
+        out[key] = user_variant_evidence(evidence[key], sims[key], horizon, st, lyapunov if symbolic else None)
     return out
 
 

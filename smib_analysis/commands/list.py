@@ -132,7 +132,8 @@ def _text(d: dict) -> str:
             out.append(f"  {c['name']:<29} {c['label']}: {c['provenance']}" + (f" [gains {gains}]" if gains else "")
                        + f" ({c['states']} states; {c['spec']})")
     from ..controllers.plugins import ENTRY_POINT_GROUP
-    out.append(f"\ninstalled controller plug-ins (entry-point group {ENTRY_POINT_GROUP}):" + ("" if d["plugins"] else " none"))
+    out.append(f"\ninstalled controller plug-ins (entry-point group {ENTRY_POINT_GROUP}):"
+               + ("" if d["plugins"] else " none"))
     for p in d["plugins"]:
         state = f"error: {p['error']}" if "error" in p else p["label"]
         out.append(f"  {p['name']:<29} {p['value']} ({p['distribution'] or 'unknown distribution'}): {state}")

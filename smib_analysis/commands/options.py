@@ -106,7 +106,8 @@ def user_controllers_from(args) -> tuple:
     for t, n in zip(args.controller or (), controller_names(args.controller, open_loop=False) or ()):
         if not is_user_controller(n):
             raise SmibInputError("--controller", t, f"{SPEC_WORDS} (the registry's controllers are chosen in the "
-                                                    "report config: controllers, paper_controllers, studies_controllers)")
+                                                    "report config: controllers, paper_controllers, "
+                                                    "studies_controllers)")
         out.append(n)
     return tuple(out)
 
@@ -196,7 +197,7 @@ def plant_from(args):
 
 
 def gains_from(args, controller: str):
-    """The gains of ``controller`` (registry or user controller) with the ``--gain`` changes, or ``None`` without any."""
+    """The gains of ``controller`` (registry or user controller) with the ``--gain`` changes, or ``None``."""
     import dataclasses
 
     from ..errors import SmibInputError

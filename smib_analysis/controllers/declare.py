@@ -351,7 +351,7 @@ class UserController(Controller):
 
 
 def register_loaded(cls, spec: str, rebuild) -> None:
-    """Record that ``cls`` was loaded from ``spec`` (by :mod:`.plugins`): it then pickles as ``rebuild(spec, gains)``."""
+    """Record that ``cls`` was loaded from ``spec`` (by :mod:`.plugins`): it pickles as ``rebuild(spec, gains)``."""
     _LOADED[cls] = (spec, rebuild)
 
 
