@@ -165,3 +165,22 @@ def test_user_controllers_join_every_list_and_config_toml_keeps_registry_names(t
     (tmp_path / "config.toml").write_text(text)
     again = load_config(tmp_path / "config.toml")
     assert again.user_controllers == () and "pss_avr" not in again.resolved().controllers
+
+
+def test_report_judges_its_folder_before_importing_the_controller(tmp_path, capsys):
+    """A refused --out is one error line, and the user's file is not even imported (it would leave a mark)."""
+    mark = tmp_path / "imported"
+    ctrl = tmp_path / "marking.py"
+    ctrl.write_text(f"open({str(mark)!r}, 'w').close()\n")
+    out = tmp_path / "busy"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine\n")
+    code, _, err = _cli(["report", "--controller", f"{ctrl}:Law", "--out", str(out)], capsys)
+    assert code == 2 and "out" in err and len(err.strip().splitlines()) == 1
+    assert not mark.exists() and sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+
+
+def test_list_takes_registry_names_and_specs(capsys):
+    code, out, err = _cli(["list", "--controller", "lqr", "--controller", POLES, "--json"], capsys)
+    assert code == 0
+    assert [c["name"] for c in json.loads(out)["user_controllers"]][:1] == ["pole_placement"]

@@ -157,7 +157,8 @@ def _text(d: dict) -> str:
 def run(args) -> int:
     """Print the lists (JSON with ``--json``); returns 0."""
     O.check_outputs(args.json)
-    d = collect(O.user_controllers_from(args))
+    from ..controllers.plugins import is_user_controller
+    d = collect(tuple(n for n in O.controller_names(args.controller) or () if is_user_controller(n)))
     if args.json is not None:
         O.emit(args.json, json.dumps(d, indent=1))
     if O.wants_text(args.json):

@@ -65,7 +65,7 @@ def controller_help(default: str | None = None, repeatable: bool = False) -> str
 
 
 def add_user_controllers(p, what: str, names: bool = False) -> None:
-    """``--controller SPEC`` (repeatable; ``names``: registry names too) on a command without a controller option."""
+    """``--controller SPEC`` (repeatable; ``names``: registry names too in the help) on a command without one."""
     p.add_argument("--controller", action="append", default=None, metavar="NAME|SPEC" if names else "SPEC",
                    help=f"{what} (repeatable): " + ("a registry name, " if names else "") + SPEC_WORDS)
 

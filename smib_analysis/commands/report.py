@@ -74,8 +74,14 @@ def run(args) -> int:
 
     from ..report import DEFAULT_OUT, build_report
 
+    out = DEFAULT_OUT if args.out is None else args.out
+    if args.controller:  # the folder is judged before the user's controllers are imported and checked
+        from ..fileio import ReportFolder
+        from ..report.build import REPORT_ENTRIES
+        with ReportFolder(out, force=args.force, legacy_entries=REPORT_ENTRIES):
+            pass
     cfg = config_of(args)
-    info = build_report(cfg, DEFAULT_OUT if args.out is None else args.out, quiet=args.quiet, force=args.force)
+    info = build_report(cfg, out, quiet=args.quiet, force=args.force)
     print(f"report written to {info.folder} ({len(info.files)} files, {info.seconds:.1f} s): "
           f"{info.folder}/index.html, {info.folder}/report.md", file=sys.stdout)
     return 0
