@@ -74,6 +74,29 @@ def _write(folder, rel, text):
     return rel
 
 
+#: data file written by :func:`_write_data` (its prefix) -> (the section that links it, description)
+DATA_HOMES = {
+    "simulations": ("metrics", "every run: its variant, options, status and metrics"),
+    "claims": ("claims", "every claim's verdict and its cell under every variant"),
+    "study_": ("studies", ""),
+    "sweep_": ("small-signal", "the sweep's eigenvalues per system and point"),
+}
+
+_STUDY_WORDS = {"cct": "critical-clearing-time", "region": "region-of-attraction"}
+
+
+def _link(doc, rel):
+    """Attach a data file written here to the section that describes it (:data:`DATA_HOMES`); else the last."""
+    stem = rel.split("/", 1)[1].rsplit(".", 1)[0]
+    home, words = next((v for k, v in DATA_HOMES.items() if stem == k or (k.endswith("_") and stem.startswith(k))),
+                       (None, ""))
+    sec = (doc.get(home) if home else None) or (doc.sections[-1] if doc.sections else None)
+    if sec is not None:
+        study = stem.split("_", 1)[-1]
+        sec.attach(rel, words or f"per-point data of the {_STUDY_WORDS.get(study, study)} study")
+    return rel
+
+
 def _write_data(folder, data, doc, traces):
     files = []
     for t in doc.tables():
@@ -88,15 +111,16 @@ def _write_data(folder, data, doc, traces):
                 runs.append({"variant": vname, "case": case, "controller": n, **r.as_dict(signals=False),
                              "metrics": data.metrics[vname][case][n]})
     variants = {k: (r.as_dict() if hasattr(r, "as_dict") else r) for k, r in data.variants.items()}
-    files.append(_write(folder, "data/simulations.json", _json({"variants": variants,
-                                                               "default_variant": getattr(data, "default_variant", None),
-                                                               "runs": runs})))
-    files.append(_write(folder, "data/claims.json", _json([c.as_dict() for c in data.claims])))
+    files.append(_link(doc, _write(folder, "data/simulations.json",
+                                   _json({"variants": variants, "default_variant": getattr(data, "default_variant", None),
+                                          "runs": runs}))))
+    files.append(_link(doc, _write(folder, "data/claims.json", _json([c.as_dict() for c in data.claims]))))
     for name, res in (getattr(data, "studies", None) or {}).items():
-        files.append(_write(folder, f"data/study_{name}.csv", res.to_csv()))
-        files.append(_write(folder, f"data/study_{name}.json", res.to_json()))
+        files.append(_link(doc, _write(folder, f"data/study_{name}.csv", res.to_csv())))
+        files.append(_link(doc, _write(folder, f"data/study_{name}.json", res.to_json())))
     for par, sw in data.sweeps.items():
-        files.append(_write(folder, f"data/sweep_{par}.json", json.dumps(sw.as_dict(), indent=1, default=str)))
+        files.append(_link(doc, _write(folder, f"data/sweep_{par}.json",
+                                       json.dumps(sw.as_dict(), indent=1, default=str))))
     return files
 
 

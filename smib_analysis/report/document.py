@@ -1,6 +1,12 @@
-"""A tiny document model (sections of paragraphs, tables and figures) rendered as Markdown and HTML.
+"""A tiny document model (sections of paragraphs, tables, figures and equations) rendered as Markdown and HTML.
 
-Paragraph text may contain inline code in backticks; nothing else is interpreted.
+Paragraph text may contain inline code in backticks; nothing else is interpreted.  A block
+other than the four built-in ones renders itself (``to_markdown()``, ``to_html()``: the
+equation blocks of :mod:`.equations`).  Each section also lists the data files written for it
+(:meth:`Section.attach`: traces, per-point study data, the claims' cells), linked at its end.
+
+The HTML is one self-contained file (inline CSS from :mod:`.style`, no script, no external
+address): a contents sidebar that stays on screen, the report beside it, a print stylesheet.
 """
 
 from __future__ import annotations
@@ -9,6 +15,7 @@ import html
 import re
 from dataclasses import dataclass, field
 
+from .style import CSS
 from .tables import Table
 
 __all__ = ["Paragraph", "FigureRef", "Preformatted", "Section", "Document"]
@@ -35,9 +42,22 @@ class FigureRef:
 
 @dataclass
 class Section:
+    """A titled section: its blocks and the data files written for it.
+
+    Attributes
+    ----------
+    key : str
+        Its anchor (``#key``).
+    title : str
+    blocks : list
+    files : list of (str, str)
+        ``(path relative to the report folder, description)`` of each data file attached.
+    """
+
     key: str
     title: str
     blocks: list = field(default_factory=list)
+    files: list = field(default_factory=list)
 
     def add(self, block):
         self.blocks.append(block)
@@ -45,6 +65,11 @@ class Section:
 
     def p(self, text):
         return self.add(Paragraph(text))
+
+    def attach(self, path: str, description: str = "") -> None:
+        """List a data file (relative path, e.g. ``data/trace_x.csv``) at the end of this section (once)."""
+        if all(p != path for p, _ in self.files):
+            self.files.append((path, description))
 
 
 _CODE = re.compile(r"`([^`]+)`")
@@ -55,18 +80,76 @@ def _inline_html(text):
     return "".join(f"<code>{html.escape(s)}</code>" if i % 2 else html.escape(s) for i, s in enumerate(parts))
 
 
-_CSS = """
-body{font-family:system-ui,-apple-system,"Segoe UI",sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;
-color:#1b1b1b;line-height:1.45}
-h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
-table{border-collapse:collapse;margin:1em 0;font-size:.82em;display:block;overflow-x:auto}
-caption{text-align:left;font-weight:600;padding:.3em 0}
-th,td{border:1px solid #d0d0d0;padding:.25em .5em;vertical-align:top}th{background:#f3f3f3}
-td.num{text-align:right;font-variant-numeric:tabular-nums}td code{white-space:pre-wrap;word-break:break-word}
-.note{font-size:.85em;color:#555;margin-top:-.5em}figure{margin:1.2em 0}figure img{max-width:100%}
-figcaption{font-size:.88em;color:#333}pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:.85em}
-nav li{margin:.1em 0}
-"""
+def _table_links(key):
+    return f"data/{key}.csv", f"data/{key}.json"
+
+
+# ------------------------------------------------------------------ Markdown
+def _md_figure(b):
+    png = b.files.get("png")
+    return [f"![{b.caption}](figures/{png})", "", f"*{b.caption}* ([SVG](figures/{b.files.get('svg')}))", ""]
+
+
+def _md_table(b):
+    csv_, json_ = _table_links(b.key)
+    return [b.to_markdown(), f"Data: [`{csv_}`]({csv_}), [`{json_}`]({json_})", ""]
+
+
+_MARKDOWN = {
+    Paragraph: lambda b: [b.text, ""],
+    Preformatted: lambda b: ["```text", b.text.rstrip("\n"), "```", ""],
+    Table: _md_table,
+    FigureRef: _md_figure,
+}
+
+
+def _md_files(s):
+    if not s.files:
+        return []
+    return ["Data files of this section: " + ", ".join(f"[`{p}`]({p})" for p, _ in s.files) + ".", ""]
+
+
+# ------------------------------------------------------------------ HTML
+def _html_table(b, taken=()):
+    csv_, json_ = _table_links(b.key)
+    anchor = f"table-{b.key}" if b.key in taken else b.key   # a table never takes a section's anchor
+    return f'{b.to_html(anchor)}<p class="note">Data: <a href="{csv_}">CSV</a>, <a href="{json_}">JSON</a></p>'
+
+
+def _html_figure(b):
+    png, svg = b.files.get("png"), b.files.get("svg")
+    cap = html.escape(b.caption)
+    return (f'<figure id="fig-{b.stem}"><a href="figures/{svg}"><img src="figures/{png}" alt="{cap}"></a>'
+            f'<figcaption>{cap} (<a href="figures/{svg}">SVG</a>)</figcaption></figure>')
+
+
+_HTML = {
+    Paragraph: lambda b, taken: f"<p>{_inline_html(b.text)}</p>",
+    Preformatted: lambda b, taken: f"<pre>{html.escape(b.text)}</pre>",
+    Table: _html_table,
+    FigureRef: lambda b, taken: _html_figure(b),
+}
+
+
+def _html_files(s):
+    if not s.files:
+        return ""
+
+    def item(path, words):
+        name = path.rsplit("/", 1)[-1]
+        kind = name.rsplit(".", 1)[-1].upper()
+        text = f"{words} ({kind})" if words else name
+        return f'<li><a href="{html.escape(path)}" title="{html.escape(path)}">{html.escape(text)}</a></li>'
+    items = "".join(item(p, d) for p, d in s.files)
+    return (f'<details class="files"><summary>Data files of this section ({len(s.files)})</summary>'
+            f"<ul>{items}</ul></details>")
+
+
+def _render(registry, block, method, *args):
+    fn = registry.get(type(block))
+    if fn is not None:
+        return fn(block, *args)
+    return getattr(block, method)()
 
 
 @dataclass
@@ -79,11 +162,21 @@ class Document:
         self.sections.append(s)
         return s
 
+    def get(self, key) -> Section | None:
+        """The section with this anchor, or ``None``."""
+        return next((s for s in self.sections if s.key == key), None)
+
     def tables(self) -> list:
         return [b for s in self.sections for b in s.blocks if isinstance(b, Table)]
 
     def figures(self) -> list:
         return [b for s in self.sections for b in s.blocks if isinstance(b, FigureRef)]
+
+    def linked_files(self) -> set:
+        """Every file (relative path) the document links: tables' CSV/JSON, figures, attached files."""
+        out = {p for t in self.tables() for p in _table_links(t.key)}
+        out |= {f"figures/{f}" for fig in self.figures() for f in fig.files.values()}
+        return out | {p for s in self.sections for p, _ in s.files}
 
     def to_markdown(self) -> str:
         out = [f"# {self.title}", "", "Contents:", ""]
@@ -91,41 +184,26 @@ class Document:
         for s in self.sections:
             out += ["", f'<a id="{s.key}"></a>', "", f"## {s.title}", ""]
             for b in s.blocks:
-                if isinstance(b, Paragraph):
-                    out += [b.text, ""]
-                elif isinstance(b, Preformatted):
-                    out += ["```text", b.text.rstrip("\n"), "```", ""]
-                elif isinstance(b, Table):
-                    out += [b.to_markdown(), f"Data: [`data/{b.key}.csv`](data/{b.key}.csv), "
-                            f"[`data/{b.key}.json`](data/{b.key}.json)", ""]
-                elif isinstance(b, FigureRef):
-                    png = b.files.get("png")
-                    out += [f"![{b.caption}](figures/{png})", "",
-                            f"*{b.caption}* ([SVG](figures/{b.files.get('svg')}))", ""]
+                r = _render(_MARKDOWN, b, "to_markdown")
+                out += r if isinstance(r, list) else [r.rstrip("\n"), ""]
+            out += _md_files(s)
         return "\n".join(out).rstrip() + "\n"
 
     def to_html(self) -> str:
         nav = "".join(f'<li><a href="#{s.key}">{html.escape(s.title)}</a></li>' for s in self.sections)
+        taken = {s.key for s in self.sections}
         body = []
         for s in self.sections:
             body.append(f'<section id="{s.key}"><h2>{html.escape(s.title)}</h2>')
-            for b in s.blocks:
-                if isinstance(b, Paragraph):
-                    body.append(f"<p>{_inline_html(b.text)}</p>")
-                elif isinstance(b, Preformatted):
-                    body.append(f"<pre>{html.escape(b.text)}</pre>")
-                elif isinstance(b, Table):
-                    body.append(b.to_html())
-                    body.append(f'<p class="note">Data: <a href="data/{b.key}.csv">CSV</a>, '
-                                f'<a href="data/{b.key}.json">JSON</a></p>')
-                elif isinstance(b, FigureRef):
-                    png, svg = b.files.get("png"), b.files.get("svg")
-                    body.append(f'<figure id="fig-{b.stem}"><a href="figures/{svg}"><img src="figures/{png}" '
-                                f'alt="{html.escape(b.caption)}"></a><figcaption>{html.escape(b.caption)} '
-                                f'(<a href="figures/{svg}">SVG</a>)</figcaption></figure>')
+            body += [_render(_HTML, b, "to_html", taken) for b in s.blocks]
+            body.append(_html_files(s))
             body.append("</section>")
+        title = html.escape(self.title)
         return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
                 f'<meta name="viewport" content="width=device-width, initial-scale=1">'
-                f"<title>{html.escape(self.title)}</title><style>{_CSS}</style></head><body>\n"
-                f"<h1>{html.escape(self.title)}</h1>\n<nav><ul>{nav}</ul></nav>\n" + "\n".join(body)
-                + "\n</body></html>\n")
+                f"<title>{title}</title><style>{CSS}</style></head><body>\n"
+                f'<a class="skip" href="#main">Skip to the report</a>\n<div class="layout">\n'
+                f'<nav class="toc" aria-label="Contents"><p class="toc-title">Contents</p><ol>{nav}</ol>'
+                f'<p class="toc-files">Also: <a href="report.md">report.md</a> · <a href="config.toml">config.toml'
+                f"</a></p></nav>\n"
+                f'<main id="main">\n<h1>{title}</h1>\n' + "\n".join(body) + "\n</main>\n</div>\n</body></html>\n")

@@ -11,11 +11,13 @@ import os
 
 import numpy as np
 
+from . import equations as EQ
 from . import figures as F
 from . import plots
+from . import study_plots
 from . import tables as T
 from . import verdicts as V
-from .document import Document, FigureRef, Preformatted
+from .document import Document, FigureRef
 
 __all__ = ["make_document", "METRIC_COLUMNS", "STATED", "SECTIONS"]
 
@@ -25,8 +27,8 @@ METRIC_COLUMNS = F.METRIC_COLUMNS
 STATED = {"delta": 0.4964, "P_e": 1.0, "P_E": 1.0, "V_t": 0.9897}
 
 class _Ctx:
-    def __init__(self, data, folder):
-        self.data, self.folder = data, folder
+    def __init__(self, data, folder, doc=None):
+        self.data, self.folder, self.doc = data, folder, doc
         self.cfg = data.config
         self.traces: dict[str, str] = {}
         os.makedirs(os.path.join(folder, "figures"), exist_ok=True)
@@ -46,6 +48,9 @@ class _Ctx:
         key = f"trace_{vname}_case{case}_{name}"
         if key not in self.traces:
             self.traces[key] = _trace_csv(r)
+        if self.doc is not None and self.doc.sections:   # linked from the section that draws it
+            reading = self.data.variants[vname].short if vname in self.data.variants else vname
+            self.doc.sections[-1].attach(f"data/{key}.csv", f"{self.label(name)}, case {case}, {reading}")
         return key
 
     def label(self, n):
@@ -84,15 +89,15 @@ def _sec_model(doc, ctx):
         "with a TCR-FC static var compensator at the sending end of the lines. Physical states δ (rad), ω (rad/s), "
         "E (pu), B_L (pu); inputs u_f (field voltage, pu) and u_r (SVC input, pu). Paper states "
         "x = [δ − δ_e, ω − ω_s, P_e, P_svc] (rad, rad/s, pu, pu).")
-    s.add(Preformatted(
-        "dδ/dt  = ω − ω_s\n"
-        "dω/dt  = (P_m − P_E − D(ω − ω_s)) / M\n"
-        "dE/dt  = −X_dΣ/(X'_dΣ T'_0) E + (X_d − X'_d)/(X'_dΣ T'_0) V∞ cos δ + u_f/T'_0\n"
-        "dB_L/dt = (−(B_L − B_L0) + u_r)/T_r          (printed (1): +(B_L − B_L0), an unstable lag)\n"
-        "P_E = E V∞ sin δ / (X'_dΣ − (X'_d + X_T) X_L (B_L − B_C))"))
+    s.add(EQ.model_equations(ctx.data.errata))
     s.p("Simulations use the corrected (stable) SVC lag, the printed SVC sign convention (B_sh = B_L − B_C) and the "
         "paper's E dynamics; the network in each scenario stage is its Thevenin equivalent seen from the SVC bus "
         "(smib_analysis.network). Controller laws are derived on the corrected model (smib_analysis.controllers).")
+    laws = EQ.law_equations(ctx.data.errata)
+    if laws is not None:
+        s.p("The paper's laws as printed (each line checked in the errata below): P̃ and Q̃ of (14), law (16) and "
+            "law (19), with v1 = u_f/T'_0 and v2 = u_r/T_r; e_i, ẋ_i, f and g as defined in the paper.")
+        s.add(laws)
     rows = [(n, ctx.label(n), ctx.data.provenance.get(n, ""), (ctx.data.complexity.get(n) or {}).get("operations"))
             for n in ctx.cfg.controllers]
     s.add(T.Table("controllers", "Controllers in this report", ("registry name", "label", "provenance",
@@ -260,9 +265,7 @@ def _sec_studies(doc, ctx):
 
 
 def _study_plot(name, result):
-    from ..studies.summary import PLOTS
-
-    return PLOTS[name](result)
+    return study_plots.STUDY_PLOTS[name](result)
 
 
 def _sec_repro(doc, ctx):
@@ -275,6 +278,8 @@ def _sec_repro(doc, ctx):
 def _sec_claims(doc, ctx):
     V.claims_section(doc, ctx)
     ctx.traces["claims_per_variant"] = V.claims_per_variant_csv(ctx.data.claims, ctx.data.variants)
+    doc.sections[-1].attach("data/claims_per_variant.csv", "every cell: claim, variant, its readings, outcome, "
+                            "evidence")
 
 
 SECTIONS = (_sec_summary, _sec_model, _sec_parameters, _sec_errata, _sec_lyapunov, _sec_linear, F.figures_sections,
@@ -284,7 +289,7 @@ SECTIONS = (_sec_summary, _sec_model, _sec_parameters, _sec_errata, _sec_lyapuno
 def make_document(data, folder, progress=None):
     """Build the document; figures go to ``folder/figures``; returns ``(Document, {trace key: csv text})``."""
     doc = Document(data.config.title)
-    ctx = _Ctx(data, folder)
+    ctx = _Ctx(data, folder, doc)
     for fn in SECTIONS:
         fn(doc, ctx)
         if progress is not None:

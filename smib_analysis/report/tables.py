@@ -13,16 +13,20 @@ import html
 import io
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Table", "fmt", "parameters_table", "equilibrium_table", "errata_table", "lyapunov_table", "modal_table",
+from . import badges as B
+from .badges import CELL_MARKS
+
+__all__ = ["WIDE_COLUMNS", "Table", "fmt", "parameters_table", "equilibrium_table", "errata_table", "lyapunov_table", "modal_table",
            "participation_table", "metrics_table", "claims_table", "verdict_matrix", "dependence_table",
            "complexity_table", "criteria_table", "CELL_MARKS"]
 
-#: how a cell of the verdict matrix shows its outcome
-CELL_MARKS = {"holds": "✓", "fails": "✗", "not measurable": "n/m", "not evaluated": "n/e"}
+
+#: a table with more columns (or with MathML cells) is printed on a landscape page
+WIDE_COLUMNS = 8
 
 
 def fmt(v, digits: int = 5) -> str:
@@ -85,6 +89,12 @@ class Table:
         Shown under the table (criteria, definitions).
     code_columns : tuple of str
         Columns shown as code (expressions).
+    badges : tuple of (str, str)
+        ``(column, badge family)``: in HTML the column's cells are verdict badges of that family
+        (:mod:`.badges`) and the family's legend is shown above the table.
+    html_cells : dict, optional
+        ``{(row index, column): HTML}``: what the HTML shows in that cell instead of its text
+        (MathML of an expression); Markdown, CSV and JSON keep the cell's value.
     """
 
     key: str
@@ -93,6 +103,8 @@ class Table:
     rows: tuple
     note: str = ""
     code_columns: tuple = ()
+    badges: tuple = ()
+    html_cells: dict | None = field(default=None, compare=False, hash=False)
 
     def __post_init__(self):
         object.__setattr__(self, "columns", tuple(self.columns))
@@ -119,18 +131,35 @@ class Table:
             out += ["", f"*{self.note}*"]
         return "\n".join(out) + "\n"
 
-    def to_html(self) -> str:
-        """An HTML ``<table>`` with caption and note."""
-        def cell(c, v):
-            t = html.escape(fmt(v))
-            cls = ' class="num"' if isinstance(v, (int, float, complex, np.number)) and not isinstance(v, bool) else ""
-            return f"<td{cls}><code>{t}</code></td>" if c in self.code_columns else f"<td{cls}>{t}</td>"
+    def to_html(self, anchor: str | None = None) -> str:
+        """An HTML ``<table>`` (in a box that scrolls sideways) with caption, badge legends and note.
+
+        ``anchor`` is its ``id`` (default: its key).
+        """
+        fams = dict(self.badges)
+        extra = self.html_cells or {}
+
+        def cell(i, c, v):
+            t = fmt(v)
+            num = isinstance(v, (int, float, complex, np.number)) and not isinstance(v, (bool, np.bool_))
+            if (i, c) in extra:
+                return f'<td><div class="math-cell">{extra[(i, c)]}</div></td>'
+            if c in fams and t != "–":
+                mark = ' class="mark"' if fams[c] == "cell" else ""
+                return f"<td{mark}>{B.badge_html(fams[c], t)}</td>"
+            cls = ' class="num"' if num else ""
+            return f"<td{cls}><code>{html.escape(t)}</code></td>" if c in self.code_columns else \
+                f"<td{cls}>{html.escape(t)}</td>"
 
         head = "".join(f"<th>{html.escape(c)}</th>" for c in self.columns)
-        body = "\n".join("<tr>" + "".join(cell(c, v) for c, v in zip(self.columns, r)) + "</tr>" for r in self.rows)
+        body = "\n".join("<tr>" + "".join(cell(i, c, v) for c, v in zip(self.columns, r)) + "</tr>"
+                         for i, r in enumerate(self.rows))
         note = f'<p class="note">{html.escape(self.note)}</p>' if self.note else ""
-        return (f'<table id="{html.escape(self.key)}"><caption>{html.escape(self.title)}</caption>\n'
-                f"<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody></table>\n{note}\n")
+        legends = "".join(B.legend_html(f) for f in dict.fromkeys(fams.values()))
+        wide = " wide" if len(self.columns) > WIDE_COLUMNS or extra else ""   # printed on a landscape page
+        return (f'{legends}<div class="table-wrap{wide}"><table id="{html.escape(anchor or self.key)}">'
+                f"<caption>{html.escape(self.title)}</caption>\n"
+                f"<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody></table></div>\n{note}\n")
 
     def to_csv(self) -> str:
         """CSV with a header row (full precision; complex as ``re+imj``)."""
@@ -195,19 +224,26 @@ def equilibrium_table(eq_by_reading: dict, stated: dict) -> Table:
 
 def errata_table(records) -> Table:
     """One row per checked printed item (:class:`smib_analysis.checks.record.CheckRecord`)."""
-    rows = []
-    for r in records:
+    from .mathml import math_html
+
+    rows, cells = [], {}
+    for i, r in enumerate(records):
         d = r.as_dict()
         corr = d["correction"]
         if isinstance(corr, dict):
             corr = "; ".join(f"{k}: {v}" for k, v in corr.items())
         rows.append((d["equation"], d["item"], d["verdict"], d["printed"], corr if corr is not None else "–",
                      d["derived"], d["residual"], d["note"]))
+        for col, value in (("printed", r.printed), ("corrected printed form", r.correction),
+                           ("derived", r.derived)):
+            if value is not None:
+                cells[(i, col)] = math_html(value)
     return Table("errata", "Errata: every checked equation, printed vs derived",
                  ("eq.", "item", "verdict", "printed", "corrected printed form", "derived", "residual", "note"),
                  rows, note="Verdicts from smib_analysis.checks.errata.run_errata(): exact symbolic zero test "
                  "plus a numeric second opinion; 'residual' is the relative numeric residual printed vs derived.",
-                 code_columns=("printed", "corrected printed form", "derived"))
+                 code_columns=("printed", "corrected printed form", "derived"), badges=(("verdict", "errata"),),
+                 html_cells=cells)
 
 
 def lyapunov_table(records) -> Table:
@@ -215,7 +251,8 @@ def lyapunov_table(records) -> Table:
     rows = [(r.controller, r.equation, r.item, r.holds, r.residual, r.note) for r in records]
     return Table("lyapunov", "Lyapunov checks", ("controller", "eq.", "claim", "holds", "residual", "note"), rows,
                  note="'holds': the engine's zero test (exact test plus a numeric second opinion) or the computed "
-                 "fact confirms the claim; 'residual' is the relative numeric residual computed vs claimed.")
+                 "fact confirms the claim; 'residual' is the relative numeric residual computed vs claimed.",
+                 badges=(("holds", "holds"),))
 
 
 def modal_table(name: str, label: str, modal) -> Table:
@@ -259,7 +296,8 @@ def claims_table(ledger) -> Table:
     return Table("claims", "Claims ledger", ("claim", "source", "the paper says", "criterion", "verdict",
                                              "variants evaluated", "evidence at the default reading"),
                  rows, note="Verdicts are computed from the evidence of every variant (smib_analysis.claims); "
-                 "'depends on X' names the smallest set of reading axes whose values decide the outcome.")
+                 "'depends on X' names the smallest set of reading axes whose values decide the outcome.",
+                 badges=(("verdict", "claim"),))
 
 
 def verdict_matrix(ledger, variants: dict, marks: dict | None = None) -> Table:
@@ -280,7 +318,8 @@ def verdict_matrix(ledger, variants: dict, marks: dict | None = None) -> Table:
     return Table("verdict_matrix", "Verdict matrix: every claim under every reading",
                  ("claim", *cols, "verdict"), rows,
                  note="✓ holds, ✗ fails, n/m not measurable, n/e not evaluated (the variant lacks the evidence). "
-                      "Columns: T_r / measurement model / actuator limits (and any model option turned on).")
+                      "Columns: T_r / measurement model / actuator limits (and any model option turned on).",
+                 badges=(*[(c, "cell") for c in cols], ("verdict", "claim")))
 
 
 def dependence_table(ledger, labels: dict, text) -> Table:
@@ -303,7 +342,7 @@ def dependence_table(ledger, labels: dict, text) -> Table:
             last = i == len(ordered) - 1 and len(ordered) > 1 and len(combos) > len(c.by_reading) / 2
             rows.append((c.key, axes, outcome, f"every other reading ({len(combos)})" if last else "; ".join(combos)))
     return Table("claims_by_reading", "Claims whose verdict depends on the reading: which reading gives which verdict",
-                 ("claim", "depends on", "outcome", "under"), rows)
+                 ("claim", "depends on", "outcome", "under"), rows, badges=(("outcome", "outcome"),))
 
 
 def complexity_table(proxies: dict, descriptions: dict, labels: dict) -> Table:
