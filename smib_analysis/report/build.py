@@ -86,11 +86,15 @@ _STUDY_WORDS = {"cct": "critical-clearing-time", "region": "region-of-attraction
 
 
 def _link(doc, rel):
-    """Attach a data file written here to the section that describes it (:data:`DATA_HOMES`); else the last."""
+    """Attach a data file written here to the section that describes it (:data:`DATA_HOMES`); else the last.
+
+    A document without sections (a stand-in) links nothing.
+    """
+    sections = getattr(doc, "sections", None) or []
     stem = rel.split("/", 1)[1].rsplit(".", 1)[0]
     home, words = next((v for k, v in DATA_HOMES.items() if stem == k or (k.endswith("_") and stem.startswith(k))),
                        (None, ""))
-    sec = (doc.get(home) if home else None) or (doc.sections[-1] if doc.sections else None)
+    sec = next((s for s in sections if s.key == home), sections[-1] if sections else None)
     if sec is not None:
         study = stem.split("_", 1)[-1]
         sec.attach(rel, words or f"per-point data of the {_STUDY_WORDS.get(study, study)} study")

@@ -106,7 +106,8 @@ _MARKDOWN = {
 def _md_files(s):
     if not s.files:
         return []
-    return ["Data files of this section: " + ", ".join(f"[`{p}`]({p})" for p, _ in s.files) + ".", ""]
+    return ["Data files of this section: " + ", ".join(f"[`{p.rsplit('/', 1)[-1]}`]({p})" for p, _ in s.files)
+            + ".", ""]
 
 
 # ------------------------------------------------------------------ HTML
