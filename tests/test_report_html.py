@@ -258,3 +258,10 @@ def test_region_figure_has_a_legend_of_the_outcomes_present():
                       "not converged: other (no settling, failure, no equilibrium)", "closed-loop equilibrium"]
     mesh = fig.axes[0].collections[0]
     assert list(np.asarray(mesh.get_array()).ravel()) == [0, 1, 2, 4]
+
+
+def test_snake_case_names_may_break_after_underscores_in_html_only():
+    t = T.Table("k", "t", ("claim", "value"), [("conclusion_stable_equilibrium", 1.5), ("a b_c", 2)])
+    h = t.to_html()
+    assert "<td>conclusion_<wbr>stable_<wbr>equilibrium</td>" in h and "<td>a b_c</td>" in h
+    assert "conclusion_stable_equilibrium" in t.to_csv() and "wbr" not in t.to_markdown() + t.to_json()

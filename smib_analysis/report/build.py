@@ -17,7 +17,8 @@ folder and leaves the previous report untouched.
 
 Layout of a report folder::
 
-    index.html      self-contained HTML (inline CSS), images under figures/
+    index.html      self-contained HTML (inline CSS, MathML, no script), images under figures/; each
+                    section links its data files (:data:`DATA_HOMES` for those written here)
     report.md       the same content in Markdown
     figures/        every figure as PNG and SVG
     data/           every table (CSV + JSON), every plotted trace (CSV),

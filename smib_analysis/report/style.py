@@ -36,7 +36,8 @@ th{background:#f3f3f3}
 td.num{text-align:right;font-variant-numeric:tabular-nums}td code{white-space:pre-wrap;word-break:break-word}
 td .math-cell{max-width:24em;overflow-x:auto;padding:.35em .1em}
 #table-errata td:last-child{min-width:26em}
-#table-claims td:last-child{min-width:30em}#table-claims td:nth-child(3){min-width:14em}
+#table-claims td:last-child{min-width:20em}#table-claims td:nth-child(3){min-width:10em}
+#table-claims td:nth-child(5){min-width:9.5em}#table-claims td:nth-child(4){overflow-wrap:anywhere;min-width:12em}
 td ul.readings{margin:0;padding-left:1.1em}
 .note{font-size:.85em;color:#555;margin-top:-.5em}
 figure{margin:1.2em 0}figure img{max-width:100%;height:auto}

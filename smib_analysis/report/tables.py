@@ -13,6 +13,7 @@ import html
 import io
 import json
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -25,6 +26,7 @@ __all__ = ["WIDE_COLUMNS", "Table", "fmt", "parameters_table", "equilibrium_tabl
            "complexity_table", "criteria_table", "CELL_MARKS"]
 
 
+_SNAKE = re.compile(r"^[A-Za-z][A-Za-z0-9]*(?:_[A-Za-z0-9]+)+$")
 #: a table with more columns (or with MathML cells) is printed on a landscape page
 WIDE_COLUMNS = 8
 
@@ -148,8 +150,10 @@ class Table:
                 mark = ' class="mark"' if fams[c] == "cell" else ""
                 return f"<td{mark}>{B.badge_html(fams[c], t)}</td>"
             cls = ' class="num"' if num else ""
-            return f"<td{cls}><code>{html.escape(t)}</code></td>" if c in self.code_columns else \
-                f"<td{cls}>{html.escape(t)}</td>"
+            if c in self.code_columns:
+                return f"<td{cls}><code>{html.escape(t)}</code></td>"
+            text = "_<wbr>".join(map(html.escape, t.split("_"))) if _SNAKE.match(t) else html.escape(t)
+            return f"<td{cls}>{text}</td>"   # a long snake_case name may break after an underscore
 
         head = "".join(f"<th>{html.escape(c)}</th>" for c in self.columns)
         body = "\n".join("<tr>" + "".join(cell(i, c, v) for c, v in zip(self.columns, r)) + "</tr>"
