@@ -77,13 +77,20 @@ def _ours_run(loop, case, kw, rtol, grid):
 
 
 def _at_error(points, target):
-    """Time (s) at ``target`` error, interpolated log-log along (error, time) points; nan outside."""
+    """Time (s) at ``target`` error, interpolated log-log along (error, time) points, and whether it is exact.
+
+    When even the loosest tolerance of the sweep is more accurate than ``target``, the
+    fastest run of the sweep is an upper bound of the time at ``target`` (``exact`` False);
+    nan when no run reaches ``target``.
+    """
     pts = sorted((e, t) for e, t in points if e > 0 and math.isfinite(e))
     for (e0, t0), (e1, t1) in zip(pts, pts[1:]):
         if e0 <= target <= e1:
             w = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0)) if e1 > e0 else 0.0
-            return math.exp(math.log(t0) + w * (math.log(t1) - math.log(t0)))
-    return math.nan
+            return math.exp(math.log(t0) + w * (math.log(t1) - math.log(t0))), True
+    if pts and pts[-1][0] <= target:
+        return min(t for _, t in pts), False
+    return math.nan, True
 
 
 def work_precision(names, cases, reps):
@@ -117,13 +124,16 @@ def _print_wp(table):
         for label, pts in rows.items():
             print("   " + f"{label:22s}" + "".join(f"{e:8.1e}/{1e3 * t:6.1f}" for e, t in pts))
         base = {tg: _at_error(rows["compiled DOPRI5"], tg) for tg in (1e-4, 1e-6)}
-        print("   time at equal error (ms) and ratio to compiled DOPRI5:")
+        print("   time at equal error (ms) and ratio to compiled DOPRI5 (<= : the sweep's loosest run is more accurate"
+              " than the target, so its time is an upper bound):")
         for label, pts in rows.items():
             cells = []
             for tg in (1e-4, 1e-6):
-                t = _at_error(pts, tg)
-                cells.append(f"{tg:.0e}: {1e3 * t:7.2f} ms ({t / base[tg]:6.1f}x)" if math.isfinite(t)
-                             else f"{tg:.0e}: {'n/a':>18s}")
+                t, exact = _at_error(pts, tg)
+                (b, b_exact) = base[tg]
+                ratio = f"{t / b:6.1f}x" if b_exact else f"{'>=' if exact else '~'}{t / b:.1f}x"
+                cells.append(f"{tg:.0e}: {'' if exact else '<='}{1e3 * t:.2f} ms ({ratio})" if math.isfinite(t)
+                             else f"{tg:.0e}: n/a")
             print(f"      {label:22s} " + "   ".join(cells))
 
 
