@@ -28,7 +28,8 @@ Limits (units in the names' comments) and why:
 :data:`MAX_DRAWS` = 10 000
     Robustness draws of a study held in memory (``out=None``): its result holds one row per
     (controller, case, draw), about 1 kB each as Python objects, 180 MB for every registered
-    controller; about 5 min for all of them at the measured 500 scenarios/s on 2 cores.
+    controller; about 3 min for all of them at the measured 730-1670 scenarios/s on 2 cores
+    (``benchmarks/bench_precision.py``, 2026-12-16).
 :data:`MAX_REGION_POINTS` = 40 401
     Region-of-attraction grid points per controller held in memory (201 x 201).
 :data:`MAX_CCT_POINTS` = 1000
@@ -39,7 +40,8 @@ Limits (units in the names' comments) and why:
     :mod:`smib_analysis.studies.store`): memory stays bounded (one task's lanes at a time in
     the parent), so what limits them is the disk and the time.  A robustness row is about
     250 bytes of CSV: 10^6 draws of every registered controller in both cases are 18 x 10^6
-    rows, 4.5 GB, and 10 h of one core at 500 scenarios/s (minutes on a cluster).  A region
+    rows, 4.5 GB, and about 8 h of one core at the measured 365-830 scenarios/s per core
+    (minutes on a cluster).  A region
     row is about 70 bytes: a 1001 x 1001 grid is 70 MB per controller.  A CCT configuration
     is a bisection (~12 runs of ~20 s simulated): 20 000 configurations of 9 controllers
     are about 2 x 10^6 runs.
