@@ -16,7 +16,7 @@ temporary folder, never the repository).
    error: each method's time at 1e-4 and 1e-6 rad, interpolated log-log along its sweep.
 2. The targets: every case of every controller in <= 5 ms at an error <= 1e-4 rad; the batch
    engine >= 1000 scenarios/s for law (16) on 2 cores; every controller's robustness sweep
-   >= 200 scenarios/s on 2 cores; the studies within 60 s cold (at sizes above the report's); warm
+   >= 200 scenarios/s on 2 cores; the studies within 60 s cold (the report's sizes); warm
    ``verify`` at most 5 % of cold; warm CLI ``simulate --case 1`` within 1.5 s (fresh processes, a
    temporary cache folder).
 """
@@ -232,8 +232,8 @@ def targets(reps, quick):
         code = ("import time; t = time.perf_counter(); from smib_analysis.studies.summary import summary; "
                 "summary(quick=True); print(time.perf_counter() - t)")
         r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
-        print(f"   => the studies of summary(quick=True) (40 draws, 21 x 21 grid; the report's default: "
-              f"6 draws, 5 x 5), cold, empty cache: "
+        print(f"   => the studies of summary(quick=True) (40 draws, 21 x 21 grid: the report's default sizes, "
+              f"every controller), cold, empty cache: "
               f"{float(r.stdout.strip() or 'nan'):.1f} s | <= 60 s"
               + ("" if r.returncode == 0 else f" ({r.stderr[-200:]})"))
 

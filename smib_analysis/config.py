@@ -37,8 +37,8 @@ A report configuration file is a TOML table with only these keys (every one opti
                                    # for the claim "enhance transient stability"
     studies_controllers = "all"    # or a list of registry names / "open_loop" ("all" = the open loop
                                    # and the paper_controllers)
-    studies_draws = 6              # robustness: plants drawn (integer, 1-1000)
-    studies_grid = 5               # region of attraction: grid points per axis (integer, 2-101)
+    studies_draws = 40             # robustness: plants drawn (integer, 1-1000)
+    studies_grid = 21              # region of attraction: grid points per axis (integer, 2-101)
     workers = 2                    # processes for the simulations and studies (1 = in-process; at most 64)
     executor = "processes"         # where the studies run: "processes", "serial" or "dask" (the [dask] extra)
     scheduler = ""                 # dask: an existing scheduler's address ("" = $DASK_SCHEDULER_ADDRESS, else
@@ -166,8 +166,8 @@ class ReportConfig:
     sweeps: bool = True
     studies: bool = True
     studies_controllers: tuple | None = None
-    studies_draws: int = 6
-    studies_grid: int = 5
+    studies_draws: int = 40
+    studies_grid: int = 21
     workers: int = 2
     executor: str = "processes"
     scheduler: str = ""
