@@ -8,7 +8,6 @@ import math
 
 import pytest
 
-from smib_analysis import cli
 from smib_analysis.controllers import BacksteppingLikeGains, get_controller
 from smib_analysis.errors import SmibInputError
 from smib_analysis.network import fault, stage
@@ -16,6 +15,7 @@ from smib_analysis.parameters import PlantParameters
 from smib_analysis.fileio import atomic_write
 from smib_analysis.scenarios import Event, Scenario, get_case, load_scenario, scenario_from_dict
 from smib_analysis.simulate import Limits, simulate
+from cli_helpers import run_cli
 
 NAN, INF = float("nan"), float("inf")
 POS = "(0.0, inf)"       # what check_real prints for an open positive range
@@ -195,14 +195,6 @@ def test_missing_toml_file(tmp_path):
 
 
 # ------------------------------------------------------------------------ CLI
-def run_cli(argv, capsys):
-    """``(exit code, stdout, stderr)`` of the CLI run in-process (a traceback would propagate here)."""
-    try:
-        code = cli.main(argv)
-    except SystemExit as exc:  # argparse errors
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 CLI_CASES = [

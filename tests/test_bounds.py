@@ -9,12 +9,12 @@ import time
 import numpy as np
 import pytest
 
-from smib_analysis import cli
 from smib_analysis.errors import SmibInputError, check_real
 from smib_analysis.parameters import PlantParameters
 from smib_analysis.config import ReportConfig, config_from_dict
 from smib_analysis.scenarios import Event, Scenario, get_case, scenario_from_dict
 from smib_analysis.simulate import simulate
+from cli_helpers import run_cli
 
 DENORMAL = 5e-324
 
@@ -36,15 +36,6 @@ def _refused(call, *names, seconds=2.0):
     for n in names:
         assert n in str(info.value), (n, str(info.value))
     return info.value
-
-
-def run_cli(argv, capsys):
-    try:
-        code = cli.main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 # ------------------------------------------------------------------ simulate / scenarios

@@ -11,16 +11,10 @@ import math
 
 import pytest
 
-from smib_analysis import cli
 from smib_analysis.commands import COMMAND_MODULES
 from smib_analysis.commands import options as O
 from smib_analysis.errors import SmibInputError
-
-
-def run_cli(argv, capsys):
-    code = cli.main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
+from cli_helpers import run_cli
 
 
 # ------------------------------------------------------------------ catalogues shown in --help

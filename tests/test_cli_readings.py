@@ -11,12 +11,7 @@ import numpy as np
 import pytest
 
 from smib_analysis import cli
-
-
-def run_cli(argv, capsys):
-    code = cli.main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
+from cli_helpers import run_cli
 
 
 @pytest.mark.parametrize("reading, t_r", [("first", 0.2), ("second", 0.02)])

@@ -12,14 +12,8 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from smib_analysis import cli
 from smib_analysis.engines.result import COLUMNS
-
-
-def run_cli(argv, capsys):
-    code = cli.main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
+from cli_helpers import run_cli
 
 
 def test_simulate_tr_reading_first_case_1_json(capsys):

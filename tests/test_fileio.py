@@ -15,7 +15,6 @@ import time
 
 import pytest
 
-from smib_analysis import cli
 from smib_analysis.errors import SmibInputError
 from smib_analysis.config import load_config
 from smib_analysis.fileio import atomic_write
@@ -41,15 +40,6 @@ def _umask():
     m = os.umask(0o022)
     os.umask(m)
     return m
-
-
-def run_cli(argv, capsys):
-    try:
-        code = cli.main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 # ------------------------------------------------------------------ output files
@@ -320,6 +310,7 @@ def test_symlinked_regular_input_file_is_read(tmp_path):
 
 # ------------------------------------------------------------------ report folders
 from smib_analysis.report import build as B  # noqa: E402
+from cli_helpers import run_cli
 
 MARKER = ".smib-report"
 

@@ -23,6 +23,7 @@ import smib_analysis
 from smib_analysis import cli
 from smib_analysis.errors import SmibInputError
 from smib_analysis.scenarios import load_scenario
+from cli_helpers import run_cli
 
 PKG = pathlib.Path(smib_analysis.__file__).parent
 FORBIDDEN = {"eval", "exec", "sympify", "parse_expr", "parse_latex"}
@@ -143,15 +144,6 @@ def test_code_as_a_scenario_key_is_refused(tmp_path, marker):
             load_scenario(p)
 
 
-def _run_cli(argv, capsys):
-    try:
-        code = cli.main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 CLI_STRING_ARGS = [
     ["simulate", "--case"],
     ["simulate", "--controller"],
@@ -170,7 +162,7 @@ CLI_STRING_ARGS = [
 def test_code_in_a_cli_argument_is_refused(argv, marker, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     for code in payloads(marker):
-        rc, out, err = _run_cli(argv + [code], capsys)
+        rc, out, err = run_cli(argv + [code], capsys)
         assert rc == 2, (argv, code, err)
         assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
 
@@ -179,12 +171,12 @@ def test_code_as_csv_path_is_a_path_not_code(marker, capsys, tmp_path, monkeypat
     """``--csv`` takes a file name: code there is a (refused: missing folder) path, never run."""
     monkeypatch.chdir(tmp_path)
     code = payloads(marker)[0]
-    rc, out, err = _run_cli(["simulate", "--case", "2", "--t-end", "3", "--controller", "open_loop",
+    rc, out, err = run_cli(["simulate", "--case", "2", "--t-end", "3", "--controller", "open_loop",
                              "--csv", code], capsys)
     assert rc == 2 and "output file" in err and len(err.strip().splitlines()) == 1
     assert os.listdir(tmp_path) == []
     literal = "__import__('os').getcwd()"  # no folder part: a legal, if odd, file name, written as such
-    rc, out, err = _run_cli(["simulate", "--case", "2", "--t-end", "3", "--controller", "open_loop",
+    rc, out, err = run_cli(["simulate", "--case", "2", "--t-end", "3", "--controller", "open_loop",
                              "--csv", literal], capsys)
     assert rc == 0 and os.listdir(tmp_path) == [literal]
     assert (tmp_path / literal).read_text().startswith("t,segment,delta")
@@ -197,7 +189,7 @@ def test_every_cli_choice_option_refuses_code(marker, capsys):
     for name, p in sub.choices.items():
         for act in p._actions:
             if act.choices and act.option_strings:
-                rc, out, err = _run_cli([name, act.option_strings[0], payloads(marker)[0]], capsys)
+                rc, out, err = run_cli([name, act.option_strings[0], payloads(marker)[0]], capsys)
                 assert rc == 2 and len(err.strip().splitlines()) == 1, (name, act.option_strings)
 
 

@@ -15,40 +15,34 @@ import uuid
 
 import pytest
 
-from smib_analysis import cli
 from smib_analysis.commands.new_controller import class_name, render, write_new_file
 from smib_analysis.config import ReportConfig, config_from_dict, load_config, to_toml
 from smib_analysis.controllers import load_controller
 from smib_analysis.errors import SmibInputError
 
 from user_helpers import EXAMPLES
+from cli_helpers import run_cli
 
 PSS = f"{EXAMPLES}/pss_avr.py:PssAvr"
 POLES = f"{EXAMPLES}/pole_placement.py:PolePlacement"
-
-
-def _cli(argv, capsys):
-    code = cli.main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 # ------------------------------------------------------------------ new-controller
 def test_new_controller_writes_a_template_that_loads_and_runs(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     name = f"law_{uuid.uuid4().hex[:6]}"
-    code, out, err = _cli(["new-controller", name], capsys)
+    code, out, err = run_cli(["new-controller", name], capsys)
     assert code == 0, err
     path = tmp_path / f"{name}.py"
     assert path.is_file() and f"wrote {name}.py" in out
     spec = f"{path}:{class_name(name)}"
-    code, out, err = _cli(["simulate", "--case", "2", "--controller", spec, "--no-explain"], capsys)
+    code, out, err = run_cli(["simulate", "--case", "2", "--controller", spec, "--no-explain"], capsys)
     assert code == 0, err
     assert "law (16), c1 = 5, c2 = c3 = 8" in out and "status: ok" in out
-    code, out, err = _cli(["simulate", "--case", "2", "--t-end", "3", "--controller", spec, "--gain", "c1=4",
-                           "--json", "-", "--no-explain"], capsys)
+    code, out, err = run_cli(["simulate", "--case", "2", "--t-end", "3", "--controller", spec, "--gain", "c1=4",
+                              "--json", "-", "--no-explain"], capsys)
     assert code == 0 and json.loads(out)["gains"] == {"c1": 4.0, "c2": 8.0, "c3": 8.0}
-    code, out, err = _cli(["simulate", "--controller", spec, "--gain", "k9=4"], capsys)
+    code, out, err = run_cli(["simulate", "--controller", spec, "--gain", "k9=4"], capsys)
     assert code == 2 and "a gain of" in err and len(err.strip().splitlines()) == 1
 
 
@@ -76,7 +70,7 @@ def test_new_controller_never_overwrites_or_writes_elsewhere(tmp_path, capsys, c
     elif case == "symlink":
         os.symlink(tmp_path / "elsewhere.py", target)
     before = sorted(p.name for p in tmp_path.iterdir())
-    code, out, err = _cli(["new-controller", "law", "--out", str(target)], capsys)
+    code, out, err = run_cli(["new-controller", "law", "--out", str(target)], capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == before
     if case == "exists":
@@ -85,34 +79,34 @@ def test_new_controller_never_overwrites_or_writes_elsewhere(tmp_path, capsys, c
 
 @pytest.mark.parametrize("name", ["Bad-Name", "lqr", "open_loop", "1law"])
 def test_new_controller_refuses_a_bad_name(tmp_path, capsys, name):
-    code, out, err = _cli(["new-controller", name, "--out", str(tmp_path / "x.py")], capsys)
+    code, out, err = run_cli(["new-controller", name, "--out", str(tmp_path / "x.py")], capsys)
     assert code == 2 and "NAME" in err and not (tmp_path / "x.py").exists()
 
 
 def test_new_controller_without_a_name(capsys):
-    code, out, err = _cli(["new-controller"], capsys)
+    code, out, err = run_cli(["new-controller"], capsys)
     assert code == 2 and "NAME" in err
 
 
 # ------------------------------------------------------------------ --controller SPEC on the commands
 def test_simulate_linear_and_sweep_take_a_spec(capsys):
-    code, out, err = _cli(["simulate", "--case", "2", "--controller", PSS, "--no-explain"], capsys)
+    code, out, err = run_cli(["simulate", "--case", "2", "--controller", PSS, "--no-explain"], capsys)
     assert code == 0 and "Nonlinear PSS + AVR (example)" in out
-    code, out, err = _cli(["linear", "--controller", POLES, "--controller", "lqr", "--json"], capsys)
+    code, out, err = run_cli(["linear", "--controller", POLES, "--controller", "lqr", "--json"], capsys)
     assert code == 0
     data = json.loads(out)
     assert set(data) == {"open_loop", "pole_placement", "lqr"}
     assert sorted(round(z[0], 6) for z in data["pole_placement"]["eigenvalues"]) == [-20.0, -5.0, -3.0, -2.0]
-    code, out, err = _cli(["sweep", "--study", "region", "--n", "2", "--controller", PSS, "--executor", "serial",
-                           "--json"], capsys)
+    code, out, err = run_cli(["sweep", "--study", "region", "--n", "2", "--controller", PSS, "--executor", "serial",
+                              "--json"], capsys)
     assert code == 0 and set(json.loads(out)["area_fraction"]) == {"pss_avr"}
 
 
 @pytest.mark.slow
 def test_cct_and_verify_take_a_spec(capsys):
-    code, out, err = _cli(["cct", "--controller", POLES, "--executor", "serial", "--json", "--quiet"], capsys)
+    code, out, err = run_cli(["cct", "--controller", POLES, "--executor", "serial", "--json", "--quiet"], capsys)
     assert code == 0 and "pole_placement" in json.loads(out)
-    code, out, err = _cli(["verify", "--controller", POLES, "--json", "-", "--quiet"], capsys)
+    code, out, err = run_cli(["verify", "--controller", POLES, "--json", "-", "--quiet"], capsys)
     assert code == 0
     mine = [r for r in json.loads(out)["lyapunov"] if r["controller"] == "pole_placement"]
     assert [r["verdict"] for r in mine] == ["consistent"] * 3
@@ -126,14 +120,14 @@ def test_cct_and_verify_take_a_spec(capsys):
 def test_a_bad_spec_is_one_line_exit_2(argv, bad, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(pathlib.Path(EXAMPLES).parents[1])
     extra = ["--out", str(tmp_path / "r")] if argv[0] == "report" else []
-    code, out, err = _cli(argv + [bad] + extra, capsys)
+    code, out, err = run_cli(argv + [bad] + extra, capsys)
     assert code == 2, (argv, bad, err)
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert not (tmp_path / "r").exists()
 
 
 def test_report_takes_only_user_controllers(capsys, tmp_path):
-    code, out, err = _cli(["report", "--controller", "lqr", "--out", str(tmp_path / "r")], capsys)
+    code, out, err = run_cli(["report", "--controller", "lqr", "--out", str(tmp_path / "r")], capsys)
     assert code == 2 and "report config" in err
 
 
@@ -175,12 +169,12 @@ def test_report_judges_its_folder_before_importing_the_controller(tmp_path, caps
     out = tmp_path / "busy"
     out.mkdir()
     (out / "notes.txt").write_text("mine\n")
-    code, _, err = _cli(["report", "--controller", f"{ctrl}:Law", "--out", str(out)], capsys)
+    code, _, err = run_cli(["report", "--controller", f"{ctrl}:Law", "--out", str(out)], capsys)
     assert code == 2 and "out" in err and len(err.strip().splitlines()) == 1
     assert not mark.exists() and sorted(p.name for p in out.iterdir()) == ["notes.txt"]
 
 
 def test_list_takes_registry_names_and_specs(capsys):
-    code, out, err = _cli(["list", "--controller", "lqr", "--controller", POLES, "--json"], capsys)
+    code, out, err = run_cli(["list", "--controller", "lqr", "--controller", POLES, "--json"], capsys)
     assert code == 0
     assert [c["name"] for c in json.loads(out)["user_controllers"]][:1] == ["pole_placement"]

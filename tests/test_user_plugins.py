@@ -14,23 +14,17 @@ import uuid
 
 import pytest
 
-from smib_analysis import cli
 from smib_analysis.controllers import get_controller, known_controllers, load_controller, plugins
 from smib_analysis.errors import SmibInputError
 
 from user_helpers import EXAMPLES, write_controller
+from cli_helpers import run_cli
 
 GOOD = '''
 def feedback(self, d):
     x1, x2, x3, x4 = d.x
     return [d.v_e[0] - d.k.k1 * x2, d.v_e[1] - d.k.k1 * x4]
 '''
-
-
-def _cli(argv, capsys):
-    code = cli.main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 # ------------------------------------------------------------------ specs
@@ -159,20 +153,20 @@ def test_installed_plugin_is_listed_and_loads_by_name(plugin):
 
 
 def test_list_shows_plugins_and_a_broken_one_with_its_error(plugin, capsys):
-    code, out, err = _cli(["list", "--json"], capsys)
+    code, out, err = run_cli(["list", "--json"], capsys)
     assert code == 0
     data = json.loads(out)
     by = {p["name"]: p for p in data["plugins"]}
     assert by[plugin["name"]]["label"] == f"Plug-in law {plugin['name']}"
     assert "importable module" in by[f"broken_{plugin['name']}"]["error"]
     assert plugin["name"] in [c["name"] for c in data["user_controllers"]]
-    code, out, err = _cli(["list"], capsys)
+    code, out, err = run_cli(["list"], capsys)
     assert code == 0 and f"{plugin['name']:<29} {plugin['module']}:PlugLaw ({plugin['dist']})" in out
 
 
 def test_a_plugin_runs_on_the_command_line(plugin, capsys):
-    code, out, err = _cli(["simulate", "--case", "2", "--t-end", "3", "--controller", plugin["name"], "--no-explain"],
-                          capsys)
+    argv = ["simulate", "--case", "2", "--t-end", "3", "--controller", plugin["name"], "--no-explain"]
+    code, out, err = run_cli(argv, capsys)
     assert code == 0, err
     assert f"case 2 | Plug-in law {plugin['name']} | measurement measured" in out and "status: " in out
 

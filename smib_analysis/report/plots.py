@@ -14,32 +14,10 @@ import textwrap
 
 import numpy as np
 
+from ..plotting import FIGURE_FORMATS, STYLES, style  # one table of line styles for the report and the API
+
 __all__ = ["STYLES", "style", "fig_states", "fig_power_voltage", "fig_readings", "fig_pole_map", "fig_sweep",
            "save_figure", "y_range", "FIGURE_FORMATS", "STATE_PANELS", "POWER_VOLTAGE_PANELS"]
-
-#: registry name -> matplotlib line properties (Figures 3-6 captions for the first three)
-STYLES: dict[str, dict] = {
-    "backstepping_like": {"linestyle": "-", "color": "#1f4e99", "linewidth": 1.6},
-    "immersion_invariance": {"linestyle": "--", "color": "#c0392b", "linewidth": 1.4},
-    "backstepping": {"linestyle": ":", "color": "#1e8449", "linewidth": 1.8},
-    "backstepping_consistent": {"linestyle": (0, (1, 1, 4, 1)), "color": "#7d3c98", "linewidth": 1.3},
-    "linearised_backstepping_like": {"linestyle": "-.", "color": "#ca6f1e", "linewidth": 1.3},
-    "lqr": {"linestyle": (0, (5, 1)), "color": "#117a65", "linewidth": 1.2},
-    "conventional": {"linestyle": (0, (3, 1, 1, 1, 1, 1)), "color": "#7f8c8d", "linewidth": 1.2},
-    "open_loop": {"linestyle": (0, (1, 2)), "color": "#000000", "linewidth": 1.0},
-}
-_FALLBACK = [{"linestyle": ls, "color": c, "linewidth": 1.2}
-             for ls, c in zip(["-", "--", "-.", ":"] * 3, ["#8e44ad", "#d35400", "#2c3e50", "#16a085"] * 3)]
-#: file formats written by :func:`save_figure`
-FIGURE_FORMATS = ("png", "svg")
-
-
-def style(name: str) -> dict:
-    """Line properties of a registry name (a stable fallback for unknown names)."""
-    if name in STYLES:
-        return dict(STYLES[name])
-    from ..plotting import style as shared_style  # a user's controller: its own style (smib_analysis.plotting)
-    return shared_style(name)
 
 
 def _figure(nrows, ncols, size):
