@@ -150,7 +150,6 @@ _TEMP_MODULES: list = []
 def _module_folder() -> str:
     """Where generated modules live: the cache's ``codegen/<env>`` folder, else a private temporary one."""
     import os
-    import tempfile
 
     from . import cache
     folder = cache.usable_folder()
@@ -162,6 +161,13 @@ def _module_folder() -> str:
             return path
         except OSError:
             pass
+    return _private_folder()
+
+
+def _private_folder() -> str:
+    """A temporary folder of this process for generated modules, removed at exit."""
+    import tempfile
+
     if not _TEMP_MODULES:
         import atexit
         import shutil
@@ -195,7 +201,13 @@ def load_module(source: str):
     except OSError:
         ok = False
     if not ok:
-        atomic_write(path, source)
+        try:
+            atomic_write(path, source)
+        except OSError:
+            if os.path.dirname(path) == _private_folder():
+                raise  # nowhere to write: a full disk is the caller's one-line error
+            path = os.path.join(_private_folder(), f"m{digest}.py")  # the cache folder cannot take it
+            atomic_write(path, source)
     name = f"smib_analysis_generated_{digest[:24]}"
     spec = importlib.util.spec_from_file_location(name, path)
     mod = importlib.util.module_from_spec(spec)

@@ -65,6 +65,22 @@ def test_without_a_cache_modules_go_to_a_private_temporary_folder(monkeypatch):
     assert "smib-analysis-codegen-" in mod.__file__ and mod.k([3.0]) == [2.0]
 
 
+def test_a_cache_folder_that_cannot_take_a_module_falls_back_to_the_private_folder(cache_folder, monkeypatch):
+    """A full or read-only cache disk does not stop a run: the module is written to the private folder."""
+    import errno
+
+    from smib_analysis import fileio
+    real = fileio.atomic_write
+
+    def refuse_cache(path, text, *a, **kw):
+        if str(path).startswith(str(cache_folder)):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
+        return real(path, text, *a, **kw)
+    monkeypatch.setattr(fileio, "atomic_write", refuse_cache)
+    mod = codegen.load_module(codegen.module_source({"q": ([x + 5], [(x,)])}, "math", {"TAG": "fallback"}))
+    assert "smib-analysis-codegen-" in mod.__file__ and mod.q([1.0]) == [6.0]
+
+
 def test_a_warm_process_builds_no_symbolic_expression(tmp_path):
     """Second process, same cache folder: the kernel's SymPy builders are never called."""
     env = dict(os.environ, SMIB_ANALYSIS_CACHE_DIR=str(tmp_path / "c"))

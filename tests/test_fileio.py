@@ -8,6 +8,7 @@ the real /dev entries.
 
 import errno
 import os
+import pathlib
 import socket
 import stat
 import threading
@@ -15,6 +16,8 @@ import time
 
 import pytest
 
+from cli_helpers import run_cli
+from smib_analysis import fileio
 from smib_analysis.errors import SmibInputError
 from smib_analysis.config import load_config
 from smib_analysis.fileio import atomic_write
@@ -190,6 +193,8 @@ def test_full_disk_keeps_the_old_file_and_names_it(tmp_path, monkeypatch):
 
 def test_cli_full_disk_is_one_line_exit_1(tmp_path, monkeypatch, capsys):
     out = tmp_path / "run.csv"
+    argv = ["simulate", "--case", "2", "--t-end", "3", "--controller", "open_loop"]
+    assert run_cli(argv, capsys)[0] == 0  # the generated code is written now, so the CSV is the one write left
     _enospc_after_half(monkeypatch)
     code, _, err = run_cli(["simulate", "--case", "2", "--t-end", "3", "--controller", "open_loop",
                             "--csv", str(out)], capsys)
@@ -310,7 +315,6 @@ def test_symlinked_regular_input_file_is_read(tmp_path):
 
 # ------------------------------------------------------------------ report folders
 from smib_analysis.report import build as B  # noqa: E402
-from cli_helpers import run_cli
 
 MARKER = ".smib-report"
 
@@ -482,6 +486,28 @@ def test_leftovers_of_an_interrupted_build_are_removed(tmp_path, fake):
     (tmp_path / ".other.tmp-abc123xy").mkdir()  # another folder's: kept
     B.build_report(None, tmp_path / "rep", quiet=True)
     assert _listing(tmp_path) == [".other.tmp-abc123xy", "rep"]
+
+
+@pytest.mark.parametrize("where", ["after mkdtemp", "in make_document"])
+def test_an_interrupt_anywhere_in_rendering_leaves_no_temporary_folder(tmp_path, fake, monkeypatch, where):
+    """A signal can land between mkdtemp and the build's own clean-up (seen in CI): the folder still goes."""
+    B.build_report(None, tmp_path / "rep", quiet=True)
+    before = (tmp_path / "rep" / "index.html").read_bytes()
+    if where == "after mkdtemp":
+        real = fileio.tempfile.mkdtemp
+
+        def mkdtemp_then_interrupt(*a, **kw):
+            real(*a, **kw)
+            raise KeyboardInterrupt
+        monkeypatch.setattr(fileio.tempfile, "mkdtemp", mkdtemp_then_interrupt)
+    else:
+        def interrupted(data, folder, prog):
+            (pathlib.Path(folder) / "figures").mkdir()
+            raise KeyboardInterrupt
+        monkeypatch.setattr(B._sections, "make_document", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        B.build_report(None, tmp_path / "rep", quiet=True)
+    assert _listing(tmp_path) == ["rep"] and (tmp_path / "rep" / "index.html").read_bytes() == before
 
 
 def test_report_set_aside_by_an_interrupted_move_is_restored(tmp_path, fake):
