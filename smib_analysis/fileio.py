@@ -373,9 +373,10 @@ class ReportFolder:
             if exc_type is not None:
                 # a failed or interrupted build: its temporary folders go while the lock is still ours (a
                 # signal can land between mkdtemp and the caller's clean-up, so they are found by name)
-                for e in self._leftovers():
-                    if ".tmp-" in e:
-                        shutil.rmtree(os.path.join(self.parent, e), ignore_errors=True)
+                with contextlib.suppress(OSError):
+                    for e in self._leftovers():
+                        if ".tmp-" in e:
+                            shutil.rmtree(os.path.join(self.parent, e), ignore_errors=True)
         finally:
             self._unlock()
         return False
