@@ -77,6 +77,7 @@ def test_plot_into_a_given_figure_and_title(runs):
     assert out is fig and fig._suptitle.get_text() == "mine"
     default = runs["ok"].plot()
     assert "T_r = 0.02 s" in default._suptitle.get_text() and "Backstepping-like (16)" in default._suptitle.get_text()
+    assert default._suptitle.get_text().startswith("case ")  # as the CLI's text summary names it
 
 
 def test_to_pandas_one_lane(runs):

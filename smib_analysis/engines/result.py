@@ -285,7 +285,7 @@ class SimulationResult:
             o = self.options
             scen = self._lanes["scenario"][0] if self.n_lanes else ""
             tr = (o.get("params") or {}).get("T_r")
-            title = (f"{scen} | {o.get('label') or o.get('controller')} | measurement {o.get('measurement')} | "
+            title = (f"case {scen} | {o.get('label') or o.get('controller')} | measurement {o.get('measurement')} | "
                      f"limits {'on' if o.get('limits') else 'off'}" + (f" | T_r = {tr:g} s" if tr else ""))
         return plotting.signals_figure(self, signals, ncols=ncols, title=title, fig=fig)
 
