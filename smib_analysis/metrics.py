@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-__all__ = ["settling_time", "overshoot", "peak_deviation", "signal_metrics", "control_effort",
+__all__ = ["settling_time", "settled_after", "overshoot", "peak_deviation", "signal_metrics", "control_effort",
            "result_metrics", "BANDS", "UNSETTLED_TAIL", "STEP_RATIO"]
 
 #: settling bands (fractions of the largest deviation from the final value)
@@ -62,18 +62,28 @@ def settling_time(t, y, band: float = 0.02, t0: float = 0.0, y_final: float | No
     amp = dev.max()
     if amp == 0.0:
         return 0.0
-    lim = band * amp
+    ts = settled_after(t, dev, band * amp, t0, UNSETTLED_TAIL)
+    return math.nan if ts is None else ts
+
+
+def settled_after(t, dev, lim: float, t0: float, tail: float) -> float | None:
+    """Time (s, from ``t0``) after which ``dev <= lim`` holds to the end of ``t``; ``None`` if it never does.
+
+    The last exit is interpolated linearly between the sample outside and the next one inside;
+    0.0 when ``dev`` never exceeds ``lim``; ``None`` when it is outside at the last sample or
+    enters only in the last ``tail`` fraction of the window (a crossing there is not settling).
+    """
     out = np.nonzero(dev > lim)[0]
     if out.size == 0:
         return 0.0
     i = out[-1]
     if i == t.size - 1:
-        return math.nan
-    # crossing of |y - yf| = lim between samples i (outside) and i + 1 (inside)
+        return None
+    # crossing of dev = lim between samples i (outside) and i + 1 (inside)
     d0, d1 = dev[i], dev[i + 1]
     ts = t[i] + (t[i + 1] - t[i]) * (d0 - lim) / (d0 - d1) if d0 != d1 else t[i + 1]
-    if ts > t[-1] - UNSETTLED_TAIL * (t[-1] - t[0]):
-        return math.nan
+    if ts > t[-1] - tail * (t[-1] - t[0]):
+        return None
     return float(ts - t0)
 
 

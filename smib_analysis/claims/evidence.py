@@ -70,19 +70,11 @@ def settle_time(t, y, y0: float, t0: float, horizon: float, floor: float, band: 
     t, y = t[m], y[m]
     if stopped or t.size < 2 or not np.all(np.isfinite(y)):
         return math.inf
+    from ..metrics import settled_after
+
     dev = np.abs(y - y0)
-    lim = max(band * float(dev.max()), floor)
-    out = np.nonzero(dev > lim)[0]
-    if out.size == 0:
-        return 0.0
-    i = out[-1]
-    if i == t.size - 1:
-        return math.inf
-    d0, d1 = dev[i], dev[i + 1]
-    ts = t[i] + (t[i + 1] - t[i]) * (d0 - lim) / (d0 - d1) if d0 != d1 else t[i + 1]
-    if ts > t[-1] - K.UNSETTLED_TAIL * (t[-1] - t[0]):
-        return math.inf
-    return float(ts - t0)
+    ts = settled_after(t, dev, max(band * float(dev.max()), floor), t0, K.UNSETTLED_TAIL)
+    return math.inf if ts is None else ts
 
 
 def _stage_dev(result, vt0, t0, horizon, stages, exclude=False):
