@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from smib_analysis.fileio import atomic_write
+from helpers import tree_bytes
 
 
 class Boom(KeyboardInterrupt):
@@ -120,21 +121,12 @@ def old_and_new(tmp_path):
     return target, new
 
 
-def _contents(folder):
-    out = {}
-    for root, _, files in os.walk(folder):
-        for f in files:
-            p = os.path.join(root, f)
-            out[os.path.relpath(p, folder)] = open(p, "rb").read()
-    return out
-
-
 @pytest.mark.parametrize("fail_at", [1, 2])
 def test_replace_folder_interrupted_at_either_rename_keeps_old_report(old_and_new, monkeypatch, fail_at):
     """fail_at=1: before the old report is set aside; 2: after it was set aside, before the new one moves in."""
     B = pytest.importorskip("smib_analysis.report.build")
     target, new = old_and_new
-    before = _contents(target)
+    before = tree_bytes(target)
     real = os.rename
     n = [0]
 
@@ -147,7 +139,7 @@ def test_replace_folder_interrupted_at_either_rename_keeps_old_report(old_and_ne
     with pytest.raises(Boom):
         B.replace_folder(str(new), str(target))
     monkeypatch.setattr(os, "rename", real)
-    assert _contents(target) == before
+    assert tree_bytes(target) == before
     assert _listing(target.parent) == sorted(["report", new.name])  # the caller removes its temporary folder
 
 
@@ -160,7 +152,7 @@ def test_build_report_interrupted_before_the_move_keeps_old_report(tmp_path, mon
     seen = {}
 
     def replace_folder(tmp, tgt):
-        seen["files"] = _contents(tmp)
+        seen["files"] = tree_bytes(tmp)
         raise Boom()
 
     class Doc:
@@ -190,5 +182,5 @@ def test_build_report_interrupted_before_the_move_keeps_old_report(tmp_path, mon
     with pytest.raises(Boom):  # force: the unmarked old folder holds only a report's files (an older report)
         B.build_report(None, target, quiet=True, force=True)
     assert "index.html" in seen["files"] and "figures/f.png" in seen["files"]  # interrupted after writing
-    assert _contents(target) == {"index.html": b"old report"}
+    assert tree_bytes(target) == {"index.html": b"old report"}
     assert _listing(tmp_path) == ["default"]  # temporary folder removed

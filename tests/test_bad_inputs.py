@@ -15,7 +15,7 @@ from smib_analysis.parameters import PlantParameters
 from smib_analysis.fileio import atomic_write
 from smib_analysis.scenarios import Event, Scenario, get_case, load_scenario, scenario_from_dict
 from smib_analysis.simulate import Limits, simulate
-from cli_helpers import run_cli
+from helpers import run_cli
 
 NAN, INF = float("nan"), float("inf")
 POS = "(0.0, inf)"       # what check_real prints for an open positive range

@@ -14,7 +14,7 @@ import pytest
 from smib_analysis.commands import COMMAND_MODULES
 from smib_analysis.commands import options as O
 from smib_analysis.errors import SmibInputError
-from cli_helpers import run_cli
+from helpers import run_cli
 
 
 # ------------------------------------------------------------------ catalogues shown in --help

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from smib_analysis import cli
-from cli_helpers import run_cli
+from helpers import run_cli
 
 
 @pytest.mark.parametrize("reading, t_r", [("first", 0.2), ("second", 0.02)])

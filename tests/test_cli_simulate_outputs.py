@@ -13,7 +13,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from smib_analysis.engines.result import COLUMNS
-from cli_helpers import run_cli
+from helpers import run_cli
 
 
 def test_simulate_tr_reading_first_case_1_json(capsys):

@@ -25,6 +25,7 @@ from smib_analysis.executor import Executor, TaskError
 from smib_analysis.studies import cct as C
 from smib_analysis.studies import region as G
 from smib_analysis.studies import robustness as R
+from helpers import alive
 
 needs_dask = pytest.mark.skipif(not executor_dask.available(), reason='needs the extra "smib-analysis[dask]"')
 
@@ -110,14 +111,6 @@ def _children(pid):
     return out
 
 
-def _alive(pid):
-    try:
-        with open(f"/proc/{pid}/stat") as fh:
-            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
-
-
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="uses /proc")
 @needs_dask
 def test_cli_starts_and_shuts_down_its_local_cluster():
@@ -151,7 +144,7 @@ def test_an_interrupted_dask_command_shuts_its_cluster_down(sig, code, name):
     assert p.returncode == code and time.perf_counter() - t0 < 15
     assert err.splitlines() == [f"smib-analysis: interrupted by {name}"]
     time.sleep(0.5)
-    assert not [k for k in kids if _alive(k)], "Dask worker processes left running"
+    assert not [k for k in kids if alive(k)], "Dask worker processes left running"
 
 
 # ------------------------------------------------------------------ workers compile once

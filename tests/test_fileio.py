@@ -16,7 +16,7 @@ import time
 
 import pytest
 
-from cli_helpers import run_cli
+from helpers import run_cli, tree_bytes
 from smib_analysis import fileio
 from smib_analysis.errors import SmibInputError
 from smib_analysis.config import load_config
@@ -369,21 +369,12 @@ def fake(monkeypatch):
     return state
 
 
-def _tree(folder):
-    out = {}
-    for root, _, files in os.walk(folder):
-        for f in files:
-            p = os.path.join(root, f)
-            out[os.path.relpath(p, folder)] = open(p, "rb").read()
-    return out
-
-
 def _user_folder(path):
     path.mkdir()
     (path / "thesis.tex").write_text("years of work")
     (path / "data").mkdir()
     (path / "data" / "measurements.csv").write_text("1,2,3")
-    return _tree(path)
+    return tree_bytes(path)
 
 
 def _refused(fake, out, match, force=False):
@@ -396,13 +387,13 @@ def _refused(fake, out, match, force=False):
 def test_user_folder_is_refused_untouched(tmp_path, fake):
     before = _user_folder(tmp_path / "mine")
     _refused(fake, tmp_path / "mine", "no .smib-report marker")
-    assert _tree(tmp_path / "mine") == before and _listing(tmp_path) == ["mine"]
+    assert tree_bytes(tmp_path / "mine") == before and _listing(tmp_path) == ["mine"]
 
 
 def test_user_folder_is_refused_even_with_force(tmp_path, fake):
     before = _user_folder(tmp_path / "mine")
     _refused(fake, tmp_path / "mine", "no .smib-report marker", force=True)
-    assert _tree(tmp_path / "mine") == before
+    assert tree_bytes(tmp_path / "mine") == before
 
 
 @pytest.mark.parametrize("which", [".", "..", "home", "/"])
@@ -438,7 +429,7 @@ def test_symlink_to_a_user_folder_is_judged_by_its_target(tmp_path, fake):
     before = _user_folder(tmp_path / "mine")
     (tmp_path / "link").symlink_to(tmp_path / "mine")
     _refused(fake, tmp_path / "link", "no .smib-report marker")
-    assert (tmp_path / "link").is_symlink() and _tree(tmp_path / "mine") == before
+    assert (tmp_path / "link").is_symlink() and tree_bytes(tmp_path / "mine") == before
 
 
 def test_symlink_to_a_report_rebuilds_the_real_folder_and_keeps_the_link(tmp_path, fake):
@@ -453,7 +444,7 @@ def test_new_report_carries_a_marker_listing_every_file(tmp_path, fake):
     info = B.build_report(None, tmp_path / "rep", quiet=True)
     m = read_marker(info.folder)
     assert m["format"] == "smib-analysis report" and m["version"]
-    assert sorted(m["files"]) == sorted(f for f in _tree(info.folder) if f != MARKER)
+    assert sorted(m["files"]) == sorted(f for f in tree_bytes(info.folder) if f != MARKER)
     assert MARKER in info.files
     B.build_report(None, tmp_path / "rep", quiet=True)  # a previous report is replaced
     assert fake["computed"] == 2 and _listing(tmp_path) == ["rep"]
@@ -533,7 +524,7 @@ def test_cli_report_into_a_user_folder_exit_2_before_computing(tmp_path, fake, c
     code, out, err = run_cli(["report", "--out", str(tmp_path / "mine"), "--quiet"], capsys)
     assert code == 2 and fake["computed"] == 0
     assert len(err.strip().splitlines()) == 1 and "out = " in err and out == ""
-    assert _tree(tmp_path / "mine") == before
+    assert tree_bytes(tmp_path / "mine") == before
 
 
 @pytest.mark.parametrize("kind", ["read-only", "folder"])

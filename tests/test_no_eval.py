@@ -23,7 +23,7 @@ import smib_analysis
 from smib_analysis import cli
 from smib_analysis.errors import SmibInputError
 from smib_analysis.scenarios import load_scenario
-from cli_helpers import run_cli
+from helpers import run_cli
 
 PKG = pathlib.Path(smib_analysis.__file__).parent
 FORBIDDEN = {"eval", "exec", "sympify", "parse_expr", "parse_latex"}

@@ -20,6 +20,7 @@ import pytest
 from smib_analysis import cli
 from smib_analysis.errors import SmibInputError
 from smib_analysis.executor import parallel_map
+from helpers import alive
 
 
 def _children(pid):
@@ -28,14 +29,6 @@ def _children(pid):
             return [int(x) for x in fh.read().split()]
     except OSError:
         return []
-
-
-def _alive(pid):
-    try:
-        with open(f"/proc/{pid}/stat") as fh:
-            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
 
 
 def _wait_for(cond, timeout=60.0):
@@ -59,7 +52,7 @@ def _stop(p, sig, workers):
     p.send_signal(sig)
     _, err = p.communicate(timeout=30)
     dt = time.perf_counter() - t0
-    assert not [w for w in workers if _alive(w)], "worker processes left running"
+    assert not [w for w in workers if alive(w)], "worker processes left running"
     return dt, err
 
 
@@ -199,7 +192,7 @@ def test_interrupt_in_the_parent_kills_busy_workers_at_once():
     with pytest.raises(KeyboardInterrupt):
         parallel_map(_sleepy, [(0, 0.2), (1, 20.0), (2, 20.0)], workers=2, progress=Spy())
     assert time.perf_counter() - t0 < 2.0
-    assert seen and not [w for w in seen if _alive(w)]
+    assert seen and not [w for w in seen if alive(w)]
 
 
 def test_worker_input_error_reaches_the_parent_as_such():
@@ -212,7 +205,7 @@ def test_worker_that_dies_is_a_clear_error_and_nothing_is_left():
     before = set(_children(os.getpid()))
     with pytest.raises(ChildProcessError, match="exit code 7"):
         parallel_map(_die, [0, 1, 2, 3], workers=2)
-    assert not [w for w in set(_children(os.getpid())) - before if _alive(w)]
+    assert not [w for w in set(_children(os.getpid())) - before if alive(w)]
 
 
 def test_ctrl_c_reaching_a_worker_does_not_break_the_map():

@@ -17,6 +17,7 @@ from smib_analysis.studies import cct as C
 from smib_analysis.studies import region as G
 from smib_analysis.studies import robustness as R
 from smib_analysis.studies.store import StudyStore
+from helpers import tree_bytes
 
 
 def _parts(folder):
@@ -27,15 +28,6 @@ def _concat(folder) -> str:
     """The parts' rows in task order under one header (read here, independently of the package)."""
     texts = [open(os.path.join(folder, "parts", f), encoding="utf-8").read() for f in _parts(folder)]
     return texts[0].splitlines(keepends=True)[0] + "".join("".join(t.splitlines(keepends=True)[1:]) for t in texts)
-
-
-def _tree(folder):
-    out = {}
-    for root, _, files in os.walk(folder):
-        for f in files:
-            p = os.path.join(root, f)
-            out[os.path.relpath(p, folder)] = open(p, "rb").read()
-    return out
 
 
 def _json(obj):
@@ -136,7 +128,7 @@ def test_resume_after_an_interruption_computes_only_the_missing_tasks(tmp_path, 
 def test_a_corrupt_missing_or_unjournaled_part_is_recomputed(tmp_path, monkeypatch):
     kw = dict(n=6, seed=9, chunk_size=2, executor="serial")
     st = R.robustness_study(["open_loop"], out=tmp_path / "s", **kw)
-    good = _tree(st.folder)
+    good = tree_bytes(st.folder)
     parts = tmp_path / "s" / "parts"
     (parts / "part-000001.csv").write_bytes(good["parts/part-000001.csv"][:-7])      # cut short
     data = bytearray(good["parts/part-000004.csv"])
@@ -147,7 +139,7 @@ def test_a_corrupt_missing_or_unjournaled_part_is_recomputed(tmp_path, monkeypat
     calls = _count_chunks(monkeypatch)
     R.robustness_study(["open_loop"], out=tmp_path / "s", resume=True, **kw)
     assert sorted(calls) == [("1", 2), ("2", 2), ("2", 4)]  # tasks 1, 4, 5; task 3 keeps its good journal line
-    assert {k: v for k, v in _tree(st.folder).items() if k.startswith("parts/")} == \
+    assert {k: v for k, v in tree_bytes(st.folder).items() if k.startswith("parts/")} == \
         {k: v for k, v in good.items() if k.startswith("parts/")}
 
 
@@ -156,7 +148,7 @@ def test_resume_refuses_other_parameters_in_one_line_and_mixes_nothing(tmp_path,
             "--out", str(tmp_path / "s")]
     assert cli_main(base + ["--seed", "1"]) == 0
     capsys.readouterr()
-    before = _tree(tmp_path / "s")
+    before = tree_bytes(tmp_path / "s")
     for extra, name in ((["--seed", "2"], "'seed'"), (["--seed", "1", "--spread", "0.2"], "'spread'"),
                         (["--seed", "1", "--chunk-size", "2"], "'chunk_size'")):
         assert cli_main(base + extra + ["--resume"]) == 2
@@ -164,7 +156,7 @@ def test_resume_refuses_other_parameters_in_one_line_and_mixes_nothing(tmp_path,
         assert len(err.strip().splitlines()) == 1 and name in err and "nothing was mixed" in err
     assert cli_main(base + ["--seed", "1", "--controller", "lqr", "--resume"]) == 2
     assert "'controllers'" in capsys.readouterr().err
-    assert _tree(tmp_path / "s") == before
+    assert tree_bytes(tmp_path / "s") == before
 
 
 # ------------------------------------------------------------------ the folder guard
@@ -175,7 +167,7 @@ def test_study_folder_guard(tmp_path, capsys, monkeypatch):
     (mine / "notes.txt").write_text("keep")
     assert cli_main(run + [str(mine)]) == 2
     assert cli_main(run + [str(mine), "--resume"]) == 2  # no marker: not ours
-    assert _tree(mine) == {"notes.txt": b"keep"}
+    assert tree_bytes(mine) == {"notes.txt": b"keep"}
     assert cli_main(run + [str(tmp_path / "new"), "--resume"]) == 2 and not (tmp_path / "new").exists()
     (tmp_path / "file").write_text("x")
     assert cli_main(run + [str(tmp_path / "file")]) == 2

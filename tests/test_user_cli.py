@@ -21,7 +21,7 @@ from smib_analysis.controllers import load_controller
 from smib_analysis.errors import SmibInputError
 
 from user_helpers import EXAMPLES
-from cli_helpers import run_cli
+from helpers import run_cli
 
 PSS = f"{EXAMPLES}/pss_avr.py:PssAvr"
 POLES = f"{EXAMPLES}/pole_placement.py:PolePlacement"

@@ -18,7 +18,7 @@ from smib_analysis.controllers import get_controller, known_controllers, load_co
 from smib_analysis.errors import SmibInputError
 
 from user_helpers import EXAMPLES, write_controller
-from cli_helpers import run_cli
+from helpers import run_cli
 
 GOOD = '''
 def feedback(self, d):
