@@ -136,6 +136,8 @@ def main(argv=None) -> int:
 
 def _run(args) -> int:
     try:
+        from .commands.options import check_paths
+        check_paths(args)  # inputs are never outputs: judged for every command before it runs
         code = int(args.func(args) or 0)
         sys.stdout.flush()
         return code

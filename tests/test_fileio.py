@@ -469,28 +469,41 @@ def test_unmarked_old_report_needs_force(tmp_path, fake):
     assert (old / "index.html").read_text() == "<html>new</html>" and read_marker(old) is not None
 
 
-def test_leftovers_of_an_interrupted_build_are_removed(tmp_path, fake):
+def test_leftovers_of_an_interrupted_build_are_removed(tmp_path, fake, monkeypatch):
+    """What a crashed build left (its marked temporary folder, a set-aside report, its lock) goes; look-alikes stay."""
+    from smib_analysis.fileio import report_folder as RF
     B.build_report(None, tmp_path / "rep", quiet=True)
-    for name in (".rep.tmp-abc123xy", ".rep.old-zz99_k2q"):
+    rf = ReportFolder(tmp_path / "rep").__enter__()  # a build that dies after making its temporary folder
+    (pathlib.Path(rf.new_temp()) / "index.html").write_text("half")
+    os.close(rf._fd)
+    with monkeypatch.context() as m:  # and one that died while deleting the report it had set aside
+        m.setattr(RF.shutil, "rmtree", lambda *a, **k: None)
+        B.build_report(None, tmp_path / "rep", quiet=True)
+    assert [e[:9] for e in _listing(tmp_path)] == [".rep.old-", ".rep.tmp-", "rep"]
+    os.close(ReportFolder(tmp_path / "rep").__enter__()._fd)  # a build that dies holding its lock
+    assert ".rep.lock" in _listing(tmp_path) and ".rep.tmp-" not in " ".join(_listing(tmp_path))
+    for name in (".rep.tmp-abc123xy", ".rep.old-zz99_k2q"):  # made by hand: no marker of the package
         (tmp_path / name).mkdir()
         (tmp_path / name / "index.html").write_text("half")
     (tmp_path / ".other.tmp-abc123xy").mkdir()  # another folder's: kept
     B.build_report(None, tmp_path / "rep", quiet=True)
-    assert _listing(tmp_path) == [".other.tmp-abc123xy", "rep"]
+    assert _listing(tmp_path) == [".other.tmp-abc123xy", ".rep.old-zz99_k2q", ".rep.tmp-abc123xy", "rep"]
 
 
-@pytest.mark.parametrize("where", ["after mkdtemp", "in make_document"])
+@pytest.mark.parametrize("where", ["after mkdir", "in make_document"])
 def test_an_interrupt_anywhere_in_rendering_leaves_no_temporary_folder(tmp_path, fake, monkeypatch, where):
     """A signal can land between mkdtemp and the build's own clean-up (seen in CI): the folder still goes."""
     B.build_report(None, tmp_path / "rep", quiet=True)
     before = (tmp_path / "rep" / "index.html").read_bytes()
-    if where == "after mkdtemp":
-        real = fileio.tempfile.mkdtemp
+    if where == "after mkdir":  # the folder exists, its marker not yet
+        from smib_analysis.fileio import report_folder as RF
+        real = RF.atomic_write
 
-        def mkdtemp_then_interrupt(*a, **kw):
-            real(*a, **kw)
-            raise KeyboardInterrupt
-        monkeypatch.setattr(fileio.tempfile, "mkdtemp", mkdtemp_then_interrupt)
+        def interrupt_at_the_marker(path, *a, **kw):
+            if str(path).endswith(RF.TEMP_MARKER):
+                raise KeyboardInterrupt
+            return real(path, *a, **kw)
+        monkeypatch.setattr(RF, "atomic_write", interrupt_at_the_marker)
     else:
         def interrupted(data, folder, prog):
             (pathlib.Path(folder) / "figures").mkdir()
@@ -502,9 +515,15 @@ def test_an_interrupt_anywhere_in_rendering_leaves_no_temporary_folder(tmp_path,
 
 
 def test_report_set_aside_by_an_interrupted_move_is_restored(tmp_path, fake):
+    from smib_analysis.fileio import ASIDE_MARKER, provenance
     B.build_report(None, tmp_path / "rep", quiet=True)
-    os.rename(tmp_path / "rep", tmp_path / ".rep.old-abcd1234")  # as replace_folder between its two renames
-    (tmp_path / ".rep.old-abcd1234" / "index.html").write_text("previous")
+    (tmp_path / "rep" / "index.html").write_text("previous")
+    write_marker = __import__("smib_analysis.fileio", fromlist=["write_marker"]).write_marker
+    write_marker(tmp_path / "rep")
+    nonce = "abcd1234abcd1234"  # as replace_folder between its two renames: marked, then renamed aside
+    (tmp_path / "rep" / ASIDE_MARKER).write_text(provenance.own_marker(
+        "set-aside folder", "b", nonce, files=provenance.record(str(tmp_path / "rep"), skip=(ASIDE_MARKER,))))
+    os.rename(tmp_path / "rep", tmp_path / f".rep.old-{nonce}")
     with ReportFolder(tmp_path / "rep") as rf:
         assert rf.target == str(tmp_path / "rep")
     assert (tmp_path / "rep" / "index.html").read_text() == "previous" and _listing(tmp_path) == ["rep"]

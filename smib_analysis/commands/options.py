@@ -24,7 +24,7 @@ __all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_
            "PARAMETER_NAMES", "LIMITS_CHOICES", "STDOUT", "add_readings", "add_overrides", "add_integrator",
            "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
            "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
-           "limits_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs", "PlainFormatter"]
+           "limits_from", "loop_from", "check_outputs", "check_paths", "emit", "wants_text", "integrator_kwargs", "PlainFormatter"]
 
 #: parameters.TR_READINGS (first = 0.2 s, second = 0.02 s, the default)
 TR_READING_NAMES = ("first", "second")
@@ -291,6 +291,34 @@ def check_outputs(*paths) -> None:
     for p in given:
         if p != STDOUT:
             check_output(p)
+
+
+#: the options naming input files and output files or folders (``--controller`` counts when it names a .py file)
+INPUT_OPTIONS, OUTPUT_OPTIONS = ("scenario", "config", "controller"), ("json", "csv", "plot", "out")
+
+
+def check_paths(args) -> None:
+    """Refuse, before any work, an output that is an input or another output (:func:`smib_analysis.fileio.check_distinct`).
+
+    Called by the CLI for every command: ``--json F --csv F``, ``--scenario s.toml --json s.toml``,
+    ``--out DIR --csv DIR/summary.json`` and ``--controller law.py:Law --json law.py`` are refused (exit 2).
+    """
+    import re
+
+    from ..fileio import check_distinct
+
+    def values(name):
+        v = getattr(args, name, None)
+        return [] if v is None else list(v) if isinstance(v, (list, tuple)) else [v]
+    inputs = []
+    for name in INPUT_OPTIONS:
+        for v in values(name):
+            m = re.fullmatch(r"(.+\.py):[A-Za-z_][A-Za-z0-9_]*", v) if name == "controller" and isinstance(v, str) \
+                else None
+            if name != "controller" or m:
+                inputs.append((f"--{name}", m.group(1) if m else v))
+    outputs = [(f"--{name}", v) for name in OUTPUT_OPTIONS for v in values(name)]
+    check_distinct(outputs, inputs)
 
 
 def emit(path, text: str) -> None:

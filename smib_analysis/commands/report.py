@@ -4,10 +4,11 @@ Writes ``index.html``, ``report.md``, ``figures/`` (PNG, SVG), ``data/`` (CSV/JS
 table and plotted trace) and ``config.toml`` (options and library versions) into ``--out``
 (default ``reports/default`` relative to the current directory), atomically: a failed or
 interrupted run leaves the previous report untouched.  ``--out`` must be a new or empty
-folder or a previous report (it carries the marker ``.smib-report``); anything else is
-refused before any computation (exit 2).  ``--force`` also accepts an unmarked folder
-holding only a report's files (a report of a version before the marker); it never
-accepts the current directory, its parents, the home folder or ``/``.
+folder or a previous report whose every file is one its marker ``.smib-report`` records
+with the same SHA-256; anything else is refused before any computation (exit 2), naming
+the first added or edited file.  ``--force`` also accepts a folder without a valid marker
+holding only a report's files, at any depth (a report of a version before the marker); it
+never accepts the current directory, its parents, the home folder or ``/``.
 """
 
 from __future__ import annotations
@@ -77,8 +78,8 @@ def run(args) -> int:
     out = DEFAULT_OUT if args.out is None else args.out
     if args.controller:  # the folder is judged before the user's controllers are imported and checked
         from ..fileio import ReportFolder
-        from ..report.build import REPORT_ENTRIES
-        with ReportFolder(out, force=args.force, legacy_entries=REPORT_ENTRIES):
+        from ..report.build import REPORT_ENTRIES, REPORT_FILES
+        with ReportFolder(out, force=args.force, legacy_entries=REPORT_ENTRIES, report_files=REPORT_FILES):
             pass
     cfg = config_of(args)
     info = build_report(cfg, out, quiet=args.quiet, force=args.force)

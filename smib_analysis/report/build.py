@@ -2,17 +2,20 @@
 
 Before anything is computed, the output folder is judged and locked by
 :class:`smib_analysis.fileio.ReportFolder`: it must not exist, be empty, or be a
-previous report (the marker :data:`~smib_analysis.fileio.MARKER` lists every file the
-package wrote there, and the folder holds nothing else); never the current directory,
-its parents, the home folder or ``/``; a symlink is resolved.  ``force`` also accepts an
-unmarked folder holding only the names a report writes (:data:`REPORT_ENTRIES`: a report
-of a version before the marker).  A second concurrent build of the same folder fails at
-once; leftovers of an interrupted build are removed.
+previous report whose every file, at any depth, is one the marker
+:data:`~smib_analysis.fileio.MARKER` records with the same SHA-256 (an added or edited
+file is refused, naming it); never the current directory, its parents, the home folder
+or ``/``; a symlink is resolved.  ``force`` also adopts a folder without a valid marker
+(or with a marker of the previous format, which records no hashes) if every file in it,
+recursively, is one a report writes (:data:`REPORT_FILES`) and this build writes it
+again.  A second concurrent build of the same folder fails at once; the marked leftovers
+of an interrupted build are removed (look-alikes are left alone, with a warning).
 
 The report is written into a temporary folder beside the target
-(``.<name>.tmp-XXXX``), the marker last, and moved into place only when every file is
-written: the previous report is renamed aside, the new folder renamed onto the target,
-and only then the old one deleted.  A failed or interrupted run removes its temporary
+(``.<name>.tmp-<nonce>``, marked ``.smib-temp``), the marker last, and moved into place
+only when every file is written and the target has been judged again: the previous
+report is marked ``.smib-aside`` and renamed aside, the new folder renamed onto the
+target, and only then the old one deleted.  A failed or interrupted run removes its temporary
 folder and leaves the previous report untouched.
 
 Layout of a report folder::
@@ -27,29 +30,32 @@ Layout of a report folder::
                     claims_per_variant.csv, sweep_<parameter>.json, study_<name>.csv/.json (per-point
                     data of the studies)
     config.toml     the exact options and the library versions
-    .smib-report    the marker: package version and the list of every file above
+    .smib-report    the marker: package version, build identifier, every file above with its size and SHA-256
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import time
 from dataclasses import dataclass
 
-from ..fileio import MARKER, ReportFolder, atomic_write, replace_folder, write_marker
+from ..fileio import MARKER, ReportFolder, atomic_write, replace_folder
 from ..progress import Progress
 from .. import pipeline
 from . import sections as _sections
 from ..config import ReportConfig, library_versions, to_toml
 
-__all__ = ["build_report", "BuildInfo", "DEFAULT_OUT", "replace_folder", "REPORT_ENTRIES"]
+__all__ = ["build_report", "BuildInfo", "DEFAULT_OUT", "replace_folder", "REPORT_ENTRIES", "REPORT_FILES"]
 
 #: default output folder, relative to the current directory
 DEFAULT_OUT = os.path.join("reports", "default")
 #: the top-level names a report writes (what ``force`` accepts in an unmarked folder)
 REPORT_ENTRIES = ("index.html", "report.md", "figures", "data", "config.toml")
+#: the relative paths of the files a report writes (what ``force`` accepts in an unmarked folder, at any depth)
+REPORT_FILES = re.compile(r"(index\.html|report\.md|config\.toml|figures/[^/]+\.(png|svg)|data/[^/]+\.(csv|json))")
 
 
 @dataclass(frozen=True)
@@ -143,8 +149,9 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     quiet : bool
         No progress on stderr.
     force : bool
-        Also replace an unmarked folder holding only :data:`REPORT_ENTRIES` (never the current
-        directory, its parents, the home folder or ``/``).
+        Also replace a folder without a valid marker whose every file is one a report writes
+        (:data:`REPORT_FILES`) and this build writes again (never the current directory, its
+        parents, the home folder or ``/``).
 
     Returns
     -------
@@ -153,11 +160,12 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     Raises
     ------
     SmibInputError
-        Before anything is computed, for an output folder that is refused or locked by another build.
+        Before anything is computed, for an output folder that is refused or locked by another build;
+        after the computation, before anything is replaced, for a folder that changed meanwhile.
     """
     t0 = time.perf_counter()
     cfg = (config if config is not None else ReportConfig()).resolved()
-    with ReportFolder(out, force=force, legacy_entries=REPORT_ENTRIES) as folder:
+    with ReportFolder(out, force=force, legacy_entries=REPORT_ENTRIES, report_files=REPORT_FILES) as folder:
         data = pipeline.run_pipeline(cfg, quiet)
         files = _render(data, cfg, folder, quiet)
     return BuildInfo(folder.target, tuple(files), time.perf_counter() - t0, data)
@@ -165,7 +173,6 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
 
 def _render(data, cfg, folder, quiet):
     """Write everything into a new temporary folder, then move it onto the target; returns the files."""
-    target = folder.target
     tmp = folder.new_temp()
     try:
         with Progress(len(_sections.SECTIONS) + 1, "rendering", quiet) as prog:
@@ -177,10 +184,10 @@ def _render(data, cfg, folder, quiet):
             files.append(_write(tmp, "config.toml", to_toml(cfg, library_versions())))
             files.append(_write(tmp, "report.md", doc.to_markdown()))
             files.append(_write(tmp, "index.html", doc.to_html()))
-            write_marker(tmp)
+            folder.write_marker(tmp)
             files.append(MARKER)
             prog.step()
-        replace_folder(tmp, target)
+        folder.replace(tmp)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
