@@ -107,7 +107,9 @@ def test_clear_deletes_only_what_the_package_wrote(cache_folder):
         p.write_bytes(b)
     cache.store("t", "k1", 1)
     cache.store("u", "k2", 2)
+    from smib_analysis.cache import disk
     leftover = cache_folder / "u" / keys.env_digest() / f".{'a' * 64}.123.0badf00d.tmp"
+    disk._index_add(leftover.parent, leftover.name, None)  # as a writer that died after naming its temporary file
     leftover.write_bytes(b"half")
     assert cache.clear("t")[0] == 1
     assert cache.load("u", "k2") == 2 and cache.load("t", "k1") is cache.MISS
@@ -115,6 +117,31 @@ def test_clear_deletes_only_what_the_package_wrote(cache_folder):
     assert n == 1 and not leftover.exists() and _entries(cache_folder / "u") == []
     assert all(p.read_bytes() == b for p, b in user.items()) and (cache_folder / cache.MARKER).is_file()
     assert not (cache_folder / "u").exists()  # its cache_folders were the package's and empty
+
+
+def test_clear_deletes_no_look_alike_of_an_entry(cache_folder):
+    """Files named like an entry, a temporary file or a module but not in the cache's index stay (issue 21)."""
+    cache.store("t", "k1", 1)
+    env = cache_folder / "t" / keys.env_digest()
+    fakes = {env / f"{'b' * 64}.bin": b"SMIBCACHE1\n my thesis", env / f".{'c' * 64}.99.0badf00d.tmp": b"draft",
+             env / f"m{'d' * 64}.py": b"print('mine')", env / "__pycache__" / f"m{'d' * 64}.cpython-311.pyc": b"pyc"}
+    for p, b in fakes.items():
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_bytes(b)
+    assert cache.info().entries == 1
+    assert cache.clear()[0] == 1  # the one real entry
+    assert all(p.read_bytes() == b for p, b in fakes.items())
+    assert sorted(env.glob("*.bin")) == [env / f"{'b' * 64}.bin"]
+
+
+def test_cli_cache_info_on_a_file_is_not_on(cache_folder, capsys):
+    f = cache_folder
+    f.write_text("mine")
+    assert main(["cache", "info"]) == 0
+    out = capsys.readouterr().out
+    assert "(on)" not in out and "not a folder" in out
+    assert main(["cache", "info", "--json"]) == 0 and json.loads(capsys.readouterr().out)["enabled"] is False
+    assert f.read_text() == "mine"
 
 
 def test_clear_touches_nothing_without_the_marker(cache_folder):

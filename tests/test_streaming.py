@@ -27,6 +27,8 @@ def _parts(folder):
 def _concat(folder) -> str:
     """The parts' rows in task order under one header (read here, independently of the package)."""
     texts = [open(os.path.join(folder, "parts", f), encoding="utf-8").read() for f in _parts(folder)]
+    assert all(t.startswith("# smib-analysis part {") for t in texts)  # each part's identity line, then the table
+    texts = [t.split("\n", 1)[1] for t in texts]
     return texts[0].splitlines(keepends=True)[0] + "".join("".join(t.splitlines(keepends=True)[1:]) for t in texts)
 
 
@@ -48,6 +50,7 @@ def test_streamed_robustness_parts_are_the_in_memory_table(tmp_path):
     assert man["parameters"]["n"] == 7 and man["parameters"]["seed"] == 4 and man["parameters"]["chunk_size"] == 3
     assert json.load(open(os.path.join(st.folder, "summary.json")))["fraction_stable"] == st.summary["fraction_stable"]
     journal = [json.loads(line) for line in open(os.path.join(st.folder, "parts.jsonl"))]
+    assert journal.pop(0) == {"format": "smib-analysis journal", "study_id": man["study_id"]}  # the header line
     assert sorted(e["task"] for e in journal) == list(range(6))
     for e in journal:
         data = open(os.path.join(st.folder, e["file"]), "rb").read()
@@ -132,7 +135,7 @@ def test_a_corrupt_missing_or_unjournaled_part_is_recomputed(tmp_path, monkeypat
     parts = tmp_path / "s" / "parts"
     (parts / "part-000001.csv").write_bytes(good["parts/part-000001.csv"][:-7])      # cut short
     data = bytearray(good["parts/part-000004.csv"])
-    data[40] ^= 1
+    data[-4] ^= 1  # in the rows (the identity line proves the part is the package's: it is replaced)
     (parts / "part-000004.csv").write_bytes(bytes(data))                           # one bit altered
     os.unlink(parts / "part-000005.csv")                                           # missing
     append_line(tmp_path / "s" / "parts.jsonl", '{"task": 3, "file": "parts/part-0')  # a line cut by a crash

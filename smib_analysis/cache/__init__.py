@@ -268,6 +268,8 @@ def info() -> CacheInfo:
     """Folder, on/off (and why off), entries and bytes per namespace; writes nothing."""
     folder = cache_dir()
     reason = _off_reason() or _disk.recorded_reason(folder)
+    if not reason and (folder.is_symlink() or os.path.lexists(folder)) and not folder.is_dir():
+        reason = f"{folder} is not a folder"
     if not reason and folder.is_dir():
         reason = _disk.check_folder(folder) or ("" if os.access(folder, os.W_OK) else f"{folder} is not writable")
     spaces: dict[str, dict[str, int]] = {}
@@ -288,8 +290,10 @@ def info() -> CacheInfo:
 def clear(namespace: str | None = None, *, stale_only: bool = False) -> tuple[int, int]:
     """Delete the package's entries (and leftover temporary files), nothing else.
 
-    Only a folder holding the marker is touched, and there only files named like an
-    entry or a temporary file under ``<namespace>/<env>/``; folders left empty go too.
+    Only a folder holding the marker is touched, and there only the files the cache's own
+    index lists with their present SHA-256 (temporary files: by name), the generated modules
+    whose content has the SHA-256 of their name, and their ``__pycache__`` files
+    (:func:`smib_analysis.cache.disk.scan`); folders left empty go too.
 
     Parameters
     ----------
@@ -319,6 +323,12 @@ def clear(namespace: str | None = None, *, stale_only: bool = False) -> tuple[in
             continue
         if _disk.ENTRY_RE.match(path.name) or _disk.MODULE_RE.match(path.name):
             count, size = count + 1, size + n
+        env = path.parent.parent if path.parent.name == "__pycache__" else path.parent
+        try:
+            if os.listdir(env) == [_disk.INDEX]:  # nothing left that the index records: the index goes too
+                os.unlink(env / _disk.INDEX)
+        except OSError:
+            pass
         for empty in (path.parent, path.parent.parent, path.parent.parent.parent):
             try:
                 os.rmdir(empty)  # only succeeds when empty

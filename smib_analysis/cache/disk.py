@@ -6,11 +6,20 @@ Entry file ``<folder>/<namespace>/<env>/<sha256(key)>.bin``::
 
 Every failure of the file system here is reported as a value (a reason string, ``False``,
 or a miss), never raised: the caller then simply computes.  See :mod:`smib_analysis.cache`.
+
+The index ``<folder>/<namespace>/<env>/.smib-index`` (one JSON line per file written:
+``{"name", "sha256"}``, appended; a temporary file's name is appended before it is
+created, without a hash) is the cache's own record of what it wrote: :func:`scan` (and so
+``cache clear`` and ``cache info``) yields only an entry the index lists with its present
+SHA-256, a temporary file it lists by name, a generated module whose content has the
+SHA-256 its name ``m<sha256>.py`` gives, and the ``__pycache__`` files of such a module.
+A file that merely looks like an entry is never counted nor deleted.
 """
 
 from __future__ import annotations
 
 import hashlib
+import json
 import logging
 import os
 import re
@@ -18,7 +27,7 @@ import struct
 from pathlib import Path
 
 __all__ = ["MARKER", "MISS", "STATS", "ENTRY_RE", "MODULE_RE", "check_folder", "prepare", "entry_path", "read_entry",
-           "write_entry", "scan", "atomic_write", "forget_folders", "recorded_reason",
+           "write_entry", "scan", "atomic_write", "read_index", "INDEX", "forget_folders", "recorded_reason",
            "debug_once"]
 
 #: name of the marker file that identifies a folder the package writes into
@@ -37,6 +46,8 @@ MODULE_RE = re.compile(r"m[0-9a-f]{64}\.py\Z")
 _MODULE_CACHE_RE = re.compile(r"m[0-9a-f]{64}[.-].*\.(pyc|nbi|nbc)\Z")
 _TEMP_RE = re.compile(r"\.[0-9a-f]{64}\.\d+\.[0-9a-f]{8}\.tmp\Z")
 _ENV_RE = re.compile(r"[0-9a-f]{16}\Z")
+#: the cache's own record, per ``<namespace>/<env>/`` folder, of every file it wrote there
+INDEX = ".smib-index"
 _MARKER_TEXT = (b"This folder holds the smib-analysis cache; `smib-analysis cache clear` deletes "
                 b"only the entries the package wrote (<namespace>/<env>/<sha256>.bin).\n")
 _log = logging.getLogger("smib_analysis.cache")
@@ -61,14 +72,60 @@ def forget_folders() -> None:
     _folders.clear()
 
 
-def atomic_write(path: Path, data: bytes) -> None:
-    """Write ``data`` to a new temporary file next to ``path`` and move it over ``path`` (OSError on failure)."""
+def _index_add(folder: Path, name: str, digest: str | None) -> None:
+    """Append ``{"name", "sha256"}`` to the index of ``folder`` (OSError on failure)."""
+    line = (json.dumps({"name": name, "sha256": digest}) + "\n").encode("utf-8")
+    fd = os.open(folder / INDEX, os.O_WRONLY | os.O_APPEND | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o600)
+    try:
+        os.write(fd, line)
+    finally:
+        os.close(fd)
+
+
+def read_index(folder: Path) -> dict:
+    """``{name: set of SHA-256 (None for a temporary file)}`` of the index of ``folder`` (``{}`` without one)."""
+    out: dict = {}
+    try:
+        if not (folder / INDEX).is_file() or (folder / INDEX).is_symlink():
+            return out
+        with open(folder / INDEX, "rb") as fh:
+            lines = fh.read(64 << 20).splitlines()
+    except OSError:
+        return out
+    for line in lines:
+        try:
+            e = json.loads(line)
+            name, digest = e["name"], e["sha256"]
+        except (ValueError, KeyError, TypeError, RecursionError):
+            continue
+        if isinstance(name, str) and (digest is None or isinstance(digest, str)):
+            out.setdefault(name, set()).add(digest)
+    return out
+
+
+def _digest(path: Path) -> str | None:
+    try:
+        with open(path, "rb") as fh:
+            return hashlib.sha256(fh.read()).hexdigest()
+    except OSError:
+        return None
+
+
+def atomic_write(path: Path, data: bytes, index: bool = False) -> None:
+    """Write ``data`` to a new temporary file next to ``path`` and move it over ``path`` (OSError on failure).
+
+    ``index``: record the temporary file (before it exists) and the file in the folder's :data:`INDEX`.
+    """
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.{os.urandom(4).hex()}.tmp")
+    if index:
+        _index_add(path.parent, tmp.name, None)
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o600)
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
         os.replace(tmp, path)
+        if index:
+            _index_add(path.parent, path.name, hashlib.sha256(data).hexdigest())
     except BaseException:
         try:
             os.unlink(tmp)
@@ -161,7 +218,7 @@ def write_entry(path: Path, key: bytes, payload: bytes) -> bool:
     try:
         path.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
         _write_marker(path.parents[2])  # again, in case the folder was deleted since prepare()
-        atomic_write(path, blob)
+        atomic_write(path, blob, index=True)
     except OSError as exc:
         STATS["write_errors"] += 1
         debug_once("write:" + str(path.parent), f"smib-analysis cache: cannot write {path.parent}: {exc}")
@@ -178,10 +235,11 @@ def _listdir(folder: Path) -> list[str]:
 
 
 def scan(folder: Path, namespace_re: re.Pattern, current_env: str, namespace: str | None = None):
-    """Yield ``(namespace, stale, path)`` for each file the package wrote (entries and temporary files).
+    """Yield ``(namespace, stale, path)`` for each file the package can prove it wrote (see the module notes).
 
     Nothing is yielded unless ``folder`` holds the marker; only ``<namespace>/<env>/`` files
-    named like an entry or a temporary file count.  ``stale``: written under another env.
+    named like an entry or a temporary file and proven by the index (or a module by its own
+    name) count.  ``stale``: written under another env.
     """
     if not (folder / MARKER).is_file():
         return
@@ -189,11 +247,24 @@ def scan(folder: Path, namespace_re: re.Pattern, current_env: str, namespace: st
         if not namespace_re.match(ns) or namespace not in (None, ns):
             continue
         for env in (e for e in _listdir(folder / ns) if _ENV_RE.match(e)):
+            index = read_index(folder / ns / env)
+            modules = set()
             for name in _listdir(folder / ns / env):
                 path = folder / ns / env / name
-                if (ENTRY_RE.match(name) or MODULE_RE.match(name) or _TEMP_RE.match(name)) and path.is_file():
+                if path.is_symlink() or not path.is_file():
+                    continue
+                if MODULE_RE.match(name):
+                    ok = _digest(path) == name[1:-3]
+                    if ok:
+                        modules.add(name[:-3])
+                elif ENTRY_RE.match(name):
+                    ok = name in index and _digest(path) in index[name]
+                else:
+                    ok = bool(_TEMP_RE.match(name)) and None in index.get(name, ())
+                if ok:
                     yield ns, env != current_env, path
             pyc = folder / ns / env / "__pycache__"
             for name in _listdir(pyc):
-                if _MODULE_CACHE_RE.match(name) and (pyc / name).is_file():
+                if _MODULE_CACHE_RE.match(name) and name[:65] in modules and (pyc / name).is_file() \
+                        and not (pyc / name).is_symlink():
                     yield ns, env != current_env, pyc / name

@@ -90,6 +90,16 @@ class Chunk:
         """Scenarios in the task (for the progress count)."""
         return self.stop - self.start
 
+    def seed_identity(self) -> dict:
+        """The chunk's seeds: the ``SeedSequence`` entropy and the spawn keys of its first and last draw.
+
+        Written into the chunk's part of a streamed study and compared on resume
+        (:class:`~smib_analysis.studies.store.StudyStore`).
+        """
+        first = np.random.SeedSequence(self.seed, spawn_key=(self.start,))
+        last = np.random.SeedSequence(self.seed, spawn_key=(self.stop - 1,))
+        return {"entropy": int(first.entropy), "spawn_keys": [list(first.spawn_key), list(last.spawn_key)]}
+
     def describe(self) -> str:
         """The chunk and its parameters, for error messages."""
         return (f"robustness: controller {self.controller!r}, case {self.case}, draws {self.start}-{self.stop - 1}, "

@@ -157,7 +157,9 @@ def run_plan(plan: Plan, ex: Executor, *, out=None, resume: bool = False, quiet:
                 for i, res in ex.imap(plan.work, plan.tasks, progress=prog, describe=plan.describe):
                     results[i] = res
         return results, _timing(t0, plan, ex, len(plan.tasks), 0)
-    with StudyStore(out, plan.study, plan.parameters, len(plan.tasks), plan.columns, resume=resume) as store:
+    seeds = [t.seed_identity() if hasattr(t, "seed_identity") else None for t in plan.tasks]
+    with StudyStore(out, plan.study, plan.parameters, len(plan.tasks), plan.columns, resume=resume,
+                    seeds=seeds) as store:
         done = store.done() if resume else set()
         todo = [k for k in range(len(plan.tasks)) if k not in done]
         if todo:
