@@ -21,7 +21,7 @@ The word is always printed in the badge: colour is never the only carrier of the
 
 from __future__ import annotations
 
-import html
+from .escape import html_text
 
 __all__ = ["FAMILIES", "CELL_MARKS", "badge_class", "badge_html", "legend_html", "PARTIAL"]
 
@@ -82,13 +82,13 @@ def badge_class(family: str, text: str) -> str:
 
 def badge_html(family: str, text: str) -> str:
     """``<span class="badge ...">text</span>`` (the text escaped)."""
-    return f'<span class="{badge_class(family, text)}">{html.escape(text)}</span>'
+    return f'<span class="{badge_class(family, text)}">{html_text(text)}</span>'
 
 
 def legend_html(family: str) -> str:
     """The legend of one family: every badge with its meaning (a ``<p class="legend">``)."""
     items = [f'<span class="legend-item">{badge_html(family, p + (" …" if p == "depends on" else ""))}'
-             + (f" {html.escape(m)}" if m else "") + "</span>" for p, _, m in FAMILIES[family]]
+             + (f" {html_text(m)}" if m else "") + "</span>" for p, _, m in FAMILIES[family]]
     if family == "claim":
         items.append(f'<span class="legend-item"><span class="badge b-ok b-partial">… where evaluated</span> '
                      "only the variants with the evidence agree</span>")

@@ -1,6 +1,9 @@
 """A tiny document model (sections of paragraphs, tables, figures and equations) rendered as Markdown and HTML.
 
-Paragraph text may contain inline code in backticks; nothing else is interpreted.  A block
+Paragraph text may contain inline code in backticks; nothing else is interpreted: every text
+fragment (titles, paragraphs, captions, file names) is escaped for Markdown and for HTML by
+the one function of each in :mod:`.escape` (a user's ``<script>`` or ``[x](javascript:...)``
+is shown as written, never interpreted).  A block
 other than the four built-in ones renders itself (``to_markdown()``, ``to_html()``: the
 equation blocks of :mod:`.equations`).  Each section also lists the data files written for it
 (:meth:`Section.attach`: traces, per-point study data, the claims' cells), linked at its end.
@@ -11,10 +14,9 @@ address): a contents sidebar that stays on screen, the report beside it, a print
 
 from __future__ import annotations
 
-import html
-import re
 from dataclasses import dataclass, field
 
+from .escape import CODE_SPAN, html_text, md_code, md_fence, md_inline, md_text, md_url
 from .style import CSS
 from .tables import Table
 
@@ -72,12 +74,12 @@ class Section:
             self.files.append((path, description))
 
 
-_CODE = re.compile(r"`([^`]+)`")
+_CODE = CODE_SPAN
 
 
 def _inline_html(text):
     parts = _CODE.split(text)
-    return "".join(f"<code>{html.escape(s)}</code>" if i % 2 else html.escape(s) for i, s in enumerate(parts))
+    return "".join(f"<code>{html_text(s)}</code>" if i % 2 else html_text(s) for i, s in enumerate(parts))
 
 
 def _table_links(key):
@@ -86,18 +88,18 @@ def _table_links(key):
 
 # ------------------------------------------------------------------ Markdown
 def _md_figure(b):
-    png = b.files.get("png")
-    return [f"![{b.caption}](figures/{png})", "", f"*{b.caption}* ([SVG](figures/{b.files.get('svg')}))", ""]
+    png, cap = b.files.get("png"), md_text(b.caption)
+    return [f"![{cap}](figures/{md_url(png)})", "", f"*{cap}* ([SVG](figures/{md_url(b.files.get('svg'))}))", ""]
 
 
 def _md_table(b):
     csv_, json_ = _table_links(b.key)
-    return [b.to_markdown(), f"Data: [`{csv_}`]({csv_}), [`{json_}`]({json_})", ""]
+    return [b.to_markdown(), f"Data: [{md_code(csv_)}]({md_url(csv_)}), [{md_code(json_)}]({md_url(json_)})", ""]
 
 
 _MARKDOWN = {
-    Paragraph: lambda b: [b.text, ""],
-    Preformatted: lambda b: ["```text", b.text.rstrip("\n"), "```", ""],
+    Paragraph: lambda b: [md_inline(b.text), ""],
+    Preformatted: lambda b: md_fence(b.text) + [""],
     Table: _md_table,
     FigureRef: _md_figure,
 }
@@ -106,7 +108,8 @@ _MARKDOWN = {
 def _md_files(s):
     if not s.files:
         return []
-    return ["Data files of this section: " + ", ".join(f"[`{p.rsplit('/', 1)[-1]}`]({p})" for p, _ in s.files)
+    return ["Data files of this section: " + ", ".join(f"[{md_code(p.rsplit('/', 1)[-1])}]({md_url(p)})"
+                                                     for p, _ in s.files)
             + ".", ""]
 
 
@@ -119,14 +122,14 @@ def _html_table(b, taken=()):
 
 def _html_figure(b):
     png, svg = b.files.get("png"), b.files.get("svg")
-    cap = html.escape(b.caption)
+    cap = html_text(b.caption)
     return (f'<figure id="fig-{b.stem}"><a href="figures/{svg}"><img src="figures/{png}" alt="{cap}"></a>'
             f'<figcaption>{cap} (<a href="figures/{svg}">SVG</a>)</figcaption></figure>')
 
 
 _HTML = {
     Paragraph: lambda b, taken: f"<p>{_inline_html(b.text)}</p>",
-    Preformatted: lambda b, taken: f"<pre>{html.escape(b.text)}</pre>",
+    Preformatted: lambda b, taken: f"<pre>{html_text(b.text)}</pre>",
     Table: _html_table,
     FigureRef: lambda b, taken: _html_figure(b),
 }
@@ -140,7 +143,7 @@ def _html_files(s):
         name = path.rsplit("/", 1)[-1]
         kind = name.rsplit(".", 1)[-1].upper()
         text = f"{words} ({kind})" if words else name
-        return f'<li><a href="{html.escape(path)}" title="{html.escape(path)}">{html.escape(text)}</a></li>'
+        return f'<li><a href="{html_text(path)}" title="{html_text(path)}">{html_text(text)}</a></li>'
     items = "".join(item(p, d) for p, d in s.files)
     return (f'<details class="files"><summary>Data files of this section ({len(s.files)})</summary>'
             f"<ul>{items}</ul></details>")
@@ -180,10 +183,10 @@ class Document:
         return out | {p for s in self.sections for p, _ in s.files}
 
     def to_markdown(self) -> str:
-        out = [f"# {self.title}", "", "Contents:", ""]
-        out += [f"- [{s.title}](#{s.key})" for s in self.sections]
+        out = [f"# {md_text(self.title)}", "", "Contents:", ""]
+        out += [f"- [{md_text(s.title)}](#{md_url(s.key)})" for s in self.sections]
         for s in self.sections:
-            out += ["", f'<a id="{s.key}"></a>', "", f"## {s.title}", ""]
+            out += ["", f'<a id="{html_text(s.key)}"></a>', "", f"## {md_text(s.title)}", ""]
             for b in s.blocks:
                 r = _render(_MARKDOWN, b, "to_markdown")
                 out += r if isinstance(r, list) else [r.rstrip("\n"), ""]
@@ -191,15 +194,15 @@ class Document:
         return "\n".join(out).rstrip() + "\n"
 
     def to_html(self) -> str:
-        nav = "".join(f'<li><a href="#{s.key}">{html.escape(s.title)}</a></li>' for s in self.sections)
+        nav = "".join(f'<li><a href="#{html_text(s.key)}">{html_text(s.title)}</a></li>' for s in self.sections)
         taken = {s.key for s in self.sections}
         body = []
         for s in self.sections:
-            body.append(f'<section id="{s.key}"><h2>{html.escape(s.title)}</h2>')
+            body.append(f'<section id="{html_text(s.key)}"><h2>{html_text(s.title)}</h2>')
             body += [_render(_HTML, b, "to_html", taken) for b in s.blocks]
             body.append(_html_files(s))
             body.append("</section>")
-        title = html.escape(self.title)
+        title = html_text(self.title)
         return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
                 f'<meta name="viewport" content="width=device-width, initial-scale=1">'
                 f"<title>{title}</title><style>{CSS}</style></head><body>\n"

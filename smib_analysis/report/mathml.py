@@ -13,12 +13,13 @@ subscript ∞, ``Ptilde`` as P̃, ``xdot_2`` as ẋ with subscript 2, Greek name
 
 from __future__ import annotations
 
-import html
 import re
 
 import sympy as sp
 from sympy.printing.conventions import split_super_sub
 from sympy.printing.mathml import MathMLPresentationPrinter
+
+from .escape import html_text
 
 __all__ = ["math_html", "math_element", "markup", "equation_html", "symbol_parts"]
 
@@ -118,7 +119,7 @@ def _serialize(node) -> str:
         if node.data == "-" and node.parentNode is not None and node.parentNode.tagName == "mo":
             return "−"
         return node.data.replace("<", "&lt;").replace(">", "&gt;")
-    attrs = "".join(f' {k}="{html.escape(v, quote=True)}"' for k, v in node.attributes.items())
+    attrs = "".join(f' {k}="{html_text(v)}"' for k, v in node.attributes.items())
     inner = "".join(_serialize(c) for c in node.childNodes)
     return f"<{node.tagName}{attrs}>{inner}</{node.tagName}>"
 
@@ -144,7 +145,7 @@ def math_element(expr, display: bool = False) -> str:
         ``<math alttext="...">...</math>``; ``alttext`` is the plain-text form (SymPy's ``str``).
     """
     disp = ' display="block"' if display else ""
-    return (f'<math alttext="{html.escape(str(expr), quote=True)}"{disp} displaystyle="true">'
+    return (f'<math alttext="{html_text(str(expr))}"{disp} displaystyle="true">'
             f"{markup(expr)}</math>")
 
 
@@ -165,13 +166,13 @@ def math_html(value) -> str:
     if value is None:
         return "–"
     if isinstance(value, dict):
-        items = "".join(f"<li>{html.escape(str(k))}: {math_html(v)}</li>" for k, v in value.items())
+        items = "".join(f"<li>{html_text(str(k))}: {math_html(v)}</li>" for k, v in value.items())
         return f'<ul class="readings">{items}</ul>'
     if _is_math(value):
         return math_element(tuple(value) if isinstance(value, list) else value)
     if isinstance(value, (tuple, list)):
         return "; ".join(math_html(v) for v in value)
-    return html.escape(str(value))
+    return html_text(str(value))
 
 
 def equation_html(lhs: str, rhs, label: str = "", note: str = "", alttext: str = "") -> str:
@@ -187,8 +188,8 @@ def equation_html(lhs: str, rhs, label: str = "", note: str = "", alttext: str =
     alttext : str
         Plain text of the whole equation (default: ``str(rhs)``).
     """
-    alt = html.escape(alttext or str(rhs), quote=True)
-    lab = f'<span class="eq-label">{html.escape(label)}</span>' if label else ""
-    nt = f'<span class="eq-note">{html.escape(note)}</span>' if note else ""
+    alt = html_text(alttext or str(rhs))
+    lab = f'<span class="eq-label">{html_text(label)}</span>' if label else ""
+    nt = f'<span class="eq-note">{html_text(note)}</span>' if note else ""
     return (f'<div class="equation"><math display="block" displaystyle="true" alttext="{alt}"><mrow>{lhs}'
             f"<mo>=</mo>{markup(rhs)}</mrow></math>{lab}{nt}</div>")

@@ -9,7 +9,6 @@ compute physics.  Cells are kept as python values; formatting happens on output
 from __future__ import annotations
 
 import csv
-import html
 import io
 import json
 import math
@@ -20,6 +19,7 @@ import numpy as np
 
 from . import badges as B
 from .badges import CELL_MARKS
+from .escape import html_text, md_code, md_text
 
 __all__ = ["WIDE_COLUMNS", "Table", "fmt", "parameters_table", "equilibrium_table", "errata_table", "lyapunov_table", "modal_table",
            "participation_table", "metrics_table", "claims_table", "verdict_matrix", "dependence_table",
@@ -122,15 +122,15 @@ class Table:
 
     def to_markdown(self) -> str:
         """GitHub-flavoured Markdown (title in bold, note in italics)."""
-        def cell(c, v):
-            t = fmt(v).replace("|", "\\|").replace("\n", " ")
-            return f"`{t}`" if c in self.code_columns and t != "–" else t
+        def cell(c, v):  # escaped by the one Markdown escape (.escape): pipes, brackets, <, backticks
+            t = fmt(v)
+            return md_code(t, table=True) if c in self.code_columns and t != "–" else md_text(t)
 
-        out = [f"**{self.title}**", "", "| " + " | ".join(self.columns) + " |",
+        out = [f"**{md_text(self.title)}**", "", "| " + " | ".join(map(md_text, self.columns)) + " |",
                "| " + " | ".join("---" for _ in self.columns) + " |"]
         out += ["| " + " | ".join(cell(c, v) for c, v in zip(self.columns, r)) + " |" for r in self.rows]
         if self.note:
-            out += ["", f"*{self.note}*"]
+            out += ["", f"*{md_text(self.note)}*"]
         return "\n".join(out) + "\n"
 
     def to_html(self, anchor: str | None = None) -> str:
@@ -151,18 +151,18 @@ class Table:
                 return f"<td{mark}>{B.badge_html(fams[c], t)}</td>"
             cls = ' class="num"' if num else ""
             if c in self.code_columns:
-                return f"<td{cls}><code>{html.escape(t)}</code></td>"
-            text = "_<wbr>".join(map(html.escape, t.split("_"))) if _SNAKE.match(t) else html.escape(t)
+                return f"<td{cls}><code>{html_text(t)}</code></td>"
+            text = "_<wbr>".join(map(html_text, t.split("_"))) if _SNAKE.match(t) else html_text(t)
             return f"<td{cls}>{text}</td>"   # a long snake_case name may break after an underscore
 
-        head = "".join(f"<th>{html.escape(c)}</th>" for c in self.columns)
+        head = "".join(f"<th>{html_text(c)}</th>" for c in self.columns)
         body = "\n".join("<tr>" + "".join(cell(i, c, v) for c, v in zip(self.columns, r)) + "</tr>"
                          for i, r in enumerate(self.rows))
-        note = f'<p class="note">{html.escape(self.note)}</p>' if self.note else ""
+        note = f'<p class="note">{html_text(self.note)}</p>' if self.note else ""
         legends = "".join(B.legend_html(f) for f in dict.fromkeys(fams.values()))
         wide = " wide" if len(self.columns) > WIDE_COLUMNS or extra else ""   # printed on a landscape page
-        return (f'{legends}<div class="table-wrap{wide}"><table id="{html.escape(anchor or self.key)}">'
-                f"<caption>{html.escape(self.title)}</caption>\n"
+        return (f'{legends}<div class="table-wrap{wide}"><table id="{html_text(anchor or self.key)}">'
+                f"<caption>{html_text(self.title)}</caption>\n"
                 f"<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody></table></div>\n{note}\n")
 
     def to_csv(self) -> str:
