@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .escape import CODE_SPAN, html_text, md_code, md_fence, md_inline, md_text, md_url
+from .escape import html_inline, html_text, md_code, md_fence, md_inline, md_text, md_url
 from .style import CSS
 from .tables import Table
 
@@ -74,12 +74,7 @@ class Section:
             self.files.append((path, description))
 
 
-_CODE = CODE_SPAN
-
-
-def _inline_html(text):
-    parts = _CODE.split(text)
-    return "".join(f"<code>{html_text(s)}</code>" if i % 2 else html_text(s) for i, s in enumerate(parts))
+_inline_html = html_inline  # paragraph text: the package's code spans, everything else escaped (.escape)
 
 
 def _table_links(key):

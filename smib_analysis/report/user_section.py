@@ -19,6 +19,7 @@ from ..claims.readings import AXIS_LABELS, value_text
 from ..claims.user import PAPER_LAWS
 from ..plotting import style
 from . import tables as T
+from .escape import user
 
 __all__ = ["user_controllers_section", "comparison_rows", "SECTION_KEY"]
 
@@ -104,8 +105,8 @@ def _one(doc_section, ctx, name):
     states = ("paper states x1..x4, law [u_f/T'_0, u_r/T_r]" if ctrl.states == "paper"
               else "physical states δ, ω, E, B_L, law [u_f, u_r] (converted by the package)")
     s = doc_section
-    s.p(f"{lab} (`{name}`): {ctrl.provenance}. Declared in {states}; gains {_gains_text(ctrl)}; loaded from "
-        f"`{d.user_specs.get(str(name), '?')}`; declaration `{repr(ctrl)}`.")
+    s.p(f"{user(lab)} (`{user(name)}`): {user(ctrl.provenance)}. Declared in {states}; gains {_gains_text(ctrl)}; "
+        f"loaded from `{user(d.user_specs.get(str(name), '?'))}`; declaration `{user(repr(ctrl))}`.")
     st = style(name)
     s.p("It stands beside the paper's laws everywhere in this report: the controller table of the model section, "
         "the Lyapunov checks, the small-signal analysis and the sweeps, Figures 3-6 and every reading at a glance "
