@@ -115,8 +115,8 @@ def _previous_report(tmp_path):
     (rep / "figures").mkdir(parents=True)
     (rep / "index.html").write_text("previous report")
     (rep / "figures" / "f.png").write_bytes(b"previous png")
-    (rep / ".smib-report").write_text('{"format": "smib-analysis report", "version": "0.1.0", '
-                                      '"files": ["figures/f.png", "index.html"]}\n')
+    from smib_analysis.fileio import write_marker
+    write_marker(rep)  # a report the package wrote: every file recorded with its SHA-256
     return rep, {f: (rep / f).read_bytes() for f in ("index.html", "figures/f.png", ".smib-report")}
 
 

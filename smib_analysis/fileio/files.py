@@ -34,7 +34,8 @@ import tempfile
 from .. import bounds
 from ..errors import SmibInputError
 
-__all__ = ["atomic_write", "check_output", "check_distinct", "read_text", "file_kind", "append_line"]
+__all__ = ["atomic_write", "check_output", "check_distinct", "read_text", "file_kind", "append_line",
+           "checked_path", "umask"]
 
 _KINDS = ((stat.S_ISREG, "regular file"), (stat.S_ISDIR, "folder"), (stat.S_ISFIFO, "FIFO"),
           (stat.S_ISCHR, "character device"), (stat.S_ISBLK, "block device"), (stat.S_ISSOCK, "socket"),
@@ -46,7 +47,7 @@ def file_kind(mode: int) -> str:
     return next((name for test, name in _KINDS if test(mode)), "special file")
 
 
-def _path(path, what: str) -> str:
+def checked_path(path, what: str) -> str:
     """``path`` as a non-empty ``str`` (a ``SmibInputError`` naming ``what`` otherwise)."""
     try:
         p = os.fspath(path)
@@ -60,7 +61,10 @@ def _path(path, what: str) -> str:
     return p
 
 
-def _umask() -> int:
+_path = checked_path
+
+
+def umask() -> int:
     """The process umask, read without changing it where Linux allows (``/proc/self/status``)."""
     with contextlib.suppress(OSError, ValueError, IndexError):
         with open("/proc/self/status", encoding="ascii", errors="replace") as fh:
@@ -107,7 +111,7 @@ def atomic_write(path, data, *, what: str = "output file", fsync: bool = True) -
         return _write_through(p, data, file_kind(st.st_mode), what)
     real = os.path.realpath(p)
     folder = os.path.dirname(real)
-    mode = stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~_umask()
+    mode = stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~umask()
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(real)}.tmp-", dir=folder)
     except OSError as exc:

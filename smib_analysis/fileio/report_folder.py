@@ -36,7 +36,7 @@ import stat
 import sys
 
 from ..errors import SmibInputError
-from .files import _path, atomic_write, file_kind
+from .files import atomic_write, checked_path, file_kind
 from .provenance import (first_unproven, new_build_id, new_nonce, own_marker, read_json, read_own_marker, record,
                          unlink_quietly, valid_record, walk)
 
@@ -107,7 +107,11 @@ def replace_folder(tmp: str, target: str, build: str | None = None) -> None:
             text = own_marker("set-aside folder", build or new_build_id(), nonce,
                               files=record(target, skip=(ASIDE_MARKER,)))
             atomic_write(os.path.join(target, ASIDE_MARKER), text, what="set-aside marker", fsync=False)
-        os.rename(target, backup)
+        try:
+            os.rename(target, backup)
+        except BaseException:
+            unlink_quietly(os.path.join(target, ASIDE_MARKER))
+            raise
     try:
         os.rename(tmp, target)
     except BaseException:
@@ -165,7 +169,7 @@ class ReportFolder:
 
     def __init__(self, out, *, force: bool = False, legacy_entries=(), report_files=None, what: str = "out",
                  warn=None):
-        self.given = _path(out, what)
+        self.given = checked_path(out, what)
         self.target = os.path.realpath(self.given)
         self.parent, self.name = os.path.split(self.target)
         self.force, self.legacy, self.what = bool(force), frozenset(legacy_entries), what
@@ -229,8 +233,9 @@ class ReportFolder:
         """Write the report marker into ``folder`` with this build's identifier (:func:`write_marker`)."""
         write_marker(folder, self.build)
 
-    def replace(self, tmp: str) -> None:
-        """Judge the target again, then move the finished ``tmp`` onto it (:func:`replace_folder`).
+    def replace(self, tmp: str, mover=None) -> None:
+        """Judge the target again, then move the finished ``tmp`` onto it (``mover(tmp, target)``,
+        default :func:`replace_folder`).
 
         An adopted unmarked folder (``force``) is replaced only if every file in it is one this
         build wrote again (a :class:`SmibInputError` otherwise; nothing is replaced).
@@ -242,7 +247,10 @@ class ReportFolder:
             if gone:
                 self._refuse(f"with --force, a folder holding only files this build writes again (it holds "
                              f"{gone[0]!r}, which this build does not write; nothing was replaced)")
-        replace_folder(tmp, self.target, self.build)
+        if mover is None:
+            replace_folder(tmp, self.target, self.build)
+        else:
+            mover(tmp, self.target)
         unlink_quietly(os.path.join(self.target, TEMP_MARKER))
 
     # -------------------------------------------------------------- the lock

@@ -187,7 +187,7 @@ def _render(data, cfg, folder, quiet):
             folder.write_marker(tmp)
             files.append(MARKER)
             prog.step()
-        folder.replace(tmp)
+        folder.replace(tmp, mover=replace_folder)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
