@@ -360,6 +360,13 @@ def test_a_lock_that_is_a_symlink_is_refused_and_its_target_untouched(tmp_path, 
 
 
 # ------------------------------------------------------------------ inputs are never outputs
+def test_cli_two_outputs_to_a_character_device_are_written_through(tmp_path, capsys, monkeypatch):
+    import smib_analysis.commands.simulate as S
+    monkeypatch.setattr(S, "_simulate", lambda *a: pytest.fail("reached the run: the paths were accepted"))
+    with pytest.raises(pytest.fail.Exception, match="reached the run"):
+        run_cli(["simulate", "--case", "1", "--json", os.devnull, "--csv", os.devnull], capsys)
+
+
 def test_cli_plot_and_json_onto_one_file_is_refused(tmp_path, capsys):
     f = tmp_path / "fig.png"
     code, _, err = run_cli(["simulate", "--case", "1", "--plot", str(f), "--json", str(f)], capsys)

@@ -274,8 +274,9 @@ def check_distinct(outputs, inputs=()) -> None:
     Parameters
     ----------
     outputs : iterable of (str, path or None)
-        ``(option, path)`` of every output file or folder of the command (``None`` and
-        ``"-"``, standard output, are skipped).
+        ``(option, path)`` of every output file or folder of the command (``None``, ``"-"``
+        -- standard output -- and a FIFO or character device such as ``/dev/null``, written
+        through, are skipped).
     inputs : iterable of (str, path or None)
         ``(option, path)`` of every input file (``None`` skipped).
 
@@ -284,7 +285,7 @@ def check_distinct(outputs, inputs=()) -> None:
     SmibInputError
         Naming the output option and path, and the input or output it would overwrite.
     """
-    outs = [(o, os.fsdecode(os.fspath(p))) for o, p in outputs if p is not None and p != "-"]
+    outs = [(o, os.fsdecode(os.fspath(p))) for o, p in outputs if p is not None and p != "-" and not _stream(p)]
     ins = [(o, os.fsdecode(os.fspath(p))) for o, p in inputs if p is not None and p != "-"]
     for i, (opt, path) in enumerate(outs):
         for other, src in ins:
@@ -295,6 +296,13 @@ def check_distinct(outputs, inputs=()) -> None:
             if _same(path, dst) or _inside(path, dst) or _inside(dst, path):
                 raise SmibInputError(opt, path, f"an output other than {other} {dst!r} (one would overwrite the "
                                                 "other; nothing was computed)")
+
+
+def _stream(path) -> bool:
+    """Whether ``path`` is a FIFO or a character device (written through, never replaced: it may take two outputs)."""
+    with contextlib.suppress(OSError, ValueError, TypeError):
+        return file_kind(os.stat(path).st_mode) in ("FIFO", "character device")
+    return False
 
 
 def _inside(path: str, folder: str) -> bool:
