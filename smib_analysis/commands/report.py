@@ -79,7 +79,8 @@ def run(args) -> int:
     if args.controller:  # the folder is judged before the user's controllers are imported and checked
         from ..fileio import ReportFolder
         from ..report.build import REPORT_ENTRIES, REPORT_FILES
-        with ReportFolder(out, force=args.force, legacy_entries=REPORT_ENTRIES, report_files=REPORT_FILES):
+        with ReportFolder(out, force=args.force, legacy_entries=REPORT_ENTRIES, report_files=REPORT_FILES,
+                          warn=lambda line: None):  # the build itself warns
             pass
     cfg = config_of(args)
     info = build_report(cfg, out, quiet=args.quiet, force=args.force)

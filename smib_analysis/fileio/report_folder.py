@@ -297,8 +297,13 @@ class ReportFolder:
                 return
         except FileNotFoundError:
             return
-        if not created and not self._own_lock(os.pread(fd, 65536, 0)):
-            self._refuse_lock()
+        if not created:
+            content = os.pread(fd, 65536, 0)
+            if not content:  # a build that has just created it and not yet written its marker (or died then)
+                self._refuse(f"a folder no other build is writing ({self.lock_path!r} is an empty lock file: "
+                             "another smib-analysis build is starting, or one died there; it is left alone)")
+            if not self._own_lock(content):
+                self._refuse_lock()
         nonce = new_nonce()
         os.ftruncate(fd, 0)
         os.pwrite(fd, own_marker("lock", self.build, nonce, pid=os.getpid()).encode(), 0)
