@@ -475,12 +475,12 @@ def test_leftovers_of_an_interrupted_build_are_removed(tmp_path, fake, monkeypat
     B.build_report(None, tmp_path / "rep", quiet=True)
     rf = ReportFolder(tmp_path / "rep").__enter__()  # a build that dies after making its temporary folder
     (pathlib.Path(rf.new_temp()) / "index.html").write_text("half")
-    os.close(rf._fd)
+    os.close(rf.lock.fd)
     with monkeypatch.context() as m:  # and one that died while deleting the report it had set aside
         m.setattr(RF.shutil, "rmtree", lambda *a, **k: None)
         B.build_report(None, tmp_path / "rep", quiet=True)
     assert [e[:9] for e in _listing(tmp_path)] == [".rep.old-", ".rep.tmp-", "rep"]
-    os.close(ReportFolder(tmp_path / "rep").__enter__()._fd)  # a build that dies holding its lock
+    os.close(ReportFolder(tmp_path / "rep").__enter__().lock.fd)  # a build that dies holding its lock
     assert ".rep.lock" in _listing(tmp_path) and ".rep.tmp-" not in " ".join(_listing(tmp_path))
     for name in (".rep.tmp-abc123xy", ".rep.old-zz99_k2q"):  # made by hand: no marker of the package
         (tmp_path / name).mkdir()

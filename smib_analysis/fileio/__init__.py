@@ -10,7 +10,8 @@ The package deletes or replaces only what it can prove it wrote.  One module per
 * :mod:`.report_folder` -- :class:`ReportFolder`, the guard of a report build (marker
   :data:`MARKER`), :func:`replace_folder`;
 * :mod:`.study_folder` -- :class:`StudyFolder`, the guard of a streamed study (marker
-  :data:`STUDY_MARKER`).
+  :data:`STUDY_MARKER`);
+* :mod:`.lock` -- the build lock ``.NAME.lock`` beside either (it carries its own marker).
 
 Every name of the former single module ``smib_analysis.fileio`` is importable from here.
 """

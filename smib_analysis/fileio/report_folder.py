@@ -27,7 +27,6 @@ parents, the home folder, ``/``.
 from __future__ import annotations
 
 import contextlib
-import errno
 import json
 import os
 import re
@@ -37,13 +36,9 @@ import sys
 
 from ..errors import SmibInputError
 from .files import atomic_write, checked_path, file_kind
+from .lock import BuildLock
 from .provenance import (first_unproven, new_build_id, new_nonce, own_marker, read_json, read_own_marker, record,
                          unlink_quietly, valid_record, walk)
-
-try:  # POSIX
-    import fcntl
-except ImportError:  # pragma: no cover - no locking on platforms without fcntl
-    fcntl = None
 
 __all__ = ["MARKER", "TEMP_MARKER", "ASIDE_MARKER", "ReportFolder", "replace_folder", "write_marker", "read_marker",
            "protected"]
@@ -178,7 +173,7 @@ class ReportFolder:
         self.build = new_build_id()
         self.adopted = None  # the files of an adopted unmarked folder (force)
         self._warn = warn or _warn
-        self._fd = self._lock_nonce = None
+        self.lock = BuildLock(self.lock_path, self.build, self._refuse)
         self._temps: list[str] = []
         self._leftover = re.compile(rf"\.{re.escape(self.name)}\.(tmp|old)-(.+)", re.S)
 
@@ -255,77 +250,10 @@ class ReportFolder:
 
     # -------------------------------------------------------------- the lock
     def _lock(self) -> None:
-        if fcntl is None:  # pragma: no cover
-            return
-        flags = os.O_RDWR | getattr(os, "O_NOFOLLOW", 0) | os.O_CLOEXEC | getattr(os, "O_NONBLOCK", 0)
-        for _ in range(20):
-            created = True
-            try:
-                fd = os.open(self.lock_path, flags | os.O_CREAT | os.O_EXCL, 0o666)
-            except FileExistsError:
-                created = False
-                try:
-                    fd = os.open(self.lock_path, flags)
-                except FileNotFoundError:
-                    continue
-                except OSError:
-                    self._refuse_lock()
-            try:
-                self._take(fd, created)
-            except BaseException:
-                os.close(fd)
-                raise
-            if self._fd is not None:
-                return
-            os.close(fd)
-        raise OSError(errno.EAGAIN, "could not take the build lock", self.lock_path)  # pragma: no cover
-
-    def _refuse_lock(self):
-        self._refuse(f"a folder whose lock file {self.lock_path!r} is one the package wrote (it is not; it is left "
-                     "alone: move it away)")
-
-    def _take(self, fd: int, created: bool) -> None:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            self._refuse_lock()
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            self._refuse(f"a folder no other build is writing (another smib-analysis report holds "
-                         f"{self.lock_path!r}; wait for it to finish)")
-        try:  # the file may have been removed and recreated by a finishing build: lock the current one
-            if not os.path.samestat(os.fstat(fd), os.lstat(self.lock_path)):
-                return
-        except FileNotFoundError:
-            return
-        if not created:
-            content = os.pread(fd, 65536, 0)
-            if not content:  # a build that has just created it and not yet written its marker (or died then)
-                self._refuse(f"a folder no other build is writing ({self.lock_path!r} is an empty lock file: "
-                             "another smib-analysis build is starting, or one died there; it is left alone)")
-            if not self._own_lock(content):
-                self._refuse_lock()
-        nonce = new_nonce()
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, own_marker("lock", self.build, nonce, pid=os.getpid()).encode(), 0)
-        self._fd, self._lock_nonce = fd, nonce
-
-    @staticmethod
-    def _own_lock(data: bytes, nonce: str | None = None) -> bool:
-        try:
-            d = json.loads(data.decode("utf-8"))
-        except (ValueError, RecursionError):
-            return False
-        return isinstance(d, dict) and d.get("format") == "smib-analysis lock" and \
-            isinstance(d.get("nonce"), str) and (nonce is None or d["nonce"] == nonce)
+        self.lock.acquire()
 
     def _unlock(self) -> None:
-        if self._fd is not None:
-            with contextlib.suppress(OSError):
-                if os.path.samestat(os.fstat(self._fd), os.lstat(self.lock_path)) and \
-                        self._own_lock(os.pread(self._fd, 65536, 0), self._lock_nonce):
-                    os.unlink(self.lock_path)
-            os.close(self._fd)
-            self._fd = None
+        self.lock.release()
 
     # -------------------------------------------------------------- leftovers
     def _is_own_temp(self, path: str) -> bool:
