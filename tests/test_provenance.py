@@ -162,12 +162,18 @@ def test_a_user_file_three_levels_deep_is_refused(tmp_path, fake):
     assert (deep / "x.txt").read_text() == "mine"
 
 
-def test_a_symlink_inside_a_report_is_refused_and_its_target_untouched(tmp_path, fake):
+@pytest.mark.parametrize("what", ["file", "folder"])
+def test_a_symlink_inside_a_report_is_refused_and_its_target_untouched(tmp_path, fake, what):
     _build(tmp_path / "rep")
-    (tmp_path / "mine.txt").write_text("mine")
-    (tmp_path / "rep" / "figures" / "link.png").symlink_to(tmp_path / "mine.txt")
+    (tmp_path / "photos").mkdir()
+    (tmp_path / "photos" / "mine.txt").write_text("mine")
+    link = tmp_path / "rep" / "figures" / "link.png"
+    if what == "folder":  # a whole folder of the user's, linked in place of a report folder
+        os.rename(tmp_path / "rep" / "figures", tmp_path / "figs")
+        link = tmp_path / "rep" / "figures"
+    link.symlink_to(tmp_path / ("photos/mine.txt" if what == "file" else "photos"))
     _refused(fake, tmp_path / "rep", "symlink")
-    assert (tmp_path / "mine.txt").read_text() == "mine" and (tmp_path / "rep" / "figures" / "link.png").is_symlink()
+    assert (tmp_path / "photos" / "mine.txt").read_text() == "mine" and link.is_symlink()
 
 
 def _rewrite_marker(folder, edit):
