@@ -518,3 +518,18 @@ def test_a_users_words_read_as_written():
     md, html = _rendered(text)
     out = _markdown_html(md)
     assert H.escape(text, quote=False) in out and H.escape(text) in html
+
+
+def test_report_marker_is_the_same_for_the_same_files(tmp_path):
+    """The marker's build identifier is a hash of the file record: two folders with the same files get the
+    same marker bytes (a rebuilt committed report leaves its marker unchanged); one changed byte changes it."""
+    from smib_analysis.fileio.report_folder import MARKER, write_marker
+    for name in ("a", "b", "c"):
+        (tmp_path / name / "data").mkdir(parents=True)
+        (tmp_path / name / "report.md").write_text("# report\n")
+        (tmp_path / name / "data" / "x.csv").write_text("t,x\n0,1\n" if name != "c" else "t,x\n0,2\n")
+    ids = [write_marker(tmp_path / n) for n in ("a", "b", "c")]
+    marker = [(tmp_path / n / MARKER).read_bytes() for n in ("a", "b", "c")]
+    assert ids[0] == ids[1] and marker[0] == marker[1]
+    assert ids[2] != ids[0] and marker[2] != marker[0]
+    assert json.loads(marker[0])["build"] == ids[0]

@@ -29,7 +29,7 @@ import re
 import secrets
 import stat
 
-__all__ = ["new_build_id", "new_nonce", "file_digest", "walk", "record", "valid_record", "first_unproven",
+__all__ = ["new_build_id", "content_build_id", "new_nonce", "file_digest", "walk", "record", "valid_record", "first_unproven",
            "own_marker", "read_own_marker", "read_json", "MAX_RECORD_BYTES"]
 
 #: the largest marker or own marker read back (bytes); a larger one is invalid, not read
@@ -42,6 +42,15 @@ def new_build_id() -> str:
     """A new build identifier: ``<package version>+<16 random hex digits>``."""
     from .. import __version__
     return f"{__version__}+{secrets.token_hex(8)}"
+
+
+def content_build_id(files) -> str:
+    """The identifier of a finished build: ``<package version>+<16 hex digits>`` of the SHA-256 of its file
+    record (``{relative path: [size, sha256]}``), so that the same files give the same marker (a reproducible
+    build leaves a committed report's marker unchanged)."""
+    from .. import __version__
+    digest = hashlib.sha256(json.dumps(files, sort_keys=True).encode()).hexdigest()[:16]
+    return f"{__version__}+{digest}"
 
 
 def new_nonce() -> str:

@@ -37,7 +37,7 @@ import sys
 from ..errors import SmibInputError
 from .files import atomic_write, checked_path, file_kind
 from .lock import BuildLock
-from .provenance import (first_unproven, new_build_id, new_nonce, own_marker, read_json, read_own_marker, record,
+from .provenance import (content_build_id, first_unproven, new_build_id, new_nonce, own_marker, read_json, read_own_marker, record,
                          unlink_quietly, valid_record, walk)
 
 __all__ = ["MARKER", "TEMP_MARKER", "ASIDE_MARKER", "ReportFolder", "replace_folder", "write_marker", "read_marker",
@@ -53,14 +53,20 @@ _STATES = {"none": f"no {MARKER} marker", "invalid": f"a {MARKER} marker that is
            "legacy": f"a {MARKER} marker of an older format (names without SHA-256: it proves nothing)"}
 
 
-def write_marker(folder, build: str | None = None) -> None:
-    """Write :data:`MARKER` into ``folder``, recording every file now in it with its SHA-256 (call it last)."""
+def write_marker(folder) -> str:
+    """Write :data:`MARKER` into ``folder``, recording every file now in it with its SHA-256 (call it last).
+
+    Returns the build identifier it records, :func:`~.provenance.content_build_id` of the files: two builds
+    that write the same files write the same marker.
+    """
     from .. import __version__
     folder = os.fspath(folder)
     files = record(folder, skip=(MARKER, TEMP_MARKER))
+    build = content_build_id(files)
     text = json.dumps({"format": _FORMAT, "marker": _MARKER_FORMAT, "version": __version__,
-                       "build": build or new_build_id(), "files": files}, indent=0, sort_keys=True)
+                       "build": build, "files": files}, indent=0, sort_keys=True)
     atomic_write(os.path.join(folder, MARKER), text + "\n", what="report marker", fsync=False)
+    return build
 
 
 def _load_marker(folder: str) -> tuple[dict | None, str]:
@@ -225,8 +231,17 @@ class ReportFolder:
         return tmp
 
     def write_marker(self, folder) -> None:
-        """Write the report marker into ``folder`` with this build's identifier (:func:`write_marker`)."""
-        write_marker(folder, self.build)
+        """Write the report marker into the finished temporary ``folder`` (:func:`write_marker`).
+
+        The build's identifier becomes the content identifier the marker records, and the folder's own
+        :data:`TEMP_MARKER` is rewritten to name it, so that an interrupted move is still recognised.
+        """
+        own = os.path.join(folder, TEMP_MARKER)
+        mine = read_own_marker(own, "temporary folder")
+        self.build = write_marker(folder)
+        if mine is not None:
+            atomic_write(own, own_marker("temporary folder", self.build, mine["nonce"]),
+                         what="temporary-folder marker", fsync=False)
 
     def replace(self, tmp: str, mover=None) -> None:
         """Judge the target again, then move the finished ``tmp`` onto it (``mover(tmp, target)``,
