@@ -21,7 +21,8 @@ unless ``quiet``):
     (:meth:`ReportConfig.readings`: ``T_r`` reading x measurement model x limits x the model
     options turned on) -- x case x controller, as :class:`SimulationJob` s on
     :func:`smib_analysis.executor.parallel_map` (every controller at the default reading, the
-    paper's three under every reading), and each variant's small-signal summary of the paper's
+    paper's three under every reading; the paper's three also continued to the long horizon of the
+    asymptotic claims, 60 s), and each variant's small-signal summary of the paper's
     controllers (:class:`LinearJob`);
 ``studies``
     critical clearing time, robustness, regions of attraction at the default reading (the
@@ -29,8 +30,9 @@ unless ``quiet``):
     under every ``T_r`` reading x measurement model (one pool; about 30 s cold), for the claim
     "enhance transient stability";
 ``claims``
-    per-variant evidence (:mod:`smib_analysis.claims.evidence`) up to the figures' horizon, the
-    verdicts on every variant (:func:`smib_analysis.claims.evaluate_claims`), the same at ``t_end``
+    per-variant evidence (:mod:`smib_analysis.claims.evidence`) up to the figures' horizon and, for
+    the asymptotic claims, on the runs continued to the long horizon (60 s), the
+    verdicts on every variant, their criterion sensitivity (:mod:`smib_analysis.claims.sensitivity`) (:func:`smib_analysis.claims.evaluate_claims`), the same at ``t_end``
     (the horizon's effect) and the reading closest to the paper's figures
     (:func:`smib_analysis.claims.closest_reading`); the user's controllers against the paper's laws
     (:mod:`smib_analysis.claims.user`).
@@ -91,6 +93,8 @@ class Evidence:
     complexity: dict = field(default_factory=dict)
     evidence: dict = field(default_factory=dict)
     claims: list = field(default_factory=list)
+    long_sims: dict = field(default_factory=dict)
+    flips: dict = field(default_factory=dict)
     timings: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
     user_controllers: tuple = ()
@@ -268,17 +272,37 @@ class Pipeline:
             out += [LinearJob(key, n, **f) for n in cfg.paper_controllers]
         return out
 
+    def long_jobs(self) -> list:
+        """The paper's laws in both cases under every reading, continued to the long horizon of the asymptotic
+        claims (:data:`smib_analysis.claims.criteria.LONG_HORIZON`, 60 s); a job's ``variant`` is the
+        variant key."""
+        from .claims.criteria import LONG_HORIZON
+        cfg, d = self.config, self.data
+        out = []
+        for key, r in d.variants.items():
+            f = self._job_fields(r)
+            out += [SimulationJob(key, case, n, f["tr_reading"], f["measurement"], f["limits"], LONG_HORIZON,
+                                  cfg.dt_out, cfg.method, cfg.fallback_method, cfg.run_budget, f["lag"],
+                                  f["convention"], f["e_dynamics"]) for case in cfg.cases for n in cfg.paper_controllers]
+        return out
+
     def simulations(self):
         d = self.data
         jobs = self.jobs()
+        n_short = len(jobs)
+        jobs = jobs + self.long_jobs()
         tasks = group_jobs(jobs)
         with Progress(len(jobs), "simulations (every reading)", self.quiet) as prog:
             parts = parallel_map(run_group, tasks, workers=self.config.workers, progress=prog)
-        sims, lin = {}, {}
+        sims, lin, long = {}, {}, {}
+        short = {id(j) for j in jobs[:n_short]}
         for task, results in zip(tasks, parts):
             for j, r in zip(task.jobs, results):
                 if isinstance(j, LinearJob):
                     lin.setdefault(j.variant, {})[j.controller] = r
+                    continue
+                if id(j) not in short:
+                    long.setdefault(j.variant, {}).setdefault(j.case, {})[j.controller] = r
                     continue
                 sims.setdefault(j.variant, {}).setdefault(j.case, {})[j.controller] = r
                 if "fallback_from" in r.options:
@@ -288,6 +312,8 @@ class Pipeline:
         order = list(self.names)
         d.sims = {v: {c: {n: sims[v][c][n] for n in order if n in sims[v][c]} for c in self.config.cases}
                   for v in d.variants}
+        d.long_sims = {v: {c: {n: long[v][c][n] for n in order if n in long.get(v, {}).get(c, {})}
+                           for c in self.config.cases} for v in d.variants if v in long}
         d.variant_linear = {v: {n: s for n, s in lin.get(v, {}).items() if s is not None} for v in d.variants}
         d.metrics = {v: {c: {n: C.run_metrics(r) for n, r in by.items()} for c, by in bc.items()}
                      for v, bc in d.sims.items()}
@@ -354,23 +380,94 @@ class Pipeline:
             symbolic = all(r.get(a) == md[a] for a in ("lag", "convention", "e_dynamics"))
             ev = C.variant_evidence(d.sims[key], horizon, d.variant_linear.get(key, {}),
                                     d.lyapunov_evidence if symbolic else None,
-                                    d.complexity if symbolic else None)
+                                    d.complexity if symbolic else None, long_sims=d.long_sims.get(key))
             cct = d.claim_cct.get((r.tr_reading, r.measurement))
             if cct is not None and r.limits == "off" and symbolic:
                 ev["studies"] = C.study_evidence({"cct": cct})
             out[key] = ev
         return out
 
+    def _equilibria(self) -> dict | None:
+        """Every equilibrium of law (16)'s closed loop in ``D`` found by Newton from a grid of starts (default reading).
+
+        ``{"found": [[delta (rad), omega (rad/s), E (pu), B_L (pu)], ...], "starts": n}``; ``None`` without law (16).
+        """
+        import itertools
+        import math
+
+        import numpy as np
+
+        from .closedloop import ClosedLoop
+        cfg = self.config
+        if C.PROPOSED not in self.controllers:
+            return None
+        loop = ClosedLoop(C.PROPOSED, cfg.measurement, self.plant)
+        starts = list(itertools.product(np.linspace(0.1, 1.47, 6), (0.8, 1.1, 1.4), (0.1, 0.3, 0.5)))
+        found = []
+        for d0, e0, b0 in starts:
+            y = loop.find_equilibrium(guess=(d0, 0.0, e0, b0))
+            if y is None or not 0.0 < y[0] < math.pi / 2:
+                continue
+            if not any(np.max(np.abs(y - f)) < 1e-6 for f in found):
+                found.append(y)
+        return {"found": [[float(v) for v in y] for y in found], "starts": len(starts)}
+
+    def _structure(self, evidence):
+        """``evidence["structure"]`` of every variant on the default model options (:mod:`smib_analysis.claims.structural`)."""
+        import dataclasses
+
+        from .claims.readings import model_defaults
+        from .claims.structural import structure_evidence, symbolic_structure
+        d, md = self.data, model_defaults()
+        sym = symbolic_structure()
+        gains = {n: {f.name: float(getattr(c.gains, f.name)) for f in dataclasses.fields(c.gains)}
+                 for n, c in self.controllers.items() if n in (C.PROPOSED, C.BS, C.II) and c.gains is not None}
+        eq = self._equilibria()
+        region = (d.studies or {}).get("region")
+        pm = float(self.plant.P_m)
+        for key, r in d.variants.items():
+            if not all(r.get(a) == md[a] for a in ("lag", "convention", "e_dynamics")):
+                continue
+            default = key == d.default_variant
+            evidence[key]["structure"] = structure_evidence(sym, gains, d.errata, d.sims.get(key),
+                                                            region if default else None,
+                                                            eq if default else None, pm)
+
     def claims(self):
         d, cfg = self.data, self.config
-        claims = C.CLAIMS + C.STUDY_CLAIMS
+        from .claims.structural import STRUCTURAL_CLAIMS
+        claims = C.CLAIMS + STRUCTURAL_CLAIMS + C.STUDY_CLAIMS
         d.evidence = self._evidence(cfg.figure_horizon)
+        self._structure(d.evidence)
         d.claims = C.evaluate_claims(d.evidence, d.variants, claims=claims, default=d.default_variant)
+        self._sensitivity(claims)
         if cfg.t_end > cfg.figure_horizon:
-            d.claims_at_t_end = C.evaluate_claims(self._evidence(cfg.t_end), d.variants, claims=claims,
-                                                  default=d.default_variant)
+            at_end = self._evidence(cfg.t_end)
+            self._structure(at_end)
+            d.claims_at_t_end = C.evaluate_claims(at_end, d.variants, claims=claims, default=d.default_variant)
         d.closest = C.closest_reading(d.claims, d.variants)
         self._user_claims()
+
+    def _sensitivity(self, claims):
+        """Each verdict over the range of every criterion parameter it reads (:mod:`smib_analysis.claims.sensitivity`).
+
+        Re-reads the stored runs only; the figures' horizon is swept up to the simulations' ``t_end``.
+        """
+        from .claims import sensitivity as S
+        from .claims.criteria import PARAMETERS
+        from .claims.evidence import reread
+        d, cfg = self.data, self.config
+        paper = tuple(cfg.paper_controllers)
+        fh = PARAMETERS["FIGURE_HORIZON"]
+        ranges = {"FIGURE_HORIZON": (min(fh.lo, cfg.t_end), min(fh.hi, cfg.t_end))}
+
+        def build(crit):
+            return {v: reread(ev, d.sims[v], d.long_sims.get(v), crit, controllers=paper)
+                    for v, ev in d.evidence.items()}
+        with Progress(0, "criterion sensitivity (re-reading the runs)", self.quiet):
+            d.flips = S.sweep(claims, d.evidence, d.variants, d.default_variant, build,
+                              base={r.key: r.verdict for r in d.claims}, ranges=ranges)
+        d.claims = S.apply(list(zip(d.claims, claims)), d.flips, ranges)
 
     def _user_claims(self):
         """Each user controller against the paper's laws, on every variant (:mod:`smib_analysis.claims.user`)."""

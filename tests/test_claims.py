@@ -25,6 +25,16 @@ def _run(settle=1.0, peak=0.3, vt_open=0.05, vt_other=0.03, status="ok"):
     return m
 
 
+def _conv(t_in=2.0, outcome="converged", status="ok", delta=(0.45, 0.8)):
+    """The convergence record of one run continued to the long horizon (smib_analysis.claims.evidence.convergence)."""
+    m = {"status": status, "message": "", "t_stop": K.LONG_HORIZON if status == "ok" else 1.08,
+         "horizon": K.LONG_HORIZON, "reached": status == "ok", "delta_min": delta[0], "delta_max": delta[1]}
+    for s in SIGNALS:
+        m.update({f"{s}_band": K.CONVERGENCE_BAND[s], f"{s}_final": 1e-12, f"{s}_rest": 1e-11,
+                  f"{s}_t_in": t_in, f"{s}_outcome": outcome})
+    return m
+
+
 def _evidence():
     """A world in which every claim of the paper is true (numbers far from every threshold)."""
     cases = {c: {PROPOSED: _run(settle=1.0, peak=0.2, vt_other=0.02), II: _run(settle=1.05, peak=0.21, vt_other=0.02),
@@ -37,7 +47,8 @@ def _evidence():
                        BS: {"max_real": -0.5, "min_damping": 0.3}},
             "lyapunov": {PROPOSED: {"rate_claim_holds": True}, BS: {"rate_claim_holds": True}},
             "complexity": {PROPOSED: px, II: dict(big), BS: dict(big)},
-            "equilibrium": {"V_t": 0.98967}}
+            "equilibrium": {"V_t": 0.98967},
+            "asymptotic": {c: {k: _conv() for k in (PROPOSED, II, BS)} for c in ("1", "2")}}
 
 
 def _verdicts(ev):
@@ -45,11 +56,11 @@ def _verdicts(ev):
 
 
 def _verdict(ev, key):
-    return _verdicts(ev)[key].verdict
+    return _verdicts(ev)[key].base_verdict
 
 
 def test_every_claim_supported_in_the_ideal_world():
-    bad = {k: (r.verdict, r.evidence) for k, r in _verdicts(_evidence()).items() if r.verdict != "supported"}
+    bad = {k: (r.verdict, r.evidence) for k, r in _verdicts(_evidence()).items() if r.base_verdict != "supported"}
     assert not bad
 
 
@@ -78,6 +89,10 @@ def _rel(case, ctrl, key, other, factor=1.0):
     return f
 
 
+def _asym(case, ctrl, key):
+    return lambda e, x: e["asymptotic"][case][ctrl].update({key: x})
+
+
 def _lyap(ctrl):
     return lambda e, x: e["lyapunov"][ctrl].update(rate_claim_holds=x)
 
@@ -94,14 +109,16 @@ CROSSINGS = [
     ("abstract_good_dynamics", _rel("2", PROPOSED, "delta_settle", II, K.COMPARABLE), 1.0, 1 + 2 * K.TIE_REL),
     ("theorem3_asymptotic", _lin(PROPOSED, "max_real"), -1e-9, 1e-9),
     ("eq17", _lyap(PROPOSED), True, False),
-    ("eq18_limits", _set("2", PROPOSED, P_E_settle=None), K.FIGURE_HORIZON - 0.5, math.inf),
+    ("eq18_limits", _asym("2", PROPOSED, "P_E_outcome"), "converged", "still moving"),
     ("theorem4_rate", _lyap(BS), True, False),
     ("theorem4_stable", _lin(BS, "max_real"), -1e-9, 1e-9),
-    ("case1_return", _set("1", II, delta_max=None), K.REGION[1] * _BELOW, K.REGION[1] * _ABOVE),
+    ("case1_return", _asym("1", BS, "delta_max"), K.REGION[1] * _BELOW, K.REGION[1] * _ABOVE),
+    ("case1_return_ii", _asym("1", II, "delta_max"), K.REGION[1] * _BELOW, K.REGION[1] * _ABOVE),
     ("case1_similar_over_bs", _rel("1", II, "delta_settle", BS), _WIN, 1.0),
     ("case1_greatly_better", _rel("1", PROPOSED, "delta_settle", BS, K.GREATLY), _WIN, 1.0),
     ("case1_overshoot", _rel("1", PROPOSED, "omega_peak", BS), _WIN, 1.0),
-    ("case2_settle", _set("2", BS, delta_min=None), 1e-6, -1e-6),
+    ("case2_settle", _asym("2", BS, "delta_min"), 1e-6, -1e-6),
+    ("case2_settle_ii", _asym("2", II, "omega_outcome"), "converged", "diverging"),
     ("case2_vt_regulated", _set("2", PROPOSED, vt_dev_other=None), K.VT_BAND * _BELOW, K.VT_BAND * _ABOVE),
     ("case2_damps", _rel("2", PROPOSED, "V_t_settle", BS), _WIN, 1.0),
     ("case2_vt_close", _rel("2", PROPOSED, "V_t_peak", BS), _WIN, 1.0),
@@ -113,7 +130,7 @@ CROSSINGS = [
     ("outperforms_bs", _rel("2", PROPOSED, "delta_peak", BS), _WIN, 1.0),
     ("conclusion_large_disturbance", _set("1", PROPOSED, vt_dev_other=None), K.VT_BAND * _BELOW,
      K.VT_BAND * _ABOVE),
-    ("conclusion_stable_equilibrium", _set("1", PROPOSED, E_settle=None), 2.0, math.inf),
+    ("conclusion_stable_equilibrium", _asym("1", PROPOSED, "E_outcome"), "converged", "still moving"),
     ("conclusion_vs_ii_bs", _rel("1", PROPOSED, "delta_settle", BS, K.GREATLY), _WIN, 1.0),
     ("conclusion_vt", _set("2", PROPOSED, vt_dev_other=None), K.VT_BAND * _BELOW, K.VT_BAND * _ABOVE),
 ]
@@ -152,7 +169,7 @@ def test_the_settling_times_of_two_laws_with_identical_poles_tie():
         ev = _evidence()
         ev["cases"]["2"][PROPOSED]["delta_settle"], ev["cases"]["2"][II]["delta_settle"] = mine, theirs
         r = _verdicts(ev)["case2_better_than_ii"]
-        assert r.verdict == "not supported" and "(tie)" in r.evidence
+        assert r.verdict == "on the reconstruction: not supported" and "(tie)" in r.evidence
 
 
 def test_simplicity_is_not_measurable_unless_the_proxies_agree():
@@ -162,7 +179,7 @@ def test_simplicity_is_not_measurable_unless_the_proxies_agree():
     ev["complexity"][BS] = {"operations": 99, "terms": 51, "operations_cse": 31, "design_constants": 3,
                             "full_state_model": 1}
     r = _verdicts(ev)["abstract_simpler"]
-    assert r.verdict == "not measurable" and "no clear difference" in r.evidence
+    assert r.base_verdict == "not measurable" and "no clear difference" in r.evidence
     # the proxies contradict each other: still not measurable
     ev["complexity"][BS] = {"operations": 300, "terms": 150, "operations_cse": 10, "design_constants": 3,
                             "full_state_model": 1}
@@ -186,10 +203,11 @@ def test_clearly_fewer_is_the_margin():
 
 def test_a_run_that_stopped_fails_every_return_claim():
     ev = _evidence()
-    ev["cases"]["1"][II].update(status="resonance", completed=False, t_stop=1.08)
-    for key in ("case1_return",):
-        r = _verdicts(ev)[key]
-        assert r.verdict == "not supported" and "resonance at 1.08 s" in r.evidence
+    ev["asymptotic"]["1"][II] = _conv(status="resonance")
+    r = _verdicts(ev)["case1_return_ii"]
+    assert r.verdict == "on the reconstruction: not supported"
+    assert "not determined, the run stopped at 1.08 s (resonance)" in r.evidence
+    assert _verdicts(ev)["case1_return"].verdict == "supported"   # the I&I reconstruction is not law (16) or (19)
 
 
 def test_the_transient_is_judged_not_only_the_final_value():
@@ -198,13 +216,14 @@ def test_the_transient_is_judged_not_only_the_final_value():
     assert _verdict(ev, "conclusion_large_disturbance") == "not supported"
     assert "line open 0.7 pu" in _verdicts(ev)["conclusion_large_disturbance"].evidence
     ev = _evidence()
-    ev["cases"]["1"][PROPOSED]["delta_max"] = 1.85    # beyond the region of operation, back at the end
+    ev["asymptotic"]["1"][PROPOSED]["delta_max"] = 1.85    # beyond the region of operation, back at the end
     assert _verdict(ev, "conclusion_stable_equilibrium") == "not supported"
 
 
 def test_missing_evidence_is_not_evaluated_never_dropped():
     ev = _evidence()
     del ev["cases"]["2"]
+    del ev["asymptotic"]["2"]
     del ev["lyapunov"]
     res = _verdicts(ev)
     assert res["case2_settle"].verdict == "not evaluated" and res["eq17"].verdict == "not evaluated"

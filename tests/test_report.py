@@ -220,8 +220,8 @@ def test_verdict_matrix_covers_every_variant_and_claim(built):
     d = built.data
     assert len(d.variants) == 2 * 2 * 2                    # T_r x (measured, nominal) x limits
     t = json.load(open(os.path.join(built.folder, "data", "verdict_matrix.json"), encoding="utf-8"))
-    assert len(t["columns"]) == len(d.variants) + 2
-    assert [r[0] for r in t["rows"]] == [c.key for c in d.claims]
+    assert len(t["columns"]) == len(d.variants) + 5
+    assert [r[0] for r in t["rows"]] == [c.key for c in d.claims if not c.reconstruction]
     for c in d.claims:
         assert set(c.cells) == set(d.variants)           # no variant dropped
     claims = json.load(open(os.path.join(built.folder, "data", "claims.json"), encoding="utf-8"))

@@ -84,7 +84,7 @@ def test_the_verdict_matrix_covers_every_variant():
     claims = [_claim(lambda ev: ("t", ev["r"].limits == "off"), "a"), _claim(lambda ev: ("t", True), "b")]
     res = evaluate_claims({k: {"r": r} for k, r in VARIANTS.items()}, VARIANTS, claims=claims)
     t = verdict_matrix(res, VARIANTS)
-    assert len(t.columns) == len(VARIANTS) + 2 and len(t.rows) == 2
+    assert len(t.columns) == len(VARIANTS) + 5 and len(t.rows) == 2      # claim, kind, quote, cells, verdict, criterion
     for v, r in VARIANTS.items():
         col = t.column(r.short)
         assert col == ["✓" if r.limits == "off" else "✗", "✓"]

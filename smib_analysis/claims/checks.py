@@ -14,7 +14,7 @@ import math
 from . import criteria as K
 from .verdicts import NOT_MEASURABLE, MissingEvidence, all_parts
 
-__all__ = ["PROPOSED", "II", "BS", "ran", "returns", "regulates", "beats", "smaller_peak", "similar",
+__all__ = ["PROPOSED", "II", "BS", "converges", "ran", "returns", "regulates", "beats", "smaller_peak", "similar",
            "stable_linear", "lyapunov_holds", "simpler", "settle", "peak", "fmt", "join", "vt_bands", "joined",
            "need_cases", "damping_better"]
 
@@ -76,6 +76,54 @@ def _horizon(ev):
 
 
 # ------------------------------------------------------------------ criteria
+def _conv(ev, case, ctrl):
+    try:
+        return ev["asymptotic"][case][ctrl]
+    except (KeyError, TypeError):
+        raise MissingEvidence(f"the run of case {case} / {ctrl} continued to the long horizon") from None
+
+
+def converges(ev, case, ctrl, signals=_RETURN_SIGNALS, region=True):
+    """(text, ok): the asymptotic criterion (:func:`~.evidence.convergence`) for ``signals``.
+
+    Holds when every signal has converged (inside its absolute band about ``x_e`` from ``t_c`` to
+    the long horizon and at rest there) and, with ``region``, the power angle stayed in the
+    region of operation ``0 < δ < π/2`` for the whole run.  The text gives the convergence time
+    ``t_c`` (s, the latest signal's) and its certificate, or what the run did instead.
+    """
+    c = _conv(ev, case, ctrl)
+    head = f"case {case} {ctrl}"
+    if not c["reached"]:
+        why = f"{c['status']}: {c['message']}" if c["message"] else c["status"]
+        return f"{head}: not determined, the run stopped at {c['t_stop']:.4g} s ({why})", False
+    bad = [(s, c[f"{s}_outcome"]) for s in signals if c[f"{s}_outcome"] != "converged"]
+    parts = []
+    if bad:
+        parts.append((f"{head}: not converged by {c['horizon']:g} s: " + ", ".join(
+            f"{_SHOWN[s]} {o} (|Δ| = {fmt(c[f'{s}_final'])} {_UNITS[s]} at {c['horizon']:g} s, band "
+            f"{c[f'{s}_band']:.3g}, residual motion {fmt(c[f'{s}_rest'])})" for s, o in bad), False))
+    else:
+        tc = max(c[f"{s}_t_in"] for s in signals)
+        worst = max(c[f"{s}_rest"] / c[f"{s}_band"] for s in signals)
+        parts.append((f"{head}: " + ", ".join(_SHOWN[s] for s in signals)
+                      + f" within {c[signals[0] + '_band']:.3g} of x_e from {tc:.4g} s on, certified by the long "
+                        f"horizon ({c['horizon']:g} s: inside the bands to its end and at rest, residual ≤ "
+                        f"{worst:.2g} × band over the last {K.REST_WINDOW:g} s)", True))
+    if region:
+        lo, hi = c["delta_min"], c["delta_max"]
+        ok = K.REGION[0] < lo and hi < K.REGION[1]
+        parts.append((f"δ in [{lo:.4g}, {hi:.4g}] rad ({'inside' if ok else 'outside'} 0 < δ < π/2)", ok))
+    return join(parts)
+
+
+def convergence_time(ev, case, ctrl, signals=_RETURN_SIGNALS):
+    """The convergence time (s) of ``signals`` (:func:`converges`), ``inf`` when they do not converge."""
+    c = _conv(ev, case, ctrl)
+    if not c["reached"] or any(c[f"{s}_outcome"] != "converged" for s in signals):
+        return math.inf
+    return max(c[f"{s}_t_in"] for s in signals)
+
+
 def ran(ev, case, ctrl):
     """(text, ok): the run reached its ``t_end`` with status ``ok`` (synchronism kept, no stop)."""
     st = _v(ev, case, ctrl, "status")
@@ -95,10 +143,11 @@ def vt_bands(ev, case, ctrl):
     """``[(text, ok)]`` of the V_t bands (open line, other post-event stages but the fault)."""
     parts = []
     op, other = _v(ev, case, ctrl, "vt_dev_open"), _v(ev, case, ctrl, "vt_dev_other")
+    b_open, b_other = K.value(ev, "VT_BAND_OPEN"), K.value(ev, "VT_BAND")
     if op is not None:
-        parts.append((f"max |ΔV_t| line open {_num(op):.3g} pu (limit {K.VT_BAND_OPEN})", _num(op) <= K.VT_BAND_OPEN))
+        parts.append((f"max |ΔV_t| line open {_num(op):.3g} pu (limit {b_open:g})", _num(op) <= b_open))
     if other is not None:
-        parts.append((f"max |ΔV_t| other stages {_num(other):.3g} pu (limit {K.VT_BAND})", _num(other) <= K.VT_BAND))
+        parts.append((f"max |ΔV_t| other stages {_num(other):.3g} pu (limit {b_other:g})", _num(other) <= b_other))
     return parts
 
 
@@ -136,8 +185,9 @@ def join(parts):
 def beats(ev, case, a, b, sig="delta", factor=1.0):
     """(text, ok): ``a`` settles ``sig`` faster than ``factor`` x ``b``'s, beyond the tie tolerance."""
     ta, tb = settle(ev, case, a, sig), settle(ev, case, b, sig)
-    ok = K.better(ta, factor * tb)
-    rel = " (tie)" if K.tie(ta, factor * tb) else ""
+    tol = K.value(ev, "TIE_REL")
+    ok = K.better(ta, factor * tb, tol)
+    rel = " (tie)" if K.tie(ta, factor * tb, tol) else ""
     return (f"case {case} settling {_SHOWN[sig]}: {a} {fmt(ta, 's')} vs "
             f"{'' if factor == 1 else f'{factor:g} × '}{b} {fmt(tb, 's')}{rel}", ok)
 
@@ -145,12 +195,18 @@ def beats(ev, case, a, b, sig="delta", factor=1.0):
 def smaller_peak(ev, case, sig, a=PROPOSED, b=BS):
     """(text, ok): a smaller peak ``|Δsig|`` under ``a`` than ``b`` beyond the tie tolerance."""
     pa, pb = peak(ev, case, a, sig), peak(ev, case, b, sig)
+    tol = K.value(ev, "TIE_REL")
     return (f"case {case} peak |Δ{_SHOWN[sig]}|: {a} {fmt(pa, _UNITS[sig])} vs {b} {fmt(pb, _UNITS[sig])}"
-            + (" (tie)" if K.tie(pa, pb) else ""), K.better(pa, pb))
+            + (" (tie)" if K.tie(pa, pb, tol) else ""), K.better(pa, pb, tol))
 
 
 def similar(ev, case, thr):
-    """(text, ok): relative distance proposed vs I&I at most ``thr`` for every signal (up to the horizon)."""
+    """(text, ok): relative distance proposed vs I&I at most ``thr`` for every signal (up to the horizon).
+
+    ``thr`` is a threshold or the name of a criterion parameter (``"SLIGHTLY_DIFFER"``, ...).
+    """
+    if isinstance(thr, str):
+        thr = K.value(ev, thr)
     try:
         s = ev["similarity"][case]
     except (KeyError, TypeError):
@@ -176,7 +232,7 @@ def stable_linear(ev, ctrl):
 def damping_better(ev, a=PROPOSED, b=BS):
     """(text, ok): larger least damping ratio at ``x_e`` beyond the tie tolerance."""
     za, zb = _linear(ev, a, "min_damping"), _linear(ev, b, "min_damping")
-    return f"least damping ratio: {a} {za:.3g} vs {b} {zb:.3g}", K.better(-za, -zb)
+    return f"least damping ratio: {a} {za:.3g} vs {b} {zb:.3g}", K.better(-za, -zb, K.value(ev, "TIE_REL"))
 
 
 def lyapunov_holds(ev, ctrl, key="rate_claim_holds"):
@@ -190,12 +246,12 @@ def lyapunov_holds(ev, ctrl, key="rate_claim_holds"):
     return bool(v)
 
 
-def _compare_proxies(mine: dict, other: dict):
+def _compare_proxies(mine: dict, other: dict, margin: float = K.SIMPLER_MARGIN):
     """'simpler', 'more complex' or 'no clear difference', and the per-proxy words."""
     words = {}
     for k in mine:
         a, b = mine[k], other[k]
-        words[k] = "fewer" if K.clearly_fewer(a, b) else ("more" if K.clearly_fewer(b, a) else "tie")
+        words[k] = "fewer" if K.clearly_fewer(a, b, margin) else ("more" if K.clearly_fewer(b, a, margin) else "tie")
     n, fewer, more = len(words), sum(w == "fewer" for w in words.values()), sum(w == "more" for w in words.values())
     if more == 0 and fewer > n / 2:
         return "simpler", words
@@ -215,7 +271,7 @@ def simpler(ev):
         raise MissingEvidence("complexity proxies of the three controllers (derived on the default model)") from None
     results, texts = [], []
     for other in (II, BS):
-        res, words = _compare_proxies(px[PROPOSED], px[other])
+        res, words = _compare_proxies(px[PROPOSED], px[other], K.value(ev, "SIMPLER_MARGIN"))
         results.append(res)
         texts.append(f"vs {other}: {res} (" + ", ".join(f"{k} {px[PROPOSED][k]} vs {px[other][k]}: {w}"
                                                          for k, w in words.items()) + ")")

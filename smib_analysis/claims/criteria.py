@@ -27,6 +27,28 @@ settled".  Everything is judged up to :data:`FIGURE_HORIZON` (the option
 ``figure_horizon``): the horizon of the paper's Figures 3-6, which the text does not
 print (see its docstring).
 
+Asymptotic claims
+-----------------
+A claim about ``t -> inf`` (``x -> x_e``, "settles to", "regulated to", "driven to a stable
+equilibrium") is judged on a run continued to :data:`LONG_HORIZON` (60 s), not on the
+figures' window, with **absolute** bands in the states' units (:data:`CONVERGENCE_BAND`) and
+no tail rule.  The run has *converged* at ``t_c`` when every signal the claim names stays
+within its band about ``x_e`` from ``t_c`` to the long horizon **and** is at rest there
+(``max |dev|`` over the last :data:`REST_WINDOW` s at most :data:`REST_FRACTION` x band: a
+trajectory that oscillates inside the band is "still moving", not converged).  It has
+provably *not* converged when it stopped (lost synchronism, resonance, singular law,
+failure), is outside a band at the long horizon and growing ("diverging"), or is still
+moving.  The certificate is the long horizon itself: 60 s is 78 time constants of the
+slowest closed-loop mode of law (16) (-1.35 1/s), so a mode that has not decayed by then
+is not one of the linearisation's.
+
+Bands: 1e-3 in every state's unit -- 1e-3 rad = 0.057 deg of power angle, 1e-3 rad/s =
+0.16 mHz of frequency, 1e-3 pu of E, B_L, P_E and V_t.  Source: the usual convergence
+tolerance of a transient-stability program's initialisation and of a power flow is of
+this order (1e-3 pu mismatch or tighter), and every value is below what a plotted
+figure of the paper resolves (its axes span ~0.5 rad, ~5 rad/s, ~0.2 pu); the range
+1e-4 .. 1e-2 (:data:`PARAMETERS`) is swept for the flip point.
+
 Transients
 ----------
 "Regulation", "returns" and "transiently stable" claims also judge the transient: the
@@ -40,8 +62,10 @@ bolted fault sets the voltage, not the controller).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
-__all__ = ["FIGURE_HORIZON", "TIE_REL", "SETTLE_BAND", "SETTLE_FLOOR", "UNSETTLED_TAIL", "TOL_FINAL", "REGION",
+__all__ = ["LONG_HORIZON", "CONVERGENCE_BAND", "REST_WINDOW", "REST_FRACTION", "PARAMETERS", "Parameter",
+           "value", "FIGURE_HORIZON", "TIE_REL", "SETTLE_BAND", "SETTLE_FLOOR", "UNSETTLED_TAIL", "TOL_FINAL", "REGION",
            "VT_BAND_OPEN", "VT_BAND", "GREATLY", "COMPARABLE", "ALMOST_IDENTICAL", "SLIGHTLY_DIFFER", "QUICK",
            "SIMPLER_MARGIN", "STATED_VT", "VT_ROUND", "SAME_CURVE", "CRITERIA", "tie", "better", "at_most",
            "clearly_fewer"]
@@ -87,6 +111,13 @@ STATED_VT, VT_ROUND = 0.9897, 5e-5
 #: two plotted curves closer than this relative distance are drawn as one (captions say so) (-)
 SAME_CURVE = 1e-6
 
+#: long horizon (s) of the asymptotic criterion: runs are continued to it (see "Asymptotic claims")
+LONG_HORIZON = 60.0
+#: absolute convergence band per signal about x_e (rad, rad/s, pu, pu, pu, pu)
+CONVERGENCE_BAND = {"delta": 1e-3, "omega": 1e-3, "E": 1e-3, "B_L": 1e-3, "P_E": 1e-3, "V_t": 1e-3}
+#: "at rest": over the last REST_WINDOW (s) of the long run, |dev| <= REST_FRACTION x band (-)
+REST_WINDOW, REST_FRACTION = 10.0, 0.01
+
 #: (name, value, unit, meaning) of every constant, for the report
 CRITERIA = (
     ("FIGURE_HORIZON", FIGURE_HORIZON, "s", "horizon of every time-domain criterion (option figure_horizon; "
@@ -104,7 +135,81 @@ CRITERIA = (
     ("QUICK", QUICK, "s", "'quickly': settled within this time of the first event"),
     ("SIMPLER_MARGIN", SIMPLER_MARGIN, "-", "a complexity count is clearly smaller at ≤ (1 − margin) × the other's"),
     ("VT_ROUND", VT_ROUND, "pu", "rounding of the stated V_t = 0.9897 pu"),
+    ("LONG_HORIZON", LONG_HORIZON, "s", "asymptotic claims: runs continued to this horizon"),
+    ("CONVERGENCE_BAND", CONVERGENCE_BAND["delta"], "rad, rad/s, pu", "asymptotic claims: absolute band about x_e "
+                                                                       "of every signal"),
+    ("REST_FRACTION", REST_FRACTION, "-", f"asymptotic claims: at rest when |dev| ≤ this × band over the last "
+                                          f"{REST_WINDOW:g} s"),
 )
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One criterion parameter: its documented default and the range a referee could defend.
+
+    Attributes
+    ----------
+    name : str
+        The constant of this module.
+    default, lo, hi : float
+        Default and range (the parameter's unit).
+    unit : str
+    source : str
+        Why the default and the range (a source or a stated assumption).
+    rereads : bool
+        ``True`` when changing it changes the evidence read off the trajectories (the horizon, the
+        bands): the sensitivity sweep then re-reads the stored runs (never a new simulation);
+        ``False`` for a threshold a check compares with.
+    """
+
+    name: str
+    default: float
+    lo: float
+    hi: float
+    unit: str
+    source: str
+    rereads: bool = False
+
+
+#: every criterion parameter with its default and range (the sensitivity sweep, :mod:`.sensitivity`)
+PARAMETERS = {p.name: p for p in (
+    Parameter("FIGURE_HORIZON", FIGURE_HORIZON, 3.0, 10.0, "s",
+              "the figures' time axis is not printed: from just after Case 2's last event to the simulations' "
+              "10 s", rereads=True),
+    Parameter("TIE_REL", TIE_REL, 0.001, 0.05, "-", "above the evidence's resolution (1e-8), below a visible "
+              "difference (5 %)"),
+    Parameter("SETTLE_BAND", SETTLE_BAND, 0.01, 0.05, "-", "the textbook 2 % band, and 1 % / 5 % (Ogata, Modern "
+              "Control Engineering, settling time)", rereads=True),
+    Parameter("TOL_FINAL", TOL_FINAL, 1e-4, 1e-2, "rad, rad/s, pu", "absolute floor of the transient band",
+              rereads=True),
+    Parameter("UNSETTLED_TAIL", UNSETTLED_TAIL, 0.0, 0.1, "-", "transient settling only: a crossing this close "
+              "to the window's end is not settling", rereads=True),
+    Parameter("VT_BAND_OPEN", VT_BAND_OPEN, 0.1, 0.3, "pu", "short-term (emergency) voltage ranges"),
+    Parameter("VT_BAND", VT_BAND, 0.05, 0.15, "pu", "normal operating voltage range ±5 .. ±15 %"),
+    Parameter("GREATLY", GREATLY, 0.3, 0.7, "-", "'greatly better': at most 30 .. 70 % of the other's time"),
+    Parameter("COMPARABLE", COMPARABLE, 1.0, 1.25, "-", "'good as compared to': up to 25 % slower"),
+    Parameter("ALMOST_IDENTICAL", ALMOST_IDENTICAL, 0.05, 0.2, "-", "relative distance a reader calls 'almost "
+              "identical' on the figures' scale"),
+    Parameter("SLIGHTLY_DIFFER", SLIGHTLY_DIFFER, 0.1, 0.5, "-", "relative distance a reader calls 'slightly "
+              "different'"),
+    Parameter("QUICK", QUICK, 2.0, 5.0, "s", "'quickly': no source; from 2 s to the figures' window"),
+    Parameter("SIMPLER_MARGIN", SIMPLER_MARGIN, 0.1, 0.3, "-", "a count 10 .. 30 % smaller is 'clearly' smaller"),
+    Parameter("LONG_HORIZON", LONG_HORIZON, 20.0, LONG_HORIZON, "s", "re-read on the stored 60 s runs: 20 s is "
+              "26 time constants of law (16)'s slowest mode", rereads=True),
+    Parameter("CONVERGENCE_BAND", CONVERGENCE_BAND["delta"], 1e-4, 1e-2, "rad, rad/s, pu",
+              "initialisation / power-flow tolerances (see 'Asymptotic claims')", rereads=True),
+    Parameter("REST_FRACTION", REST_FRACTION, 1e-3, 0.1, "-", "at rest: the residual motion well inside the band",
+              rereads=True),
+)}
+
+
+def value(ev, name: str) -> float:
+    """The value of criterion parameter ``name`` for evidence ``ev``: ``ev["criteria"][name]``, else the default.
+
+    The sensitivity sweep (:mod:`.sensitivity`) puts other values in ``ev["criteria"]``.
+    """
+    got = (ev.get("criteria") or {}) if hasattr(ev, "get") else {}
+    return got.get(name, PARAMETERS[name].default if name in PARAMETERS else globals()[name])
 
 
 def tie(a: float, b: float, rel: float = TIE_REL) -> bool:

@@ -74,5 +74,5 @@ STUDY_CLAIMS: tuple[Claim, ...] = (
           "stability ... after the occurrence of a large disturbance",
           "critical clearing time of a bolted fault at mid-line (λ = 0.5, fault at 0.5 s), with and without "
           "reclosing: proposed law's CCT ≥ open loop's + the bisection tolerance (studies section)",
-          c_enhances_transient_stability),
+          c_enhances_transient_stability, kind="comparative"),
 )

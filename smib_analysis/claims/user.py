@@ -261,28 +261,30 @@ def user_claims(name: str, label: str, paper=PAPER_LAWS, labels: dict | None = N
     out = [
         Claim(f"{name}.returns", src, f"{label} returns to the pre-event state in every case",
               f"each case: run completes; δ, ω, E, B_L settle ({_BAND}) by the horizon; 0 < δ < π/2 throughout",
-              _returns(name)),
+              _returns(name), kind="transient"),
         Claim(f"{name}.stable", src, f"{label}: x_e is asymptotically stable",
-              "max Re λ < 0 of the exact linearisation of the closed loop at x_e", _stable(name)),
+              "max Re λ < 0 of the exact linearisation of the closed loop at x_e", _stable(name),
+              kind="asymptotic"),
         Claim(f"{name}.lyapunov", src, f"{label}: its V certifies x_e",
-              "V positive definite and dV/dt negative definite near x_e (smib_analysis.checks.user)", _lyapunov(name)),
+              "V positive definite and dV/dt negative definite near x_e (smib_analysis.checks.user)", _lyapunov(name),
+              kind="structural"),
     ]
     for p in paper:
         pl = labels.get(p, p)
         out += [
             Claim(f"{name}.settling.{p}", src, f"{label} settles faster than {pl}",
-                  f"every case: shorter δ settling time, {_TIE}", _settling(name, p)),
+                  f"every case: shorter δ settling time, {_TIE}", _settling(name, p), kind="comparative"),
             Claim(f"{name}.overshoot.{p}", src, f"{label} overshoots less than {pl}",
-                  f"every case: smaller peak |Δδ| and |Δω|, {_TIE}", _overshoot(name, p)),
+                  f"every case: smaller peak |Δδ| and |Δω|, {_TIE}", _overshoot(name, p), kind="comparative"),
             Claim(f"{name}.effort.{p}", src, f"{label} uses less control effort than {pl}",
                   f"every case, up to the horizon: smaller ∫|u_f − u_f0| dt and not larger ∫|B_L − B_L0| dt, {_TIE}",
-                  _effort(name, p)),
+                  _effort(name, p), kind="comparative"),
             Claim(f"{name}.cct.{p}", src, f"{label} has a larger critical clearing time than {pl}",
                   "with and without reclosing: CCT ≥ the other's + the bisection tolerance (as for 'enhance transient "
-                  "stability')", _cct(name, p)),
+                  "stability')", _cct(name, p), kind="comparative"),
             Claim(f"{name}.robustness.{p}", src, f"{label} is at least as robust as {pl}",
-                  f"every case: stable fraction of the drawn plants not smaller, {_TIE}", _robust(name, p)),
+                  f"every case: stable fraction of the drawn plants not smaller, {_TIE}", _robust(name, p), kind="comparative"),
             Claim(f"{name}.region.{p}", src, f"{label} has a region of attraction at least as large as {pl}'s",
-                  f"area fraction of the grid that converges not smaller, {_TIE}", _region(name, p)),
+                  f"area fraction of the grid that converges not smaller, {_TIE}", _region(name, p), kind="regional"),
         ]
     return tuple(out)

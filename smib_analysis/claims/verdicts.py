@@ -24,6 +24,25 @@ the evidence of one variant it gives one :class:`Cell` with the outcome
     their values (the compact table of the report);
 ``not evaluated``
     no variant has the evidence.
+
+A claim whose evidence rests on the package's reconstruction of the I&I law of [15] (the
+paper does not print it) has ``reconstruction=True``: its verdict reads ``on the
+reconstruction: <verdict>`` and it is never counted as a verdict on the law of [15].
+
+Every claim declares its **kind** (:data:`KINDS`); the kind decides the criterion:
+
+``structural``
+    an identity, a form, a number printed in the paper: symbolic or exact checks;
+``asymptotic``
+    a limit as ``t -> inf`` (stability of ``x_e``, "settles to", "regulated to"): convergence on
+    the run continued to the long horizon, in absolute bands (:mod:`.criteria`, "Asymptotic claims"),
+    or the linearisation at ``x_e``;
+``transient``
+    what a figure shows within its window (peaks, "quick", "damps"): read up to the figures' horizon;
+``comparative``
+    law A against law B on a transient measure, beyond the tie tolerance;
+``regional``
+    a statement for every initial state of a set (the region study's grid).
 """
 
 from __future__ import annotations
@@ -34,7 +53,7 @@ from typing import Callable
 
 from .readings import AXIS_LABELS, AXIS_ORDER
 
-__all__ = ["Claim", "ClaimResult", "Cell", "MissingEvidence", "NOT_MEASURABLE", "OUTCOMES", "VERDICTS",
+__all__ = ["KINDS", "RECONSTRUCTION", "Claim", "ClaimResult", "Cell", "MissingEvidence", "NOT_MEASURABLE", "OUTCOMES", "VERDICTS",
            "evaluate_claims", "dependence", "all_parts"]
 
 #: a check's ``holds`` when its criterion cannot be measured honestly
@@ -44,6 +63,17 @@ OUTCOMES = ("holds", "fails", NOT_MEASURABLE, "not evaluated")
 #: the verdicts (plus ``"depends on <axes>"``)
 VERDICTS = ("supported", "not supported", NOT_MEASURABLE, "supported where evaluated",
             "not supported where evaluated", "not measurable where evaluated", "depends on <axes>", "not evaluated")
+#: kind -> the criterion it implies (see the module docstring)
+KINDS = {
+    "structural": "symbolic identity, form or printed number, checked exactly",
+    "asymptotic": "convergence to x_e on the run continued to the long horizon (absolute bands, at rest), or the "
+                  "linearisation at x_e",
+    "transient": "what the figures show, read up to the figures' horizon",
+    "comparative": "law against law on a transient measure, beyond the tie tolerance",
+    "regional": "every initial state of a set (the region study's grid)",
+}
+#: prefix of the verdict of a claim that rests on the I&I reconstruction
+RECONSTRUCTION = "on the reconstruction: "
 _UNIFORM = {"holds": "supported", "fails": "not supported", NOT_MEASURABLE: NOT_MEASURABLE}
 
 
@@ -66,6 +96,13 @@ class Claim:
         The quantitative test applied (constants of :mod:`.criteria`).
     check : callable
         ``check(evidence) -> (text, holds)``; raises :class:`MissingEvidence` for absent evidence.
+    kind : str
+        One of :data:`KINDS`.
+    reconstruction : bool
+        The evidence rests on the reconstruction of the I&I law of [15] (verdict class of its own).
+    parameters : tuple of str
+        The criterion parameters (:data:`~.criteria.PARAMETERS`) the check reads: the sensitivity
+        sweep varies each over its range.
     """
 
     key: str
@@ -73,6 +110,13 @@ class Claim:
     quote: str
     criterion: str
     check: Callable
+    kind: str = "transient"
+    reconstruction: bool = False
+    parameters: tuple = ()
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"claim {self.key!r}: kind {self.kind!r} is not one of {', '.join(KINDS)}")
 
 
 @dataclass(frozen=True)
@@ -101,6 +145,15 @@ class ClaimResult:
         ``((value on each axis of depends_on, ...), outcome)`` for every combination of their values.
     coverage : (int, int)
         Cells evaluated, cells in all.
+    kind : str
+        The claim's kind (:data:`KINDS`).
+    reconstruction : bool
+        The verdict is on the I&I reconstruction, not on the law of [15].
+    sensitivity : tuple
+        ``(text, ...)`` of the criterion sweep (:mod:`.sensitivity`): empty when not computed.
+    robust : bool or None
+        ``True`` when the verdict holds over every parameter's range, ``False`` when some parameter
+        flips it, ``None`` when not computed.
     """
 
     key: str
@@ -113,6 +166,15 @@ class ClaimResult:
     depends_on: tuple = ()
     by_reading: tuple = ()
     coverage: tuple = (0, 0)
+    kind: str = "transient"
+    reconstruction: bool = False
+    sensitivity: tuple = ()
+    robust: object = None
+
+    @property
+    def base_verdict(self) -> str:
+        """The verdict without the ``on the reconstruction:`` prefix."""
+        return self.verdict[len(RECONSTRUCTION):] if self.verdict.startswith(RECONSTRUCTION) else self.verdict
 
     @property
     def per_variant(self) -> dict:
@@ -123,7 +185,8 @@ class ClaimResult:
     def as_dict(self) -> dict:
         """Plain data (JSON-ready)."""
         return {"key": self.key, "source": self.source, "quote": self.quote, "criterion": self.criterion,
-                "verdict": self.verdict, "evidence": self.evidence, "depends_on": list(self.depends_on),
+                "verdict": self.verdict, "kind": self.kind, "reconstruction": self.reconstruction,
+                "sensitivity": list(self.sensitivity), "robust": self.robust, "evidence": self.evidence, "depends_on": list(self.depends_on),
                 "by_reading": [{"reading": list(v), "outcome": o} for v, o in self.by_reading],
                 "coverage": {"evaluated": self.coverage[0], "variants": self.coverage[1]},
                 "cells": {k: {"outcome": c.outcome, "evidence": c.text} for k, c in self.cells.items()}}
@@ -232,6 +295,9 @@ def evaluate_claims(evidence: dict, readings: dict | None = None, *, claims, def
                 verdict += " where evaluated"
         else:
             verdict = "depends on " + " and ".join(AXIS_LABELS.get(a, a) for a in dep)
+        if cl.reconstruction:
+            verdict = RECONSTRUCTION + verdict
         out.append(ClaimResult(cl.key, cl.source, cl.quote, cl.criterion, verdict, cells[default].text, cells,
-                               dep, _by_reading(cells, readings, dep) if dep else (), (len(done), len(cells))))
+                               dep, _by_reading(cells, readings, dep) if dep else (), (len(done), len(cells)),
+                               cl.kind, cl.reconstruction))
     return out

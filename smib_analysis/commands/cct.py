@@ -92,11 +92,18 @@ def run(args) -> int:
         for p in points.points:
             flag = " (>=, stable at the search limit)" if p.censored else ""
             where = f" at lambda {p.location:g}, P_m {p.P_m:g} pu"
-            print(f"{controller_label(p.controller):32s} CCT {p.cct:.3f} s{flag}{where}  "
-                  f"[{'reclose' if p.reclose else 'no reclose'}; beyond: {p.reason}]")
+            if p.cct == 0.0 and not p.censored:
+                what = f"unstable at every clearing time tried (≥ {C.T_MIN * 1e3:g} ms)"
+                tail = f"at {C.T_MIN * 1e3:g} ms: {p.reason}"
+            else:
+                what, tail = f"CCT {p.cct:.3f} s{flag}", f"beyond: {p.reason}"
+            print(f"{controller_label(p.controller):32s} {what}{where}  "
+                  f"[{'reclose' if p.reclose else 'no reclose'}; {tail}]")
     else:
         for c, s in res.summary["cct"].items():
-            print(f"{controller_label(c):32s} CCT {s['cct_min_s']:.3f} .. {s['cct_max_s']:.3f} s over {s['points']} "
+            lo = ("unstable at every clearing time tried (≥ " f"{C.T_MIN * 1e3:g} ms)") if s['cct_min_s'] == 0.0 \
+                else f"{s['cct_min_s']:.3f} s"
+            print(f"{controller_label(c):32s} CCT {lo} .. {s['cct_max_s']:.3f} s over {s['points']} "
                   f"configurations ({s['censored']} at the search limit)")
         print(f"parts, manifest and summary in {res.folder}")
     return 0

@@ -45,17 +45,32 @@ def register(subparsers):
     p.set_defaults(func=run)
 
 
+def _same(a: complex, b: complex, rel: float = 1e-6) -> bool:
+    """``a`` and ``b`` equal up to ``rel`` of the larger magnitude (a complex pair: ``b`` or its conjugate)."""
+    tol = rel * max(abs(a), abs(b), 1e-12)
+    return abs(a - b) <= tol or (a.imag != 0 and abs(a - b.conjugate()) <= tol)
+
+
 def _table(params, measurement, results, labels):
     lines = [f"Linearisation at x_e (T_r = {params.T_r:g} s, measurement {measurement}), physical states "
              f"(delta, omega, E, B_L)"]
     for name, r in results.items():
         lines.append(f"\n{labels.get(name, name)} [{name}]")
-        lines.append(f"  {'label':<18} {'eigenvalue (1/s)':>26} {'zeta':>7} {'wn rad/s':>9} {'f Hz':>6}  dominant")
+        lam = [complex(z) for z in r.eigenvalues]
+        lines.append(f"  {'label':<18} {'eigenvalue (1/s)':>26} {'mult.':>5} {'zeta':>7} {'wn rad/s':>9} {'f Hz':>6}"
+                     "  dominant")
+        shown = []
         for m in r.modes:
             ev = m.eigenvalue
-            ev_s = f"{ev.real:.4f}" + (f" +/- {ev.imag:.4f}j" if ev.imag else "")
-            lines.append(f"  {m.label:<18} {ev_s:>26} {m.zeta:7.3f} {m.wn:9.3f} {m.frequency_hz:6.3f}  "
+            if any(_same(ev, z) for z in shown):
+                continue           # a repeated eigenvalue: one row with its multiplicity
+            shown.append(ev)
+            ev_s = f"{ev.real:.4f}" + (f" +/- {abs(ev.imag):.4f}j" if ev.imag else "")
+            mult = sum(_same(ev, z) for z in lam) // (2 if ev.imag else 1)   # a pair: each of its two
+            lines.append(f"  {m.label:<18} {ev_s:>26} {mult:>5d} {m.zeta:7.3f} {m.wn:9.3f} {m.frequency_hz:6.3f}  "
                          f"{m.dominant_state}")
+        lines.append(f"  {len(lam)} eigenvalues in all; 'mult.' = algebraic multiplicity (of each eigenvalue of a "
+                     "± pair)")
     return "\n".join(lines)
 
 

@@ -13,6 +13,7 @@ writes the sampled signals, ``--plot FILE.png|svg`` the figure of
 from __future__ import annotations
 
 import json
+import math
 
 from . import options as O
 
@@ -114,9 +115,12 @@ def run(args) -> int:
     from .findings import explain
     print(f"case {scenario.name} | {o['label']} | measurement {o['measurement']} | T_r = {o['params']['T_r']:g} s"
           f"{' | limits' if o['limits'] else ''}")
-    print(f"status: {res.status} ({res.message}); synchronism kept: {res.synchronism}")
-    print(f"delta: max {m['delta_max']:.4f} rad, min {m['delta_min']:.4f} rad, final {m['delta_final']:.6f} rad; "
-          f"settling (2 %) {m['settling_time_delta']:.3f} s")
+    stopped = f"the run stopped at {res.t_stop:.4g} s ({res.status})"
+    sync = {True: "yes", False: "no (pole slip)"}.get(res.synchronism, f"not determined: {stopped}")
+    print(f"status: {res.status} ({res.message}); synchronism kept: {sync}")
+    print(f"delta: max {m['delta_max']:.4f} rad, min {m['delta_min']:.4f} rad, "
+          f"{'final' if res.status == 'ok' else 'last'} {m['delta_final']:.6f} rad; settling (2 %) "
+          + _seconds(m['settling_time_delta'], stopped if res.status != "ok" else "not settled within the horizon"))
     print(f"|omega - omega_s| max {m['omega_dev_max']:.4f} rad/s; V_t min {m['vt_min']:.4f} pu")
     print(f"u_f in [{m['uf_min']:.3f}, {m['uf_max']:.3f}] pu; B_L in [{m['bl_min']:.4f}, {m['bl_max']:.4f}] pu")
     for k, v in res.limit_time.items():
@@ -127,6 +131,13 @@ def run(args) -> int:
         if path is not None and path != O.STDOUT:
             print(f"{what} written to {path}")
     return 0
+
+
+def _seconds(x, why: str) -> str:
+    """``'1.234 s'``, or ``'not determined: <why>'`` for a missing or non-finite value (never None/nan)."""
+    if x is None or not math.isfinite(float(x)):
+        return f"not determined: {why}"
+    return f"{float(x):.3f} s"
 
 
 def _reading(options) -> str:

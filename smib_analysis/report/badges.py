@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import html
 
+from ..claims.verdicts import RECONSTRUCTION
+
 __all__ = ["FAMILIES", "CELL_MARKS", "badge_class", "badge_html", "legend_html", "PARTIAL"]
 
 #: how a cell of the verdict matrix shows its outcome
@@ -74,7 +76,12 @@ def badge_class(family: str, text: str) -> str:
         For an unknown family.
     """
     entries = FAMILIES[family]
+    recon = family == "claim" and text.startswith(RECONSTRUCTION)
+    if recon:
+        text = text[len(RECONSTRUCTION):]
     cls = next((c for p, c, _ in entries if text.startswith(p)), "b-other")
+    if recon:
+        cls += " b-recon"
     if family == "claim" and text.endswith(PARTIAL):
         cls += " b-partial"
     return f"badge {cls}"

@@ -58,6 +58,7 @@ font-weight:600;max-width:15em}
 .b-mis{background:#ffe1c4;color:#7a3300;border-color:#e07b00}
 .b-amb{background:#eadcf7;color:#4a2370;border-color:#8e5cc4}
 .b-partial{border-style:dashed}
+.b-recon{font-style:italic}
 td.mark{text-align:center}
 #verdict_matrix td:first-child,#verdict_matrix th:first-child{position:sticky;left:0;background:#fff;z-index:1}
 #verdict_matrix th:first-child{background:#f3f3f3}

@@ -293,18 +293,38 @@ def metrics_table(key: str, title: str, metrics_by_controller: dict, columns: li
     return Table(key, title, ("controller", "registry name", *[h for _, h in columns]), rows, note=note)
 
 
+def short_quote(text: str, limit: int = 70) -> str:
+    """The first words of a claim's quote, at most ``limit`` characters (an ellipsis when cut)."""
+    t = " ".join(str(text).split())
+    if len(t) <= limit:
+        return t
+    cut = t[:limit].rsplit(" ", 1)[0]
+    return cut.rstrip(",;:.") + " …"
+
+
+def _sensitivity(c) -> str:
+    sens = getattr(c, "sensitivity", ())
+    return "; ".join(sens) if sens else "not computed"
+
+
 def claims_table(ledger) -> Table:
     """The claims ledger (:func:`smib_analysis.claims.evaluate_claims` output)."""
-    rows = [(c.key, c.source, c.quote, c.criterion, c.verdict, f"{c.coverage[0]} of {c.coverage[1]}", c.evidence)
-            for c in ledger]
-    return Table("claims", "Claims ledger", ("claim", "source", "the paper says", "criterion", "verdict",
-                                             "variants evaluated", "evidence at the default reading"),
+    rows = [(c.key, getattr(c, "kind", ""), c.source, c.quote, c.criterion, c.verdict, _sensitivity(c),
+             f"{c.coverage[0]} of {c.coverage[1]}", c.evidence) for c in ledger]
+    return Table("claims", "Claims ledger", ("claim", "kind", "source", "the paper says", "criterion", "verdict",
+                                             "criterion sensitivity", "variants evaluated",
+                                             "evidence at the default reading"),
                  rows, note="Verdicts are computed from the evidence of every variant (smib_analysis.claims); "
-                 "'depends on X' names the smallest set of reading axes whose values decide the outcome.",
+                 "'depends on X' names the smallest set of reading axes whose values decide the outcome. The kind "
+                 "(structural, asymptotic, transient, comparative, regional) decides the criterion; 'criterion "
+                 "sensitivity' says whether the verdict survives every criterion parameter over its documented "
+                 "range, and if not, the value at which it flips. 'on the reconstruction:' marks a verdict on the "
+                 "package's reconstruction of the I&I law of [15], never one on that law itself.",
                  badges=(("verdict", "claim"),))
 
 
-def verdict_matrix(ledger, variants: dict, marks: dict | None = None) -> Table:
+def verdict_matrix(ledger, variants: dict, marks: dict | None = None, key: str = "verdict_matrix",
+                   title: str = "Verdict matrix: every claim under every reading") -> Table:
     """Claims x variants: the outcome of every cell (:data:`CELL_MARKS`) and the verdict.
 
     Parameters
@@ -314,16 +334,29 @@ def verdict_matrix(ledger, variants: dict, marks: dict | None = None) -> Table:
         ``{variant: Reading}`` in the column order.
     marks : dict, optional
         ``{variant: suffix}`` appended to a column's header (e.g. ``" (default)"``).
+    key, title : str
+        The table's key and title (the reconstruction's claims have a matrix of their own).
+
+    The rows show the claim's key, its kind and a short quote of its words (in HTML a link to
+    the ledger), then the cells, the verdict and whether it is robust to the criterion's parameters.
     """
     marks = marks or {}
     cols = [f"{r.short}{marks.get(v, '')}" for v, r in variants.items()]
-    rows = [(c.key, *[CELL_MARKS[c.cells[v].outcome] if v in c.cells else CELL_MARKS["not evaluated"]
-                      for v in variants], c.verdict) for c in ledger]
-    return Table("verdict_matrix", "Verdict matrix: every claim under every reading",
-                 ("claim", *cols, "verdict"), rows,
+    rows, links = [], {}
+    for i, c in enumerate(ledger):
+        q = short_quote(getattr(c, "quote", ""))
+        robust = getattr(c, "robust", None)
+        rows.append((c.key, getattr(c, "kind", ""), q,
+                     *[CELL_MARKS[c.cells[v].outcome] if v in c.cells else CELL_MARKS["not evaluated"]
+                       for v in variants], c.verdict,
+                     "robust" if robust is True else ("depends on criterion" if robust is False else "–")))
+        links[(i, "the paper says")] = f'<a href="#claims">{html.escape(q)}</a>'
+    return Table(key, title, ("claim", "kind", "the paper says", *cols, "verdict", "criterion"), rows,
                  note="✓ holds, ✗ fails, n/m not measurable, n/e not evaluated (the variant lacks the evidence). "
-                      "Columns: T_r / measurement model / actuator limits (and any model option turned on).",
-                 badges=(*[(c, "cell") for c in cols], ("verdict", "claim")))
+                      "Columns: T_r / measurement model / actuator limits (and any model option turned on). "
+                      "'criterion': robust = the same verdict over the documented range of every criterion "
+                      "parameter; 'depends on criterion' = the ledger gives the flip point.",
+                 badges=(*[(c, "cell") for c in cols], ("verdict", "claim")), html_cells=links)
 
 
 def dependence_table(ledger, labels: dict, text) -> Table:
