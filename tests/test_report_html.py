@@ -164,7 +164,7 @@ def test_verdict_matrix_html_has_badges_and_legends_markdown_and_csv_keep_words(
                      ("b-ne", "n/e"), ("b-ne", "not evaluated")]
     assert h.index('class="legend"') < h.index("<table")
     assert "badge" not in t.to_markdown() and "badge" not in t.to_csv()
-    assert t.to_csv().splitlines()[2] == "b,,,✗,depends on T_r reading,–"   # no kind, quote or sweep here
+    assert t.to_csv().splitlines()[2] == "b,,,✗,–,depends on T_r reading"   # no kind, quote or sweep here
 
 
 def test_errata_table_html_shows_mathml_while_csv_keeps_text():

@@ -66,6 +66,8 @@ td.mark{text-align:center}
 box-shadow:-2px 0 3px rgba(0,0,0,.12);min-width:14em;max-width:18em}
 #verdict_matrix th:last-child{background:#f3f3f3}
 #verdict_matrix th{font-weight:600;font-size:.92em}
+#verdict_matrix td:nth-child(3),#verdict_matrix_reconstruction td:nth-child(3){min-width:12em;max-width:20em;
+white-space:normal}
 .legend{font-size:.8em;line-height:1.5;margin:.5em 0;display:flex;flex-wrap:wrap;gap:.3em 1em;align-items:center}
 .legend-item{max-width:100%}
 details.files{margin:1em 0;font-size:.85em}

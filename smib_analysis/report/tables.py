@@ -348,10 +348,10 @@ def verdict_matrix(ledger, variants: dict, marks: dict | None = None, key: str =
         robust = getattr(c, "robust", None)
         rows.append((c.key, getattr(c, "kind", ""), q,
                      *[CELL_MARKS[c.cells[v].outcome] if v in c.cells else CELL_MARKS["not evaluated"]
-                       for v in variants], c.verdict,
-                     "robust" if robust is True else ("depends on criterion" if robust is False else "–")))
+                       for v in variants],
+                     "robust" if robust is True else ("depends on criterion" if robust is False else "–"), c.verdict))
         links[(i, "the paper says")] = f'<a href="#claims">{html.escape(q)}</a>'
-    return Table(key, title, ("claim", "kind", "the paper says", *cols, "verdict", "criterion"), rows,
+    return Table(key, title, ("claim", "kind", "the paper says", *cols, "criterion", "verdict"), rows,
                  note="✓ holds, ✗ fails, n/m not measurable, n/e not evaluated (the variant lacks the evidence). "
                       "Columns: T_r / measurement model / actuator limits (and any model option turned on). "
                       "'criterion': robust = the same verdict over the documented range of every criterion "
