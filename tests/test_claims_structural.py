@@ -81,3 +81,10 @@ def test_uniqueness_needs_one_equilibrium_in_d(sym):
 def test_remark1_is_not_evaluated_with_the_reason(sym):
     r = _judge(sym)["remark1_multimachine"]
     assert r.verdict == "not evaluated" and "multi-machine study does not exist yet" in r.evidence
+
+
+def test_eq26_left_side_as_printed_is_not_25_but_its_derivative(sym):
+    # V2 + e3 ė3 + e4 ė4 - (V2 + (e3² + e4²)/2) = e3(ė3 - e3/2) + e4(ė4 - e4/2) ≠ 0; d/dt (25) = V̇2 + e3 ė3 + e4 ė4
+    assert sym["eq26"] == {"equals_25": False, "is_rate_of_25": True}
+    r = _judge(sym)["eq26_lhs"]
+    assert r.verdict == "not supported" and "the left side means V̇3" in r.evidence

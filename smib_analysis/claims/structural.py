@@ -27,7 +27,9 @@ default runs -- :func:`structure_evidence`); a variant without it is "not evalua
     "c1 = c2 = c3 = 10": the gains of law (16) used, beside those of law (19) (Appendix) and of
     the I&I reconstruction.
 ``eq26_lhs`` ((26))
-    the printed left side ``V_3`` means ``dV3/dt``: the errata record of (26) (its verdict and note).
+    the printed ``V_3 = V_2 + e3 de3/dt + e4 de4/dt``, read as written, against (25)'s
+    ``V_3 = V_2 + (e3^2 + e4^2)/2`` (symbolic difference), and whether it is (25)'s time
+    derivative once ``V_3``, ``V_2`` carry dots (chain rule): it fails as printed, a derivative is meant.
 ``figure_captions`` (Figures 4 and 6)
     captioned "active power (P_e)" while the text says they show ``P_E``: the largest
     ``|P_E - P_e| = |P_svc|`` of law (16) in each case (pu); the captions' symbol names another
@@ -74,7 +76,16 @@ def symbolic_structure() -> dict:
     xm = state_map()
     needs = {f"x{i + 1}": sorted(str(s) for s in e.free_symbols if str(s) in ("delta", "omega", "E", "B_L"))
              for i, e in enumerate(xm)}
+    e3, e4, e3d, e4d, v2 = sp.symbols("e3 e4 e3dot e4dot V2", real=True)
+    v3_25 = v2 + (e3 ** 2 + e4 ** 2) / 2                   # (25)
+    lhs_26 = v2 + e3 * e3d + e4 * e4d                      # (26) as printed, "V_3 = V_2 + e3 ė3 + e4 ė4"
+    t = sp.Symbol("t")
+    f3, f4, fv = (sp.Function(n)(t) for n in ("e3", "e4", "V2"))
+    rate = sp.diff(fv + (f3 ** 2 + f4 ** 2) / 2, t)          # d/dt of (25) by the chain rule
+    rate = rate.subs({sp.Derivative(f3, t): e3d, sp.Derivative(f4, t): e4d}).subs({f3: e3, f4: e4})
     return {"remark2": {"rows": rows, "strict_feedback": bool(strict)},
+            "eq26": {"equals_25": bool(sp.simplify(lhs_26 - v3_25) == 0),
+                     "is_rate_of_25": bool(sp.simplify(rate - sp.Derivative(fv, t) - (lhs_26 - v2)) == 0)},
             "eq18": {"solutions": len(sol), "det": str(det), "det_zero": bool(det == 0),
                      "at_zero": {k: str(v) for k, v in at_zero.items()},
                      "is_xe": at_zero == {"x1": 0, "x2": 0, "x3": S.P_m, "x4": 0}},
@@ -104,7 +115,7 @@ def structure_evidence(symbolic: dict, gains: dict, errata, sims: dict | None, r
     out = dict(symbolic)
     out["gains"] = gains
     rec = next((r for r in errata if str(getattr(r, "item", "")).startswith("(26)")), None)
-    out["eq26"] = None if rec is None else {"verdict": rec.verdict, "note": rec.note}
+    out["eq26"] = dict(symbolic["eq26"], record=None if rec is None else rec.verdict)
     if sims:
         out["captions"] = {}
         for case, by in sims.items():
@@ -200,8 +211,12 @@ def c_gains(ev):
 
 def c_eq26(ev):
     r = _s(ev, "eq26")
-    ok = "V_3" in r["note"] and "dot" in r["note"]
-    return f"errata record of (26): {r['verdict']} -- {r['note']}", ok
+    text = (f"as printed, V_2 + e3 ė3 + e4 ė4 {'equals' if r['equals_25'] else 'differs from'} (25)'s "
+            "V_3 = V_2 + (e3² + e4²)/2; it "
+            + ("is" if r["is_rate_of_25"] else "is not")
+            + " the time derivative of (25) once V_3, V_2 carry dots (chain rule): the left side means V̇3"
+            + (f"; the right side's own errata record: {r['record']}" if r.get("record") else ""))
+    return text, r["equals_25"]
 
 
 def c_captions(ev):
@@ -253,8 +268,9 @@ STRUCTURAL_CLAIMS: tuple = (
     Claim("section4_gains", "Section 4", "The tuning parameters of the control law are set as c1 = c2 = c3 = 10",
           "the gains of law (16) used are c1 = c2 = c3 = 10 (shown beside those of (19) and the I&I "
           "reconstruction)", c_gains, kind="structural"),
-    Claim("eq26_lhs", "Appendix, (26)", "V_3 = V_2 + e3 ė3 + e4 ė4 = ... (the left side of (26))",
-          "the errata record of (26): the printed left side V_3 stands for dV3/dt", c_eq26, kind="structural"),
+    Claim("eq26_lhs", "Appendix, (26)", "V_3 = V_2 + e3 ė3 + e4 ė4 = ... (the left side of (26), as printed)",
+          "as printed, equal to (25)'s V_3 = V_2 + (e3² + e4²)/2 (symbolic); the evidence says whether it is the "
+          "time derivative of (25) instead", c_eq26, kind="structural"),
     Claim("figure_captions", "Figures 4 and 6",
           "Time histories of active power (P_e) and terminal voltage (V_t)",
           f"the text says Figures 4/6 show P_E; the captions' P_e is the same curve only if max |P_E − P_e| ≤ "

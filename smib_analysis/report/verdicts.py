@@ -41,8 +41,14 @@ def _keys(claims):
 
 
 def _failing_readings(c, text) -> str:
-    """Where a claim whose verdict depends on the reading fails, in words ('' if nowhere)."""
+    """Where a claim whose verdict depends on the reading fails, in words ('' if nowhere).
+
+    At most two combinations are spelled out; more are counted ("4 of 8 combinations of ...").
+    """
     bad = [", ".join(text(a, v) for a, v in zip(c.depends_on, combo)) for combo, o in c.by_reading if o == "fails"]
+    if len(bad) > 2:
+        return (f"{len(bad)} of {len(c.by_reading)} combinations of "
+                + " × ".join(AXIS_LABELS.get(a, a) for a in c.depends_on) + f" (e.g. {bad[0]})")
     return "; ".join(bad)
 
 
