@@ -466,7 +466,8 @@ class Pipeline:
                     for v, ev in d.evidence.items()}
         with Progress(0, "criterion sensitivity (re-reading the runs)", self.quiet):
             d.flips = S.sweep(claims, d.evidence, d.variants, d.default_variant, build,
-                              base={r.key: r.verdict for r in d.claims}, ranges=ranges)
+                              base={r.key: r.verdict for r in d.claims}, ranges=ranges,
+                              defaults={"FIGURE_HORIZON": cfg.figure_horizon})
         d.claims = S.apply(list(zip(d.claims, claims)), d.flips, ranges)
 
     def _user_claims(self):

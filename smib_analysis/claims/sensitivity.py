@@ -75,7 +75,7 @@ def _bisect(f, inside: float, outside: float, v_in: str, steps: int) -> float:
 
 
 def sweep(claims, evidence: dict, readings: dict, default_variant: str, build, base=None, ranges=None,
-          n: int = 7, steps: int = 12) -> dict:
+          defaults=None, n: int = 7, steps: int = 12) -> dict:
     """``{claim key: [Flip, ...]}`` for every claim of ``claims`` (see the module docstring).
 
     Parameters
@@ -94,10 +94,13 @@ def sweep(claims, evidence: dict, readings: dict, default_variant: str, build, b
     ranges : dict, optional
         ``{parameter: (lo, hi)}`` replacing the documented range (e.g. a horizon capped at the
         simulations' ``t_end``).
+    defaults : dict, optional
+        ``{parameter: value}`` the ``evidence`` was computed with, where not the documented default
+        (e.g. the configured ``figure_horizon``); the range is widened to contain it.
     n, steps : int
         Grid size; bisection steps (the flip point to ``range / 2**steps``).
     """
-    ranges = ranges or {}
+    ranges, defaults = ranges or {}, defaults or {}
     claims = list(claims)
     if base is None:
         base = {r.key: r.verdict for r in evaluate_claims(evidence, readings, claims=claims,
@@ -118,11 +121,13 @@ def sweep(claims, evidence: dict, readings: dict, default_variant: str, build, b
     params = dict.fromkeys(p for c in claims for p in c.parameters)
     for p in params:
         par = K.PARAMETERS[p]
+        d0 = float(defaults.get(p, par.default))
         lo, hi = ranges.get(p, (par.lo, par.hi))
+        lo, hi = min(lo, d0), max(hi, d0)
         cls = [c for c in claims if p in c.parameters]
-        g = grid(lo, hi, par.default, n)
-        at = {x: (verdicts(p, x, cls) if x != par.default else {c.key: base[c.key] for c in cls}) for x in g}
-        i0 = g.index(float(par.default))
+        g = grid(lo, hi, d0, n)
+        at = {x: (verdicts(p, x, cls) if x != d0 else {c.key: base[c.key] for c in cls}) for x in g}
+        i0 = g.index(d0)
         for c in cls:
             v0 = base[c.key]
             for side, idx in (("above", range(i0 + 1, len(g))), ("below", range(i0 - 1, -1, -1))):
@@ -132,7 +137,7 @@ def sweep(claims, evidence: dict, readings: dict, default_variant: str, build, b
                         def f(x, c=c):
                             return verdicts(p, x, [c])[c.key]
                         flip = _bisect(f, prev, g[i], v0, steps)
-                        out[c.key].append(Flip(p, par.default, flip, side, at[g[i]][c.key]))
+                        out[c.key].append(Flip(p, d0, flip, side, at[g[i]][c.key]))
                         break
                     prev = g[i]
     return out
