@@ -387,88 +387,21 @@ class Pipeline:
             out[key] = ev
         return out
 
-    def _equilibria(self) -> dict | None:
-        """Every equilibrium of law (16)'s closed loop in ``D`` found by Newton from a grid of starts (default reading).
-
-        ``{"found": [[delta (rad), omega (rad/s), E (pu), B_L (pu)], ...], "starts": n}``; ``None`` without law (16).
-        """
-        import itertools
-        import math
-
-        import numpy as np
-
-        from .closedloop import ClosedLoop
-        cfg = self.config
-        if C.PROPOSED not in self.controllers:
-            return None
-        loop = ClosedLoop(C.PROPOSED, cfg.measurement, self.plant)
-        starts = list(itertools.product(np.linspace(0.1, 1.47, 6), (0.8, 1.1, 1.4), (0.1, 0.3, 0.5)))
-        found = []
-        for d0, e0, b0 in starts:
-            y = loop.find_equilibrium(guess=(d0, 0.0, e0, b0))
-            if y is None or not 0.0 < y[0] < math.pi / 2:
-                continue
-            if not any(np.max(np.abs(y - f)) < 1e-6 for f in found):
-                found.append(y)
-        return {"found": [[float(v) for v in y] for y in found], "starts": len(starts)}
-
-    def _structure(self, evidence):
-        """``evidence["structure"]`` of every variant on the default model options (:mod:`smib_analysis.claims.structural`)."""
-        import dataclasses
-
-        from .claims.readings import model_defaults
-        from .claims.structural import structure_evidence, symbolic_structure
-        d, md = self.data, model_defaults()
-        sym = symbolic_structure()
-        gains = {n: {f.name: float(getattr(c.gains, f.name)) for f in dataclasses.fields(c.gains)}
-                 for n, c in self.controllers.items() if n in (C.PROPOSED, C.BS, C.II) and c.gains is not None}
-        eq = self._equilibria()
-        region = (d.studies or {}).get("region")
-        pm = float(self.plant.P_m)
-        for key, r in d.variants.items():
-            if not all(r.get(a) == md[a] for a in ("lag", "convention", "e_dynamics")):
-                continue
-            default = key == d.default_variant
-            evidence[key]["structure"] = structure_evidence(sym, gains, d.errata, d.sims.get(key),
-                                                            region if default else None,
-                                                            eq if default else None, pm)
-
     def claims(self):
         d, cfg = self.data, self.config
         from .claims.structural import STRUCTURAL_CLAIMS
+        from .pipeline_claims import add_structure, criterion_sensitivity
         claims = C.CLAIMS + STRUCTURAL_CLAIMS + C.STUDY_CLAIMS
         d.evidence = self._evidence(cfg.figure_horizon)
-        self._structure(d.evidence)
+        add_structure(self, d.evidence)
         d.claims = C.evaluate_claims(d.evidence, d.variants, claims=claims, default=d.default_variant)
-        self._sensitivity(claims)
+        criterion_sensitivity(self, claims)
         if cfg.t_end > cfg.figure_horizon:
             at_end = self._evidence(cfg.t_end)
-            self._structure(at_end)
+            add_structure(self, at_end)
             d.claims_at_t_end = C.evaluate_claims(at_end, d.variants, claims=claims, default=d.default_variant)
         d.closest = C.closest_reading(d.claims, d.variants)
         self._user_claims()
-
-    def _sensitivity(self, claims):
-        """Each verdict over the range of every criterion parameter it reads (:mod:`smib_analysis.claims.sensitivity`).
-
-        Re-reads the stored runs only; the figures' horizon is swept up to the simulations' ``t_end``.
-        """
-        from .claims import sensitivity as S
-        from .claims.criteria import PARAMETERS
-        from .claims.evidence import reread
-        d, cfg = self.data, self.config
-        paper = tuple(cfg.paper_controllers)
-        fh = PARAMETERS["FIGURE_HORIZON"]
-        ranges = {"FIGURE_HORIZON": (min(fh.lo, cfg.t_end), min(fh.hi, cfg.t_end))}
-
-        def build(crit):
-            return {v: reread(ev, d.sims[v], d.long_sims.get(v), crit, controllers=paper)
-                    for v, ev in d.evidence.items()}
-        with Progress(0, "criterion sensitivity (re-reading the runs)", self.quiet):
-            d.flips = S.sweep(claims, d.evidence, d.variants, d.default_variant, build,
-                              base={r.key: r.verdict for r in d.claims}, ranges=ranges,
-                              defaults={"FIGURE_HORIZON": cfg.figure_horizon})
-        d.claims = S.apply(list(zip(d.claims, claims)), d.flips, ranges)
 
     def _user_claims(self):
         """Each user controller against the paper's laws, on every variant (:mod:`smib_analysis.claims.user`)."""
