@@ -349,13 +349,14 @@ def verdict_matrix(ledger, variants: dict, marks: dict | None = None, key: str =
         rows.append((c.key, getattr(c, "kind", ""), q,
                      *[CELL_MARKS[c.cells[v].outcome] if v in c.cells else CELL_MARKS["not evaluated"]
                        for v in variants],
-                     "robust" if robust is True else ("depends on criterion" if robust is False else "–"), c.verdict))
+                     "robust" if robust is True else (c.sensitivity[0] if robust is False else "–"), c.verdict))
         links[(i, "the paper says")] = f'<a href="#claims">{html.escape(q)}</a>'
     return Table(key, title, ("claim", "kind", "the paper says", *cols, "criterion", "verdict"), rows,
                  note="✓ holds, ✗ fails, n/m not measurable, n/e not evaluated (the variant lacks the evidence). "
                       "Columns: T_r / measurement model / actuator limits (and any model option turned on). "
                       "'criterion': robust = the same verdict over the documented range of every criterion "
-                      "parameter; 'depends on criterion' = the ledger gives the flip point.",
+                      "parameter; 'depends on criterion X' = it changes within X's range, and the ledger gives the "
+                      "value at which it flips.",
                  badges=(*[(c, "cell") for c in cols], ("verdict", "claim")), html_cells=links)
 
 
