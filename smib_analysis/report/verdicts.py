@@ -91,7 +91,7 @@ def bottom_line(claims, text=value_text) -> str:
     else:
         where = _failing_readings(first, text) if first.depends_on else "every reading"
         out += (f" The one finding to know first: '{T.short_quote(first.quote)}' ({first.key}, {first.source}) "
-                f"is {first.verdict}" + (f" -- it fails under {where}" if where else "")
+                f"has the verdict '{first.verdict}'" + (f": it fails under {where}" if where else "")
                 + f". At the default reading: {T.short_quote(first.evidence, 220)}")
     return out
 
