@@ -28,8 +28,20 @@ def _window(settle=1.0, peak=0.3, omega_peak=1.0, status="ok"):
     return m
 
 
+def _conv(status="ok", t_in=2.0):
+    """A run continued to the long horizon (smib_analysis.claims.evidence.convergence)."""
+    m = {"status": status, "message": "", "t_stop": 60.0 if status == "ok" else 1.1, "horizon": 60.0,
+         "reached": status == "ok", "delta_min": 0.3, "delta_max": 1.0}
+    for s in ("delta", "omega", "E", "B_L", "P_E", "V_t"):
+        m.update({f"{s}_band": 1e-3, f"{s}_final": 1e-12, f"{s}_rest": 1e-12, f"{s}_t_in": t_in,
+                  f"{s}_outcome": "converged" if status == "ok" else "stopped"})
+    return m
+
+
 def _ev(mine=None, paper=None, effort=None, studies=None, lyap=None):
+    status = (mine or {}).get("status", "ok")
     ev = {"cases": {"1": {U: mine or _window(), P: paper or _window()}},
+          "asymptotic": {"1": {U: _conv(status), P: _conv()}},
           "linear": {U: {"max_real": -1.0, "min_damping": 0.5}, P: {"max_real": -2.0, "min_damping": 0.7}},
           "effort": {"1": effort or {U: {"u_f": 1.0, "B_L": 0.5}, P: {"u_f": 2.0, "B_L": 0.5}}}}
     if studies is not None:

@@ -151,7 +151,7 @@ def _cases(ev):
 
 
 def _returns(u):
-    return lambda ev: all_parts([H.returns(ev, c, u) for c in _cases(ev)])
+    return lambda ev: all_parts([H.converges(ev, c, u) for c in _cases(ev)])
 
 
 def _stable(u):
@@ -260,8 +260,9 @@ def user_claims(name: str, label: str, paper=PAPER_LAWS, labels: dict | None = N
     src = "your controller"
     out = [
         Claim(f"{name}.returns", src, f"{label} returns to the pre-event state in every case",
-              f"each case: run completes; δ, ω, E, B_L settle ({_BAND}) by the horizon; 0 < δ < π/2 throughout",
-              _returns(name), kind="transient"),
+              f"each case: δ, ω, E, B_L converge to x_e on the run continued to {K.LONG_HORIZON:g} s (absolute "
+              f"band {K.CONVERGENCE_BAND['delta']:g}, at rest, no tail rule); 0 < δ < π/2 throughout",
+              _returns(name), kind="asymptotic"),
         Claim(f"{name}.stable", src, f"{label}: x_e is asymptotically stable",
               "max Re λ < 0 of the exact linearisation of the closed loop at x_e", _stable(name),
               kind="asymptotic"),
