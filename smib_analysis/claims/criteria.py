@@ -40,7 +40,9 @@ provably *not* converged when it stopped (lost synchronism, resonance, singular 
 failure), is outside a band at the long horizon and growing ("diverging"), or is still
 moving.  The certificate is the long horizon itself: 60 s is 78 time constants of the
 slowest closed-loop mode of law (16) (-1.35 1/s), so a mode that has not decayed by then
-is not one of the linearisation's.
+is not one of the linearisation's.  (Read at a shorter long horizon ``L``, a run converges only if it
+is at rest from ``L - REST_WINDOW`` on: the flip point the sweep gives for ``LONG_HORIZON`` is
+that time plus 10 s, not the convergence time ``t_c`` the evidence quotes.)
 
 Bands: 1e-3 in every state's unit -- 1e-3 rad = 0.057 deg of power angle, 1e-3 rad/s =
 0.16 mHz of frequency, 1e-3 pu of E, B_L, P_E and V_t.  Source: the usual convergence
