@@ -120,7 +120,7 @@ def test_report_numbers_match_direct_calls(pole_report):
 def test_pss_report_judges_every_variant(pss_report):
     _stands_beside_the_paper(pss_report, "pss_avr", "Nonlinear PSS + AVR (example)")
     matrix = _rows(pss_report, "user_pss_avr_verdict_matrix")
-    assert len(matrix) == 21 and len(matrix[0]) == 1 + 2 + 1  # claim, two variants, verdict
+    assert len(matrix) == 21 and len(matrix[0]) == 3 + 2 + 2  # claim, kind, quote, two variants, criterion, verdict
     by = {r["claim"]: r for r in matrix}
     assert by["pss_avr.lyapunov"]["verdict"] == "not evaluated"  # no candidate declared
     assert "lim-on" in (pss_report / "data" / "user_pss_avr_claims_per_variant.csv").read_text()
