@@ -101,3 +101,107 @@ def test_power_flow_equals_andes_pflow(tol, bound):
     assert np.max(np.abs(r.v - ss.Bus.v.v)) <= bound
     assert np.max(np.abs(r.theta - ss.Bus.a.v)) <= bound
     assert abs(r.p_gen[0] - ss.Slack.p.v[0]) <= 10 * bound
+
+
+# ---------------------------------------------------------------- 3. model, equilibrium
+from smib_analysis.errors import SmibInputError  # noqa: E402
+from smib_analysis.systems.two_area import TwoAreaSystem  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def system():
+    return TwoAreaSystem()
+
+
+def test_equilibrium_from_the_power_flow_is_a_fixed_point_of_the_reduced_network(system):
+    # the power flow (bus network, constant power) and the Kron-reduced network (loads as impedances,
+    # machines behind x'_d) are two computations; they agree only if the reduction and the equilibrium are right
+    assert np.max(np.abs(system.rhs(system.equilibrium["x"]))) < 1e-10
+
+
+@pytest.mark.parametrize("bus", [7, 8])
+def test_svc_bus_voltage_of_the_reduced_network_equals_the_power_flow(bus):
+    s = TwoAreaSystem(svc_bus=bus)
+    assert abs(s.svc_voltage() - s.power_flow.v[s.case.bus_index(bus)]) < 1e-12
+
+
+def test_svc_node_voltage_solves_its_kcl_symbolically():
+    import sympy as sp
+
+    from smib_analysis.systems import two_area_model as TM
+    kcl = TM.network_equations(2)["kcl"]
+    assert [sp.simplify(sp.together(k)) for k in kcl] == [0, 0]
+
+
+def test_jacobian_equals_central_differences(system):
+    x0, u0 = system.equilibrium["x"], system.equilibrium["u"]
+    A, B = system.jacobians()
+    rng = np.random.default_rng(1)
+    x = x0 + 1e-2 * rng.standard_normal(x0.size)  # away from the equilibrium: every term counts
+    A, B = system.jacobians(x, u0)
+    h = 1e-6
+    fd = np.column_stack([(system.rhs(x + h * e, u0) - system.rhs(x - h * e, u0)) / (2 * h)
+                          for e in np.eye(x.size)])
+    assert np.max(np.abs(A - fd)) < 1e-5 * max(1.0, np.max(np.abs(A)))
+    fdu = np.column_stack([(system.rhs(x, u0 + h * e) - system.rhs(x, u0 - h * e)) / (2 * h)
+                           for e in np.eye(u0.size)])
+    assert np.max(np.abs(B - fdu)) < 1e-6 * max(1.0, np.max(np.abs(B)))
+
+
+@pytest.mark.parametrize("bus,what", [(1, "slack"), (11, "a bus of the case"), (7.0, "a bus of the case")])
+def test_bad_svc_bus_is_one_input_error(bus, what):
+    with pytest.raises(SmibInputError, match=what):
+        TwoAreaSystem(svc_bus=bus)
+
+
+# ---------------------------------------------------------------- 4. linearisation
+from smib_analysis.systems import two_area_linear as TL  # noqa: E402
+
+
+def test_open_loop_statespace_is_python_control(system):
+    import control
+    sys = TL.open_loop_statespace(system)
+    assert isinstance(sys, control.StateSpace) and sys.nstates == 13 and sys.ninputs == 9
+    assert sys.state_labels[-1] == "B_L"
+
+
+def test_svc_pole_is_minus_one_over_tr_and_leaves_the_machine_modes_alone():
+    lam = {}
+    for bus, t_r in ((8, 0.02), (7, 0.2)):
+        s = TwoAreaSystem(svc_bus=bus, T_r=t_r)
+        ev = np.linalg.eigvals(s.jacobians()[0])
+        assert np.min(np.abs(ev + 1 / t_r)) < 1e-9
+        ev = ev[(np.abs(ev + 1 / t_r) > 1e-9) & (np.abs(ev) > TL.ZERO_TOL)]  # the zero pair: rounding only
+        lam[bus] = np.sort_complex(ev)
+    assert lam[7].size == 10 and np.max(np.abs(lam[7] - lam[8])) < 1e-9  # B_sh = 0 at x_e: the same network
+
+
+def test_modes_named_by_participation(system):
+    _, modes = TL.two_area_modes(system)
+    names = [m.name for m in modes]
+    assert names.count("inter-area") == 1 and names.count("local, area 1") == 1
+    assert names.count("local, area 2") == 1 and names.count("SVC") == 1 and names.count("field") == 2
+    osc = {m.name: m for m in modes if m.kind == "electromechanical" and m.eigenvalue.imag > 0}
+    # Kundur (Sec. 12.8): the inter-area mode is the slowest swing; each local mode lives in its own area
+    assert osc["inter-area"].frequency_hz < min(osc["local, area 1"].frequency_hz, osc["local, area 2"].frequency_hz)
+    assert set(osc["local, area 1"].machines) == {1, 2} and set(osc["local, area 2"].machines) == {3, 4}
+
+
+@pytest.mark.andes
+@pytest.mark.parametrize("tol,bound", [(1e-12, 1e-11), (1e-6, 1e-8)])
+def test_open_loop_eigenvalues_equal_andes_eig_of_flux_decay_genrou(system, tol, bound):
+    from scipy.optimize import linear_sum_assignment
+
+    from smib_analysis.systems import andes_reference as R
+    mu, names, _ = R.andes_eigenvalues(tol=tol)
+    assert len(mu) == 24  # 4 x (delta, omega, e'q, e'd, e''d, e''q)
+    lam = np.linalg.eigvals(system.jacobians()[0])
+    svc = np.abs(lam + 1 / system.T_r) < 1e-9
+    assert svc.sum() == 1
+    ours = np.concatenate([lam[~svc], R.decoupled_eigenvalues()])
+    cost = np.abs(ours[:, None] - mu[None, :])
+    r, c = linear_sum_assignment(cost)
+    moving = np.abs(ours[r]) > TL.ZERO_TOL  # the angle-reference pair is zero up to rounding in both
+    assert moving.sum() == 22
+    assert np.max(cost[r, c][moving]) <= bound
+    assert np.max(np.abs(mu[c][~moving])) < TL.ZERO_TOL
