@@ -205,3 +205,56 @@ def test_open_loop_eigenvalues_equal_andes_eig_of_flux_decay_genrou(system, tol,
     assert moving.sum() == 22
     assert np.max(cost[r, c][moving]) <= bound
     assert np.max(np.abs(mu[c][~moving])) < TL.ZERO_TOL
+
+
+# ---------------------------------------------------------------- 5. CLI
+import json  # noqa: E402
+
+from helpers import run_cli  # noqa: E402
+
+
+def test_system_names_of_the_options_equal_the_registry():
+    from smib_analysis.commands import options as O
+    from smib_analysis.systems import DEFAULT_SYSTEM, SYSTEMS
+    assert O.SYSTEM_NAMES == tuple(SYSTEMS) and O.SYSTEM_NAMES[0] == DEFAULT_SYSTEM
+
+
+def test_powerflow_json_is_the_power_flow(capsys):
+    code, out, err = run_cli(["powerflow", "--system", "two-area", "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    r = PF.newton_power_flow(K.case_data())
+    assert [d["buses"][str(b)]["v"] for b in r.bus_ids] == r.v.tolist()
+    assert [d["buses"][str(b)]["theta"] for b in r.bus_ids] == r.theta.tolist()
+    assert sorted(d["machines"]) == ["1", "2", "3", "4"] and d["svc"]["bus"] == 8
+    # the equilibrium's electrical power balances: P_m = P_g (r_a = 0 in the case)
+    assert all(abs(m["P_m"] - m["P_g"]) < 1e-12 for m in d["machines"].values())
+
+
+def test_linear_two_area_shows_the_inter_area_mode(capsys):
+    code, out, err = run_cli(["linear", "--system", "two-area"], capsys)
+    assert code == 0, err
+    _, modes = TL.two_area_modes(TwoAreaSystem())
+    ia = next(m for m in modes if m.name == "inter-area")
+    line = next(ln for ln in out.splitlines() if ln.strip().startswith("inter-area"))
+    assert f"{ia.frequency_hz:6.3f}".strip() in line and f"{ia.zeta:7.4f}".strip() in line
+    code, out, err = run_cli(["linear", "--system", "two-area", "--svc-bus", "7", "--json"], capsys)
+    assert code == 0 and json.loads(out)["open_loop"]["states"][-1] == "B_L"
+
+
+def test_list_shows_the_systems(capsys):
+    code, out, err = run_cli(["list", "--json"], capsys)
+    assert code == 0 and [s["name"] for s in json.loads(out)["systems"]] == ["smib", "two-area"]
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["linear", "--system", "nine-bus"], "--system"),
+    (["powerflow", "--system", "two-area", "--svc-bus", "11"], "svc_bus = 11"),
+    (["powerflow", "--system", "two-area", "--svc-bus", "1"], "other than the slack bus"),
+    (["linear", "--system", "two-area", "--set", "H=3"], "--set"),
+    (["linear", "--svc-bus", "7"], "only with --system two-area"),
+    (["powerflow", "--system", "smib"], "--system"),
+])
+def test_bad_system_input_is_one_line_exit_2(capsys, argv, needle):
+    code, out, err = run_cli(argv, capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and needle in err and "Traceback" not in err

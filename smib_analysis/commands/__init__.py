@@ -7,5 +7,5 @@ from :mod:`smib_analysis.commands.options`.  Modules import heavy code inside
 """
 
 #: module names under smib_analysis.commands, in the order shown by --help
-COMMAND_MODULES: tuple[str, ...] = ("list", "simulate", "linear", "verify", "cct", "sweep", "report",
+COMMAND_MODULES: tuple[str, ...] = ("list", "simulate", "linear", "powerflow", "verify", "cct", "sweep", "report",
                                      "new_controller", "cache")

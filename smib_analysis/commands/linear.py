@@ -6,6 +6,12 @@ same computation as the report's small-signal section, :func:`smib_analysis.pipe
 ``{"eigenvalues": [[re, im], ...] (1/s), "damping": [...] (-), "wn": [...] (rad/s),
 "participation": [[...], ...] ([state][eigenvalue], magnitude convention),
 "modes": [{"label", "eigenvalue", "wn", "zeta", "frequency_hz", "dominant_state", ...}], "states"}``.
+
+``--system two-area``: the open loop of the two-area system (constant field voltages and mechanical
+powers, the SVC at its equilibrium; :mod:`smib_analysis.systems.two_area_linear`), its modes named by
+participation (inter-area, local per area); ``--json`` prints ``{"open_loop": {"eigenvalues", "damping",
+"wn", "participation", "states", "modes": [...], "named_modes": [{"name", "kind", "eigenvalue",
+"frequency_hz", "zeta", "machines", "area_share"}]}}``.
 """
 
 from __future__ import annotations
@@ -29,6 +35,7 @@ examples:
   smib-analysis linear
   smib-analysis linear --tr-reading first --set H=3.5 --json
   smib-analysis linear --controller lqr --controller examples/controllers/pss_avr.py:PssAvr
+  smib-analysis linear --system two-area --svc-bus 7
 """
 
 
@@ -40,6 +47,7 @@ def register(subparsers):
     O.add_overrides(p, gains=False)
     O.add_user_controllers(p, "a closed loop to analyse besides the open loop (default: every registry "
                               "controller)", names=True)
+    O.add_system(p)
     O.add_quiet(p)
     O.add_outputs(p, json_help="print JSON instead of a table (or write it to FILE)")
     p.set_defaults(func=run)
@@ -59,9 +67,47 @@ def _table(params, measurement, results, labels):
     return "\n".join(lines)
 
 
+def _two_area_table(system, named) -> str:
+    lines = [f"Two-area open loop at the equilibrium (constant u_f and P_m; SVC at bus {system.svc_bus}, "
+             f"B_L0 = B_C = {system.B_C:g} pu, T_r = {system.T_r:g} s), states delta_i, omega_i, E_i, B_L",
+             f"  {'mode':<30} {'eigenvalue (1/s)':>26} {'zeta':>7} {'f Hz':>6}  machines  area share 1/2"]
+    for m in named:
+        ev = m.eigenvalue
+        ev_s = f"{ev.real:.4f}" + (f" +/- {ev.imag:.4f}j" if ev.imag else "")
+        mach = ",".join(f"G{i}" for i in m.machines) or "-"
+        lines.append(f"  {m.name:<30} {ev_s:>26} {m.zeta:7.4f} {m.frequency_hz:6.3f}  {mach:<8}  "
+                     f"{m.area_share[0]:.2f}/{m.area_share[1]:.2f}")
+    return "\n".join(lines)
+
+
+def _run_two_area(args) -> int:
+    import json
+
+    from ..systems.two_area_linear import two_area_modes
+    O.check_outputs(args.json)
+    system = O.two_area_from(args, "linear")
+    res, named = two_area_modes(system)
+    if args.json is not None:
+        d = res.as_dict()
+        payload = {k: d[k] for k in ("eigenvalues", "damping", "wn", "participation", "modes", "states")}
+        payload["named_modes"] = [m.as_dict() for m in named]
+        O.emit(args.json, json.dumps({"open_loop": payload}, indent=1))
+    if O.wants_text(args.json):
+        print(_two_area_table(system, named))
+    return 0
+
+
 def run(args) -> int:
     """Print the modal analysis of every system (JSON with ``--json``)."""
     import json
+
+    from ..systems import DEFAULT_SYSTEM, check_system
+    check_system(args.system, "linear")
+    if args.system != DEFAULT_SYSTEM:
+        return _run_two_area(args)
+    if args.svc_bus is not None:
+        from ..errors import SmibInputError
+        raise SmibInputError("--svc-bus", args.svc_bus, "only with --system two-area")
 
     from ..closedloop import DEFAULT_MEASUREMENT as measurement
     from ..controllers import available_controllers

@@ -8,7 +8,7 @@ Installed controller plug-ins (entry-point group ``smib_analysis.controllers``,
 :mod:`smib_analysis.controllers.plugins`) are listed with their entry point; each is imported to show
 its label (a plug-in that fails to import is listed with its error).  ``--controller SPEC`` adds a
 user controller of a file or module (imported and checked now).
-``--json`` prints ``{"controllers": [{"name", "label", "provenance", "gains": {name: value}}],
+``--json`` prints ``{"systems": [{"name", "description", "commands", "default"}], "controllers": [{"name", "label", "provenance", "gains": {name: value}}],
 "user_controllers": [{"name", "label", "provenance", "gains", "spec", "states"}], "plugins": [{"name",
 "value", "distribution", "label" or "error"}], "cases": [...],
 "measurements": [...], "tr_readings": [...], "model_options": {...}, "methods": [...], "limits": {...},
@@ -24,7 +24,7 @@ from . import options as O
 __all__ = ["register", "run", "collect", "PARAMETER_UNITS", "DESCRIPTION"]
 
 DESCRIPTION = """\
-List what the other commands accept: the controllers (name, label, where the law comes
+List what the other commands accept: the systems, the controllers (name, label, where the law comes
 from, gains), the paper's cases, the measurement models, the T_r readings, the model
 options, the integrators, the default actuator limits and the plant parameters with their
 paper values and units (for --set NAME=VALUE).
@@ -99,7 +99,10 @@ def collect(user=()) -> dict:
     p = PlantParameters.paper()
     plug = _plugins()
     names = list(dict.fromkeys([*user, *(p["name"] for p in plug if "error" not in p)]))
+    from ..systems import DEFAULT_SYSTEM, SYSTEMS
     return {
+        "systems": [{"name": k, "description": v.description, "commands": list(v.commands),
+                     "default": k == DEFAULT_SYSTEM} for k, v in SYSTEMS.items()],
         "controllers": ctrls,
         "user_controllers": [_user_entry(n) for n in names],
         "plugins": plug,
@@ -120,7 +123,9 @@ def _mark(d) -> str:
 
 
 def _text(d: dict) -> str:
-    out = ["controllers (--controller NAME; --gain NAME=VALUE changes a gain; your own: --controller "
+    out = ["systems (--system):"]
+    out += [f"  {x['name']:<29} {x['description']}{_mark(x)} [{', '.join(x['commands'])}]" for x in d["systems"]]
+    out += ["", "controllers (--controller NAME; --gain NAME=VALUE changes a gain; your own: --controller "
            "path/to/file.py:ClassName, see smib-analysis new-controller):"]
     for c in d["controllers"]:
         gains = ", ".join(f"{k}={v:g}" for k, v in c["gains"].items())

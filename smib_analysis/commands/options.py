@@ -24,7 +24,8 @@ __all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_
            "PARAMETER_NAMES", "LIMITS_CHOICES", "STDOUT", "add_readings", "add_overrides", "add_integrator",
            "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
            "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
-           "limits_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs", "PlainFormatter"]
+           "limits_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs", "PlainFormatter",
+           "SYSTEM_NAMES", "add_system", "two_area_from"]
 
 #: parameters.TR_READINGS (first = 0.2 s, second = 0.02 s, the default)
 TR_READING_NAMES = ("first", "second")
@@ -42,6 +43,8 @@ PARAMETER_NAMES = ("f", "D", "H", "T_d0", "T_r", "V_inf", "X_d", "X_d_prime", "X
                    "B_L0", "B_C")
 #: --limits values: "default" (Limits.default of the plant, also the value of a bare --limits) or "off"
 LIMITS_CHOICES = ("default", "off")
+#: systems.SYSTEMS (the first is the default)
+SYSTEM_NAMES = ("smib", "two-area")
 #: the file name meaning standard output
 STDOUT = "-"
 
@@ -163,6 +166,15 @@ def add_quiet(p) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
 
 
+def add_system(p, names=SYSTEM_NAMES) -> None:
+    """``--system NAME`` (default the first of ``names``) and ``--svc-bus BUS`` (the two-area SVC's bus)."""
+    p.add_argument("--system", default=names[0], choices=names,
+                   help=f"the system: {_choices(names, names[0])}; 'smib-analysis list' describes them")
+    p.add_argument("--svc-bus", type=int, default=None, metavar="BUS",
+                   help="two-area only: the SVC's bus (ANDES bus idx, any but the slack bus 1; default 8, "
+                        "Kundur's bus 13 at the receiving end of the 7-8 tie)")
+
+
 # ------------------------------------------------------------------ building the objects
 def parse_assignments(items, what: str) -> dict:
     """``{"NAME": float}`` from ``["NAME=VALUE", ...]``: a decimal number only (never evaluated), each name once."""
@@ -194,6 +206,24 @@ def plant_from(args):
     if unknown:
         raise SmibInputError("--set", unknown[0], "a plant parameter: " + ", ".join(PARAMETER_NAMES))
     return params.replace(**sets) if sets else params
+
+
+def two_area_from(args, command: str):
+    """The :class:`~smib_analysis.systems.two_area.TwoAreaSystem` of ``--svc-bus`` and ``--tr-reading`` (T_r of the SVC).
+
+    SMIB-only options given with ``--system two-area`` (``--controller``, ``--set``) are refused, one line.
+    """
+    from ..errors import SmibInputError
+    from ..parameters import TR_READINGS
+    from ..systems import check_system
+    from ..systems.two_area import DEFAULT_SVC_BUS, TwoAreaSystem
+    check_system(args.system, command)
+    for opt, dest in (("--controller", "controller"), ("--set", "sets")):
+        if getattr(args, dest, None):
+            raise SmibInputError(opt, getattr(args, dest), f"not with --system {args.system} (the SMIB's option)")
+    reading = getattr(args, "tr_reading", None)
+    return TwoAreaSystem(svc_bus=DEFAULT_SVC_BUS if args.svc_bus is None else args.svc_bus,
+                         T_r=None if reading is None else TR_READINGS[reading])
 
 
 def gains_from(args, controller: str):

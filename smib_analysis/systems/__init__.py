@@ -29,7 +29,7 @@ class SystemInfo:
 #: name -> SystemInfo; the first entry is the default
 SYSTEMS = {
     "smib": SystemInfo("smib", "the paper's single machine, infinite bus and SVC (model (1)-(6))",
-                       ("simulate", "linear", "cct", "sweep", "verify", "report")),
+                       ("simulate", "linear", "verify", "cct", "sweep", "report")),
     "two-area": SystemInfo("two-area", "Kundur's two-area, four-machine network (ANDES kundur_full: 10 buses, "
                                        "15 lines), flux-decay machines, the paper's SVC at a tie-corridor bus",
                            ("linear", "powerflow")),
