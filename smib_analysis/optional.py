@@ -12,7 +12,7 @@ from .errors import SmibInputError
 __all__ = ["require", "MissingDependency", "EXTRAS"]
 
 #: importable module -> the extra of smib-analysis that installs it
-EXTRAS = {"pandas": "pandas"}
+EXTRAS = {"pandas": "pandas", "andes": "validate"}
 
 
 class MissingDependency(SmibInputError):

@@ -217,6 +217,15 @@ def test_system_names_of_the_options_equal_the_registry():
     from smib_analysis.commands import options as O
     from smib_analysis.systems import DEFAULT_SYSTEM, SYSTEMS
     assert O.SYSTEM_NAMES == tuple(SYSTEMS) and O.SYSTEM_NAMES[0] == DEFAULT_SYSTEM
+    assert O.CASE_SOURCE_NAMES == K.CASE_SOURCES
+
+
+@pytest.mark.andes
+def test_case_read_through_andes_gives_the_same_power_flow_and_equilibrium(capsys):
+    code, out, err = run_cli(["powerflow", "--system", "two-area", "--case-source", "andes", "--json"], capsys)
+    assert code == 0, err
+    code, out2, err = run_cli(["powerflow", "--system", "two-area", "--json"], capsys)
+    assert code == 0 and out == out2
 
 
 def test_powerflow_json_is_the_power_flow(capsys):
@@ -253,6 +262,7 @@ def test_list_shows_the_systems(capsys):
     (["powerflow", "--system", "two-area", "--svc-bus", "1"], "other than the slack bus"),
     (["linear", "--system", "two-area", "--set", "H=3"], "--set"),
     (["linear", "--svc-bus", "7"], "only with --system two-area"),
+    (["linear", "--case-source", "andes"], "only with --system two-area"),
     (["powerflow", "--system", "smib"], "--system"),
 ])
 def test_bad_system_input_is_one_line_exit_2(capsys, argv, needle):

@@ -105,9 +105,10 @@ def run(args) -> int:
     check_system(args.system, "linear")
     if args.system != DEFAULT_SYSTEM:
         return _run_two_area(args)
-    if args.svc_bus is not None:
-        from ..errors import SmibInputError
-        raise SmibInputError("--svc-bus", args.svc_bus, "only with --system two-area")
+    for opt, value in (("--svc-bus", args.svc_bus), ("--case-source", args.case_source)):
+        if value is not None:
+            from ..errors import SmibInputError
+            raise SmibInputError(opt, value, "only with --system two-area")
 
     from ..closedloop import DEFAULT_MEASUREMENT as measurement
     from ..controllers import available_controllers

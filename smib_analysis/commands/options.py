@@ -25,7 +25,7 @@ __all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_
            "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
            "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
            "limits_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs", "PlainFormatter",
-           "SYSTEM_NAMES", "add_system", "two_area_from"]
+           "SYSTEM_NAMES", "CASE_SOURCE_NAMES", "add_system", "two_area_from"]
 
 #: parameters.TR_READINGS (first = 0.2 s, second = 0.02 s, the default)
 TR_READING_NAMES = ("first", "second")
@@ -45,6 +45,8 @@ PARAMETER_NAMES = ("f", "D", "H", "T_d0", "T_r", "V_inf", "X_d", "X_d_prime", "X
 LIMITS_CHOICES = ("default", "off")
 #: systems.SYSTEMS (the first is the default)
 SYSTEM_NAMES = ("smib", "two-area")
+#: systems.kundur_data.CASE_SOURCES
+CASE_SOURCE_NAMES = ("package", "andes", "auto")
 #: the file name meaning standard output
 STDOUT = "-"
 
@@ -173,6 +175,9 @@ def add_system(p, names=SYSTEM_NAMES) -> None:
     p.add_argument("--svc-bus", type=int, default=None, metavar="BUS",
                    help="two-area only: the SVC's bus (ANDES bus idx, any but the slack bus 1; default 8, "
                         "Kundur's bus 13 at the receiving end of the 7-8 tie)")
+    p.add_argument("--case-source", default=None, choices=CASE_SOURCE_NAMES,
+                   help="two-area only: where the case's data come from: package (default: the transcription of "
+                        "ANDES's kundur_full), andes (read through ANDES, extra 'validate'), auto (ANDES if installed)")
 
 
 # ------------------------------------------------------------------ building the objects
@@ -222,8 +227,12 @@ def two_area_from(args, command: str):
         if getattr(args, dest, None):
             raise SmibInputError(opt, getattr(args, dest), f"not with --system {args.system} (the SMIB's option)")
     reading = getattr(args, "tr_reading", None)
+    source = "package" if args.case_source is None else args.case_source
+    if source == "andes":
+        from ..optional import require
+        require("andes", "--case-source andes")
     return TwoAreaSystem(svc_bus=DEFAULT_SVC_BUS if args.svc_bus is None else args.svc_bus,
-                         T_r=None if reading is None else TR_READINGS[reading])
+                         T_r=None if reading is None else TR_READINGS[reading], case_source=source)
 
 
 def gains_from(args, controller: str):

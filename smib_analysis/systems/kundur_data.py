@@ -24,7 +24,10 @@ import numpy as np
 from ..errors import SmibInputError
 
 __all__ = ["SOURCE", "S_BASE", "MODEL_COUNTS", "TRANSCRIPTION", "CaseData", "case_data", "read_andes_tables",
-           "table_dicts"]
+           "table_dicts", "CASE_SOURCES", "load_case", "andes_installed"]
+
+#: where :func:`load_case` reads the case: the transcription, ANDES, or ANDES when installed
+CASE_SOURCES = ("package", "andes", "auto")
 
 #: where :data:`TRANSCRIPTION` comes from
 SOURCE = "ANDES 2.0, andes/cases/kundur/kundur_full.xlsx (andes.get_case('kundur/kundur_full.xlsx'))"
@@ -192,6 +195,24 @@ class CaseData:
         if isinstance(bus, bool) or not isinstance(bus, (int, np.integer)) or int(bus) not in self.bus_ids:
             raise SmibInputError(field, bus, f"a bus of the case: one of {list(self.bus_ids)}")
         return self.bus_ids.index(int(bus))
+
+
+def andes_installed() -> bool:
+    """Whether ANDES can be imported (without importing it)."""
+    import importlib.util
+    return importlib.util.find_spec("andes") is not None
+
+
+def load_case(source: str = "package") -> CaseData:
+    """The case from ``source`` (:data:`CASE_SOURCES`): ``"package"`` the transcription (default: no ANDES
+    needed, and reading the spreadsheet through ANDES takes ~3-7 s), ``"andes"`` read through ANDES (its
+    extra ``validate``), ``"auto"`` through ANDES when it is installed, else the transcription.  The
+    tables are equal (``tests/test_systems_two_area.py``, marker ``andes``)."""
+    from ..errors import check_choice
+    check_choice("case_source", source, CASE_SOURCES)
+    if source == "andes" or (source == "auto" and andes_installed()):
+        return case_data(read_andes_tables())
+    return case_data()
 
 
 def case_data(tables=None) -> CaseData:

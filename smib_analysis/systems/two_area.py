@@ -60,13 +60,16 @@ class TwoAreaSystem:
     lag, convention : str
         :data:`smib_analysis.model.LAG_VARIANTS`, :data:`smib_analysis.model.SVC_CONVENTIONS`.
     case : CaseData, optional
-        Default :func:`smib_analysis.systems.kundur_data.case_data` (the transcription).
+        Default :func:`smib_analysis.systems.kundur_data.load_case` of ``case_source``.
+    case_source : {"package", "andes", "auto"}
+        :data:`~smib_analysis.systems.kundur_data.CASE_SOURCES` (default the transcription).
     """
 
     def __init__(self, svc_bus: int = DEFAULT_SVC_BUS, B_C: float | None = None, T_r: float | None = None,
-                 lag: str = "corrected", convention: str = "printed", case=None):
+                 lag: str = "corrected", convention: str = "printed", case=None, case_source: str = "package"):
         from .. import model as smib_model
-        self.case = kundur_data.case_data() if case is None else case
+        check_choice("case_source", case_source, kundur_data.CASE_SOURCES)
+        self.case = kundur_data.load_case(case_source) if case is None else case
         self.case.bus_index(svc_bus, "svc_bus")
         if int(svc_bus) == self.case.slack_bus:
             raise SmibInputError("svc_bus", svc_bus, "a bus of the case other than the slack bus "
