@@ -268,3 +268,23 @@ def test_list_shows_the_systems(capsys):
 def test_bad_system_input_is_one_line_exit_2(capsys, argv, needle):
     code, out, err = run_cli(argv, capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1 and needle in err and "Traceback" not in err
+
+
+@pytest.mark.andes
+def test_participation_factors_equal_those_of_andes_state_matrix(system):
+    # modal.py on ANDES's own state matrix (24 states, omega in pu: participation is scale invariant)
+    from smib_analysis.modal import modal_analysis
+    from smib_analysis.systems import andes_reference as R
+    mu, names, ss = R.andes_eigenvalues()
+    theirs = modal_analysis(np.array(ss.EIG.As), states=[str(n) for n in names])
+    ours, named = TL.two_area_modes(system)
+    assert [str(n).split()[0] for n in names[:12]] == ["delta"] * 4 + ["omega"] * 4 + ["e1q"] * 4
+    checked = 0
+    for m in named:
+        if m.kind == "electromechanical" and m.eigenvalue.imag > 0:
+            i = int(np.argmin(np.abs(ours.eigenvalues - m.eigenvalue)))
+            j = int(np.argmin(np.abs(theirs.eigenvalues - m.eigenvalue)))
+            assert np.max(np.abs(ours.participation[:12, i] - theirs.participation[:12, j])) < 1e-8
+            assert np.max(theirs.participation[12:, j]) < 1e-12  # the decoupled flux states take no part
+            checked += 1
+    assert checked == 3
