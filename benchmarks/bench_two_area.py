@@ -1,0 +1,87 @@
+"""The two-area system against ANDES 2.0, timed side by side in one process (prints; no assertions).
+
+Run: ``python benchmarks/bench_two_area.py [--reps 5]`` (needs ANDES: extra ``validate``).
+
+Median over ``--reps`` repetitions, each on a fresh object (nothing reused between repetitions but the
+imported modules and the package's persistent code-generation cache):
+
+1. power flow: :func:`smib_analysis.systems.powerflow.newton_power_flow` of the transcribed case
+   against ``ss.PFlow.run()`` of ANDES (its system loaded beforehand, not timed), both to 1e-12 pu;
+2. small signal: ``TwoAreaSystem`` (power flow, Kron reduction, equilibrium, compiled Jacobian) plus
+   the eigenvalues of the open loop, against ``ss.PFlow.run(); ss.EIG.run()`` of ANDES on the
+   flux-decay reduction (:func:`smib_analysis.systems.andes_reference.flux_decay_system`, built beforehand);
+3. the agreement of the two (max abs difference of the |V|, theta and of the non-zero eigenvalues).
+
+The time-domain comparison (ANDES TDS) is not here: the package's engines integrate the SMIB's four
+states only (README, "Two-area system").
+"""
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+
+def _median(fn, reps):
+    times, out = [], None
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reps", type=int, default=5)
+    args = ap.parse_args(argv)
+    from smib_analysis.systems import andes_reference as R
+    from smib_analysis.systems import kundur_data as K
+    from smib_analysis.systems import powerflow as PF
+    from smib_analysis.systems.two_area import TwoAreaSystem
+    from smib_analysis.systems.two_area_linear import ZERO_TOL
+    import andes
+    andes.config_logger(stream_level=50)
+
+    case = K.case_data()
+    TwoAreaSystem().jacobians()  # load the generated module once (the persistent cache's warm path)
+
+    t_pf, r = _median(lambda: PF.newton_power_flow(case), args.reps)
+
+    def andes_pf():
+        ss = andes.load(andes.get_case("kundur/kundur_full.xlsx"), no_output=True, default_config=True)
+        ss.PFlow.config.tol = 1e-12
+        t0 = time.perf_counter()
+        ss.PFlow.run()
+        return time.perf_counter() - t0, ss
+    runs = [andes_pf() for _ in range(args.reps)]
+    t_apf, ss = statistics.median(t for t, _ in runs), runs[-1][1]
+
+    def ours_eig():
+        s = TwoAreaSystem()
+        return np.linalg.eigvals(s.jacobians()[0])
+    t_eig, lam = _median(ours_eig, args.reps)
+
+    def andes_eig():
+        sa = R.flux_decay_system(toggle=False)
+        sa.PFlow.config.tol = 1e-12
+        t0 = time.perf_counter()
+        sa.PFlow.run()
+        sa.EIG.run()
+        return time.perf_counter() - t0, np.asarray(sa.EIG.mu, complex)
+    runs = [andes_eig() for _ in range(args.reps)]
+    t_aeig, mu = statistics.median(t for t, _ in runs), runs[-1][1]
+
+    moving = lam[np.abs(lam) > ZERO_TOL]
+    d_eig = max(float(np.min(np.abs(mu - z))) for z in moving if abs(z + 50.0) > 1e-9)
+    print(f"power flow     package {1e3 * t_pf:8.2f} ms   ANDES PFlow      {1e3 * t_apf:8.2f} ms   "
+          f"max |dV| {np.max(np.abs(r.v - ss.Bus.v.v)):.1e} pu, max |dtheta| {np.max(np.abs(r.theta - ss.Bus.a.v)):.1e} rad")
+    print(f"small signal   package {1e3 * t_eig:8.2f} ms   ANDES PFlow+EIG  {1e3 * t_aeig:8.2f} ms   "
+          f"max |dlambda| {d_eig:.1e} 1/s over the {moving.size - 1} non-zero machine eigenvalues")
+    print(f"(median of {args.reps}; the package's small-signal time includes its power flow, Kron reduction, "
+          "equilibrium and compiled Jacobian)")
+
+
+if __name__ == "__main__":
+    main()
