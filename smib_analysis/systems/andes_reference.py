@@ -25,8 +25,14 @@ import numpy as np
 
 from . import kundur_data
 
-__all__ = ["FLUX_DECAY_FIELDS", "flux_decay_system", "andes_eigenvalues", "decoupled_eigenvalues"]
+__all__ = ["ANDES_EVENT_DELAY", "FLUX_DECAY_FIELDS", "flux_decay_system", "andes_eigenvalues", "decoupled_eigenvalues", "andes_tds"]
 
+#: ANDES's effective delay of a switching event (s), measured: its TDS steps to ``t - 1e-4``, ``t``, switches,
+#: then takes a trapezoidal step of 1e-4 s whose start derivative is the pre-switch one, so the event acts
+#: as if ~half that step later.  Against the package's exact event times ANDES's ``delta`` then converges
+#: to a floor (9.5e-5 rad one second after the case's line trip) instead of to zero as its step shrinks;
+#: with the events delayed by this in the package's run it converges at second order (see the tests).
+ANDES_EVENT_DELAY = 5e-5
 #: GENROU reactances set equal to ``xd1`` for the flux-decay reduction
 FLUX_DECAY_FIELDS = ("xq", "xq1", "xd2", "xq2")
 
@@ -79,3 +85,54 @@ def decoupled_eigenvalues(case=None) -> np.ndarray:
     """The eigenvalues the reduction decouples: ``-1/T'_q0``, ``-1/T''_d0``, ``-1/T''_q0`` per machine (1/s)."""
     rows = kundur_data.table_dicts()["GENROU"]
     return np.array([-1.0 / r[k] for r in rows for k in ("Tq10", "Td20", "Tq20")])
+
+
+def andes_tds(scenario, tstep: float, tol: float = 1e-10):
+    """ANDES's ``TDS`` of a :class:`~smib_analysis.systems.two_area_tds.TwoAreaScenario` on :func:`flux_decay_system`.
+
+    Each stage change becomes ANDES devices: a line leaving or re-entering service a ``Toggle``, a fault a
+    ``Fault`` (``rf = 0``, ``xf = 1e-4`` pu, its defaults).  Fixed step ``tstep`` (s) of ANDES's implicit
+    trapezoidal rule, no step shrinking, Newton tolerance ``tol``.
+
+    Returns
+    -------
+    t : ndarray (m,) (s)
+    delta : ndarray (m, 4) (rad)
+    seconds : float
+        Wall time of ``TDS.run()`` (s).
+    """
+    import time
+    ss_models = ("Bus", "Line", "PV", "Slack", "PQ", "GENROU")
+    andes = _andes()  # events are devices, added before setup
+    ss = andes.System(default_config=True, no_output=True)
+    for model, rows in kundur_data.table_dicts().items():
+        if model not in ss_models:
+            continue
+        for row in rows:
+            row = dict(row)
+            if model == "GENROU":
+                for f in FLUX_DECAY_FIELDS:
+                    row[f] = row["xd1"]
+            ss.add(model, row)
+    n_toggle = 0
+    stages, times = scenario.stages, scenario.times
+    for i in range(1, len(stages)):
+        before, after = set(stages[i - 1].out_of_service), set(stages[i].out_of_service)
+        for line in sorted(before ^ after):
+            n_toggle += 1
+            ss.add("Toggle", {"idx": f"T{n_toggle}", "model": "Line", "dev": line, "t": times[i]})
+    for i, st in enumerate(stages):
+        for bus, z in st.faults:
+            t_end = times[i + 1] if i + 1 < len(times) else scenario.t_end
+            ss.add("Fault", {"bus": bus, "tf": times[i], "tc": t_end, "rf": z.real, "xf": z.imag})
+    ss.setup()
+    ss.PFlow.config.tol = 1e-12
+    ss.PFlow.run()
+    cfg = ss.TDS.config
+    cfg.tf, cfg.tstep, cfg.fixt, cfg.shrinkt, cfg.tol = scenario.t_end, tstep, 1, 0, tol
+    cfg.no_tqdm = 1
+    t0 = time.perf_counter()
+    ss.TDS.run()
+    seconds = time.perf_counter() - t0
+    ts = ss.dae.ts
+    return np.asarray(ts.t, float), np.asarray(ts.x[:, ss.GENROU.delta.a], float), seconds

@@ -102,17 +102,22 @@ class TwoAreaSystem:
             y[i] += (p - 1j * q) / v[i] ** 2
         return y
 
-    def reduced_admittance(self, out_of_service=()) -> np.ndarray:
+    def reduced_admittance(self, out_of_service=(), shunts=None) -> np.ndarray:
         """The Kron-reduced admittance (pu) between the internal nodes ``1..n`` and the SVC bus (last).
 
         Parameters
         ----------
         out_of_service : iterable of str
             Lines tripped (ANDES ``Line`` idx).
+        shunts : dict, optional
+            ``{bus idx: admittance (pu, complex)}`` added at buses (a fault: ``1/(r_f + j x_f)``).
         """
         c = self.case
         nb, n = len(c.bus_ids), self.n
         ybus = powerflow.bus_admittance(c, out_of_service) + np.diag(self.load_admittance)
+        for bus, y in (shunts or {}).items():
+            i = c.bus_index(bus, "fault bus")
+            ybus[i, i] += y
         ym = 1.0 / (c.gen["ra"] + 1j * c.gen["xd1"])
         Y = np.zeros((n + nb, n + nb), complex)
         Y[n:, n:] = ybus
@@ -128,10 +133,11 @@ class TwoAreaSystem:
         Yek, Yee = Y[np.ix_(elim, keep)], Y[np.ix_(elim, elim)]
         return Ykk - Yke @ np.linalg.solve(Yee, Yek)
 
-    def parameter_vector(self, out_of_service=()) -> np.ndarray:
-        """Numeric values of :attr:`TwoAreaSymbols.params` (units there)."""
+    def parameter_vector(self, out_of_service=(), shunts=None) -> np.ndarray:
+        """Numeric values of :attr:`TwoAreaSymbols.params` (units there) for a network stage
+        (:meth:`reduced_admittance` arguments)."""
         g = self.case.gen
-        yr = self.reduced_admittance(out_of_service)
+        yr = self.reduced_admittance(out_of_service, shunts)
         return np.concatenate([g["M"] / self.omega_s, g["D"] / self.omega_s, g["Td10"], g["xd"], g["xd1"],
                                yr.real.ravel(), yr.imag.ravel(),
                                [self.omega_s, self.B_C, self.B_C, self.T_r]])

@@ -1,0 +1,219 @@
+"""Open-loop time-domain runs of the two-area system through the package's event-located engine.
+
+Scenarios (:class:`TwoAreaScenario`) are sequences of network stages, each a set of tripped lines and
+fault shunts; every stage has its own Kron-reduced network (:meth:`TwoAreaSystem.parameter_vector`):
+
+* :func:`line_trip_scenario`: the case's own event, ``Line_8`` (bus 8-9) tripped at 2 s;
+* :func:`tie_fault_scenario`: a three-phase fault at a bus (default 8) through ANDES's ``Fault``
+  impedance ``r_f + j x_f = j 1e-4`` pu, cleared by tripping one circuit at that bus (default ``Line_4``,
+  one of the three 7-8 tie circuits), optionally reclosed.
+
+:func:`simulate_open_loop` integrates with :func:`smib_analysis.engines.events.run_lane` (the package's
+scalar engine: SciPy ``solve_ivp``, piecewise between events, restarted at each stage change) through
+an adapter with the lane protocol (``functions``, ``segments``, ``guards``; no stop tests, no limits).
+The compiled DOPRI5 lane and the batch engine are written for the SMIB's four states and are not used.
+States are integrated as deviations ``omega_i - omega_s`` (rad/s) so that the tolerances mean the same
+for every state; the result holds physical states.  Inputs stay at the equilibrium's (open loop).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import SmibInputError, check_real
+
+__all__ = ["ANDES_FAULT_IMPEDANCE", "TwoAreaScenario", "TwoAreaRun", "line_trip_scenario", "tie_fault_scenario",
+           "simulate_open_loop"]
+
+#: ANDES ``Fault`` defaults ``rf = 0``, ``xf = 1e-4`` (pu): the fault impedance used here
+ANDES_FAULT_IMPEDANCE = 1e-4j
+
+
+@dataclass(frozen=True)
+class _Stage:
+    name: str
+    out_of_service: tuple
+    faults: tuple  # ((bus, impedance), ...)
+
+
+@dataclass(frozen=True)
+class _Segment:
+    t0: float
+    t1: float
+    stage: _Stage
+
+
+@dataclass(frozen=True)
+class TwoAreaScenario:
+    """A sequence of network stages: ``stages[i]`` holds from ``times[i]`` (s) to the next time or ``t_end``."""
+
+    name: str
+    times: tuple
+    stages: tuple
+    t_end: float
+
+
+def _connected(case, out_of_service) -> bool:
+    """Whether the buses stay one island with ``out_of_service`` lines removed."""
+    adj = {b: set() for b in case.bus_ids}
+    for ln in case.lines:
+        if ln["idx"] not in out_of_service and ln.get("u", 1.0):
+            adj[ln["bus1"]].add(ln["bus2"])
+            adj[ln["bus2"]].add(ln["bus1"])
+    seen, todo = set(), [case.bus_ids[0]]
+    while todo:
+        b = todo.pop()
+        if b not in seen:
+            seen.add(b)
+            todo += adj[b] - seen
+    return len(seen) == len(case.bus_ids)
+
+
+def _check_trip(case, lines):
+    names = [ln["idx"] for ln in case.lines]
+    for name in lines:
+        if name not in names:
+            raise SmibInputError("line", name, "a line of the case: one of " + ", ".join(names))
+    if not _connected(case, lines):
+        raise SmibInputError("line", list(lines), "lines whose trip leaves the network connected (this one "
+                                                  "islands it)")
+
+
+def line_trip_scenario(case, line: str = "Line_8", t_trip: float = 2.0, t_end: float = 10.0) -> TwoAreaScenario:
+    """The case's event: ``line`` tripped at ``t_trip`` (s); horizon ``t_end`` (s)."""
+    t_end = check_real("t_end", t_end, lo=0.0, hi=1e4, hi_open=False)
+    t_trip = check_real("t_trip", t_trip, lo=0.0, hi=t_end)
+    _check_trip(case, (line,))
+    return TwoAreaScenario(f"trip {line} at {t_trip:g} s", (0.0, t_trip),
+                           (_Stage("pre-fault", (), ()), _Stage("post-trip", (line,), ())), t_end)
+
+
+def tie_fault_scenario(case, bus: int = 8, circuit: str = "Line_4", t_fault: float = 1.0, t_clear: float = 1.1,
+                       t_reclose: float | None = None, t_end: float = 10.0) -> TwoAreaScenario:
+    """A three-phase fault at ``bus`` from ``t_fault`` to ``t_clear`` (s), cleared by tripping ``circuit``
+    (a line at ``bus``), reclosed at ``t_reclose`` (s) if given; horizon ``t_end`` (s)."""
+    t_end = check_real("t_end", t_end, lo=0.0, hi=1e4, hi_open=False)
+    case.bus_index(bus, "fault bus")
+    t_fault = check_real("t_fault", t_fault, lo=0.0, hi=t_end, lo_open=False)
+    t_clear = check_real("t_clear", t_clear, lo=t_fault, hi=t_end)
+    line = next((ln for ln in case.lines if ln["idx"] == circuit), None)
+    if line is None or int(bus) not in (line["bus1"], line["bus2"]):
+        at = [ln["idx"] for ln in case.lines if int(bus) in (ln["bus1"], ln["bus2"])]
+        raise SmibInputError("circuit", circuit, f"a line at the fault bus {bus}: one of " + ", ".join(at))
+    _check_trip(case, (circuit,))
+    fault = ((int(bus), ANDES_FAULT_IMPEDANCE),)
+    times = [0.0, t_fault, t_clear]
+    stages = [_Stage("pre-fault", (), ()), _Stage("fault", (), fault), _Stage("post-fault", (circuit,), ())]
+    if t_reclose is not None:
+        times.append(check_real("t_reclose", t_reclose, lo=t_clear, hi=t_end))
+        stages.append(_Stage("reclosed", (), ()))
+    return TwoAreaScenario(f"fault at bus {bus} {t_fault:g}-{t_clear:g} s, {circuit} tripped", tuple(times),
+                           tuple(stages), t_end)
+
+
+@dataclass(frozen=True)
+class TwoAreaRun:
+    """An open-loop run.
+
+    Attributes
+    ----------
+    t : ndarray (m,) (s), the output grid with each stage change twice (end of one stage, start of the next)
+    x : ndarray (m, 3n + 1) physical states (``delta_i`` rad, ``omega_i`` rad/s, ``E_i`` pu, ``B_L`` pu)
+    states : tuple of str
+    status, message : str
+        The engine's (``"ok"``, ``"reached t_end"`` or a failure).
+    nfev : int
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    states: tuple
+    status: str
+    message: str
+    nfev: int
+
+    def delta_at(self, times) -> np.ndarray:
+        """``delta_i`` (rad) at ``times`` (s), linear interpolation of the samples (after any stage change)."""
+        return np.column_stack([np.interp(times, self.t, self.x[:, i]) for i in range(len(self.states) // 3)])
+
+
+class _Functions:
+    def __init__(self, system):
+        self._rhs = system.kernel.rhs
+        self._shift = np.zeros(len(system.symbols.states))
+        self._shift[system.n:2 * system.n] = system.omega_s
+
+    def rhs(self, y, pp, pc, k):
+        return self._rhs(y + self._shift, pc, pp)
+
+
+class _Lane:
+    """The lane protocol of :func:`smib_analysis.engines.events.run_lane` for a two-area open loop."""
+
+    limits = None
+    closed = False
+    k = None
+
+    def __init__(self, system):
+        self.system = system
+        self._f = _Functions(system)
+        self._u = system.equilibrium["u"]
+
+    def functions(self, flavour):
+        return self._f
+
+    def guards(self, delta_low=None):
+        return []
+
+    def segments(self, scenario, plant):
+        out = []
+        ends = scenario.times[1:] + (scenario.t_end,)
+        for t0, t1, st in zip(scenario.times, ends, scenario.stages):
+            if t1 > t0:
+                pp = self.system.parameter_vector(st.out_of_service, {b: 1.0 / z for b, z in st.faults})
+                out.append((_Segment(t0, t1, st), pp, self._u))
+        return out
+
+
+def simulate_open_loop(system, scenario: TwoAreaScenario, *, rtol: float = 1e-10, atol: float = 1e-12,
+                       dt_out: float = 0.01, method: str = "LSODA", t_out=None) -> TwoAreaRun:
+    """Integrate the open loop of ``system`` from its equilibrium through ``scenario``.
+
+    Parameters
+    ----------
+    system : TwoAreaSystem
+    scenario : TwoAreaScenario
+    rtol, atol : float
+        ``solve_ivp`` tolerances (atol in rad, rad/s, pu).
+    dt_out : float
+        Output grid step (s).
+    method : str
+        A SciPy method of :data:`smib_analysis.engines.events.SCIPY_METHODS`.
+    t_out : array, optional
+        Output times (s) instead of the grid of ``dt_out`` (the dense output of the engine at them).
+    """
+    from ..bounds import nfev_budget
+    from ..engines.events import SCIPY_METHODS, run_lane
+    from ..errors import check_choice
+    check_choice("method", method, SCIPY_METHODS)
+    lane = _Lane(system)
+    y0 = system.equilibrium["x"].copy()
+    y0[system.n:2 * system.n] -= system.omega_s
+    grid = (np.arange(0.0, scenario.t_end + 0.5 * dt_out, dt_out) if t_out is None
+            else np.unique(np.asarray(t_out, float)))
+    raw = run_lane(lane, scenario, None, y0, grid=grid, rtol=rtol, atol=atol, method=method,
+                   max_nfev=nfev_budget(scenario.t_end) * 10)
+    ts, ys = [], []
+    for iseg, ta, tb, sol, yb, _ in raw["pieces"]:
+        inner = grid[(grid > ta) & (grid < tb)]
+        tt = np.concatenate(([ta], inner, [tb]))
+        yy = sol(tt).T if sol is not None else np.tile(yb, (tt.size, 1))
+        yy[-1] = yb
+        ts.append(tt)
+        ys.append(yy)
+    x = np.concatenate(ys)
+    x[:, system.n:2 * system.n] += system.omega_s
+    return TwoAreaRun(np.concatenate(ts), x, system.symbols.state_names, raw["status"], raw["message"],
+                      raw["nfev"])
