@@ -10,10 +10,11 @@ imported modules and the package's persistent code-generation cache):
 2. small signal: ``TwoAreaSystem`` (power flow, Kron reduction, equilibrium, compiled Jacobian) plus
    the eigenvalues of the open loop, against ``ss.PFlow.run(); ss.EIG.run()`` of ANDES on the
    flux-decay reduction (:func:`smib_analysis.systems.andes_reference.flux_decay_system`, built beforehand);
-3. the agreement of the two (max abs difference of the |V|, theta and of the non-zero eigenvalues).
-
-The time-domain comparison (ANDES TDS) is not here: the package's engines integrate the SMIB's four
-states only (README, "Two-area system").
+3. the agreement of the two (max abs difference of the |V|, theta and of the non-zero eigenvalues);
+4. time domain, 10 s of the open loop with a three-phase fault at bus 8 from 1 s to 1.1 s cleared by
+   tripping ``Line_4``: :func:`smib_analysis.systems.two_area_tds.simulate_open_loop` (the events engine,
+   LSODA, ``rtol = 1e-8``, ``atol = 1e-10``; its error in ``delta`` against ``rtol = 1e-12`` DOP853 printed)
+   against ANDES's ``TDS.run()`` at its default step 1/30 s (system built and power flow run beforehand).
 """
 
 import argparse
@@ -79,6 +80,15 @@ def main(argv=None):
           f"max |dV| {np.max(np.abs(r.v - ss.Bus.v.v)):.1e} pu, max |dtheta| {np.max(np.abs(r.theta - ss.Bus.a.v)):.1e} rad")
     print(f"small signal   package {1e3 * t_eig:8.2f} ms   ANDES PFlow+EIG  {1e3 * t_aeig:8.2f} ms   "
           f"max |dlambda| {d_eig:.1e} 1/s over the {moving.size - 1} non-zero machine eigenvalues")
+    from smib_analysis.systems import two_area_tds as TD
+    s = TwoAreaSystem()
+    sc = TD.tie_fault_scenario(s.case, t_end=10.0)
+    ref = TD.simulate_open_loop(s, sc, rtol=1e-12, atol=1e-13, method="DOP853")
+    t_tds, run = _median(lambda: TD.simulate_open_loop(s, sc, rtol=1e-8, atol=1e-10), args.reps)
+    err = float(np.max(np.abs(run.x[:, :4] - ref.x[:, :4])))
+    t_atds = statistics.median(R.andes_tds(sc, 1 / 30)[2] for _ in range(args.reps))
+    print(f"time domain    package {1e3 * t_tds:8.2f} ms   ANDES TDS 1/30 s {1e3 * t_atds:8.2f} ms   "
+          f"package delta error {err:.1e} rad ({run.nfev} evaluations, 10 s fault run)")
     print(f"(median of {args.reps}; the package's small-signal time includes its power flow, Kron reduction, "
           "equilibrium and compiled Jacobian)")
 
