@@ -4,7 +4,8 @@
 :mod:`smib_analysis.model`, unchanged).  ``"two-area"`` is Kundur's two-area, four-machine network of
 ANDES's ``kundur_full`` case with flux-decay machines (the paper's (1) per machine) and the paper's
 TCR-FC SVC at a tie-corridor bus: data :mod:`.kundur_data`, power flow :mod:`.powerflow`, model
-:mod:`.two_area`, linear analysis :mod:`.two_area_linear`, ANDES references :mod:`.andes_reference`.
+:mod:`.two_area`, linear analysis :mod:`.two_area_linear`, open-loop time domain :mod:`.two_area_tds`,
+ANDES references :mod:`.andes_reference`.
 Nothing here is imported at package import (no import-time work).
 """
 

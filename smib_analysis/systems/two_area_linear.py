@@ -40,7 +40,7 @@ class NamedMode:
     Attributes
     ----------
     name : str
-            ``"inter-area"``, ``"local, area 1"``, ``"local, area 2"``, ``"angle reference"``,
+        ``"inter-area"``, ``"local, area 1"``, ``"local, area 2"``, ``"angle reference"``,
         ``"electromechanical, aperiodic"``, ``"field"``, ``"SVC"``.
     kind : str
         ``electromechanical``, ``field`` or ``SVC``.
