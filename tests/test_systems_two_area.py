@@ -3,11 +3,20 @@
 Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it.
 """
 
+import importlib.util
+
 import numpy as np
 import pytest
 
 from smib_analysis.systems import kundur_data as K
 from smib_analysis.systems import powerflow as PF
+
+
+@pytest.fixture(autouse=True)
+def _skip_without_andes(request):
+    """Tests marked ``andes`` are skipped when ANDES is not installed (extra ``validate``)."""
+    if request.node.get_closest_marker("andes") and importlib.util.find_spec("andes") is None:
+        pytest.skip("ANDES is not installed (pip install 'smib-analysis[validate]')")
 
 
 def _andes():
