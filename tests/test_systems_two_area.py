@@ -357,3 +357,33 @@ def test_delta_converges_to_andes_tds_as_its_step_shrinks(system, kind):
     assert exact[1] < exact[0] < 5e-4  # smaller with ANDES's step, down to its event floor (~1e-4 rad)
     e = [_andes_difference(system, sc, shifted, h) for h in (1 / 60, 1 / 120, 1 / 240)]
     assert 3.0 < e[0] / e[1] and 3.0 < e[1] / e[2] and e[2] < 3e-5  # the trapezoidal rule's second order
+
+
+def test_bus_voltages_at_the_equilibrium_are_the_power_flow(system):
+    assert np.max(np.abs(system.bus_voltages(system.equilibrium["x"])[0] - system.power_flow.phasors)) < 1e-12
+    x = system.equilibrium["x"].copy()
+    x[-1] += 0.5  # the SVC away from B_C: the full network and the symbolic reduced one agree at its bus
+    assert abs(abs(system.bus_voltages(x)[0][system.case.bus_index(8)]) - system.svc_voltage(x)) < 1e-12
+
+
+def test_simulate_two_area_json_and_plot(capsys, tmp_path, system):
+    fig = tmp_path / "two_area.png"
+    code, out, err = run_cli(["simulate", "--system", "two-area", "--event", "tie-fault", "--t-end", "2",
+                              "--json", "--plot", str(fig)], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    run = TD.simulate_open_loop(system, TD.tie_fault_scenario(system.case, t_end=2.0))
+    assert d["status"] == "ok" and d["metrics"]["delta_final"] == run.x[-1, :4].tolist()
+    assert d["metrics"]["v_min"]["8"] < 0.01  # the faulted bus, through the 1e-4 pu fault impedance
+    assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["simulate", "--system", "two-area", "--case", "1"], "--case"),
+    (["simulate", "--system", "two-area", "--method", "DOPRI5"], "DOPRI5"),
+    (["simulate", "--event", "tie-fault"], "only with --system two-area"),
+    (["simulate", "--system", "two-area", "--controller", "lqr"], "--controller"),
+])
+def test_bad_simulate_two_area_input_is_one_line_exit_2(capsys, argv, needle):
+    code, out, err = run_cli(argv, capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and needle in err

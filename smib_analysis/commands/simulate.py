@@ -8,6 +8,13 @@ Prints a short summary, or with ``--json`` a JSON object ``{"case", "controller"
 in one of the study's findings, :mod:`smib_analysis.commands.findings`).  ``--csv FILE``
 writes the sampled signals, ``--plot FILE.png|svg`` the figure of
 :meth:`SimulationResult.plot`; ``-`` is standard output for ``--csv`` and ``--json``.
+
+``--system two-area`` runs the two-area open loop (:mod:`smib_analysis.systems.two_area_tds`) through
+``--event`` (``line-trip``: the case's trip of ``Line_8`` at 2 s, the default; ``tie-fault``: a
+three-phase fault at bus 8 from 1 s to 1.1 s cleared by tripping ``Line_4``); ``--json`` prints
+``{"system", "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
+"omega_dev_max", "omega_dev_final", "delta_final" (per machine), "v_min" (per bus)}}``; ``--plot`` draws
+every machine's delta - delta_COI, omega - omega_s, E'_q, the SVC's B_L and the bus voltages.
 """
 
 from __future__ import annotations
@@ -33,7 +40,15 @@ examples:
   smib-analysis simulate --case 1 --tr-reading first --json
   smib-analysis simulate --case 2 --controller lqr --set H=3.5 --plot case2.svg
   smib-analysis simulate --controller backstepping_like --gain c1=5 --csv - | head
+  smib-analysis simulate --system two-area --event tie-fault --plot two_area.png
+
+With --system two-area the open loop is simulated (constant field voltages, mechanical powers and
+SVC input; --controller, --case, --scenario, --set, --gain, --measurement, --limits, --csv and
+--wall-budget are the SMIB's and are refused, except the default --controller, which is unused).
 """
+
+#: --event values of the two-area system
+_EVENTS = ("line-trip", "tie-fault")
 
 
 def register(subparsers) -> None:
@@ -57,7 +72,77 @@ def register(subparsers) -> None:
                    help="write the figure (states, P_E, V_t) to FILE.png or FILE.svg")
     p.add_argument("--no-explain", dest="explain", action="store_false",
                    help="do not re-run the case to say which option changes a finding status")
+    O.add_system(p)
+    p.add_argument("--event", default=None, choices=_EVENTS,
+                   help="two-area only: line-trip (the case's trip of Line_8 at 2 s, default) or tie-fault (a "
+                        "three-phase fault at bus 8, 1 s to 1.1 s, cleared by tripping Line_4)")
     p.set_defaults(func=run)
+
+
+def _two_area_metrics(run, system) -> dict:
+    import numpy as np
+    n = system.n
+    dev = run.x[:, n:2 * n] - system.omega_s
+    return {"delta_coi_max": np.max(np.abs(run.delta_coi(system.case.gen["M"])), axis=0).tolist(),
+            "omega_dev_max": float(np.max(np.abs(dev))), "omega_dev_final": dev[-1].tolist(),
+            "delta_final": run.x[-1, :n].tolist(),
+            "v_min": dict(zip(map(str, run.bus_ids), np.min(run.v_bus, axis=0).tolist()))}
+
+
+def _run_two_area(args) -> int:
+    import argparse
+
+    from ..errors import SmibInputError
+    from ..systems import two_area_tds as TD
+    refused = (("--case", args.case), ("--scenario", args.scenario), ("--gain", args.gains),
+               ("--measurement", args.measurement), ("--limits", args.limits), ("--csv", args.csv),
+               ("--wall-budget", args.wall_budget))
+    for opt, value in refused:
+        if value:
+            raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
+    if args.method == "DOPRI5":
+        raise SmibInputError("--method", args.method, "a SciPy method with --system two-area (the compiled "
+                                                      "DOPRI5 lane integrates the SMIB only)")
+    O.check_outputs(args.json)
+    if args.plot is not None:
+        from ..fileio import check_output
+        from ..plotting import figure_format
+        figure_format(args.plot)
+        check_output(args.plot, "figure file")
+    ns = argparse.Namespace(**vars(args))
+    if ns.controller in ("backstepping_like", "open_loop"):  # the default (unused) or the open loop itself
+        ns.controller = None
+    system = O.two_area_from(ns, "simulate")
+    t_end = 10.0 if args.t_end is None else args.t_end
+    if args.event == "tie-fault":
+        scenario = TD.tie_fault_scenario(system.case, t_end=t_end)
+    else:
+        scenario = TD.line_trip_scenario(system.case, t_end=t_end)
+    kw = {k: v for k, v in (("rtol", args.rtol), ("atol", args.atol), ("dt_out", args.dt_out),
+                            ("method", args.method)) if v is not None}
+    run = TD.simulate_open_loop(system, scenario, **kw)
+    m = _two_area_metrics(run, system)
+    if args.plot is not None:
+        from ..plotting import save_figure
+        from ..systems.two_area_plot import two_area_figure
+        save_figure(two_area_figure(run, system.case.gen["M"], system.omega_s), args.plot)
+    if args.json is not None:
+        from ..jsonsafe import clean
+        out = {"system": args.system, "scenario": scenario.name, "status": run.status, "message": run.message,
+               "nfev": run.nfev, "integrator": {"method": kw.get("method", "LSODA"), "rtol": kw.get("rtol", 1e-10),
+                                                "atol": kw.get("atol", 1e-12), "dt_out": kw.get("dt_out", 0.01)},
+               "svc": {"bus": system.svc_bus, "B_C": system.B_C, "T_r": system.T_r}, "metrics": m}
+        O.emit(args.json, json.dumps(clean(out), allow_nan=False))
+    if O.wants_text(args.json):
+        print(f"two-area open loop | {scenario.name} | SVC at bus {system.svc_bus} | t_end = {t_end:g} s")
+        print(f"status: {run.status} ({run.message}); {run.nfev} evaluations")
+        print("max |delta - delta_COI| (rad): " + ", ".join(f"G{i + 1} {v:.4f}" for i, v in
+                                                           enumerate(m["delta_coi_max"])))
+        print(f"max |omega - omega_s| {m['omega_dev_max']:.4f} rad/s; min |V| "
+              f"{min(m['v_min'].values()):.4f} pu at bus {min(m['v_min'], key=m['v_min'].get)}")
+        if args.plot is not None:
+            print(f"figure written to {args.plot}")
+    return 0
 
 
 def _simulate(args, scenario, controller):
@@ -84,6 +169,15 @@ def run(args) -> int:
     """Run the simulation and print the summary; returns the exit code (0)."""
     from ..metrics import result_metrics
     from ..scenarios import get_case, load_scenario
+    from ..systems import DEFAULT_SYSTEM, check_system
+
+    check_system(args.system, "simulate")
+    if args.system != DEFAULT_SYSTEM:
+        return _run_two_area(args)
+    for opt, value in (("--svc-bus", args.svc_bus), ("--case-source", args.case_source), ("--event", args.event)):
+        if value is not None:
+            from ..errors import SmibInputError
+            raise SmibInputError(opt, value, "only with --system two-area")
 
     O.check_outputs(args.csv, args.json)  # judged before the run (smib_analysis.fileio)
     if args.plot is not None:

@@ -113,6 +113,17 @@ class TwoAreaSystem:
             ``{bus idx: admittance (pu, complex)}`` added at buses (a fault: ``1/(r_f + j x_f)``).
         """
         c = self.case
+        n = self.n
+        Y = self._extended_admittance(out_of_service, shunts)
+        keep = list(range(n)) + [n + c.bus_index(self.svc_bus)]
+        elim = [k for k in range(Y.shape[0]) if k not in keep]
+        Ykk, Yke = Y[np.ix_(keep, keep)], Y[np.ix_(keep, elim)]
+        Yek, Yee = Y[np.ix_(elim, keep)], Y[np.ix_(elim, elim)]
+        return Ykk - Yke @ np.linalg.solve(Yee, Yek)
+
+    def _extended_admittance(self, out_of_service=(), shunts=None) -> np.ndarray:
+        """Admittance (pu) of the internal nodes ``1..n`` followed by the buses, loads and shunts included."""
+        c = self.case
         nb, n = len(c.bus_ids), self.n
         ybus = powerflow.bus_admittance(c, out_of_service) + np.diag(self.load_admittance)
         for bus, y in (shunts or {}).items():
@@ -127,11 +138,30 @@ class TwoAreaSystem:
             Y[k, k] += ym[i]
             Y[i, k] -= ym[i]
             Y[k, i] -= ym[i]
-        keep = list(range(n)) + [n + c.bus_index(self.svc_bus)]
-        elim = [k for k in range(n + nb) if k not in keep]
-        Ykk, Yke = Y[np.ix_(keep, keep)], Y[np.ix_(keep, elim)]
-        Yek, Yee = Y[np.ix_(elim, keep)], Y[np.ix_(elim, elim)]
-        return Ykk - Yke @ np.linalg.solve(Yee, Yek)
+        return Y
+
+    def bus_voltages(self, x, out_of_service=(), shunts=None) -> np.ndarray:
+        """Complex bus voltages (pu, bus order ``case.bus_ids``) at the states ``x`` (rows: samples, or one state).
+
+        The network of the stage (:meth:`reduced_admittance` arguments) with the SVC's ``j B_sh`` at its bus,
+        solved for the buses given the machines' ``E_i e^{j delta_i}``.
+        """
+        from .. import model as smib_model
+        from .. import symbols as S
+        x = np.atleast_2d(np.asarray(x, float))
+        n, c = self.n, self.case
+        Y = self._extended_admittance(out_of_service, shunts)
+        b_sh = smib_model.SVC_CONVENTIONS[self.convention]  # linear in B_L: B_sh = b0 + slope B_L
+        b0 = float(b_sh.subs({S.B_L: 0.0, S.B_C: self.B_C}))
+        slope = float(b_sh.subs({S.B_L: 1.0, S.B_C: self.B_C})) - b0
+        k = n + c.bus_index(self.svc_bus)
+        out = np.empty((x.shape[0], len(c.bus_ids)), complex)
+        for r, row in enumerate(x):
+            Yb = Y[n:, n:].copy()
+            Yb[k - n, k - n] += 1j * (b0 + slope * row[-1])
+            e = row[2 * n:3 * n] * np.exp(1j * row[:n])
+            out[r] = np.linalg.solve(Yb, -Y[n:, :n] @ e)
+        return out
 
     def parameter_vector(self, out_of_service=(), shunts=None) -> np.ndarray:
         """Numeric values of :attr:`TwoAreaSymbols.params` (units there) for a network stage

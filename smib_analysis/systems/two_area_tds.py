@@ -125,6 +125,11 @@ class TwoAreaRun:
     status, message : str
         The engine's (``"ok"``, ``"reached t_end"`` or a failure).
     nfev : int
+    v_bus : ndarray (m, n_bus)
+        Bus voltage magnitudes (pu) of each sample's stage (:meth:`TwoAreaSystem.bus_voltages`).
+    bus_ids : tuple of int
+    scenario : str
+        The scenario's name.
     """
 
     t: np.ndarray
@@ -133,6 +138,20 @@ class TwoAreaRun:
     status: str
     message: str
     nfev: int
+    v_bus: np.ndarray
+    bus_ids: tuple
+    scenario: str
+
+    @property
+    def n(self) -> int:
+        """Number of machines."""
+        return len(self.states) // 3
+
+    def delta_coi(self, inertia) -> np.ndarray:
+        """``delta_i - delta_COI`` (rad), ``delta_COI = sum M_i delta_i / sum M_i`` with ``inertia`` the ``M_i``."""
+        m = np.asarray(inertia, float)
+        d = self.x[:, :self.n]
+        return d - (d @ m / m.sum())[:, None]
 
     def delta_at(self, times) -> np.ndarray:
         """``delta_i`` (rad) at ``times`` (s), linear interpolation of the samples (after any stage change)."""
@@ -205,15 +224,16 @@ def simulate_open_loop(system, scenario: TwoAreaScenario, *, rtol: float = 1e-10
             else np.unique(np.asarray(t_out, float)))
     raw = run_lane(lane, scenario, None, y0, grid=grid, rtol=rtol, atol=atol, method=method,
                    max_nfev=nfev_budget(scenario.t_end) * 10)
-    ts, ys = [], []
+    ts, xs, vs = [], [], []
     for iseg, ta, tb, sol, yb, _ in raw["pieces"]:
         inner = grid[(grid > ta) & (grid < tb)]
         tt = np.concatenate(([ta], inner, [tb]))
         yy = sol(tt).T if sol is not None else np.tile(yb, (tt.size, 1))
         yy[-1] = yb
+        yy[:, system.n:2 * system.n] += system.omega_s
+        st = raw["segments"][iseg][0].stage
+        vs.append(np.abs(system.bus_voltages(yy, st.out_of_service, {b: 1.0 / z for b, z in st.faults})))
         ts.append(tt)
-        ys.append(yy)
-    x = np.concatenate(ys)
-    x[:, system.n:2 * system.n] += system.omega_s
-    return TwoAreaRun(np.concatenate(ts), x, system.symbols.state_names, raw["status"], raw["message"],
-                      raw["nfev"])
+        xs.append(yy)
+    return TwoAreaRun(np.concatenate(ts), np.concatenate(xs), system.symbols.state_names, raw["status"],
+                      raw["message"], raw["nfev"], np.concatenate(vs), system.case.bus_ids, scenario.name)
