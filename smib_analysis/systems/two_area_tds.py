@@ -223,7 +223,7 @@ def simulate_open_loop(system, scenario: TwoAreaScenario, *, rtol: float = 1e-10
     grid = (np.arange(0.0, scenario.t_end + 0.5 * dt_out, dt_out) if t_out is None
             else np.unique(np.asarray(t_out, float)))
     raw = run_lane(lane, scenario, None, y0, grid=grid, rtol=rtol, atol=atol, method=method,
-                   max_nfev=nfev_budget(scenario.t_end) * 10)
+                   max_nfev=nfev_budget(scenario.t_end))
     ts, xs, vs = [], [], []
     for iseg, ta, tb, sol, yb, _ in raw["pieces"]:
         inner = grid[(grid > ta) & (grid < tb)]
