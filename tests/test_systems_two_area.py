@@ -383,6 +383,11 @@ def test_simulate_two_area_json_and_plot(capsys, tmp_path, system):
     (["simulate", "--system", "two-area", "--method", "DOPRI5"], "DOPRI5"),
     (["simulate", "--event", "tie-fault"], "only with --system two-area"),
     (["simulate", "--system", "two-area", "--controller", "lqr"], "--controller"),
+    (["simulate", "--system", "two-area", "--event", "tie-fault", "--fault-bus", "1", "--line", "Line_11"],
+     "islands"),
+    (["simulate", "--system", "two-area", "--event", "tie-fault", "--fault-bus", "12"], "fault bus = 12"),
+    (["simulate", "--system", "two-area", "--line", "Line_99"], "Line_99"),
+    (["simulate", "--line", "Line_8"], "only with --system two-area"),
 ])
 def test_bad_simulate_two_area_input_is_one_line_exit_2(capsys, argv, needle):
     code, out, err = run_cli(argv, capsys)

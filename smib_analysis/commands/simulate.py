@@ -11,7 +11,8 @@ writes the sampled signals, ``--plot FILE.png|svg`` the figure of
 
 ``--system two-area`` runs the two-area open loop (:mod:`smib_analysis.systems.two_area_tds`) through
 ``--event`` (``line-trip``: the case's trip of ``Line_8`` at 2 s, the default; ``tie-fault``: a
-three-phase fault at bus 8 from 1 s to 1.1 s cleared by tripping ``Line_4``); ``--json`` prints
+three-phase fault at bus 8 from 1 s to 1.1 s cleared by tripping ``Line_4``; ``--fault-bus``, ``--line``
+choose others); ``--json`` prints
 ``{"system", "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
 "omega_dev_max", "omega_dev_final", "delta_final" (per machine), "v_min" (per bus)}}``; ``--plot`` draws
 every machine's delta - delta_COI, omega - omega_s, E'_q, the SVC's B_L and the bus voltages.
@@ -76,6 +77,11 @@ def register(subparsers) -> None:
     p.add_argument("--event", default=None, choices=_EVENTS,
                    help="two-area only: line-trip (the case's trip of Line_8 at 2 s, default) or tie-fault (a "
                         "three-phase fault at bus 8, 1 s to 1.1 s, cleared by tripping Line_4)")
+    p.add_argument("--fault-bus", type=int, default=None, metavar="BUS",
+                   help="two-area tie-fault: the faulted bus (ANDES idx, default 8)")
+    p.add_argument("--line", default=None, metavar="NAME",
+                   help="two-area: the line tripped (ANDES Line idx; default Line_8 for line-trip, Line_4 for "
+                        "tie-fault, which must be at the faulted bus); a trip that islands the network is refused")
     p.set_defaults(func=run)
 
 
@@ -115,9 +121,12 @@ def _run_two_area(args) -> int:
     system = O.two_area_from(ns, "simulate")
     t_end = 10.0 if args.t_end is None else args.t_end
     if args.event == "tie-fault":
-        scenario = TD.tie_fault_scenario(system.case, t_end=t_end)
+        scenario = TD.tie_fault_scenario(system.case, bus=8 if args.fault_bus is None else args.fault_bus,
+                                         circuit=args.line or "Line_4", t_end=t_end)
     else:
-        scenario = TD.line_trip_scenario(system.case, t_end=t_end)
+        if args.fault_bus is not None:
+            raise SmibInputError("--fault-bus", args.fault_bus, "only with --event tie-fault")
+        scenario = TD.line_trip_scenario(system.case, line=args.line or "Line_8", t_end=t_end)
     kw = {k: v for k, v in (("rtol", args.rtol), ("atol", args.atol), ("dt_out", args.dt_out),
                             ("method", args.method)) if v is not None}
     run = TD.simulate_open_loop(system, scenario, **kw)
@@ -174,7 +183,8 @@ def run(args) -> int:
     check_system(args.system, "simulate")
     if args.system != DEFAULT_SYSTEM:
         return _run_two_area(args)
-    for opt, value in (("--svc-bus", args.svc_bus), ("--case-source", args.case_source), ("--event", args.event)):
+    for opt, value in (("--svc-bus", args.svc_bus), ("--case-source", args.case_source), ("--event", args.event),
+                       ("--fault-bus", args.fault_bus), ("--line", args.line)):
         if value is not None:
             from ..errors import SmibInputError
             raise SmibInputError(opt, value, "only with --system two-area")
