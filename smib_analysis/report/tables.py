@@ -350,7 +350,7 @@ def verdict_matrix(ledger, variants: dict, marks: dict | None = None, key: str =
                      *[CELL_MARKS[c.cells[v].outcome] if v in c.cells else CELL_MARKS["not evaluated"]
                        for v in variants],
                      "robust" if robust is True else (c.sensitivity[0] if robust is False else "–"), c.verdict))
-        links[(i, "the paper says")] = f'<a href="#claims">{html.escape(q)}</a>'
+        links[(i, "the paper says")] = f'<a href="#claims">{html_text(q)}</a>'
     return Table(key, title, ("claim", "kind", "the paper says", *cols, "criterion", "verdict"), rows,
                  note="✓ holds, ✗ fails, n/m not measurable, n/e not evaluated (the variant lacks the evidence). "
                       "Columns: T_r / measurement model / actuator limits (and any model option turned on). "
