@@ -8,7 +8,9 @@ for these):
 1    a failure of the environment: an ``OSError`` (a full disk, ...), out of
      memory; or an unexpected error (a bug: traceback).  Standard output closed
      by its reader (``smib-analysis linear --json | head``) ends quietly: exit 1,
-     nothing on stderr
+     nothing on stderr.  Standard output closed before the start
+     (``smib-analysis list >&-``): one line, exit 1, before any work (a file the
+     command opened would otherwise become descriptor 1 and receive its output)
 2    a bad input (:class:`~smib_analysis.errors.SmibInputError`, argparse errors)
 130  interrupted by SIGINT (Ctrl-C)
 143  ended by SIGTERM
@@ -19,6 +21,11 @@ On SIGINT or SIGTERM the command stops at once: worker processes are killed
 the previous report (:mod:`smib_analysis.report.build`).  A second signal during that
 clean-up exits immediately.  Warnings (NumPy floating-point, SciPy integrators) are not
 printed: a run's status and message say what happened.
+
+``MPLBACKEND``: the package never uses Matplotlib's backend (every figure is drawn on an
+explicit Agg or SVG canvas), so a value Matplotlib does not know (``MPLBACKEND=nonsense``,
+which makes ``import matplotlib`` fail) is replaced by ``Agg`` with one warning line; the
+outputs are the same as with any valid backend.
 """
 
 from __future__ import annotations
@@ -105,7 +112,56 @@ def _signals():
             signal.signal(s, h)
 
 
+#: Matplotlib's built-in backends (``matplotlib.backends.backend_registry.list_builtin()``), accepted without
+#: importing Matplotlib; another value is checked by Matplotlib itself (:func:`_check_mplbackend`)
+_MPL_BUILTIN = frozenset({"gtk3agg", "gtk3cairo", "gtk4agg", "gtk4cairo", "macosx", "nbagg", "notebook", "qtagg",
+                          "qtcairo", "qt5agg", "qt5cairo", "tkagg", "tkcairo", "webagg", "wx", "wxagg", "wxcairo",
+                          "agg", "cairo", "pdf", "pgf", "ps", "svg", "template", "inline"})
+
+
+def _check_mplbackend() -> None:
+    """Replace an ``MPLBACKEND`` Matplotlib refuses by ``Agg``, with one warning line (see the module docstring)."""
+    value = os.environ.get("MPLBACKEND")
+    if value is None or value.lower() in _MPL_BUILTIN or value.startswith("module://"):
+        return
+    os.environ.pop("MPLBACKEND")
+    try:
+        import matplotlib.rcsetup
+        matplotlib.rcsetup.validate_backend(value)
+    except (ValueError, ImportError):
+        os.environ["MPLBACKEND"] = "Agg"
+        _stderr(f"warning: MPLBACKEND = {value!r} is not a Matplotlib backend; using 'Agg' (this package draws "
+                "on its own canvases, so its outputs do not depend on the backend)")
+        return
+    os.environ["MPLBACKEND"] = value  # valid (e.g. an entry-point backend): for child processes too
+    matplotlib.rcParams["backend"] = value
+
+
+def _closed_stdio() -> bool:
+    """Fill closed descriptors 0-2 with ``/dev/null``; True when standard output was closed.
+
+    A closed descriptor 1 or 2 would otherwise be reused by the next file the command opens,
+    and what is printed (or a library's message to descriptor 2) would land in that file.
+    """
+    closed = []
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+        except OSError:
+            closed.append(fd)
+    for fd in closed:
+        null = os.open(os.devnull, os.O_RDWR)
+        if null != fd:
+            os.dup2(null, fd)
+            os.close(null)
+    if 2 in closed or sys.stderr is None:
+        sys.stderr = open(2, "w", closefd=False)  # noqa: SIM115 (the process's own descriptor)
+    return 1 in closed or sys.stdout is None
+
+
 def _stderr(message: str) -> None:
+    if sys.stderr is None:  # print(file=None) would write to standard output
+        return
     with contextlib.suppress(OSError, ValueError):
         print(f"smib-analysis: {_one_line(message)}", file=sys.stderr, flush=True)
 
@@ -118,11 +174,16 @@ def _os_error(exc: OSError) -> str:
 
 def main(argv=None) -> int:
     """Run the CLI; returns the exit code (see the module docstring)."""
+    if _closed_stdio():
+        _stderr("error: standard output is closed (run the command with an open standard output, "
+                "e.g. > FILE or > /dev/null)")
+        return EXIT_FAILURE
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version (0) and argparse's one-line errors (2): returned, as below
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else EXIT_INPUT)
+    _check_mplbackend()
     if args.no_cache:
         importlib.import_module(f"{__package__}.cache").set_enabled(False, environ=True)
     with _signals(), warnings.catch_warnings():

@@ -119,6 +119,9 @@ def overshoot(t, y, t0: float = 0.0, y0: float | None = None) -> float:
 def signal_metrics(t, y, t0: float = 0.0, y0: float | None = None, stopped_early: bool = False) -> dict:
     """All metrics of one signal: ``peak_deviation, max, min, final, final_offset, overshoot, settling_2, settling_5``."""
     y = np.asarray(y, float)
+    if y.size == 0:  # no sample kept (a lane stopped at t = 0 where its outputs are undefined)
+        return {k: math.nan for k in ("max", "min", "final", "final_offset", "peak_deviation", "overshoot")
+                + tuple(f"settling_{round(b * 100)}" for b in BANDS)}
     ref = y[0] if y0 is None else y0
     out = {"max": float(np.nanmax(y)), "min": float(np.nanmin(y)), "final": float(y[-1]),
            "final_offset": float(y[-1] - ref), "peak_deviation": peak_deviation(t, y, t0, ref),
@@ -131,9 +134,17 @@ def signal_metrics(t, y, t0: float = 0.0, y0: float | None = None, stopped_early
 def control_effort(t, u, u0: float) -> tuple[float, float]:
     """``(max |u - u0|, integral of |u - u0| dt)`` (units of ``u``, and ``u`` times s)."""
     t, d = np.asarray(t, float), np.abs(np.asarray(u, float) - u0)
+    if d.size == 0:
+        return math.nan, math.nan
     if t.size < 2:
         return float(d.max()) if d.size else math.nan, 0.0
     return float(d.max()), float(np.sum(0.5 * (d[1:] + d[:-1]) * np.diff(t)))
+
+
+def _nan_max(y) -> float:
+    """``nanmax`` of ``y``, NaN for an empty (or all-NaN) array instead of an error."""
+    y = np.asarray(y, float)
+    return float(np.nanmax(y)) if np.any(np.isfinite(y)) else math.nan
 
 
 def result_metrics(result) -> dict:
@@ -157,10 +168,10 @@ def result_metrics(result) -> dict:
         for k, v in signal_metrics(r.t, y, t0, stopped_early=early).items():
             m[f"{name}_{k}"] = v
     m.update(delta_max=m["delta_max"], delta_min=m["delta_min"], delta_final=m["delta_final"],
-             omega_dev_max=float(np.nanmax(np.abs(r.speed_deviation))), vt_min=m["vt_min"],
+             omega_dev_max=_nan_max(np.abs(r.speed_deviation)), vt_min=m["vt_min"],
              settling_time_delta=m["delta_settling_2"], settling_time_delta_5=m["delta_settling_5"],
-             uf_min=float(np.nanmin(r.u_f)), uf_max=float(np.nanmax(r.u_f)),
-             bl_min=float(np.nanmin(r.B_L)), bl_max=float(np.nanmax(r.B_L)))
+             uf_min=-_nan_max(-np.asarray(r.u_f, float)), uf_max=_nan_max(r.u_f),
+             bl_min=-_nan_max(-np.asarray(r.B_L, float)), bl_max=_nan_max(r.B_L))
     m["uf_effort_peak"], m["uf_effort_integral"] = control_effort(r.t, r.u_f, eq["u_f"])
     m["bl_effort_peak"], m["bl_effort_integral"] = control_effort(r.t, r.B_L, eq["B_L"])
     for k, v in r.limit_time.items():

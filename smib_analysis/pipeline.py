@@ -286,8 +286,9 @@ class Pipeline:
                                    f"re-run with {r.options['method']}")
         # in the configured order (variant, case, controller), whatever order the workers finished in
         order = list(self.names)
-        d.sims = {v: {c: {n: sims[v][c][n] for n in order if n in sims[v][c]} for c in self.config.cases}
-                  for v in d.variants}
+        # a variant with no simulations (no paper controller under the other readings) has empty cases
+        d.sims = {v: {c: {n: sims[v][c][n] for n in order if n in sims.get(v, {}).get(c, {})}
+                      for c in self.config.cases} for v in d.variants}
         d.variant_linear = {v: {n: s for n, s in lin.get(v, {}).items() if s is not None} for v in d.variants}
         d.metrics = {v: {c: {n: C.run_metrics(r) for n, r in by.items()} for c, by in bc.items()}
                      for v, bc in d.sims.items()}

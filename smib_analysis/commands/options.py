@@ -264,10 +264,15 @@ def executor_from(args):
 
 
 def task_failed(exc) -> int:
-    """Print a failed task (:class:`~smib_analysis.executor.TaskError`) as one line on stderr; returns 1."""
+    """Print a failed task (:class:`~smib_analysis.executor.TaskError`) as one line on stderr.
+
+    Returns 2 when the task's own exception is a :class:`~smib_analysis.errors.SmibInputError` (a bad
+    input only a task could see, e.g. an operating point without a closed-loop equilibrium), else 1.
+    """
     import sys
+    from ..errors import SmibInputError
     print(f"smib-analysis: error: {' '.join(str(exc).split())}", file=sys.stderr, flush=True)
-    return 1
+    return 2 if isinstance(getattr(exc, "cause", None), SmibInputError) else 1
 
 
 def print_timing(t: dict, folder) -> None:

@@ -278,8 +278,9 @@ class UserController(Controller):
 
     def _law_on(self, f, g, convention) -> sp.ImmutableMatrix:
         from ..checks.user import check_expressions
+        from .usercode import describe_class, user_call
         d = self.design(f, g, convention)
-        raw = check_expressions(self, "law", self.feedback(d), 2)
+        raw = check_expressions(self, "law", user_call(describe_class(type(self)), "feedback", self.feedback, d), 2)
         law = [self._to_x(e, convention) for e in raw]
         if self.states == "physical":
             law = [law[0] / S.T0, law[1] / S.T_r]
@@ -299,7 +300,8 @@ class UserController(Controller):
 
     def _scalar(self, what, fn):
         from ..checks.user import check_expressions
-        value = fn(self.design())
+        from .usercode import describe_class, user_call
+        value = user_call(describe_class(type(self)), fn.__name__, fn, self.design())
         if value is None:
             return None
         return self._to_x(check_expressions(self, what, value, 1)[0], "printed")

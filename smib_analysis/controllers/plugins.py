@@ -40,6 +40,7 @@ import sys
 from .. import bounds
 from ..errors import SmibInputError
 from .declare import UserController, loaded_spec, register_loaded
+from .usercode import describe_class, user_call
 
 __all__ = ["ENTRY_POINT_GROUP", "ControllerRef", "parse_spec", "load_controller", "resolve", "controller_class",
            "spec_of", "user_controller_names", "installed_plugins", "rebuild_controller", "is_user_controller",
@@ -115,33 +116,15 @@ def _import_file(path: str, spec_text: str):
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
     try:
-        spec.loader.exec_module(module)
-    except SmibInputError:
+        user_call(spec_text, "import", spec.loader.exec_module, module, allowed="a file that imports cleanly")
+    except BaseException:
         sys.modules.pop(name, None)
         raise
-    except Exception as exc:  # noqa: BLE001 - the user's code: reported as one line naming the file
-        sys.modules.pop(name, None)
-        raise SmibInputError("controller", spec_text, f"a file that imports cleanly ({_one_line(exc)})") from None
     return module
 
 
-def _one_line(exc) -> str:
-    where = ""
-    tb = exc.__traceback__
-    while tb is not None and tb.tb_next is not None:
-        tb = tb.tb_next
-    if tb is not None:
-        where = f" at {os.path.basename(tb.tb_frame.f_code.co_filename)}:{tb.tb_lineno}"
-    return " ".join(f"{type(exc).__name__}: {exc}{where}".split())[:300]
-
-
 def _import_module(mod: str, spec_text: str):
-    try:
-        return importlib.import_module(mod)
-    except SmibInputError:
-        raise
-    except Exception as exc:  # noqa: BLE001 - the user's code
-        raise SmibInputError("controller", spec_text, f"an importable module ({_one_line(exc)})") from None
+    return user_call(spec_text, "import", importlib.import_module, mod, allowed="an importable module")
 
 
 def load_controller(spec: str) -> type:
@@ -188,12 +171,7 @@ def load_controller(spec: str) -> type:
 
 def _instantiate(cls, spec, gains=None):
     """``cls(gains)``; an error raised by the user's own code becomes one SmibInputError line."""
-    try:
-        return cls(gains)
-    except SmibInputError:
-        raise
-    except (ArithmeticError, AttributeError, IndexError, KeyError, NameError, TypeError, ValueError) as exc:
-        raise SmibInputError("controller", spec, f"a declaration whose methods run ({_one_line(exc)})") from None
+    return user_call(describe_class(cls), "declaration", cls, gains)
 
 
 def _entry_points():

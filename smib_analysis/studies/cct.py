@@ -328,6 +328,8 @@ def cct_study(controllers=None, *, locations=(0.5,), pms=(None,), reclose=(True,
     cfgs = sorted([(check_real("lambda", lam, lo=0.0, hi=1.0, lo_open=False, hi_open=False),
                     base.P_m if pm is None else check_real("P_m", pm, lo=0.0), bool(rc))
                    for lam in locations for pm in pms for rc in reclose], key=lambda c: (c[0], c[1], not c[2]))
+    for pm in sorted({c[1] for c in cfgs}):  # each operating point is a valid plant, judged before any task runs
+        base.replace(P_m=pm)
     chunk = check_chunk(chunk_size, CHUNK)
     bounds.check_count("tasks", len(names) * math.ceil(len(cfgs) / chunk), "MAX_TASKS")
     ex = resolve_executor(executor, workers, scheduler)

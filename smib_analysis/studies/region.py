@@ -20,7 +20,7 @@ import numpy as np
 from .. import bounds
 from ..closedloop import ClosedLoop
 from ..engines import integrate
-from ..errors import check_real
+from ..errors import SmibInputError, check_real
 from ..executor import DEFAULT_WORKERS, resolve_executor
 from ..fileio import atomic_write
 from ..parameters import PlantParameters
@@ -175,6 +175,15 @@ def _summarize(cells, names, points) -> dict:
             "status_counts": {c: dict(sorted(counts[c].items())) for c in names}}
 
 
+def _axis_points(name, value) -> int:
+    """Grid points on one axis: an integer >= 2 (one point spans no area: its area fraction is not defined)."""
+    v = check_real(name, value, lo=1.0, lo_open=False)
+    if v != int(v) or v < 2:
+        raise SmibInputError(name, value, "an integer >= 2 (a grid of one point per axis spans no area, so its "
+                                          "area fraction is not defined)")
+    return int(v)
+
+
 def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAULT_DELTA_RANGE,
                  omega_range=DEFAULT_OMEGA_RANGE, t_end=10.0, params=None, workers=DEFAULT_WORKERS, executor=None,
                  scheduler=None, out=None, resume=False, chunk_size=None, quiet=True):
@@ -194,8 +203,7 @@ def region_study(controllers=None, *, n_delta=41, n_omega=41, delta_range=DEFAUL
     from ..controllers import available_controllers
     names = ["open_loop", *available_controllers()] if controllers is None else list(controllers)
     p = PlantParameters() if params is None else params
-    nd = int(check_real("n_delta", n_delta, lo=1.0, lo_open=False))
-    nw = int(check_real("n_omega", n_omega, lo=1.0, lo_open=False))
+    nd, nw = (_axis_points(k, v) for k, v in (("n_delta", n_delta), ("n_omega", n_omega)))
     points = bounds.check_study_size("n_delta * n_omega", nd * nw, "MAX_REGION_POINTS", "MAX_STREAMED_REGION_POINTS",
                                      out is not None)
     t_end = bounds.check_horizon("t_end", t_end)
