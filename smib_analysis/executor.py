@@ -283,6 +283,8 @@ class Executor:
             from . import executor_dask
             executor_dask.require()
             scheduler = scheduler or os.environ.get(SCHEDULER_ENV) or None
+            if scheduler is not None:  # its form, before any work (its answer: when the session opens)
+                executor_dask.check_address(scheduler)
         self.scheduler = scheduler
         self._depth, self._session = 0, None
 

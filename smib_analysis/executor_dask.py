@@ -18,11 +18,19 @@ failed.
 
 Worker processes of a ``LocalCluster`` are started with ``spawn``: a script that runs a
 study on Dask must keep its work under ``if __name__ == "__main__":``.
+
+A scheduler given by address is checked before the client is made: an address that is not
+``PROTOCOL://HOST:PORT`` is a bad input (:class:`SmibInputError`, exit 2); then one
+``identity`` request must be answered within :data:`CONNECT_TIMEOUT` (10 s) -- a refused,
+silent (accepts and never answers) or garbage-speaking peer is a :class:`SchedulerUnreachable`
+(an ``OSError``: one line, exit 1), raised within that time, and no half-made client is left
+behind to print ``Exception ignored in Client.__del__`` at exit.
 """
 
 from __future__ import annotations
 
 import contextlib
+import functools
 import importlib.util
 import logging
 import signal
@@ -32,12 +40,71 @@ import uuid
 
 from .errors import SmibInputError
 
-__all__ = ["require", "available", "DaskSession", "WINDOW", "CONNECT_TIMEOUT", "INSTALL_HINT"]
+__all__ = ["require", "available", "DaskSession", "WINDOW", "CONNECT_TIMEOUT", "INSTALL_HINT", "SchedulerUnreachable",
+           "check_address", "probe_scheduler"]
 
 #: tasks in flight at once (submitted and not yet collected)
 WINDOW = 512
-#: seconds to wait for a scheduler given by address
+#: seconds a scheduler given by address has to answer (connection and one identity request), and the client's
+#: connection timeout
 CONNECT_TIMEOUT = 10.0
+_SCHEMES = ("tcp", "tls", "ucx", "ws", "wss", "inproc")
+
+
+class SchedulerUnreachable(ConnectionError):
+    """The scheduler at an address did not answer as a Dask scheduler within :data:`CONNECT_TIMEOUT` (an OSError)."""
+
+    def __init__(self, address: str, reason: str):
+        super().__init__(None, f"Dask scheduler {address!r} unreachable: {reason}")
+
+
+def check_address(address) -> str:
+    """``address`` if it reads ``[PROTOCOL://]HOST:PORT`` (a :class:`SmibInputError` otherwise, before connecting).
+
+    Parsed by ``distributed.comm.addressing`` (``inproc://`` addresses of a scheduler in this process too).
+    """
+    allowed = "an address PROTOCOL://HOST:PORT such as tcp://127.0.0.1:8786 (protocol " + ", ".join(_SCHEMES) + ")"
+    if not isinstance(address, str) or not address or any(c.isspace() for c in address):
+        raise SmibInputError("scheduler", address, allowed)
+    from distributed.comm.addressing import parse_address, parse_host_port
+    try:
+        scheme, loc = parse_address(address, strict=False)  # HOST:PORT without a protocol is tcp, as in Dask
+        if scheme not in _SCHEMES:
+            raise ValueError(scheme)
+        if scheme != "inproc":
+            host, port = parse_host_port(loc)
+            if not host or not isinstance(port, int) or not 0 < port < 65536:
+                raise ValueError(loc)
+    except (ValueError, TypeError):
+        raise SmibInputError("scheduler", address, allowed) from None
+    return address
+
+
+def probe_scheduler(address: str, timeout: float | None = None) -> None:
+    """Connect to ``address`` and ask its identity; :class:`SchedulerUnreachable` unless answered within ``timeout``.
+
+    ``timeout`` (s): default :data:`CONNECT_TIMEOUT`.
+    """
+    import asyncio
+    from distributed.comm import connect
+    timeout = CONNECT_TIMEOUT if timeout is None else timeout
+
+    async def ask():
+        comm = await connect(address, timeout=timeout)
+        try:
+            await comm.write({"op": "identity", "reply": True})
+            return await comm.read()
+        finally:
+            comm.abort()
+    try:
+        reply = asyncio.run(asyncio.wait_for(ask(), timeout))
+    except (asyncio.TimeoutError, TimeoutError):
+        raise SchedulerUnreachable(address, f"no answer within {timeout:g} s (CONNECT_TIMEOUT)") from None
+    except Exception as exc:  # noqa: BLE001 - refused, reset, or bytes that are not Dask's protocol
+        text = " ".join(f"{type(exc).__name__}: {exc}".split())[:200]
+        raise SchedulerUnreachable(address, text) from None
+    if not (isinstance(reply, dict) and reply.get("type") == "Scheduler"):
+        raise SchedulerUnreachable(address, "the peer answered, but not as a Dask scheduler")
 INSTALL_HINT = 'the optional extra: pip install "smib-analysis[dask]"'
 
 
@@ -78,6 +145,27 @@ def _deferred_signals():
             signal.raise_signal(got[0])
 
 
+@functools.lru_cache(maxsize=None)
+def _client_class():
+    from distributed import Client
+
+    class _QuietClient(Client):
+        """A Client whose ``__del__`` after a failed ``__init__`` does not wait 20 s and print a traceback."""
+
+        def __del__(self):
+            if getattr(self, "_smib_made", False):
+                super().__del__()
+
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            self._smib_made = True
+    return _QuietClient
+
+
+def _Client(*args, **kwargs):
+    return _client_class()(*args, **kwargs)
+
+
 class DaskSession:
     """A Dask client (and the ``LocalCluster`` it started, if any); see the module docstring.
 
@@ -93,11 +181,11 @@ class DaskSession:
         from distributed import Client, LocalCluster
         self.cluster, self.client, self.scheduler = None, None, scheduler
         if scheduler is not None:
+            probe_scheduler(check_address(scheduler))
             try:
-                self.client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
+                self.client = _Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
             except (OSError, TimeoutError, ValueError) as exc:
-                raise SmibInputError("scheduler", scheduler, "the address of a running Dask scheduler (connecting "
-                                     f"failed: {' '.join(str(exc).split())[:200]})") from None
+                raise SchedulerUnreachable(scheduler, " ".join(str(exc).split())[:200]) from None
             return
         try:
             with _deferred_signals():  # a cluster half started cannot be shut down cleanly

@@ -223,6 +223,6 @@ def test_an_unreachable_scheduler_is_one_line(monkeypatch, capsys):
     code = cli_main(["cct", "--controller", "open_loop", "--executor", "dask", "--scheduler", "tcp://127.0.0.1:9",
                      "--quiet"])
     err = capsys.readouterr().err
-    assert code == 2 and len(err.strip().splitlines()) == 1 and "scheduler = 'tcp://127.0.0.1:9'" in err
+    assert code == 1 and len(err.strip().splitlines()) == 1 and "'tcp://127.0.0.1:9' unreachable" in err
     with pytest.raises(SmibInputError, match="only with executor 'dask'"):
         Executor("processes", scheduler="tcp://127.0.0.1:9")
