@@ -209,14 +209,22 @@ def load_module(source: str):
             path = os.path.join(_private_folder(), f"m{digest}.py")  # the cache folder cannot take it
             atomic_write(path, source)
     name = f"smib_analysis_generated_{digest[:24]}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    try:
-        spec.loader.exec_module(mod)
-    except BaseException:
-        sys.modules.pop(name, None)
-        raise
+
+    def load():
+        spec = importlib.util.spec_from_file_location(name, path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        try:
+            spec.loader.exec_module(mod)
+        except BaseException:
+            sys.modules.pop(name, None)
+            raise
+        return mod
+    if "\nimport numba\n" in source:  # compiled at import: a damaged numba cache entry is removed and rebuilt
+        from .cache.numba_files import import_healing
+        mod = import_healing(load, path, f"the generated module {os.path.basename(path)}")
+    else:
+        mod = load()
     _LOADED[digest] = mod
     return mod
 

@@ -216,7 +216,7 @@ class Kernel:
     @lru_cache(maxsize=None)
     def numba_function(self):
         """``rhs_diag_into(y, pp, pc, k, out)`` compiled by numba (``out`` = derivatives then diagnostics)."""
-        from .engines.dopri_numba import KERNEL_SIGNATURE
+        from .engines.compiled import KERNEL_SIGNATURE
         key = dict(self.key(), what="numba")
         return compiled_module(key, self._numba_functions, "numba", KERNEL_SIGNATURE).rhs_diag_into
 

@@ -30,6 +30,8 @@ __all__ = ["available", "run_lane", "STATUS", "ENV_OFF"]
 
 #: environment variable that turns the compiled backend off (``1``, ``true``, ``yes``)
 ENV_OFF = "SMIB_ANALYSIS_NO_NUMBA"
+#: the kernel signature string the generated module compiles with (numba's type: ``dopri_numba.KERNEL``)
+KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
 #: status codes returned by the compiled lane
 STATUS = {0: "ok", 1: "settled", 2: "guard", 3: "nonfinite", 4: "budget", 5: "underflow"}
 _IMPL: dict = {}
@@ -49,9 +51,22 @@ def available() -> bool:
 
 
 def _lane_impl():
+    """The compiled lane (:mod:`.dopri_numba`); a damaged numba cache of it is removed and rebuilt."""
     if "lane" not in _IMPL:
-        from .dopri_numba import lane
-        _IMPL["lane"] = lane
+        import importlib
+        import sys
+
+        from ..cache.numba_files import import_healing
+        name = f"{__package__}.dopri_numba"
+
+        def load():
+            try:
+                return importlib.import_module(name).lane
+            except BaseException:
+                sys.modules.pop(name, None)
+                raise
+        path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "dopri_numba.py")
+        _IMPL["lane"] = import_healing(load, path, "the compiled lane (smib_analysis/engines/dopri_numba.py)")
     return _IMPL["lane"]
 
 
