@@ -36,7 +36,7 @@ import math
 import numpy as np
 
 __all__ = ["settling_time", "settled_after", "overshoot", "peak_deviation", "signal_metrics", "control_effort",
-           "result_metrics", "BANDS", "UNSETTLED_TAIL", "STEP_RATIO"]
+           "result_metrics", "exact_metrics", "stored_exact", "BANDS", "UNSETTLED_TAIL", "STEP_RATIO"]
 
 #: settling bands (fractions of the largest deviation from the final value)
 BANDS = (0.02, 0.05)
@@ -147,6 +147,29 @@ def _nan_max(y) -> float:
     return float(np.nanmax(y)) if np.any(np.isfinite(y)) else math.nan
 
 
+def exact_metrics(result) -> dict:
+    """``{"result": result_metrics(...), "extra": e_*, bl_* signal metrics}`` of a one-lane result's samples.
+
+    What the events engine stores per lane (``SimulationResult(exact=...)``), computed from its
+    dense output on the fixed metric grid (:func:`smib_analysis.engines.metric_grid`).
+    """
+    t0 = result.events[0]["t"] if result.events else 0.0
+    early = result.status != "ok"
+    extra = {}
+    for prefix, y in (("e", result.E), ("bl", result.B_L)):
+        for k, v in signal_metrics(result.t, y, t0, stopped_early=early).items():
+            extra[f"{prefix}_{k}"] = v
+    return {"result": result_metrics(result), "extra": extra}
+
+
+def stored_exact(result) -> dict | None:
+    """The engine's metrics of a one-lane ``result`` (:func:`exact_metrics`), or ``None`` (then: the samples)."""
+    lanes = getattr(result, "_lanes", None)
+    if not lanes or result.n_lanes != 1:
+        return None
+    return (lanes.get("exact") or [None])[0]
+
+
 def result_metrics(result) -> dict:
     """Flat metrics dict of a :class:`~smib_analysis.results.SimulationResult`.
 
@@ -157,7 +180,15 @@ def result_metrics(result) -> dict:
     bl_effort_integral`` and ``<signal>_<metric>`` for ``delta``, ``omega`` (deviation),
     ``vt``, ``pe`` (``P_E``) with the metrics of :func:`signal_metrics`; plus
     ``status``, ``t_stop`` and the limit times.
+
+    A lane simulated by the events engine with outputs carries these metrics computed from the
+    integrator's dense output on a fixed 1 ms grid (:func:`smib_analysis.engines.metric_grid`),
+    independent of the output step ``dt_out``; they are returned as they are.  Otherwise (the
+    batch engine) they are computed from the output samples.
     """
+    stored = stored_exact(result)
+    if stored is not None:
+        return dict(stored["result"])
     r = result
     t0 = r.events[0]["t"] if r.events else 0.0
     early = r.status != "ok"

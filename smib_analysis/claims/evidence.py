@@ -46,9 +46,14 @@ PROXIES = {
 
 def run_metrics(result) -> dict:
     """Metrics of one simulation (units as :mod:`smib_analysis.metrics`; ``e_*``, ``bl_*`` in pu)."""
-    from ..metrics import result_metrics, signal_metrics
+    from ..metrics import result_metrics, signal_metrics, stored_exact
 
     m = dict(result_metrics(result))
+    stored = stored_exact(result)
+    if stored is not None:  # from the dense output (smib_analysis.engines.metric_grid)
+        for k, v in stored["extra"].items():
+            m.setdefault(k, v)
+        return m
     t0 = result.events[0]["t"] if result.events else 0.0
     early = result.status != "ok"
     for prefix, y in (("e", result.E), ("bl", result.B_L)):

@@ -32,7 +32,7 @@ from .sampling import assemble_lane, dense_samples
 
 __all__ = ["integrate", "tolerances", "ENGINES", "BACKENDS", "SimulationResult", "METHODS", "DEFAULT_METHOD", "DEFAULT_RTOL",
            "DEFAULT_ATOL", "DEFAULT_DT_OUT", "MIN_RTOL", "MAX_NFEV", "MAX_STEPS", "COLUMNS", "STATE_COLUMNS",
-           "output_grid"]
+           "output_grid", "metric_grid", "METRIC_DT", "MAX_METRIC_SAMPLES"]
 
 ENGINES = ("events", "batch")
 #: implementations: the compiled lane (numba) or SciPy / NumPy
@@ -49,6 +49,44 @@ def output_grid(t_end: float, dt_out: float) -> np.ndarray:
     """The uniform output times ``0, dt_out, 2 dt_out, ... < t_end`` (s); ``t_end`` itself is a segment end."""
     g = np.arange(0.0, t_end + 0.5 * dt_out, dt_out)
     return g[g < t_end]
+
+
+#: step (s) of the fixed grid on which the events engine evaluates its dense output for the metrics
+METRIC_DT = 1e-3
+#: at most this many metric samples per lane (a longer horizon gets a coarser metric grid)
+MAX_METRIC_SAMPLES = 100_000
+
+
+def metric_grid(t_end: float) -> np.ndarray:
+    """The metric grid (s): step ``max(METRIC_DT, t_end / MAX_METRIC_SAMPLES)``, independent of ``dt_out``.
+
+    The events engine evaluates each lane's dense output (SciPy's interpolant, or the compiled
+    lane's Dormand-Prince interpolant) there and at every segment end, and computes the metrics
+    of :func:`smib_analysis.metrics.result_metrics` from those samples, so peaks, minima,
+    settling times and effort integrals do not depend on the output grid: a peak is off by at
+    most ``|y''| h^2 / 8`` (h = 1 ms: about 1e-6 rad for delta in the paper's cases), a
+    settling time by the linear interpolation of its crossing within 1 ms.
+    """
+    return output_grid(t_end, max(METRIC_DT, t_end / MAX_METRIC_SAMPLES))
+
+
+def _exact(loop, pl, sc, y, raw, ts, segidx, ys, modes=(), switches=0) -> dict:
+    """The metrics of one lane from its metric samples ``ts, segidx, ys`` (see :func:`metric_grid`)."""
+    from ..metrics import exact_metrics
+    part = assemble_lane(loop, pl, raw["segments"], ts, segidx, ys, y_end=raw["y_end"], t_stop=raw["t_stop"],
+                         status=raw["status"], message=raw["message"], nfev=raw["nfev"], scenario=sc, y0=y,
+                         modes=modes, switches=switches, outputs=True)
+    return exact_metrics(stack([part], COLUMNS, {"omega_s": pl.omega_s}))
+
+
+def _split(raw, grid, mgrid):
+    """The compiled lane run on ``grid`` united with ``mgrid``: ``(output samples, metric samples)`` of ``raw``."""
+    ts = raw["ts"]
+    union = np.union1d(grid, mgrid) if grid is not None else mgrid
+    extra = ~np.isin(ts, union)  # segment starts and ends, the stop: in both
+    out = np.isin(ts, grid) | extra if grid is not None else extra
+    met = np.isin(ts, mgrid) | extra
+    return [(ts[m], raw["segidx"][m], raw["ys"][m]) for m in (out, met)]
 
 
 #: events-engine methods: SciPy's, and the compiled Dormand-Prince 5(4) lane
@@ -248,13 +286,19 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
             if wall_budget is not None and time.perf_counter() - wall > wall_budget:
                 raw = _budget_lane(loop, sc, pl, y, wall_budget)
             else:
-                raw = compiled.run_lane(loop, sc, pl, y, grid=grid, rtol=rtol, atol=atol, max_step=max_step,
+                mg = metric_grid(sc.t_end) if outputs and engine == "events" else None
+                g = grid if mg is None else (np.union1d(grid, mg) if grid is not None else mg)
+                raw = compiled.run_lane(loop, sc, pl, y, grid=g, rtol=rtol, atol=atol, max_step=max_step,
                                         band=band, target=None if band is None else target[i],
                                         delta_low=delta_low, freeze=freeze or (),
                                         max_nfev=bounds.nfev_budget(sc.t_end) if max_nfev is None else int(max_nfev))
+                if mg is not None:
+                    (raw["ts"], raw["segidx"], raw["ys"]), metric = _split(raw, grid, mg)
+                    raw["exact"] = _exact(loop, pl, sc, y, raw, *metric)
             parts.append(assemble_lane(loop, pl, raw["segments"], raw["ts"], raw["segidx"], raw["ys"],
                                        y_end=raw["y_end"], t_stop=raw["t_stop"], status=raw["status"],
                                        message=raw["message"], nfev=raw["nfev"], scenario=sc, y0=y, outputs=outputs))
+            parts[-1]["exact"] = raw.get("exact")
     elif engine == "events":
         deadline = None if wall_budget is None else (wall + wall_budget, wall_budget)
         scipy_method = "RK45" if method == "DOPRI5" else method
@@ -270,6 +314,11 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
                                        t_stop=raw["t_stop"], status=raw["status"], message=raw["message"],
                                        nfev=raw["nfev"], scenario=sc, y0=y, modes=modes, switches=raw["switches"],
                                        outputs=outputs))
+            if outputs:  # the metrics from the dense output on the fixed metric grid, not from `grid`
+                mg = metric_grid(sc.t_end)
+                parts[-1]["exact"] = _exact(loop, pl, sc, y, raw,
+                                            *dense_samples(raw["pieces"], mg[mg < sc.t_end], raw["segments"]),
+                                            modes=modes, switches=raw["switches"])
     else:
         steps = (bounds.nfev_budget(horizon) if max_nfev is None else int(max_nfev)) // 7
         raws = run_batch(loop, lanes, grid=grid, rtol=rtol, atol=atol, max_step=max_step, band=band,

@@ -68,12 +68,16 @@ class SimulationResult:
         ``u_f``, ``u_r``, ``V_t``, ``P_E``).
     scenario : list (L) of str
         Scenario names.
+    exact : list (L) of dict or None, optional
+        Each lane's metrics from the integrator's dense output on the fixed metric grid
+        (:func:`smib_analysis.engines.metric_grid`, independent of ``dt_out``), which
+        :func:`smib_analysis.metrics.result_metrics` returns; ``None``: computed from the samples.
     options : dict
         Shared: the closed loop (:meth:`ClosedLoop.describe`), engine, method, tolerances, grid step.
     """
 
     def __init__(self, data, n_samples, columns, *, status, message, t_stop, final, nfev, segments, events,
-                 limit_time, limit_switches, equilibrium, scenario, options):
+                 limit_time, limit_switches, equilibrium, scenario, options, exact=None):
         self.data = np.asarray(data, float)
         self.n_samples = np.asarray(n_samples, int)
         self.columns_names = tuple(columns)
@@ -81,7 +85,8 @@ class SimulationResult:
                        "t_stop": np.asarray(t_stop, float), "nfev": np.asarray(nfev, int),
                        "segments": list(segments), "events": list(events), "limit_time": list(limit_time),
                        "limit_switches": np.asarray(limit_switches, int),
-                       "equilibrium": list(equilibrium), "scenario": list(scenario)}
+                       "equilibrium": list(equilibrium), "scenario": list(scenario),
+                       "exact": [None] * len(status) if exact is None else list(exact)}
         self.final = np.asarray(final, float).reshape(-1, 4)
         self.options = options
 
@@ -305,5 +310,6 @@ def stack(parts: list, columns, options) -> SimulationResult:
     for i, p in enumerate(parts):
         data[i, :n[i]] = p["data"]
     kw = {k: [p[k] for p in parts] for k in _LANE_FIELDS}
+    kw["exact"] = [p.get("exact") for p in parts]
     final = np.array([p["final"] for p in parts], float).reshape(-1, 4)
     return SimulationResult(data, n, columns, final=final, options=options, **kw)
