@@ -51,8 +51,8 @@ def register(subparsers) -> None:
     O.add_integrator(p)
     p.add_argument("--t-end", type=float, default=None, metavar="S", help="horizon in s (default: the scenario's)")
     p.add_argument("--wall-budget", type=float, default=None, metavar="S",
-                   help="wall-clock seconds the integration may take, and (from the start) a user "
-                        "controller's code (default unlimited; user code: USER_CODE_TIMEOUT = 600 s)")
+                   help="wall-clock seconds the integration may take, and a user controller's code "
+                        "(default unlimited; user code: USER_CODE_TIMEOUT = 600 s)")
     O.add_outputs(p, csv=True, json_help="print the metrics as JSON (or write them to FILE)")
     p.add_argument("--plot", metavar="FILE", default=None,
                    help="write the figure (states, P_E, V_t) to FILE.png or FILE.svg")
@@ -84,9 +84,9 @@ def _finding(args, scenario, res):
 def run(args) -> int:
     """Run the simulation and print the summary; returns the exit code (0).
 
-    ``--wall-budget S`` bounds the integration (checked between its steps) and, counted from the
-    command's start, every call into a user controller's code (:mod:`smib_analysis.controllers.usercode`:
-    stopped by SIGALRM).
+    ``--wall-budget S`` bounds the integration (checked between its steps) and, separately, all
+    calls into a user controller's code together (:mod:`smib_analysis.controllers.usercode`: stopped
+    by SIGALRM).
     """
     from .. import bounds
     from ..controllers.usercode import budget

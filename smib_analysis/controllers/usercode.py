@@ -13,8 +13,8 @@ Time.  A user's law is symbolic: it runs when the controller is made and checked
 inside the integrator's steps (those run the generated code, whose wall-clock budget is checked
 between steps).  A hook that blocks or never returns is stopped by ``SIGALRM`` (an
 interval timer, :func:`signal.setitimer`) after :data:`USER_CODE_TIMEOUT` seconds, or sooner
-when a wall-clock budget is in force (:func:`budget`: ``smib-analysis simulate --wall-budget S``
-counts from the command's start).  The timer is used only in the main thread and only when no
+when a wall-clock budget is in force (:func:`budget`: with ``smib-analysis simulate --wall-budget S``
+all of the user's code together may take S seconds, counted from its first call).  The timer is used only in the main thread and only when no
 other ``SIGALRM`` handler or timer is installed (the previous handler and timer are restored);
 elsewhere -- a Dask worker's thread, a program that uses ``SIGALRM`` itself -- the worker's or
 the caller's own timeout applies.
@@ -47,11 +47,15 @@ class _Timeout(BaseException):
 
 @contextlib.contextmanager
 def budget(seconds):
-    """Within the block, user code must return before ``seconds`` (s, from now; ``None``: the default timeout)."""
+    """Within the block, all calls into user code together take at most ``seconds`` (s; ``None``: no budget).
+
+    The clock starts at the first call into user code in the block; each call is also bounded by
+    :data:`USER_CODE_TIMEOUT`.
+    """
     old = _STATE["deadline"], _STATE["budget"]
     seconds = _check_budget(seconds)
-    if seconds is not None:
-        _STATE["deadline"], _STATE["budget"] = time.monotonic() + float(seconds), float(seconds)
+    if seconds is not None:  # the clock starts at the first call into user code
+        _STATE["deadline"], _STATE["budget"] = None, seconds
     try:
         yield
     finally:
@@ -81,9 +85,11 @@ def _one_line(exc) -> str:
 
 def _limit():
     """Seconds the next outermost call may take, and what that limit is (for the message)."""
-    if _STATE["deadline"] is None:
+    if _STATE["budget"] is None:
         return USER_CODE_TIMEOUT, f"USER_CODE_TIMEOUT = {USER_CODE_TIMEOUT:g} s"
-    left = _STATE["deadline"] - time.monotonic()
+    if _STATE["deadline"] is None:
+        _STATE["deadline"] = time.monotonic() + _STATE["budget"]
+    left = min(_STATE["deadline"] - time.monotonic(), USER_CODE_TIMEOUT)
     return left, f"the wall-clock budget of {_STATE['budget']:g} s"
 
 
