@@ -60,6 +60,10 @@ _K_OPEN = (sp.Symbol("u_f0", real=True), sp.Symbol("u_r0", real=True))
 _U = (S.u_f, S.u_r)
 _I_T0, _I_TR = S.PARAM_ORDER.index(S.T0), S.PARAM_ORDER.index(S.T_r)
 
+#: the signature string the generated numba kernel compiles with (numba's type: ``engines.dopri_numba.KERNEL``;
+#: here, not there, so that making the kernel never imports the compiled lane)
+KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
+
 
 @dataclass(frozen=True)
 class ModelOptions:
@@ -216,7 +220,6 @@ class Kernel:
     @lru_cache(maxsize=None)
     def numba_function(self):
         """``rhs_diag_into(y, pp, pc, k, out)`` compiled by numba (``out`` = derivatives then diagnostics)."""
-        from .engines.compiled import KERNEL_SIGNATURE
         key = dict(self.key(), what="numba")
         return compiled_module(key, self._numba_functions, "numba", KERNEL_SIGNATURE).rhs_diag_into
 

@@ -30,8 +30,6 @@ __all__ = ["available", "run_lane", "STATUS", "ENV_OFF"]
 
 #: environment variable that turns the compiled backend off (``1``, ``true``, ``yes``)
 ENV_OFF = "SMIB_ANALYSIS_NO_NUMBA"
-#: the kernel signature string the generated module compiles with (numba's type: ``dopri_numba.KERNEL``)
-KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
 #: status codes returned by the compiled lane
 STATUS = {0: "ok", 1: "settled", 2: "guard", 3: "nonfinite", 4: "budget", 5: "underflow"}
 _IMPL: dict = {}

@@ -19,7 +19,7 @@ _A = ((0.2,), (0.075, 0.225), (0.9777777777777777, -3.7333333333333334, 3.555555
 #: the kernel's numba type: ``f(y, pp, pc, k, out) -> None`` on contiguous float64 arrays
 ARR = types.float64[::1]
 KERNEL = types.FunctionType(types.void(ARR, ARR, ARR, ARR, ARR))
-from .compiled import KERNEL_SIGNATURE  # noqa: E402,F401 - the signature string the generated module compiles with
+from ..kernel import KERNEL_SIGNATURE  # noqa: E402,F401 - the signature string the generated module compiles with
 B = np.ascontiguousarray(RK45.B, dtype=np.float64)
 E = np.ascontiguousarray(RK45.E, dtype=np.float64)
 P = np.ascontiguousarray(RK45.P, dtype=np.float64)
