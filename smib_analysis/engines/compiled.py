@@ -49,9 +49,22 @@ def available() -> bool:
 
 
 def _lane_impl():
+    """The compiled lane (:mod:`.dopri_numba`); a damaged numba cache of it is removed and rebuilt."""
     if "lane" not in _IMPL:
-        from .dopri_numba import lane
-        _IMPL["lane"] = lane
+        import importlib
+        import sys
+
+        from ..cache.numba_files import import_healing
+        name = f"{__package__}.dopri_numba"
+
+        def load():
+            try:
+                return importlib.import_module(name).lane
+            except BaseException:
+                sys.modules.pop(name, None)
+                raise
+        path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "dopri_numba.py")
+        _IMPL["lane"] = import_healing(load, path, "the compiled lane (smib_analysis/engines/dopri_numba.py)")
     return _IMPL["lane"]
 
 
