@@ -10,7 +10,8 @@ Nothing is computed at import, and nothing is imported until used: the names bel
 are loaded on first access (PEP 562), so that ``smib-analysis --help`` stays fast.
 The layers, from the bottom: :mod:`~smib_analysis.parameters`, :mod:`~smib_analysis.model`
 (symbolic model (1)-(6)), :mod:`~smib_analysis.controllers` (the registry of laws),
-:mod:`~smib_analysis.closedloop` (the one closed loop), :mod:`~smib_analysis.engines`,
+:mod:`~smib_analysis.closedloop` (the one closed loop) and :mod:`~smib_analysis.spec` (the loop spec that
+builds it), :mod:`~smib_analysis.engines`,
 :mod:`~smib_analysis.linear`, :mod:`~smib_analysis.studies`, :mod:`~smib_analysis.pipeline`,
 :mod:`~smib_analysis.report`; :mod:`~smib_analysis.cache` is the persistent cache.
 """
@@ -24,7 +25,7 @@ _LAZY = {"SmibInputError": ".errors", "PlantParameters": ".parameters", "Equilib
          "TR_READINGS": ".parameters", "DEFAULT_TR_READING": ".parameters",
          "get_controller": ".controllers", "available_controllers": ".controllers", "Controller": ".controllers",
          "get_case": ".scenarios", "load_scenario": ".scenarios", "Scenario": ".scenarios", "Event": ".scenarios",
-         "ClosedLoop": ".closedloop", "MEASUREMENTS": ".closedloop", "Limits": ".saturation",
+         "ClosedLoop": ".closedloop", "MEASUREMENTS": ".closedloop", "LoopSpec": ".spec", "Limits": ".saturation",
          "simulate": ".simulate", "integrate": ".engines", "SimulationResult": ".engines",
          "closed_loop_statespace": ".linear", "open_loop_statespace": ".linear", "modal_analysis": ".modal",
          "result_metrics": ".metrics", "ReportConfig": ".config", "run_pipeline": ".pipeline",

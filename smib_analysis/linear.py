@@ -46,6 +46,7 @@ from . import symbols as S
 from .closedloop import DEFAULT_MEASUREMENT, ClosedLoop
 from .codegen import compile_expressions
 from .kernel import ModelOptions
+from .spec import LoopSpec
 
 __all__ = [
     "STATE_NAMES", "INPUT_NAMES", "OUTPUT_NAMES", "statespace", "iosystem", "open_loop_statespace",
@@ -131,8 +132,18 @@ def iosystem(loop: ClosedLoop, name=None):
 
 
 def _loop(controller, params, design_params, measurement, lag, convention, e_dynamics):
-    return ClosedLoop(controller, measurement, design_params if design_params is not None else params, params,
-                      lag=lag, convention=convention, e_dynamics=e_dynamics)
+    return LoopSpec(controller, measurement=measurement, options=ModelOptions(lag, convention, e_dynamics),
+                    params=design_params if design_params is not None else params, plant=params).build()
+
+
+def _equilibrium(loop, guess=None):
+    """Physical equilibrium (rad, rad/s, pu, pu) of ``loop`` from ``guess`` (physical; default the design's)."""
+    ws = loop.plant_params.omega_s
+    if guess is None:
+        eq = loop.ctrl_params.equilibrium()
+        guess = (eq.delta, ws, eq.E, eq.B_L)
+    y = loop.equilibrium(guess=np.asarray(guess, float) - [0.0, ws, 0.0, 0.0])
+    return y + [0.0, ws, 0.0, 0.0]
 
 
 # ------------------------------------------------------------------ the familiar wrappers
@@ -169,13 +180,7 @@ def closed_loop_equilibrium(controller, params, *, design_params=None, measureme
     Solved by :meth:`ClosedLoop.equilibrium` from ``guess`` (physical; default the design
     equilibrium); raises :class:`~smib_analysis.errors.SmibInputError` if none is found nearby.
     """
-    loop = _loop(controller, params, design_params, measurement, lag, convention, e_dynamics)
-    ws = loop.plant_params.omega_s
-    if guess is None:
-        eq = loop.ctrl_params.equilibrium()
-        guess = (eq.delta, ws, eq.E, eq.B_L)
-    y = loop.equilibrium(guess=np.asarray(guess, float) - [0.0, ws, 0.0, 0.0])
-    return y + [0.0, ws, 0.0, 0.0]
+    return _equilibrium(_loop(controller, params, design_params, measurement, lag, convention, e_dynamics), guess)
 
 
 def closed_loop_statespace(controller, params, *, design_params=None, measurement=DEFAULT_MEASUREMENT,
@@ -204,10 +209,7 @@ def closed_loop_statespace(controller, params, *, design_params=None, measuremen
         As :func:`statespace`, named after the controller.
     """
     loop = _loop(controller, params, design_params, measurement, lag, convention, e_dynamics)
-    if at is None:
-        at = closed_loop_equilibrium(loop.controller, params, design_params=design_params, measurement=measurement,
-                                     lag=lag, convention=convention, e_dynamics=e_dynamics)
-    return statespace(loop, at)
+    return statespace(loop, _equilibrium(loop) if at is None else at)
 
 
 def closed_loop_system(controller, params, *, design_params=None, measurement=DEFAULT_MEASUREMENT,

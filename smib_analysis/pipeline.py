@@ -174,14 +174,12 @@ class Pipeline:
     """
 
     def __init__(self, config, quiet: bool = False):
-        from .controllers import get_controller
-        from .parameters import PlantParameters
+        from .spec import LoopSpec
         self.config, self.quiet = config, quiet
         self.names = tuple(dict.fromkeys(config.controllers + config.paper_controllers))
         # numerically designed controllers are designed at the analysed plant, as in every simulation
-        # (smib_analysis.closedloop.resolve_controller) and in `smib-analysis linear`
-        design = PlantParameters.paper(config.tr_reading)
-        self.controllers = {n: get_controller(n, design_parameters=design) for n in self.names}
+        # (LoopSpec.build) and in `smib-analysis linear`
+        self.controllers = {n: LoopSpec(n, tr_reading=config.tr_reading).resolved_controller() for n in self.names}
         self.data = Evidence(config)
 
     def run(self) -> Evidence:
@@ -246,11 +244,13 @@ class Pipeline:
             self.data.sweeps[par] = eigenvalue_sweep(par, nominal=self.plant, controllers=ctrls,
                                                      measurement=self.config.measurement, quiet=self.quiet)
 
-    def _job_fields(self, r):
-        cfg = self.config
-        lim = "off" if r.limits == "off" else cfg.limits
-        return dict(tr_reading=r.tr_reading, measurement=r.measurement, limits=lim, lag=r.lag,
-                    convention=r.convention, e_dynamics=r.e_dynamics)
+    def _spec(self, r, controller):
+        """The :class:`~smib_analysis.spec.LoopSpec` of ``controller`` under the variant ``r`` (a Reading)."""
+        from .kernel import ModelOptions
+        from .spec import LoopSpec
+        lim = "off" if r.limits == "off" else self.config.limits
+        return LoopSpec(controller, tr_reading=r.tr_reading, measurement=r.measurement, limits=lim,
+                        options=ModelOptions(r.lag, r.convention, r.e_dynamics))
 
     def jobs(self) -> list:
         """The :class:`SimulationJob` s (every controller at the default reading, the paper's under every
@@ -261,11 +261,9 @@ class Pipeline:
         out = []
         for key, r in d.variants.items():
             names = self.names if key == d.default_variant else tuple(cfg.paper_controllers)
-            f = self._job_fields(r)
-            out += [SimulationJob(key, case, n, f["tr_reading"], f["measurement"], f["limits"], cfg.t_end,
-                                  cfg.dt_out, cfg.method, cfg.fallback_method, cfg.run_budget, f["lag"],
-                                  f["convention"], f["e_dynamics"]) for case in cfg.cases for n in names]
-            out += [LinearJob(key, n, **f) for n in cfg.paper_controllers]
+            out += [SimulationJob(key, case, self._spec(r, n), cfg.t_end, cfg.dt_out, cfg.method,
+                                  cfg.fallback_method, cfg.run_budget) for case in cfg.cases for n in names]
+            out += [LinearJob(key, self._spec(r, n)) for n in cfg.paper_controllers]
         return out
 
     def simulations(self):
@@ -328,21 +326,23 @@ class Pipeline:
                      for p in d.studies["cct"].points if p.controller == "open_loop"})
         laws = ("open_loop", C.PROPOSED, *d.user_controllers)
         wanted = [(n, tr, meas, rc) for tr, meas in combos for n in laws for rc in (True, False)]
+        from .closedloop import DEFAULT_MEASUREMENT as open_meas  # the open loop has no measurement model
+        from .spec import LoopSpec
         jobs = {}
         for n, tr, meas, rc in wanted:
-            key = (n, tr, meas if n != "open_loop" else "measured", rc)
+            key = (n, tr, meas if n != "open_loop" else open_meas, rc)
             if (n, tr, meas, rc) not in have and key not in jobs:
-                jobs[key] = CCTJob(n, tr, key[2], rc)
-        tasks = group_jobs(list(jobs.values()), key=lambda j: (j.controller, j.measurement))
+                jobs[key] = CCTJob(LoopSpec(n, tr_reading=tr, measurement=key[2]), rc)
+        tasks = group_jobs(list(jobs.values()), key=lambda j: (j.controller, j.spec.measurement))
         with Progress(len(jobs), "CCT of the proposed law and the open loop under every reading", self.quiet) as p:
             parts = parallel_map(run_group, tasks, workers=cfg.workers, progress=p)
-        done = {(j.controller, j.tr_reading, j.measurement, j.reclose): pt
+        done = {(j.controller, j.spec.tr_reading, j.spec.measurement, j.reclose): pt
                 for task, part in zip(tasks, parts) for j, pt in zip(task.jobs, part)}
         for tr, meas in combos:
             pts = []
             for n in laws:
                 for rc in (True, False):
-                    pt = have.get((n, tr, meas, rc)) or done.get((n, tr, meas if n != "open_loop" else "measured", rc))
+                    pt = have.get((n, tr, meas, rc)) or done.get((n, tr, meas if n != "open_loop" else open_meas, rc))
                     pts.append(pt)
             d.claim_cct[(tr, meas)] = CCTResult(pts, {"tol_s": TOL, "measurement": meas, "tr_reading": tr})
 

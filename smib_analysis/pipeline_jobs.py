@@ -1,55 +1,48 @@
-"""The jobs of the pipeline's simulations step: plain parameters that pickle to a worker process.
+"""The jobs of the pipeline's simulations step: a loop spec and run options that pickle to a worker process.
 
-:class:`SimulationJob` builds one variant's :class:`~smib_analysis.closedloop.ClosedLoop`
-(``T_r`` reading, measurement model, limits, ``lag``, ``convention``, ``e_dynamics``) and runs
-one case through :func:`smib_analysis.simulate.simulate`; :class:`LinearJob` gives the same
-loop's small-signal summary at ``x_e``; :class:`CCTJob` one critical clearing time at one reading.  :func:`group_jobs` puts the jobs of one controller in
-one task, so that its law is compiled once per worker.
+Every job carries a :class:`~smib_analysis.spec.LoopSpec` (controller, ``T_r`` reading,
+measurement model, limits, ``lag``, ``convention``, ``e_dynamics``), never loose fields:
+:class:`SimulationJob` runs one case of the spec's loop through
+:func:`smib_analysis.simulate.simulate`; :class:`LinearJob` gives the same loop's small-signal
+summary at ``x_e``; :class:`CCTJob` one critical clearing time of the spec's controller at its
+reading.  :func:`group_jobs` puts the jobs of one controller in one task, so that its law is
+compiled once per worker.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["SimulationJob", "LinearJob", "CCTJob", "group_jobs", "run_group"]
+from .spec import LoopSpec
 
-
-def _limits_arg(limits):
-    from .saturation import Limits
-    return None if limits == "off" else (True if limits == "default" else Limits(**limits))
+__all__ = ["SimulationJob", "LinearJob", "CCTJob", "group_jobs", "run_group", "LoopSpec"]
 
 
 @dataclass(frozen=True)
 class SimulationJob:
-    """One simulation of the pipeline (parameters only: it pickles to a worker).
+    """One simulation of the pipeline (a spec and run options: it pickles to a worker).
 
-    ``limits`` is ``"off"``, ``"default"`` or a dict of :class:`~smib_analysis.saturation.Limits`
-    fields (pu); ``run_budget`` the wall-clock seconds (s) before the ``fallback`` method is tried;
-    ``lag``, ``convention``, ``e_dynamics`` the model options of :mod:`smib_analysis.model`.
+    ``spec`` is the loop; ``t_end``, ``dt_out`` (s) the horizon and output step; ``run_budget``
+    the wall-clock seconds (s) before the ``fallback`` method is tried.
     """
 
     variant: str
     case: str
-    controller: str
-    tr_reading: str
-    measurement: str
-    limits: object
+    spec: LoopSpec
     t_end: float
     dt_out: float
     method: str
     fallback: str | None
     run_budget: float
-    lag: str = "corrected"
-    convention: str = "printed"
-    e_dynamics: str = "paper"
+
+    @property
+    def controller(self) -> str:
+        """The spec's controller name (``"open_loop"`` for the open loop)."""
+        return self.spec.name
 
     def loop(self):
-        """The :class:`~smib_analysis.closedloop.ClosedLoop` of this job (a numeric design is made at its plant)."""
-        from .closedloop import ClosedLoop
-        from .parameters import PlantParameters
-        return ClosedLoop(self.controller, self.measurement, PlantParameters.paper(self.tr_reading),
-                          limits=_limits_arg(self.limits), lag=self.lag, convention=self.convention,
-                          e_dynamics=self.e_dynamics)
+        """The :class:`~smib_analysis.closedloop.ClosedLoop` of this job (:meth:`LoopSpec.build`)."""
+        return self.spec.build()
 
     def run(self):
         """Simulate; past ``run_budget`` or on ``status == "failed"``, re-run with ``fallback``.
@@ -74,16 +67,15 @@ class SimulationJob:
 
 @dataclass(frozen=True)
 class LinearJob:
-    """The small-signal summary of one variant's closed loop at ``x_e`` (same fields as :class:`SimulationJob`)."""
+    """The small-signal summary of one variant's closed loop (``spec``) at ``x_e``."""
 
     variant: str
-    controller: str
-    tr_reading: str
-    measurement: str
-    limits: object
-    lag: str = "corrected"
-    convention: str = "printed"
-    e_dynamics: str = "paper"
+    spec: LoopSpec
+
+    @property
+    def controller(self) -> str:
+        """The spec's controller name."""
+        return self.spec.name
 
     def run(self):
         """``{"max_real", "min_damping", "eigenvalues"}`` of :func:`smib_analysis.linear.statespace`, or ``None``.
@@ -94,10 +86,8 @@ class LinearJob:
         from .errors import SmibInputError
         from .linear import statespace
         from .modal import modal_analysis
-        job = SimulationJob(self.variant, "1", self.controller, self.tr_reading, self.measurement, self.limits,
-                            10.0, 0.01, "LSODA", None, 1.0, self.lag, self.convention, self.e_dynamics)
         try:
-            m = modal_analysis(statespace(job.loop()))
+            m = modal_analysis(statespace(self.spec.build()))
         except SmibInputError:
             return None
         return dict(linear_summary(m), eigenvalues=[complex(z) for z in m.eigenvalues])
@@ -105,19 +95,21 @@ class LinearJob:
 
 @dataclass(frozen=True)
 class CCTJob:
-    """One critical clearing time (:func:`smib_analysis.studies.cct.critical_clearing_time`) at one reading."""
+    """One critical clearing time (:func:`smib_analysis.studies.cct.critical_clearing_time`) of ``spec``."""
 
-    controller: str
-    tr_reading: str
-    measurement: str
+    spec: LoopSpec
     reclose: bool
+
+    @property
+    def controller(self) -> str:
+        """The spec's controller name."""
+        return self.spec.name
 
     def run(self):
         """The :class:`~smib_analysis.studies.cct.CCTPoint` (bolted fault at mid-line, the study's defaults)."""
-        from .parameters import PlantParameters
         from .studies.cct import critical_clearing_time
-        return critical_clearing_time(self.controller, reclose=self.reclose,
-                                      params=PlantParameters.paper(self.tr_reading), measurement=self.measurement)
+        return critical_clearing_time(self.spec.name, reclose=self.reclose, params=self.spec.design_parameters(),
+                                      measurement=self.spec.measurement)
 
 
 @dataclass(frozen=True)

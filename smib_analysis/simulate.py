@@ -27,6 +27,7 @@ from .engines import (DEFAULT_ATOL, DEFAULT_DT_OUT, DEFAULT_METHOD, DEFAULT_RTOL
 from .errors import SmibInputError
 from .saturation import Limits
 from .scenarios import Scenario, get_case
+from .spec import LoopSpec
 
 __all__ = ["simulate", "Limits", "MEASUREMENTS", "DEFAULT_MEASUREMENT", "METHODS", "DEFAULT_METHOD",
            "DEFAULT_RTOL", "DEFAULT_ATOL", "DEFAULT_DT_OUT", "MIN_RTOL", "OPEN_LOOP", "MAX_NFEV"]
@@ -104,6 +105,7 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
             raise SmibInputError(extra[0], "given with a ClosedLoop", "left out (the loop fixes it)")
         loop = controller
     else:
-        loop = ClosedLoop(controller, measurement, params, plant_params, limits, gains=gains)
+        loop = LoopSpec(controller, gains, measurement=measurement, limits=limits, params=params,
+                        plant=plant_params).build()
     return integrate(loop, scenario, engine="events", t_end=t_end, dt_out=dt_out, rtol=rtol, atol=atol, tol=tol,
                      method=method, max_step=max_step, wall_budget=wall_budget, y0=y0)

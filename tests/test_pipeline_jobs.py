@@ -8,13 +8,14 @@ import pytest
 from smib_analysis.config import ReportConfig
 from smib_analysis.kernel import ModelOptions
 from smib_analysis.pipeline import LinearJob, Pipeline, SimulationJob
+from smib_analysis.spec import LoopSpec
 
 
-def _job(**kw):
-    base = dict(variant="v", case="2", controller="backstepping_like", tr_reading="first", measurement="oracle",
-                limits="default", t_end=3.0, dt_out=0.01, method="LSODA", fallback=None, run_budget=30.0)
-    base.update(kw)
-    return SimulationJob(**base)
+def _job(limits="default", **options):
+    spec = LoopSpec("backstepping_like", tr_reading="first", measurement="oracle", limits=limits,
+                    options=ModelOptions(**options))
+    return SimulationJob(variant="v", case="2", spec=spec, t_end=3.0, dt_out=0.01, method="LSODA", fallback=None,
+                         run_budget=30.0)
 
 
 def test_simulation_job_builds_the_loop_of_its_reading():
@@ -33,7 +34,7 @@ def test_simulation_job_result_records_its_options():
 
 
 def test_linear_job_summarises_its_own_loop():
-    s = LinearJob("v", "backstepping_like", "second", "measured", "off").run()
+    s = LinearJob("v", LoopSpec("backstepping_like", tr_reading="second", measurement="measured", limits="off")).run()
     assert s["max_real"] == pytest.approx(-1.3466880685, rel=1e-8)
     assert np.sum(np.isclose(np.real(s["eigenvalues"]), -10.0, atol=1e-6)) == 2
 
@@ -44,7 +45,7 @@ def test_pipeline_jobs_cover_every_variant_and_turn_on_model_axes():
     p = Pipeline(cfg, quiet=True)
     jobs = p.jobs()
     sims = [j for j in jobs if isinstance(j, SimulationJob)]
-    assert {j.lag for j in sims} == {"corrected", "printed"}
+    assert {j.spec.options.lag for j in sims} == {"corrected", "printed"}
     default = p.data.default_variant
     # every controller at the default reading, the paper's three under every reading
     assert {j.controller for j in sims if j.variant == default} == set(p.names)

@@ -107,14 +107,14 @@ class {cls}(UserController):
 
 
 if __name__ == "__main__":
-    from smib_analysis import ClosedLoop, PlantParameters, get_case, simulate
+    from smib_analysis import LoopSpec, get_case, simulate
 
     ctrl = {cls}()
     print(ctrl)
     # law (16) stops in network resonance in Case 1 at the default T_r = 0.02 s under the "measured" model
     # (one of the package's findings: smib-analysis simulate --case 1 explains it); at T_r = 0.2 s it completes
     for case, reading in (("2", "second"), ("1", "first")):
-        loop = ClosedLoop(ctrl, "measured", PlantParameters.paper(reading))
+        loop = LoopSpec(ctrl, tr_reading=reading).build()
         result = simulate(get_case(case), loop)
         print(f"Case {{case}} (T_r reading {{reading}}): {{result.status}} ({{result.message}}); "
               f"max delta {{result.delta.max():.4f}} rad")

@@ -24,7 +24,7 @@ __all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_
            "PARAMETER_NAMES", "LIMITS_CHOICES", "STDOUT", "add_readings", "add_overrides", "add_integrator",
            "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
            "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
-           "limits_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs", "PlainFormatter"]
+           "limits_from", "spec_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs", "PlainFormatter"]
 
 #: parameters.TR_READINGS (first = 0.2 s, second = 0.02 s, the default)
 TR_READING_NAMES = ("first", "second")
@@ -222,13 +222,20 @@ def limits_from(args):
     return True if getattr(args, "limits", None) == "default" else None
 
 
-def loop_from(args, controller: str, params=None):
-    """The :class:`~smib_analysis.closedloop.ClosedLoop` of the options (plant = design parameters)."""
-    from ..closedloop import DEFAULT_MEASUREMENT, ClosedLoop
+def spec_from(args, controller: str, params=None):
+    """The :class:`~smib_analysis.spec.LoopSpec` of the options (plant = design parameters)."""
+    from ..closedloop import DEFAULT_MEASUREMENT
+    from ..spec import LoopSpec
     controller = controller_name(controller)
     params = plant_from(args) if params is None else params
     measurement = getattr(args, "measurement", None) or DEFAULT_MEASUREMENT
-    return ClosedLoop(controller, measurement, params, None, limits_from(args), gains=gains_from(args, controller))
+    return LoopSpec(controller, gains_from(args, controller), measurement=measurement, limits=limits_from(args),
+                    params=params)
+
+
+def loop_from(args, controller: str, params=None):
+    """The :class:`~smib_analysis.closedloop.ClosedLoop` of the options (:meth:`LoopSpec.build` of :func:`spec_from`)."""
+    return spec_from(args, controller, params).build()
 
 
 def integrator_kwargs(args) -> dict:

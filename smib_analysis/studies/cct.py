@@ -56,6 +56,7 @@ from ..errors import SmibInputError, check_real
 from ..parameters import PlantParameters
 from ..scenarios import Event, Scenario
 from ..executor import DEFAULT_WORKERS, resolve_executor
+from ..spec import LoopSpec
 from .common import STABLE_MARGIN, loops_for, write_table
 from .cct_tasks import COLUMNS, PARSERS, CCTTask, cct_records, summarize_cct
 from .runner import Plan, check_chunk, run_plan
@@ -107,11 +108,11 @@ def _setup(controller, location, P_m, reclose, params, measurement, classical):
         base = base.replace(P_m=check_real("P_m", P_m, lo=0.0))
     check_real("lambda", location, lo=0.0, hi=1.0, lo_open=False, hi_open=False)
     if classical:
-        loop = ClosedLoop(controller, measurement, base.replace(D=0.0))
+        loop = LoopSpec(controller, measurement=measurement, params=base.replace(D=0.0)).build()
         if loop.closed:
             raise SmibInputError("classical", True, "only with the open loop (controller 'open_loop')")
         return _Setup(loop, loop.equilibrium(), None, "", True)
-    loop = ClosedLoop(controller, measurement, base)
+    loop = LoopSpec(controller, measurement=measurement, params=base).build()
     pre = loop.find_equilibrium()
     if pre is None:
         raise SmibInputError("operating point", {"P_m": base.P_m}, "one with a pre-fault closed-loop equilibrium")

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import json
 
-from ..closedloop import ClosedLoop
 from ..fileio import atomic_write
 from ..jsonsafe import clean
+from ..spec import LoopSpec
 from .store import render_rows
 
 __all__ = ["write_table", "STABLE_MARGIN", "warm", "loops_for"]
@@ -23,7 +23,7 @@ STABLE_MARGIN = 1e-6
 
 def loops_for(names, measurement="measured", params=None) -> dict:
     """``{name: ClosedLoop}`` for controller names (or ``"open_loop"``) at the nominal ``params``."""
-    return {n: ClosedLoop(n, measurement, params) for n in names}
+    return {n: LoopSpec(n, measurement=measurement, params=params).build() for n in names}
 
 
 def warm(loops, backends=("math", "numpy")) -> None:

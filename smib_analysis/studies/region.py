@@ -18,13 +18,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import bounds
-from ..closedloop import ClosedLoop
 from ..engines import integrate
 from ..errors import check_real
 from ..executor import DEFAULT_WORKERS, resolve_executor
 from ..fileio import atomic_write
 from ..parameters import PlantParameters
 from ..scenarios import Scenario
+from ..spec import LoopSpec
 from .cct import BAND
 from .common import loops_for, write_table
 from .runner import Plan, check_chunk, run_plan
@@ -143,7 +143,7 @@ def _axes(grid):
 
 def _job(task: _Task) -> dict:
     """Worker: the loop's equilibrium, then one batched integration of the task's grid points."""
-    loop = ClosedLoop(task.controller, "measured", task.params)
+    loop = LoopSpec(task.controller, params=task.params).build()
     eq = loop.find_equilibrium()
     if eq is None:
         return {"status": ["no equilibrium"] * task.size, "equilibrium": None}

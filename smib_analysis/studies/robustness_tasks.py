@@ -15,11 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..closedloop import ClosedLoop
 from ..engines import integrate
 from ..errors import SmibInputError
 from ..parameters import PlantParameters
 from ..scenarios import get_case
+from ..spec import LoopSpec
 from .cct import BAND
 
 __all__ = ["DRAWN", "DEFAULT_SPREAD", "SEEDING", "METRICS", "COLUMNS", "PARSERS", "Chunk", "draw_factors",
@@ -106,7 +106,7 @@ def run_chunk(chunk: Chunk) -> dict:
         (rad, rad/s, s; NaN when not stable).
     """
     from ..metrics import settling_time
-    loop = ClosedLoop(chunk.controller, chunk.measurement, chunk.nominal)
+    loop = LoopSpec(chunk.controller, measurement=chunk.measurement, params=chunk.nominal).build()
     nom = chunk.nominal
     factors = draw_factors(chunk.start, chunk.stop, chunk.seed, chunk.spread, nom)
     plants = [nom.replace(**{k: getattr(nom, k) * fk for k, fk in zip(DRAWN, row)}) for row in factors]

@@ -1,0 +1,164 @@
+"""The loop spec: every choice that defines one closed loop, as one frozen value.
+
+A :class:`LoopSpec` names a closed loop without building it: the system, the controller
+reference and its gains, the ``T_r`` reading, the measurement model, the actuator limits, the
+model options and (where a study moves the operating point) the design and plant parameters.
+It is frozen, hashable and picklable, so a pipeline job, a study task or a cache key can carry
+it to a worker process.  :meth:`LoopSpec.build` is the one place where these choices are
+interpreted -- the controller resolved (:func:`smib_analysis.controllers.lookup`), the ``T_r``
+reading read (:meth:`PlantParameters.paper`), the limits turned into bounds
+(:meth:`Limits.default` of the plant) -- and the one place outside the tests that constructs a
+:class:`~smib_analysis.closedloop.ClosedLoop`.
+
+>>> from smib_analysis.spec import LoopSpec
+>>> loop = LoopSpec("backstepping_like", tr_reading="first", limits="default").build()
+>>> loop.plant_params.T_r, loop.limits is not None
+(0.2, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+from .closedloop import DEFAULT_MEASUREMENT, MEASUREMENTS, OPEN_LOOP, ClosedLoop, resolve_controller
+from .errors import SmibInputError, check_choice
+from .kernel import ModelOptions
+from .parameters import DEFAULT_TR_READING, TR_READINGS, PlantParameters
+from .saturation import Limits
+
+__all__ = ["LoopSpec", "SYSTEMS", "DEFAULT_SYSTEM", "LIMITS_READINGS", "DEFAULT_LIMITS"]
+
+#: system -> description (the SMIB is today's only system and the default)
+SYSTEMS: dict[str, str] = {"smib": "single machine, infinite bus with an SVC at mid-line (the paper's plant (1))"}
+DEFAULT_SYSTEM = "smib"
+#: the named limits readings -> description (a :class:`Limits` gives custom bounds)
+LIMITS_READINGS: dict[str, str] = {
+    "off": "no actuator limits (as the paper)",
+    "default": "the documented bounds Limits.default of the plant: u_f in [0, 5 u_f0], B_L in [0, 2 B_C]",
+}
+DEFAULT_LIMITS = "off"
+
+
+def _limits_value(limits):
+    """``"off"``, ``"default"`` or a :class:`Limits` from the accepted spellings (``None``/``False``/``True``/dict)."""
+    if limits is None or limits is False:
+        return "off"
+    if limits is True:
+        return "default"
+    if isinstance(limits, dict):
+        return Limits(**limits)
+    if isinstance(limits, Limits) or (isinstance(limits, str) and limits in LIMITS_READINGS):
+        return limits
+    raise SmibInputError("limits", limits, "one of " + ", ".join(map(repr, LIMITS_READINGS))
+                         + ", None, False, True, a Limits or a table of its fields")
+
+
+@dataclass(frozen=True)
+class LoopSpec:
+    """Everything that defines one closed loop (see the module docstring); :meth:`build` makes it.
+
+    Parameters
+    ----------
+    controller : str, Controller or None
+        A registry name, ``"open_loop"`` / ``None`` (constant inputs), a user controller's name,
+        spec (``path/file.py:Class``, ``module:Class``) or plug-in name, or a Controller instance.
+    gains : Gains, optional
+        The gains when ``controller`` is a name (default: the controller's paper gains).
+    tr_reading : str
+        Which printed ``T_r`` (:data:`~smib_analysis.parameters.TR_READINGS`); used when ``params``
+        is not given.
+    measurement : str
+        The measurement model (:data:`~smib_analysis.closedloop.MEASUREMENTS`).
+    limits : str or Limits
+        ``"off"``, ``"default"`` (:meth:`Limits.default` of the plant) or custom bounds (pu);
+        ``None``/``False``/``True`` and a table of :class:`Limits` fields are accepted and normalised.
+    options : ModelOptions
+        ``lag``, ``convention``, ``e_dynamics`` of :mod:`smib_analysis.model`.
+    params : PlantParameters, optional
+        The controller's design parameters; default ``PlantParameters.paper(tr_reading)``.
+    plant : PlantParameters, optional
+        The simulated plant; default the design parameters.
+    u0 : (float, float), optional
+        Open loop only: the constant ``(u_f, u_r)`` (pu); default the design's equilibrium inputs.
+    system : str
+        :data:`SYSTEMS` (today only ``"smib"``).
+    """
+
+    controller: object = None
+    gains: object = None
+    tr_reading: str = DEFAULT_TR_READING
+    measurement: str = DEFAULT_MEASUREMENT
+    limits: object = DEFAULT_LIMITS
+    options: ModelOptions = field(default_factory=ModelOptions)
+    params: PlantParameters | None = None
+    plant: PlantParameters | None = None
+    u0: tuple | None = None
+    system: str = DEFAULT_SYSTEM
+
+    def __post_init__(self):
+        check_choice("system", self.system, SYSTEMS)
+        check_choice("tr_reading", self.tr_reading, TR_READINGS)
+        check_choice("measurement", self.measurement, MEASUREMENTS)
+        for name in ("params", "plant"):
+            if getattr(self, name) is not None and not isinstance(getattr(self, name), PlantParameters):
+                raise SmibInputError(name, getattr(self, name), "a PlantParameters")
+        if not isinstance(self.options, ModelOptions):
+            raise SmibInputError("options", self.options, "a ModelOptions")
+        object.__setattr__(self, "limits", _limits_value(self.limits))
+        if self.controller == OPEN_LOOP:
+            object.__setattr__(self, "controller", None)
+        if self.u0 is not None:
+            object.__setattr__(self, "u0", tuple(self.u0))
+
+    @classmethod
+    def of(cls, controller=None, *, lag: str = "corrected", convention: str = "printed", e_dynamics: str = "paper",
+           **fields):
+        """A spec with the model options given one by one (``lag=``, ``convention=``, ``e_dynamics=``)."""
+        return cls(controller, options=ModelOptions(lag, convention, e_dynamics), **fields)
+
+    def replace(self, **changes) -> "LoopSpec":
+        """A copy with ``changes`` (field names of this class)."""
+        return replace(self, **changes)
+
+    # ------------------------------------------------------------------ the choices, read
+    def design_parameters(self) -> PlantParameters:
+        """The controller's design parameters: ``params``, else the paper's at ``tr_reading``."""
+        return PlantParameters.paper(self.tr_reading) if self.params is None else self.params
+
+    def plant_parameters(self) -> PlantParameters:
+        """The simulated plant: ``plant``, else the design parameters."""
+        return self.design_parameters() if self.plant is None else self.plant
+
+    def limits_for(self, plant: PlantParameters):
+        """The :class:`Limits` of ``plant`` under this spec, or ``None`` for ``"off"``."""
+        if self.limits == "off":
+            return None
+        return Limits.default(plant) if self.limits == "default" else self.limits
+
+    @property
+    def name(self) -> str:
+        """The controller's name (a registry or user name), or ``"open_loop"``."""
+        if self.controller is None:
+            return OPEN_LOOP
+        return self.controller if isinstance(self.controller, str) else self.controller.name
+
+    def resolved_controller(self):
+        """The controller instance of this spec (``None`` for the open loop): :func:`controllers.lookup
+        <smib_analysis.controllers.lookup>` of the reference, with the gains, designed at the design
+        parameters when the design is numeric."""
+        return resolve_controller(self.controller, self.gains, self.design_parameters())
+
+    # ------------------------------------------------------------------ the one construction
+    def build(self) -> ClosedLoop:
+        """The :class:`~smib_analysis.closedloop.ClosedLoop` of this spec (compiled code shared per law).
+
+        A numerically designed controller named here (LQR, ...) is designed at the design
+        parameters.  Raises :class:`~smib_analysis.errors.SmibInputError` for a bad choice
+        (unknown controller, gains for the open loop, limits not containing the equilibrium, ...).
+        """
+        design = self.design_parameters()
+        plant = design if self.plant is None else self.plant
+        controller = resolve_controller(self.controller, self.gains, design)
+        o = self.options
+        return ClosedLoop(controller, self.measurement, design, plant, self.limits_for(plant), lag=o.lag,
+                          convention=o.convention, e_dynamics=o.e_dynamics, u0=self.u0)
