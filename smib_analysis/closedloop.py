@@ -66,6 +66,7 @@ import numpy as np
 
 from . import network
 from . import symbols as S
+from .controllers import OPEN_LOOP
 from .errors import SmibInputError, check_choice
 from .kernel import ModelOptions, kernel_for
 from .parameters import PlantParameters
@@ -88,7 +89,6 @@ LAW_SINGULAR_RATIO = 1e-2
 XEQ_RATIO = 1e-2
 #: residual tolerance of an equilibrium (max |dy/dt|, in the derivatives' units)
 EQ_TOL = 1e-9
-OPEN_LOOP = "open_loop"
 
 #: status -> meaning (every engine reports one of these per lane)
 STATUSES = {

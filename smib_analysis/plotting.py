@@ -104,11 +104,8 @@ def controller_label(name: str) -> str:
     """The label of a registry name (``"lqr"`` -> ``"LQR"``) or of a user controller; the name itself otherwise."""
     if name in LABELS:
         return LABELS[name]
-    from .controllers import REGISTRY
-    from .controllers.plugins import controller_class, is_user_controller
-    cls = REGISTRY.get(name)
-    if cls is None and is_user_controller(name):
-        cls = controller_class(name)
+    from .controllers import lookup
+    cls = lookup(name, load=False)
     return (cls.label or name) if cls is not None else str(name)
 
 

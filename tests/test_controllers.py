@@ -135,3 +135,19 @@ def test_backstepping_gains_are_the_appendix_values():
 def test_ii_label_says_reconstruction():
     c = get_controller("immersion_invariance")
     assert "reconstruction" in c.label and "[15]" in c.label
+
+
+def test_lookup_finds_builtin_and_user_controllers_alike():
+    import pathlib
+
+    from smib_analysis.controllers import REGISTRY, Lqr, lookup
+    from smib_analysis.errors import SmibInputError
+    assert lookup("lqr") is Lqr and lookup(Lqr()) is Lqr and lookup(Lqr) is Lqr
+    assert lookup(None) is None and lookup("open_loop") is None
+    assert lookup("no_such_law", load=False) is None
+    with pytest.raises(SmibInputError, match="no_such_law"):
+        lookup("no_such_law")
+    spec = str(pathlib.Path(__file__).parent.parent / "examples" / "controllers" / "pss_avr.py") + ":PssAvr"
+    cls = lookup(spec)  # imported now, then known by its name without loading
+    assert cls.__name__ == "PssAvr" and cls.name not in REGISTRY
+    assert lookup(cls.name, load=False) is cls

@@ -56,8 +56,8 @@ def register(subparsers) -> None:
 def _user_entry(name) -> dict:
     import dataclasses
 
-    from ..controllers.plugins import controller_class
-    cls = controller_class(name)
+    from ..controllers import lookup
+    cls = lookup(name, load=False)
     return {"name": str(name), "label": cls.label, "provenance": cls.provenance, "states": cls.states,
             "gains": dataclasses.asdict(cls.gains_type()), "spec": getattr(name, "spec", "")}
 

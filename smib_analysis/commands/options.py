@@ -204,9 +204,8 @@ def gains_from(args, controller: str):
     changes = parse_assignments(getattr(args, "gains", ()), "--gain")
     if not changes:
         return None
-    from ..controllers import REGISTRY
-    from ..controllers.plugins import controller_class, is_user_controller
-    cls = REGISTRY.get(controller) or (controller_class(controller) if is_user_controller(controller) else None)
+    from ..controllers import lookup
+    cls = lookup(controller, load=False)
     if cls is None:
         raise SmibInputError("--gain", ", ".join(changes), f"none for {controller!r} (it has no gains)")
     gt = cls.gains_type

@@ -66,7 +66,7 @@ def _simulate(args, scenario, controller):
     return simulate(scenario, loop, t_end=args.t_end, wall_budget=args.wall_budget, **O.integrator_kwargs(args))
 
 
-def _finding(args, scenario, res):
+def _finding(args, scenario, res, controller):
     from .findings import MEANINGS, alternatives, finding
     if not args.explain or res.status not in MEANINGS:
         return None
@@ -74,7 +74,7 @@ def _finding(args, scenario, res):
     outcomes = []
     for text, alt in alternatives(args):  # the status is all a finding needs: no samples, no outputs
         kw = {k: v for k, v in O.integrator_kwargs(alt).items() if k != "dt_out"}
-        r = integrate(O.loop_from(alt, args.controller), scenario, t_end=args.t_end, dt_out=None, outputs=False,
+        r = integrate(O.loop_from(alt, controller), scenario, t_end=args.t_end, dt_out=None, outputs=False,
                       **kw)
         outcomes.append((text, str(r.status)))
     return finding(str(res.status), outcomes)
@@ -92,8 +92,9 @@ def run(args) -> int:
         figure_format(args.plot)
         check_output(args.plot, "figure file")
     scenario = load_scenario(args.scenario) if args.scenario else get_case("1" if args.case is None else args.case)
-    res = _simulate(args, scenario, args.controller)
-    found = _finding(args, scenario, res)
+    controller = O.controller_name(args.controller)  # resolved once: a spec is imported here, then named
+    res = _simulate(args, scenario, controller)
+    found = _finding(args, scenario, res, controller)
     if args.plot is not None:
         from ..plotting import save_figure
         save_figure(res.plot(), args.plot)

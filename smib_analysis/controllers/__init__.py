@@ -18,7 +18,11 @@ from .linear import Conventional, LinearisedBacksteppingLike, Lqr
 __all__ = ["REGISTRY", "get_controller", "available_controllers", "Controller", "Gains",
            "BacksteppingLike", "BacksteppingLikeGains", "Backstepping", "BacksteppingConsistent",
            "BacksteppingGains", "ImmersionInvariance", "IIGains", "UserController", "Design", "load_controller",
-           "known_controllers", "resolve_controller_name"]
+           "known_controllers", "resolve_controller_name", "lookup",
+           "OPEN_LOOP"]
+
+#: the name of the open loop (constant inputs, no controller): accepted wherever a controller name is
+OPEN_LOOP = "open_loop"
 
 #: registry key -> controller class (call with optional gains)
 REGISTRY: dict[str, type[Controller]] = {
@@ -59,22 +63,55 @@ def resolve_controller_name(text: str) -> str:
     return resolve(text)
 
 
+def lookup(ref, *, load: bool = True):
+    """The controller class of ``ref``, built-in or user alike; ``None`` for the open loop.
+
+    Parameters
+    ----------
+    ref : str, Controller, type or None
+        A registry name, ``"open_loop"`` / ``None``, the name (or :class:`~.plugins.ControllerRef`) of
+        a user controller registered in this process, a controller instance or class; with ``load``
+        also a spec (``path/file.py:Class``, ``module:Class``) or an installed plug-in's name, imported
+        now (:func:`.plugins.resolve`).
+    load : bool
+        ``False``: only what this process already knows (nothing is imported); an unknown name gives
+        ``None`` instead of an error.
+
+    Returns
+    -------
+    type or None
+        The :class:`Controller` subclass (a registry name wins over a user controller of the same name).
+    """
+    from . import plugins
+    if ref is None or (isinstance(ref, str) and ref == OPEN_LOOP):
+        return None
+    if isinstance(ref, Controller):
+        return type(ref)
+    if isinstance(ref, type) and issubclass(ref, Controller):
+        return ref
+    if isinstance(ref, str) and ref in REGISTRY:
+        return REGISTRY[ref]
+    if plugins.is_user_controller(ref):
+        return plugins.controller_class(ref)
+    if not load:
+        return None
+    return lookup(plugins.resolve(ref), load=False)
+
+
 def get_controller(name: str, gains=None, design_parameters=None) -> Controller:
     """Instantiate the controller ``name`` (with its paper gains unless ``gains`` is given).
 
     ``name`` is a registry name or the name of a user controller registered in this process
-    (:func:`load_controller`, ``--controller SPEC``).
+    (:func:`load_controller`, ``--controller SPEC``), found by :func:`lookup`.
 
     ``design_parameters`` (a :class:`~smib_analysis.parameters.PlantParameters`) is the plant a
     design that is computed numerically at fixed parameters (:attr:`Controller.numeric_design`: LQR,
     the linearised law, the conventional regulators) is designed at; the symbolic laws take their
     parameters when they are evaluated and ignore it.
     """
-    from .plugins import controller_class, is_user_controller
-    if is_user_controller(name) and name not in REGISTRY:
-        return controller_class(name)(gains)
-    check_choice("controller", name, REGISTRY)
-    cls = REGISTRY[name]
+    cls = lookup(name, load=False) if isinstance(name, str) else None
+    if cls is None:
+        check_choice("controller", name, REGISTRY)
     if cls.numeric_design and design_parameters is not None:
         return cls(gains, design_parameters=design_parameters)
     return cls(gains)
