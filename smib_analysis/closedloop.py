@@ -64,8 +64,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG
 from . import network
 from . import symbols as S
+from .choices import DEFAULT_MEASUREMENT, MEASUREMENTS, MeasurementModel  # the registry, re-exported here
 from .controllers import OPEN_LOOP
 from .errors import SmibInputError, check_choice
 from .kernel import ModelOptions, kernel_for
@@ -101,40 +103,6 @@ STATUSES = {
                 "a non-finite value",
     "failed": "the integrator failed, the state became non-finite, or a budget was exhausted",
 }
-
-
-@dataclass(frozen=True)
-class MeasurementModel:
-    """What the controller receives.
-
-    Attributes
-    ----------
-    name : str
-    x_from : {"plant", "controller"}
-        Whose network formulas give ``x3``, ``x4``: the actual plant stage, or the
-        controller's nominal pre-fault network.
-    law_sees_stage : bool
-        Whether the law's parameter vector follows the actual stage (``X_th``, ``V_th``)
-        and the actual ``P_m``.
-    description : str
-    """
-
-    name: str
-    x_from: str
-    law_sees_stage: bool
-    description: str
-
-
-#: the one registry of measurement models
-MEASUREMENTS: dict[str, MeasurementModel] = {
-    "measured": MeasurementModel("measured", "plant", False,
-                                 "actual P_e, P_svc of the actual network stage; nominal law parameters and P_m"),
-    "nominal": MeasurementModel("nominal", "controller", False,
-                                "x rebuilt from (delta, E, B_L) with the controller's pre-fault network formulas"),
-    "oracle": MeasurementModel("oracle", "plant", True,
-                               "actual P_e, P_svc, and the law knows the actual stage (X_th, V_th) and P_m"),
-}
-DEFAULT_MEASUREMENT = "measured"
 
 
 @dataclass(frozen=True)
@@ -224,8 +192,8 @@ class ClosedLoop:
     """
 
     def __init__(self, controller=None, measurement: str = DEFAULT_MEASUREMENT, ctrl_params=None,
-                 plant_params=None, limits=None, *, lag="corrected", convention="printed", e_dynamics="paper",
-                 gains=None, u0=None):
+                 plant_params=None, limits=None, *, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
+                 e_dynamics=DEFAULT_E_DYNAMICS, gains=None, u0=None):
         check_choice("measurement", measurement, MEASUREMENTS)
         self.measurement = MEASUREMENTS[measurement]
         self.ctrl_params = PlantParameters() if ctrl_params is None else ctrl_params

@@ -74,6 +74,8 @@ import sys
 from dataclasses import dataclass, field, fields, replace
 
 from . import bounds
+from . import choices as _choices
+from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG
 from .errors import SmibInputError, check_choice, check_real
 from .tomlio import read_toml
 
@@ -84,7 +86,7 @@ __all__ = ["ReportConfig", "load_config", "config_from_dict", "to_toml", "PAPER_
 PAPER_CONTROLLERS = ("backstepping_like", "immersion_invariance", "backstepping")
 #: keys of a custom limits table (pu)
 LIMIT_KEYS = ("uf_min", "uf_max", "bl_min", "bl_max")
-_CASES = ("1", "2")
+_CASES = tuple(_choices.CASES)
 #: why the default reading is the default (shown in the report and the README)
 DEFAULT_READING_REASON = (
     "T_r = 0.02 s (the second printed value: one to two cycles at 60 Hz, the usual order of a thyristor-controlled "
@@ -126,9 +128,7 @@ def _user_names(value) -> tuple:
 
 
 def _measurements():
-    from .simulate import DEFAULT_MEASUREMENT, MEASUREMENTS
-
-    return tuple(MEASUREMENTS), DEFAULT_MEASUREMENT
+    return tuple(_choices.MEASUREMENTS), _choices.DEFAULT_MEASUREMENT
 
 
 def _default_measurement():
@@ -146,7 +146,7 @@ class ReportConfig:
     """
 
     title: str = "smib-analysis report"
-    tr_reading: str = "second"
+    tr_reading: str = _choices.DEFAULT_TR_READING
     compare_tr_readings: tuple | None = None
     figure_horizon: float | None = None
     t_end: float = 10.0
@@ -157,9 +157,9 @@ class ReportConfig:
     measurement: str = field(default_factory=_default_measurement)
     compare_measurements: tuple | None = None
     limits: object = "default"
-    lag: str = "corrected"
-    convention: str = "printed"
-    e_dynamics: str = "paper"
+    lag: str = DEFAULT_LAG
+    convention: str = DEFAULT_CONVENTION
+    e_dynamics: str = DEFAULT_E_DYNAMICS
     compare_lag: tuple | None = ()
     compare_convention: tuple | None = ()
     compare_e_dynamics: tuple | None = ()
@@ -169,9 +169,9 @@ class ReportConfig:
     studies_draws: int = 40
     studies_grid: int = 21
     workers: int = 2
-    executor: str = "processes"
+    executor: str = _choices.DEFAULT_EXECUTOR
     scheduler: str = ""
-    method: str = "LSODA"
+    method: str = _choices.DEFAULT_METHOD
     fallback_method: str | None = "RK45"
     run_budget: float = 30.0
     user_controllers: tuple = ()
@@ -222,7 +222,7 @@ class ReportConfig:
         if isinstance(self.workers, bool) or not isinstance(self.workers, int):
             raise SmibInputError("workers", self.workers, f"an integer in [1, {bounds.MAX_WORKERS}]")
         bounds.check_count("workers", self.workers, "MAX_WORKERS")
-        check_choice("executor", self.executor, ("processes", "serial", "dask"))
+        check_choice("executor", self.executor, tuple(_choices.EXECUTORS))
         if not isinstance(self.scheduler, str) or any(c.isspace() for c in self.scheduler):
             raise SmibInputError("scheduler", self.scheduler, 'an address such as "tcp://host:8786", or ""')
 

@@ -47,6 +47,7 @@ import sys
 import traceback
 
 from . import bounds
+from . import choices as _choices
 from .errors import SmibInputError, check_choice
 
 __all__ = ["parallel_map", "EXECUTORS", "DEFAULT_WORKERS", "Executor", "TaskError", "resolve_executor",
@@ -187,7 +188,8 @@ def _dask(fn, jobs, workers, session):
 
 
 #: backend name -> ``backend(fn, jobs, workers, session) -> iterator of (index, ok, value)`` (module docstring)
-EXECUTORS = {"serial": _serial, "processes": _processes, "dask": _dask}
+#: (the backend of the choice ``name`` of :data:`smib_analysis.choices.EXECUTORS` is the function ``_name``)
+EXECUTORS = {name: globals()["_" + name] for name in _choices.EXECUTORS}
 
 
 def parallel_map(fn, jobs, *, workers: int = DEFAULT_WORKERS, progress=None) -> list:

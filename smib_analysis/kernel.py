@@ -36,6 +36,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 import sympy as sp
 
+from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG
 from . import model
 from . import symbols as S
 from .codegen import compiled_module
@@ -65,9 +66,9 @@ _I_T0, _I_TR = S.PARAM_ORDER.index(S.T0), S.PARAM_ORDER.index(S.T_r)
 class ModelOptions:
     """Model options of :mod:`smib_analysis.model`: ``lag``, ``convention``, ``e_dynamics`` (validated)."""
 
-    lag: str = "corrected"
-    convention: str = "printed"
-    e_dynamics: str = "paper"
+    lag: str = DEFAULT_LAG
+    convention: str = DEFAULT_CONVENTION
+    e_dynamics: str = DEFAULT_E_DYNAMICS
 
     def __post_init__(self):
         check_choice("lag", self.lag, model.LAG_VARIANTS)

@@ -41,6 +41,7 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
+from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG
 from . import model
 from . import symbols as S
 from .closedloop import DEFAULT_MEASUREMENT, ClosedLoop
@@ -147,8 +148,8 @@ def _equilibrium(loop, guess=None):
 
 
 # ------------------------------------------------------------------ the familiar wrappers
-def open_loop_statespace(params, *, design_params=None, lag="corrected", convention="printed",
-                         e_dynamics="paper", at=None):
+def open_loop_statespace(params, *, design_params=None, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
+                         e_dynamics=DEFAULT_E_DYNAMICS, at=None):
     """Exact linearisation of the open loop (constant ``u_f0``, ``u_r0`` of ``design_params``, default ``params``).
 
     Examples
@@ -161,20 +162,21 @@ def open_loop_statespace(params, *, design_params=None, lag="corrected", convent
     return statespace(_loop(None, params, design_params, DEFAULT_MEASUREMENT, lag, convention, e_dynamics), at)
 
 
-def open_loop_system(params, *, design_params=None, lag="corrected", convention="printed", e_dynamics="paper"):
+def open_loop_system(params, *, design_params=None, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
+                     e_dynamics=DEFAULT_E_DYNAMICS):
     """The open loop as a ``control.NonlinearIOSystem`` (``updfcn(t, x, u, params)``, ``u = [dP_m]``)."""
     return iosystem(_loop(None, params, design_params, DEFAULT_MEASUREMENT, lag, convention, e_dynamics))
 
 
-def open_loop_equilibrium(params, *, design_params=None, lag="corrected", convention="printed",
-                          e_dynamics="paper", guess=None):
+def open_loop_equilibrium(params, *, design_params=None, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
+                          e_dynamics=DEFAULT_E_DYNAMICS, guess=None):
     """Physical equilibrium (rad, rad/s, pu, pu) of the open loop with the design's ``u_f0``, ``u_r0``."""
     return closed_loop_equilibrium(None, params, design_params=design_params, lag=lag, convention=convention,
                                    e_dynamics=e_dynamics, guess=guess)
 
 
 def closed_loop_equilibrium(controller, params, *, design_params=None, measurement=DEFAULT_MEASUREMENT,
-                            lag="corrected", convention="printed", e_dynamics="paper", guess=None):
+                            lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION, e_dynamics=DEFAULT_E_DYNAMICS, guess=None):
     """Physical equilibrium (rad, rad/s, pu, pu) of plant ``params`` under ``controller`` designed at ``design_params``.
 
     Solved by :meth:`ClosedLoop.equilibrium` from ``guess`` (physical; default the design
@@ -184,7 +186,7 @@ def closed_loop_equilibrium(controller, params, *, design_params=None, measureme
 
 
 def closed_loop_statespace(controller, params, *, design_params=None, measurement=DEFAULT_MEASUREMENT,
-                           lag="corrected", convention="printed", e_dynamics="paper", at=None):
+                           lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION, e_dynamics=DEFAULT_E_DYNAMICS, at=None):
     """Exact linearisation of plant ``params`` under ``controller`` (see the module docstring).
 
     Parameters
@@ -213,12 +215,13 @@ def closed_loop_statespace(controller, params, *, design_params=None, measuremen
 
 
 def closed_loop_system(controller, params, *, design_params=None, measurement=DEFAULT_MEASUREMENT,
-                       lag="corrected", convention="printed", e_dynamics="paper"):
+                       lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION, e_dynamics=DEFAULT_E_DYNAMICS):
     """The closed loop as a ``control.NonlinearIOSystem`` (see :func:`iosystem`)."""
     return iosystem(_loop(controller, params, design_params, measurement, lag, convention, e_dynamics))
 
 
-def symbolic_closed_loop_jacobian(controller, lag="corrected", convention="printed", e_dynamics="paper"):
+def symbolic_closed_loop_jacobian(controller, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
+                                  e_dynamics=DEFAULT_E_DYNAMICS):
     """The closed-loop Jacobian ``dF/d phys`` as an unevaluated SymPy chain-rule product.
 
     Returned as ``(A, subs)``: ``A`` is in ``PHYS``, the ``PARAM_ORDER`` symbols
@@ -237,8 +240,8 @@ def symbolic_closed_loop_jacobian(controller, lag="corrected", convention="print
     return sp.ImmutableMatrix(A), subs
 
 
-def linear_systems(params, controllers=None, *, measurement=DEFAULT_MEASUREMENT, lag="corrected",
-                   convention="printed", e_dynamics="paper"):
+def linear_systems(params, controllers=None, *, measurement=DEFAULT_MEASUREMENT, lag=DEFAULT_LAG,
+                   convention=DEFAULT_CONVENTION, e_dynamics=DEFAULT_E_DYNAMICS):
     """``{"open_loop": StateSpace, name: StateSpace, ...}`` for every registry controller (or those given)."""
     if controllers is None:
         from .controllers import REGISTRY
@@ -250,7 +253,7 @@ def linear_systems(params, controllers=None, *, measurement=DEFAULT_MEASUREMENT,
     return out
 
 
-def open_loop_by_tr_reading(lag="corrected", convention="printed", e_dynamics="paper"):
+def open_loop_by_tr_reading(lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION, e_dynamics=DEFAULT_E_DYNAMICS):
     """``{reading: StateSpace}`` of the paper plant for each printed ``T_r`` (:data:`~smib_analysis.parameters.TR_READINGS`)."""
     from .parameters import TR_READINGS, PlantParameters
     return {r: open_loop_statespace(PlantParameters.paper(r), lag=lag, convention=convention,

@@ -33,6 +33,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG
 from . import symbols as S
 from .cache import persistent
 from .errors import check_choice
@@ -97,19 +98,19 @@ def network_solution(B_sh=S.B_L - S.B_C, X_1=_X1, X_2=S.X_L, V_inf=S.V):
     return {"P_E": p_e, "V_t2": v2, "I_d": i_d}
 
 
-def transfer_reactance(convention: str = "printed"):
+def transfer_reactance(convention: str = DEFAULT_CONVENTION):
     """Transfer reactance EMF -> infinite bus (pu): ``X_1 + X_2 - X_1 X_2 B_sh``."""
     check_choice("convention", convention, SVC_CONVENTIONS)
     return _X1 + S.X_L - _X1 * S.X_L * SVC_CONVENTIONS[convention]
 
 
-def electrical_power(convention: str = "printed"):
+def electrical_power(convention: str = DEFAULT_CONVENTION):
     """``P_E(delta, E, B_L)`` (pu) from the network solution."""
     check_choice("convention", convention, SVC_CONVENTIONS)
     return network_solution(SVC_CONVENTIONS[convention])["P_E"]
 
 
-def svc_bus_voltage(convention: str = "printed"):
+def svc_bus_voltage(convention: str = DEFAULT_CONVENTION):
     """``V_t(delta, E, B_L)`` (pu), the SVC-bus voltage magnitude."""
     check_choice("convention", convention, SVC_CONVENTIONS)
     return sp.sqrt(network_solution(SVC_CONVENTIONS[convention])["V_t2"])
@@ -117,7 +118,7 @@ def svc_bus_voltage(convention: str = "printed"):
 
 @lru_cache(maxsize=None)
 @persistent("model")
-def physical_rhs(lag: str = "corrected", convention: str = "printed", e_dynamics: str = "paper"):
+def physical_rhs(lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION, e_dynamics: str = DEFAULT_E_DYNAMICS):
     """Right-hand side of the physical model (1).
 
     Returns
@@ -145,7 +146,7 @@ def physical_rhs(lag: str = "corrected", convention: str = "printed", e_dynamics
 
 @lru_cache(maxsize=None)
 @persistent("model")
-def state_map(convention: str = "printed"):
+def state_map(convention: str = DEFAULT_CONVENTION):
     """The change of variables (2): ``x(delta, omega, E, B_L)``.
 
     ``x1 = delta - delta_e`` (rad), ``x2 = omega - omega_s`` (rad/s),
@@ -158,7 +159,7 @@ def state_map(convention: str = "printed"):
 
 @lru_cache(maxsize=None)
 @persistent("model")
-def inverse_map(convention: str = "printed"):
+def inverse_map(convention: str = DEFAULT_CONVENTION):
     """Inverse of (2): ``{delta, omega, E, B_L}`` as functions of ``x`` (valid for sin(delta) != 0, x3 + x4 != 0)."""
     xm = state_map(convention)
     sol = sp.solve([sp.Eq(S.x3, xm[2]), sp.Eq(S.x3 + S.x4, xm[2] + xm[3])], [S.E, S.B_L], dict=True)
@@ -173,7 +174,7 @@ def inverse_map(convention: str = "printed"):
 
 @lru_cache(maxsize=None)
 @persistent("model")
-def x_dynamics(lag: str = "corrected", convention: str = "printed", e_dynamics: str = "paper"):
+def x_dynamics(lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION, e_dynamics: str = DEFAULT_E_DYNAMICS):
     """``dx/dt`` by the chain rule, as a function of ``x``, ``u_f``, ``u_r`` (units as in (2), per s)."""
     xm = state_map(convention)
     jac = xm.jacobian(sp.Matrix(S.PHYS))
@@ -186,7 +187,7 @@ def x_dynamics(lag: str = "corrected", convention: str = "printed", e_dynamics: 
 
 @lru_cache(maxsize=None)
 @persistent("model")
-def derived_fg(lag: str = "corrected", convention: str = "printed", e_dynamics: str = "paper"):
+def derived_fg(lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION, e_dynamics: str = DEFAULT_E_DYNAMICS):
     """``f(x)`` and ``g(x)`` of (3) with ``u = [u_f/T'_0, u_r/T_r]``.
 
     Returns

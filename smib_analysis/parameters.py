@@ -19,6 +19,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 from functools import lru_cache
 
 from . import bounds
+from . import choices as _choices
 from .errors import SmibInputError, check_choice, check_real
 
 __all__ = [
@@ -31,10 +32,11 @@ __all__ = [
     "parameter_vector",
 ]
 
-#: The two values of the SVC time constant ``T_r`` (s) printed in Section 4.
+#: The two values of the SVC time constant ``T_r`` (s) printed in Section 4
+#: (:data:`smib_analysis.choices.TR_READINGS`, where the registry is written).
 #: ``"first"`` is the value printed on the second line of the list (0.2 s),
 #: ``"second"`` the value printed on the fourth line (0.02 s).
-TR_READINGS: dict[str, float] = {"first": 0.2, "second": 0.02}
+TR_READINGS: dict[str, float] = _choices.TR_READINGS
 
 #: Default reading of ``T_r``: 0.02 s, one to two cycles at 60 Hz, the usual
 #: order of a thyristor-controlled reactor's firing and measurement lag.
@@ -63,7 +65,7 @@ TR_READINGS: dict[str, float] = {"first": 0.2, "second": 0.02}
 #:   1/s) and the SVC input ``u_r = T_r v2`` the laws command.
 #:
 #: The report judges every claim under both readings (:mod:`smib_analysis.claims.readings`).
-DEFAULT_TR_READING = "second"
+DEFAULT_TR_READING = _choices.DEFAULT_TR_READING
 
 
 @dataclass(frozen=True)

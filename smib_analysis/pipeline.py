@@ -53,6 +53,7 @@ from dataclasses import dataclass, field
 
 from . import claims as C
 from .executor import parallel_map
+from .choices import DEFAULT_MEASUREMENT
 from .pipeline_jobs import CCTJob, LinearJob, SimulationJob, group_jobs, run_group
 from .progress import Progress
 
@@ -105,7 +106,7 @@ def variants_of(config) -> dict:
     return {r.key: r for r in config.readings()}
 
 
-def linear_analysis(params, controllers, *, measurement: str = "measured") -> tuple[dict, dict]:
+def linear_analysis(params, controllers, *, measurement: str = DEFAULT_MEASUREMENT) -> tuple[dict, dict]:
     """``({name: ModalResult}, {name: StateSpace})`` of the open loop and each controller at ``x_e`` of ``params``.
 
     ``controllers`` are registry names (a numerically designed one, e.g. LQR, is designed at
@@ -326,7 +327,7 @@ class Pipeline:
                      for p in d.studies["cct"].points if p.controller == "open_loop"})
         laws = ("open_loop", C.PROPOSED, *d.user_controllers)
         wanted = [(n, tr, meas, rc) for tr, meas in combos for n in laws for rc in (True, False)]
-        from .closedloop import DEFAULT_MEASUREMENT as open_meas  # the open loop has no measurement model
+        open_meas = DEFAULT_MEASUREMENT  # the open loop has no measurement model
         from .spec import LoopSpec
         jobs = {}
         for n, tr, meas, rc in wanted:

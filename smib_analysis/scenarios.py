@@ -60,6 +60,7 @@ import os
 from dataclasses import dataclass
 
 from . import bounds, network
+from . import choices as _choices
 from .errors import SmibInputError, check_choice, check_real
 from .tomlio import read_toml
 
@@ -247,8 +248,8 @@ def _case2() -> Scenario:
                     description="P_m +20 % from 0.5 s to 2.5 s (paper, Case 2)")
 
 
-#: paper case name -> factory
-CASES = {"1": _case1, "2": _case2}
+#: paper case name (:data:`smib_analysis.choices.CASES`) -> factory (the function ``_case<name>``)
+CASES = {name: globals()["_case" + name] for name in _choices.CASES}
 
 
 def get_case(name: str, t_end: float | None = None) -> Scenario:

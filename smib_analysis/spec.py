@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
+from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAULT_LIMITS, LIMITS_READINGS
 from .closedloop import DEFAULT_MEASUREMENT, MEASUREMENTS, OPEN_LOOP, ClosedLoop, resolve_controller
 from .errors import SmibInputError, check_choice
 from .kernel import ModelOptions
@@ -31,12 +32,6 @@ __all__ = ["LoopSpec", "SYSTEMS", "DEFAULT_SYSTEM", "LIMITS_READINGS", "DEFAULT_
 #: system -> description (the SMIB is today's only system and the default)
 SYSTEMS: dict[str, str] = {"smib": "single machine, infinite bus with an SVC at mid-line (the paper's plant (1))"}
 DEFAULT_SYSTEM = "smib"
-#: the named limits readings -> description (a :class:`Limits` gives custom bounds)
-LIMITS_READINGS: dict[str, str] = {
-    "off": "no actuator limits (as the paper)",
-    "default": "the documented bounds Limits.default of the plant: u_f in [0, 5 u_f0], B_L in [0, 2 B_C]",
-}
-DEFAULT_LIMITS = "off"
 
 
 def _limits_value(limits):
@@ -49,8 +44,8 @@ def _limits_value(limits):
         return Limits(**limits)
     if isinstance(limits, Limits) or (isinstance(limits, str) and limits in LIMITS_READINGS):
         return limits
-    raise SmibInputError("limits", limits, "one of " + ", ".join(map(repr, LIMITS_READINGS))
-                         + ", None, False, True, a Limits or a table of its fields")
+    raise SmibInputError("limits", limits, "None, False, True or a Limits (or " + ", ".join(map(repr, LIMITS_READINGS))
+                         + " or a table of its fields)")
 
 
 @dataclass(frozen=True)
@@ -111,8 +106,8 @@ class LoopSpec:
             object.__setattr__(self, "u0", tuple(self.u0))
 
     @classmethod
-    def of(cls, controller=None, *, lag: str = "corrected", convention: str = "printed", e_dynamics: str = "paper",
-           **fields):
+    def of(cls, controller=None, *, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION,
+           e_dynamics: str = DEFAULT_E_DYNAMICS, **fields):
         """A spec with the model options given one by one (``lag=``, ``convention=``, ``e_dynamics=``)."""
         return cls(controller, options=ModelOptions(lag, convention, e_dynamics), **fields)
 

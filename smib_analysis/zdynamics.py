@@ -23,6 +23,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from .choices import DEFAULT_CONVENTION, DEFAULT_LAG
 from . import symbols as S
 
 __all__ = ["z_coordinates", "z_matrix", "z_matrix_derived", "characteristic_polynomial",
@@ -69,7 +70,7 @@ def _closed_loop_z(lag: str, convention: str):
     return sp.ImmutableMatrix([sp.cancel(sp.expand(e)) for e in zdot])
 
 
-def z_residual(lag: str = "corrected", convention: str = "printed") -> sp.ImmutableMatrix:
+def z_residual(lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION) -> sp.ImmutableMatrix:
     """``dz/dt - A_z z`` of the closed loop (16) as a function of ``x``; simplifies to zero.
 
     Computed symbolically from the derived ``f``, ``g`` and the registered law
@@ -79,7 +80,7 @@ def z_residual(lag: str = "corrected", convention: str = "printed") -> sp.Immuta
     return sp.ImmutableMatrix([sp.simplify(sp.cancel(sp.expand(e))) for e in r])
 
 
-def z_matrix_derived(lag: str = "corrected", convention: str = "printed") -> sp.ImmutableMatrix:
+def z_matrix_derived(lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION) -> sp.ImmutableMatrix:
     """``A_z`` computed (not typed in): the Jacobian of ``dz/dt`` w.r.t. ``z`` via ``dz/dx``.
 
     ``dz/dt(x)`` is linear in ``x`` after cancellation, so

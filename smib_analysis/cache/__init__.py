@@ -44,7 +44,7 @@ Caching a new result (for developers)::
 
     @functools.lru_cache(maxsize=None)       # optional: one object per process
     @cache.persistent("closedloop")          # key: qualified name + bound arguments
-    def generated_source(controller: str, measurement: str = "measured") -> str: ...
+    def generated_source(controller: str, measurement: str = DEFAULT_MEASUREMENT) -> str: ...
 
     rows = cache.get_or_compute("verify", {"what": "errata"}, compute, codec="json",
                                 versions=("numpy", "scipy"))
@@ -65,6 +65,7 @@ import os
 from pathlib import Path
 from typing import Any, Callable
 
+from ..choices import DEFAULT_MEASUREMENT
 from . import disk as _disk
 from .disk import MARKER, MISS
 from .keys import CODECS, NAMESPACE_RE, canonical, check_namespace, env_digest, fingerprint, make_key

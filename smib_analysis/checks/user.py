@@ -39,6 +39,7 @@ import numpy as np
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
+from ..choices import DEFAULT_CONVENTION, DEFAULT_LAG
 from .. import model
 from .. import symbols as S
 from ..errors import SmibInputError
@@ -256,7 +257,7 @@ def definiteness(expr, gains: dict, sign: int = 1, exact: bool = True) -> Defini
                           "largest)")
 
 
-def closed_loop_vector(law, lag: str = "corrected", convention: str = "printed") -> sp.Matrix:
+def closed_loop_vector(law, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION) -> sp.Matrix:
     """``F(x) = f(x) + g(x) u(x)`` of the derived model (:func:`smib_analysis.model.derived_fg`) under ``law``."""
     f, g = model.derived_fg(lag, convention)
     return sp.Matrix(f) + sp.Matrix(g) * sp.Matrix(law)

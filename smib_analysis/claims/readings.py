@@ -23,6 +23,9 @@ from __future__ import annotations
 import itertools
 from dataclasses import asdict, dataclass, fields
 
+from ..choices import (DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAULT_LIMITS, DEFAULT_MEASUREMENT,
+                       DEFAULT_TR_READING)
+
 __all__ = ["Reading", "AXIS_ORDER", "AXIS_LABELS", "axis_choices", "model_defaults", "product", "value_text"]
 
 #: the axes, in the order they are listed, varied and named
@@ -77,12 +80,12 @@ class Reading:
         One value of each axis; ``limits`` is ``"off"`` or ``"on"``.
     """
 
-    tr_reading: str = "second"
-    measurement: str = "measured"
-    limits: str = "off"
-    lag: str = "corrected"
-    convention: str = "printed"
-    e_dynamics: str = "paper"
+    tr_reading: str = DEFAULT_TR_READING
+    measurement: str = DEFAULT_MEASUREMENT
+    limits: str = DEFAULT_LIMITS
+    lag: str = DEFAULT_LAG
+    convention: str = DEFAULT_CONVENTION
+    e_dynamics: str = DEFAULT_E_DYNAMICS
 
     def get(self, axis: str) -> str:
         """The value on ``axis``."""

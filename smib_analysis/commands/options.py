@@ -8,10 +8,13 @@ them into the package's objects through :func:`plant_from`, :func:`gains_from`,
 thing for the same options.  Output files go through :func:`emit` (``-`` is standard output;
 a file named ``-`` is never created).
 
-The allowed values shown in ``--help`` are kept here as plain tuples, because building the
-parser must not import NumPy or SymPy (``--help`` stays fast); ``tests/test_cli_options.py``
-checks that each tuple equals the registry it mirrors.  Values are always validated against
-the registries themselves when a command runs.
+The allowed values and their descriptions shown in ``--help`` come from the registries of
+:mod:`smib_analysis.choices` (which imports nothing, so building the parser loads neither NumPy
+nor SymPy and ``--help`` stays fast).  Two catalogues are still written here, because their
+registries are heavy: the controller names (the classes of :mod:`smib_analysis.controllers`) and
+the plant parameters (the fields of :class:`~smib_analysis.parameters.PlantParameters`);
+``tests/test_cli_options.py`` checks that they equal their registries.  Values are always
+validated against the registries themselves when a command runs.
 """
 
 from __future__ import annotations
@@ -20,28 +23,33 @@ import argparse
 import re
 import sys
 
-__all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_NAMES", "CASE_NAMES",
-           "PARAMETER_NAMES", "LIMITS_CHOICES", "STDOUT", "add_readings", "add_overrides", "add_integrator",
-           "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
-           "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
-           "limits_from", "spec_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs", "PlainFormatter"]
+from .. import choices as C
 
-#: parameters.TR_READINGS (first = 0.2 s, second = 0.02 s, the default)
-TR_READING_NAMES = ("first", "second")
-#: closedloop.MEASUREMENTS
-MEASUREMENT_NAMES = ("measured", "nominal", "oracle")
-#: engines.METHODS
-METHOD_NAMES = ("LSODA", "DOP853", "RK45", "Radau", "BDF", "DOPRI5")
+__all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_NAMES", "CASE_NAMES",
+           "PARAMETER_NAMES", "LIMITS_CHOICES", "STDOUT", "described", "add_readings", "add_overrides",
+           "add_integrator", "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
+           "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
+           "limits_from", "spec_from", "loop_from", "check_outputs", "emit", "wants_text", "integrator_kwargs",
+           "PlainFormatter"]
+
+#: the T_r readings (:data:`smib_analysis.choices.TR_READINGS`)
+TR_READING_NAMES = tuple(C.TR_READINGS)
+#: the measurement models (:data:`smib_analysis.choices.MEASUREMENTS`)
+MEASUREMENT_NAMES = tuple(C.MEASUREMENTS)
+#: the integrator methods (:data:`smib_analysis.choices.METHODS`)
+METHOD_NAMES = tuple(C.METHODS)
 #: "open_loop" and controllers.REGISTRY
 CONTROLLER_NAMES = ("open_loop", "backstepping_like", "backstepping", "backstepping_consistent",
                     "immersion_invariance", "linearised_backstepping_like", "lqr", "conventional")
-#: scenarios.CASES
-CASE_NAMES = ("1", "2")
+#: the paper cases (:data:`smib_analysis.choices.CASES`)
+CASE_NAMES = tuple(C.CASES)
 #: the fields of parameters.PlantParameters
 PARAMETER_NAMES = ("f", "D", "H", "T_d0", "T_r", "V_inf", "X_d", "X_d_prime", "X_T", "X_L", "delta_e", "P_m",
                    "B_L0", "B_C")
-#: --limits values: "default" (Limits.default of the plant, also the value of a bare --limits) or "off"
-LIMITS_CHOICES = ("default", "off")
+#: --limits values (:data:`smib_analysis.choices.LIMITS_READINGS`; a bare --limits is the non-default one)
+LIMITS_CHOICES = tuple(sorted(C.LIMITS_READINGS, key=lambda k: k == C.DEFAULT_LIMITS))
+#: the value of a bare --limits
+_LIMITS_ON = LIMITS_CHOICES[0]
 #: the file name meaning standard output
 STDOUT = "-"
 
@@ -51,6 +59,11 @@ _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 def _choices(names, default=None) -> str:
     return ", ".join(f"{n} (default)" if n == default else n for n in names)
+
+
+def described(registry: dict, default=None, text=None) -> str:
+    """:func:`smib_analysis.choices.described` for an argparse help text (``%`` escaped)."""
+    return C.described(registry, default, text).replace("%", "%%")
 
 
 #: what ``--controller`` accepts besides the names (smib_analysis.controllers.plugins)
@@ -117,16 +130,16 @@ def add_readings(p, *, measurement: bool = True, limits: bool = True, measuremen
     """``--tr-reading`` always; ``--measurement`` and ``--limits`` where the command supports them (own help texts
     where their default is not the simulation's)."""
     p.add_argument("--tr-reading", default=None, choices=TR_READING_NAMES,
-                   help="which printed T_r: first = 0.2 s, second = 0.02 s (default: second)")
+                   help="which printed T_r: " + described(C.TR_READINGS, C.DEFAULT_TR_READING,
+                                                             lambda v: f"{v:g} s"))
     if measurement:
         p.add_argument("--measurement", default=None, choices=MEASUREMENT_NAMES,
-                       help=measurement_help or "what the controller measures: measured (default: actual P_e, "
-                            "P_svc, nominal law parameters), nominal (x rebuilt with the pre-fault network), "
-                            "oracle (the law also knows the actual network and P_m)")
+                       help=measurement_help or "what the controller measures: "
+                       + described(C.MEASUREMENTS, C.DEFAULT_MEASUREMENT))
     if limits:
-        p.add_argument("--limits", nargs="?", const="default", default=None, choices=LIMITS_CHOICES,
-                       help=limits_help or "actuator limits: default (the documented bounds; also a bare "
-                            "--limits) or off (default: off)")
+        p.add_argument("--limits", nargs="?", const=_LIMITS_ON, default=None, choices=LIMITS_CHOICES,
+                       help=limits_help or f"actuator limits (a bare --limits: {_LIMITS_ON}): "
+                       + described(C.LIMITS_READINGS, C.DEFAULT_LIMITS))
 
 
 def add_overrides(p, *, gains: bool = True) -> None:
@@ -146,7 +159,7 @@ def add_integrator(p) -> None:
     p.add_argument("--atol", type=float, default=None, help="absolute tolerance, states' units (default 1e-10)")
     p.add_argument("--dt-out", type=float, default=None, metavar="S", help="output grid step in s (default 0.01)")
     p.add_argument("--method", default=None, choices=METHOD_NAMES,
-                   help="integrator (default LSODA; DOPRI5 = the compiled Dormand-Prince lane, about 1 ms a case)")
+                   help="integrator: " + described(C.METHODS, C.DEFAULT_METHOD))
 
 
 def add_outputs(p, *, csv: bool = False, json_help: str = "print JSON (or write it to FILE)") -> None:
@@ -218,7 +231,7 @@ def gains_from(args, controller: str):
 
 def limits_from(args):
     """``True`` (the default limits of the plant) for ``--limits [default]``, ``None`` otherwise."""
-    return True if getattr(args, "limits", None) == "default" else None
+    return True if getattr(args, "limits", None) == _LIMITS_ON else None
 
 
 def spec_from(args, controller: str, params=None):
@@ -233,7 +246,7 @@ def spec_from(args, controller: str, params=None):
 
 
 def loop_from(args, controller: str, params=None):
-    """The :class:`~smib_analysis.closedloop.ClosedLoop` of the options (:meth:`LoopSpec.build` of :func:`spec_from`)."""
+    """The :class:`~smib_analysis.closedloop.ClosedLoop` of the options (``spec_from(...).build()``)."""
     return spec_from(args, controller, params).build()
 
 
@@ -245,8 +258,8 @@ def integrator_kwargs(args) -> dict:
 # ------------------------------------------------------------------ executors (sweep, cct)
 def add_executor(p, chunk_what: str) -> None:
     """The executor and streaming options shared by ``sweep`` and ``cct`` (:mod:`smib_analysis.executor`)."""
-    p.add_argument("--executor", default="processes", choices=("processes", "serial", "dask"),
-                   help="where the tasks run: local processes (default), serial, or dask (the [dask] extra)")
+    p.add_argument("--executor", default=C.DEFAULT_EXECUTOR, choices=tuple(C.EXECUTORS),
+                   help="where the tasks run: " + described(C.EXECUTORS, C.DEFAULT_EXECUTOR))
     p.add_argument("--workers", type=int, default=2,
                    help="local processes, or LocalCluster workers with dask (default 2)")
     p.add_argument("--scheduler", metavar="ADDRESS", default=None,

@@ -12,6 +12,7 @@ accepts the current directory, its parents, the home folder or ``/``.
 
 from __future__ import annotations
 
+from .. import choices as C
 from . import options as O
 
 __all__ = ["register", "run", "DESCRIPTION", "config_of"]
@@ -43,7 +44,8 @@ def register(subparsers):
     p.add_argument("--force", action="store_true",
                    help="also replace an unmarked folder holding only a report's files (an older report)")
     O.add_readings(p, measurement_help="the report's default measurement model (the others are compared): "
-                                       + ", ".join(O.MEASUREMENT_NAMES) + " (default: the config's, measured)",
+                                       + ", ".join(O.MEASUREMENT_NAMES)
+                                       + f" (default: the config's, {C.DEFAULT_MEASUREMENT})",
                    limits_help="the actuator-limits variant: default (the documented bounds; the config's "
                                "default; also a bare --limits) or off")
     O.add_user_controllers(p, "a controller of your own, beside the paper's laws in every section and judged "

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 
+from .. import choices as C
 from . import options as O
 
 __all__ = ["register", "run", "DESCRIPTION"]
@@ -42,7 +43,7 @@ def register(subparsers) -> None:
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
     src = p.add_mutually_exclusive_group()
     src.add_argument("--case", default=None, choices=O.CASE_NAMES,
-                     help="paper case: 1 (temporary fault, default) or 2 (P_m +20 %%)")
+                     help="paper case: " + O.described(C.CASES, C.DEFAULT_CASE))
     src.add_argument("--scenario", metavar="FILE.toml", help="a scenario file (format: examples/scenarios/)")
     p.add_argument("--controller", default="backstepping_like", metavar="NAME|SPEC",
                    help=O.controller_help("backstepping_like"))

@@ -15,6 +15,7 @@ from functools import cached_property
 
 import sympy as sp
 
+from ..choices import DEFAULT_CONVENTION, DEFAULT_LAG
 from .. import model
 from .. import symbols as S
 from ..codegen import compile_expressions
@@ -47,7 +48,7 @@ class Gains:
         return dict(zip(self.symbols(), self.values()))
 
 
-def design_model(lag: str = "corrected", convention: str = "printed"):
+def design_model(lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION):
     """``(f, g)`` of (3) that a controller is designed on (derived, see :func:`smib_analysis.model.derived_fg`)."""
     return model.derived_fg(lag, convention)
 
@@ -126,7 +127,7 @@ class Controller(ABC):
     def law_from(self, f, g) -> sp.ImmutableMatrix:
         """The law ``[u_f/T'_0, u_r/T_r]`` (pu/s) written on the model functions ``f, g``."""
 
-    def law(self, lag: str = "corrected", convention: str = "printed") -> sp.ImmutableMatrix:
+    def law(self, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION) -> sp.ImmutableMatrix:
         """The law on the derived (corrected by default) model: ``[u_f/T'_0, u_r/T_r]`` (pu/s)."""
         f, g = design_model(lag, convention)
         return sp.ImmutableMatrix(self.law_from(f, g))
@@ -160,7 +161,7 @@ class Controller(ABC):
         """The closed-loop ``dV/dt`` the design claims (``None`` if it claims none)."""
         return None
 
-    def lyapunov_rate(self, lag: str = "corrected", convention: str = "printed") -> sp.Expr:
+    def lyapunov_rate(self, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION) -> sp.Expr:
         """The actual closed-loop ``dV/dt = grad V . (f + g u)`` on the derived model (unsimplified)."""
         f, g = design_model(lag, convention)
         return closed_loop_rate(self.lyapunov(), f, g, self.law(lag, convention))

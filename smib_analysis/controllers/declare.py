@@ -62,6 +62,7 @@ import re
 
 import sympy as sp
 
+from ..choices import DEFAULT_CONVENTION, DEFAULT_LAG
 from .. import model
 from .. import symbols as S
 from ..errors import SmibInputError
@@ -154,7 +155,7 @@ class Design:
     P_E: sp.Expr
 
 
-def paper_equilibrium_values(convention: str = "printed") -> dict:
+def paper_equilibrium_values(convention: str = DEFAULT_CONVENTION) -> dict:
     """``{delta, omega, E, B_L: value at x_e}`` in the parameters (the inverse of (2) at ``x_e``)."""
     inv = model.inverse_map(convention)
     return {s: sp.cancel(inv[s].xreplace(X_E)) for s in S.PHYS}
@@ -241,7 +242,7 @@ class UserController(Controller):
         return None
 
     # ------------------------------------------------------------------ the Controller protocol
-    def design(self, f=None, g=None, convention: str = "printed") -> Design:
+    def design(self, f=None, g=None, convention: str = DEFAULT_CONVENTION) -> Design:
         """The :class:`Design` on ``f, g`` (default: the derived, corrected model) for an SVC ``convention``."""
         if f is None or g is None:
             f, g = design_model("corrected", convention)
@@ -285,7 +286,7 @@ class UserController(Controller):
             law = [law[0] / S.T0, law[1] / S.T_r]
         return sp.ImmutableMatrix(law)
 
-    def law(self, lag: str = "corrected", convention: str = "printed") -> sp.ImmutableMatrix:
+    def law(self, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION) -> sp.ImmutableMatrix:
         """The law ``[u_f/T'_0, u_r/T_r]`` (pu/s) in ``x`` on the derived model (cached per options)."""
         key = (lag, convention)
         if key not in self._laws:
@@ -312,7 +313,7 @@ class UserController(Controller):
         """The claimed ``dV/dt`` in the paper states, or ``None``."""
         return self._scalar("claimed rate", self.rate_claim)
 
-    def lyapunov_rate(self, lag: str = "corrected", convention: str = "printed"):
+    def lyapunov_rate(self, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION):
         """``dV/dt`` along the closed loop on the derived model (``None`` without a candidate)."""
         return None if self.lyapunov() is None else super().lyapunov_rate(lag, convention)
 

@@ -32,6 +32,7 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
+from ..choices import DEFAULT_CONVENTION, DEFAULT_LAG
 from .. import model
 from .. import symbols as S
 from .backstepping_like import BacksteppingLike, BacksteppingLikeGains
@@ -116,7 +117,7 @@ class _LinearDesign(Controller):
     def __repr__(self):
         return f"{type(self).__name__}({self.gains!r}, design_parameters={self.design_parameters!r})"
 
-    def closed_loop_x_matrix(self, lag: str = "corrected", convention: str = "printed") -> np.ndarray:
+    def closed_loop_x_matrix(self, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION) -> np.ndarray:
         """``A_cl = A + B dv/dx`` (1/s) of the x-coordinate linearisation at the design parameters."""
         f, g = design_model(lag, convention)
         A, B, _ = plant_x_linearisation(f, g, self.design_parameters)

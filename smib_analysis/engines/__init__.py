@@ -20,6 +20,7 @@ import time
 import numpy as np
 
 from .. import bounds
+from .. import choices as _choices
 from ..closedloop import ClosedLoop
 from ..errors import SmibInputError, check_choice, check_real
 from ..parameters import PlantParameters
@@ -51,8 +52,8 @@ def output_grid(t_end: float, dt_out: float) -> np.ndarray:
     return g[g < t_end]
 
 
-#: events-engine methods: SciPy's, and the compiled Dormand-Prince 5(4) lane
-METHODS = SCIPY_METHODS + ("DOPRI5",)
+#: events-engine methods: SciPy's, and the compiled Dormand-Prince 5(4) lane (:data:`smib_analysis.choices.METHODS`)
+METHODS = tuple(_choices.METHODS)
 
 
 def tolerances(tol=None, rtol=None, atol=None) -> tuple[float, float]:

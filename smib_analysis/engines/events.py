@@ -28,14 +28,15 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from .. import choices as _choices
 from ..bounds import NFEV_BUDGET_FLOOR
 from ..saturation import MAX_LIMIT_SWITCHES, Hybrid
 
 __all__ = ["run_lane", "SCIPY_METHODS", "DEFAULT_METHOD", "MAX_NFEV"]
 
 #: the SciPy methods of :func:`scipy.integrate.solve_ivp` this engine runs
-SCIPY_METHODS = ("LSODA", "DOP853", "RK45", "Radau", "BDF")
-DEFAULT_METHOD = "LSODA"
+SCIPY_METHODS = _choices.SCIPY_METHODS
+DEFAULT_METHOD = _choices.DEFAULT_METHOD
 #: smallest budget of right-hand-side evaluations per lane (a paper case needs ~500-5000; the budget
 #: of a run is :func:`smib_analysis.bounds.nfev_budget` of its horizon); exceeding it stops the lane
 #: with status "failed" and the message "evaluation budget exhausted"

@@ -49,6 +49,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..choices import DEFAULT_MEASUREMENT
 from .. import bounds, network
 from ..closedloop import DELTA_MARGIN, ClosedLoop
 from ..engines import integrate
@@ -138,7 +139,7 @@ def _verdict(s: _Setup, t_c, location, reclose, t0, settle):
     return r.status == "settled", ("not settled by the horizon" if r.status == "ok" else r.status)
 
 
-def is_stable(controller, t_c, *, location=0.5, P_m=None, reclose=True, params=None, measurement="measured",
+def is_stable(controller, t_c, *, location=0.5, P_m=None, reclose=True, params=None, measurement=DEFAULT_MEASUREMENT,
               classical=False, t0=T_FAULT, settle=SETTLE_TIME) -> tuple[bool, str]:
     """``(stable, status)`` of one clearing time ``t_c`` (s) by the criterion of the module docstring."""
     s = _setup(controller, location, P_m, reclose, params, measurement, classical)
@@ -184,7 +185,7 @@ class CCTPoint:
 
 
 def critical_clearing_time(controller=None, *, location=0.5, P_m=None, reclose=True, params=None,
-                           measurement="measured", classical=False, t0=T_FAULT, t_max=T_MAX, tol=TOL,
+                           measurement=DEFAULT_MEASUREMENT, classical=False, t0=T_FAULT, t_max=T_MAX, tol=TOL,
                            settle=SETTLE_TIME) -> CCTPoint:
     """Critical clearing time (s) of ``controller`` (name, instance, or ``None``/"open_loop").
 
@@ -304,8 +305,8 @@ def _job(task: CCTTask) -> list:
 
 
 def cct_study(controllers=None, *, locations=(0.5,), pms=(None,), reclose=(True, False), params=None,
-              measurement="measured", tol=TOL, t_max=T_MAX, workers=DEFAULT_WORKERS, executor=None, scheduler=None,
-              out=None, resume=False, chunk_size=None, quiet=True):
+              measurement=DEFAULT_MEASUREMENT, tol=TOL, t_max=T_MAX, workers=DEFAULT_WORKERS, executor=None,
+              scheduler=None, out=None, resume=False, chunk_size=None, quiet=True):
     """CCT for every controller (default: the registry and the open loop) over locations, ``P_m`` and reclosing.
 
     At most :data:`~smib_analysis.bounds.MAX_CCT_POINTS` configurations ``locations x pms x

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 
+from ..choices import DEFAULT_MEASUREMENT
 from ..fileio import atomic_write
 from ..jsonsafe import clean
 from ..spec import LoopSpec
@@ -21,7 +22,7 @@ __all__ = ["write_table", "STABLE_MARGIN", "warm", "loops_for"]
 STABLE_MARGIN = 1e-6
 
 
-def loops_for(names, measurement="measured", params=None) -> dict:
+def loops_for(names, measurement=DEFAULT_MEASUREMENT, params=None) -> dict:
     """``{name: ClosedLoop}`` for controller names (or ``"open_loop"``) at the nominal ``params``."""
     return {n: LoopSpec(n, measurement=measurement, params=params).build() for n in names}
 

@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..choices import DEFAULT_MEASUREMENT
 from .. import bounds
 from ..errors import SmibInputError, check_real
 from ..executor import DEFAULT_WORKERS, resolve_executor
@@ -171,7 +172,7 @@ def _plan(names, cases, n, seed, spread, nom, measurement, chunk) -> Plan:
 
 
 def robustness_study(controllers=None, *, n=100, seed=0, spread=DEFAULT_SPREAD, cases=CASES, nominal=None,
-                     measurement="measured", workers=DEFAULT_WORKERS, executor=None, scheduler=None, out=None,
+                     measurement=DEFAULT_MEASUREMENT, workers=DEFAULT_WORKERS, executor=None, scheduler=None, out=None,
                      resume=False, chunk_size=None, quiet=True):
     """Fraction of drawn plants each controller keeps stable in each case, and the metrics' distribution.
 

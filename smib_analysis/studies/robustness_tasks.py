@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..choices import DEFAULT_MEASUREMENT
 from ..engines import integrate
 from ..errors import SmibInputError
 from ..parameters import PlantParameters
@@ -83,7 +84,7 @@ class Chunk:
     spread: float
     start: int
     stop: int
-    measurement: str = "measured"
+    measurement: str = DEFAULT_MEASUREMENT
 
     @property
     def size(self) -> int:

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAULT_MEASUREMENT
 from ..errors import SmibInputError, check_choice, check_real
 from ..fileio import atomic_write
 
@@ -115,8 +116,8 @@ class SweepResult:
 
 
 def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, controllers=None,
-                     measurement="measured", lag="corrected", convention="printed", e_dynamics="paper",
-                     quiet=True, executor="serial", workers=None, scheduler=None) -> SweepResult:
+                     measurement=DEFAULT_MEASUREMENT, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
+                     e_dynamics=DEFAULT_E_DYNAMICS, quiet=True, executor="serial", workers=None, scheduler=None) -> SweepResult:
     """Closed-loop eigenvalues of every controller as one plant parameter moves.
 
     Parameters
