@@ -129,11 +129,11 @@ def add_readings(p, *, measurement: bool = True, limits: bool = True, measuremen
                  limits_help: str | None = None) -> None:
     """``--tr-reading`` always; ``--measurement`` and ``--limits`` where the command supports them (own help texts
     where their default is not the simulation's)."""
-    p.add_argument("--tr-reading", default=None, choices=TR_READING_NAMES,
+    p.add_argument("--tr-reading", default=None, choices=tuple(C.TR_READINGS),
                    help="which printed T_r: " + described(C.TR_READINGS, C.DEFAULT_TR_READING,
                                                              lambda v: f"{v:g} s"))
     if measurement:
-        p.add_argument("--measurement", default=None, choices=MEASUREMENT_NAMES,
+        p.add_argument("--measurement", default=None, choices=tuple(C.MEASUREMENTS),
                        help=measurement_help or "what the controller measures: "
                        + described(C.MEASUREMENTS, C.DEFAULT_MEASUREMENT))
     if limits:
@@ -158,7 +158,7 @@ def add_integrator(p) -> None:
     p.add_argument("--rtol", type=float, default=None, help="relative tolerance (default 1e-8)")
     p.add_argument("--atol", type=float, default=None, help="absolute tolerance, states' units (default 1e-10)")
     p.add_argument("--dt-out", type=float, default=None, metavar="S", help="output grid step in s (default 0.01)")
-    p.add_argument("--method", default=None, choices=METHOD_NAMES,
+    p.add_argument("--method", default=None, choices=tuple(C.METHODS),
                    help="integrator: " + described(C.METHODS, C.DEFAULT_METHOD))
 
 
