@@ -43,12 +43,15 @@ from .codegen import compiled_module
 from .errors import check_choice
 
 __all__ = ["ModelOptions", "Kernel", "Compiled", "kernel_for", "controller_key", "OUTPUT_NAMES", "Y", "PC",
-           "BACKENDS"]
+           "BACKENDS", "KERNEL_SIGNATURE"]
 
 #: the outputs function returns these, in order (x1 rad, x2 rad/s, the rest pu)
 OUTPUT_NAMES = ("x1", "x2", "x3", "x4", "u_f_cmd", "u_r", "P_E", "P_e", "P_svc", "V_t")
 #: compiled backends
 BACKENDS = ("math", "numpy")
+#: the numba signature the kernel's ``rhs_diag_into(y, pp, pc, k, out)`` is compiled with: contiguous
+#: float64 arrays in, ``out[:4]`` = dy/dt and ``out[4:]`` = the diagnostics (the compiled lane calls it)
+KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
 
 _DW = sp.Symbol("omega_dev", real=True)
 #: the integrated state symbols: delta, omega - omega_s, E, B_L
@@ -217,7 +220,6 @@ class Kernel:
     @lru_cache(maxsize=None)
     def numba_function(self):
         """``rhs_diag_into(y, pp, pc, k, out)`` compiled by numba (``out`` = derivatives then diagnostics)."""
-        from .engines.dopri_numba import KERNEL_SIGNATURE
         key = dict(self.key(), what="numba")
         return compiled_module(key, self._numba_functions, "numba", KERNEL_SIGNATURE).rhs_diag_into
 

@@ -118,3 +118,41 @@ def test_compiled_and_scipy_locate_the_same_stop():
     assert a.status == b.status == "resonance"
     assert abs(a.t_stop - b.t_stop) < 1e-6
     np.testing.assert_allclose(b.final, a.final, rtol=1e-4)
+
+
+def test_an_engine_is_one_registry_line(monkeypatch):
+    """A new engine (here: every lane of the events engine run backwards through the lane list) is one
+    Engine record; integrate dispatches to it and assembles its Lane records like any other."""
+    from smib_analysis import engines
+    from smib_analysis.closedloop import ClosedLoop
+    from smib_analysis.engines import ENGINES, Engine, Lane, events, integrate
+
+    calls = []
+
+    def run_lanes(loop, lanes, request):
+        calls.append(len(lanes))
+        out = events.run_lanes(loop, lanes[::-1], request)[::-1]
+        assert all(isinstance(x, Lane) for x in out)
+        return out
+
+    monkeypatch.setitem(ENGINES, "reversed", Engine("reversed", run_lanes, "test engine", methods=True,
+                                                    label=lambda m: f"{m} (reversed)"))
+    loop = ClosedLoop("backstepping_like")
+    y0 = loop.equilibrium() + np.array([[0.05, 0, 0, 0], [0.1, 0, 0, 0]])
+    new = integrate(loop, "2", engine="reversed", y0=y0, t_end=3.0, dt_out=0.1, backend="python")
+    ref = integrate(loop, "2", engine="events", y0=y0, t_end=3.0, dt_out=0.1, backend="python")
+    assert calls == [2] and new.options["engine"] == "reversed" and new.options["method"] == "LSODA (reversed)"
+    np.testing.assert_array_equal(new.delta, ref.delta)
+    with pytest.raises(SmibInputError, match="'events' for a loop with actuator limits"):
+        integrate(ClosedLoop("backstepping_like", limits=True), "2", engine="reversed")
+    assert "reversed" not in engines._engines_with("limits")
+
+
+def test_the_kernel_signature_is_defined_beside_the_kernel():
+    import ast
+    import pathlib
+
+    import smib_analysis.kernel as K
+    tree = ast.parse(pathlib.Path(K.__file__).read_text(encoding="utf-8"))
+    assert not [n for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and "engines" in (n.module or "")]
+    assert K.KERNEL_SIGNATURE.count("float64[::1]") == 5  # f(y, pp, pc, k, out)

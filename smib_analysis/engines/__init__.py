@@ -1,4 +1,6 @@
-"""The two engines behind one entry point, :func:`integrate`, and their one result type.
+"""The engines behind one entry point, :func:`integrate`, and their one result type.
+
+The registry :data:`ENGINES` (name -> :class:`~.lanes.Engine`):
 
 ``engine="events"`` (:mod:`.events`)
     one lane at a time with :func:`scipy.integrate.solve_ivp`: stops, limit switches and
@@ -8,8 +10,12 @@
     plants, initial states or scenarios; stops detected at the end of the step that
     crosses them; no actuator limits.
 
-Both take a :class:`~smib_analysis.closedloop.ClosedLoop` and return a
-:class:`~.result.SimulationResult` with one lane per (scenario, plant, initial state).
+Both have a compiled implementation, :mod:`.compiled` (one Dormand-Prince 5(4) lane in
+machine code, numba), chosen by ``backend`` (:data:`BACKENDS`).  Every implementation takes
+a :class:`~smib_analysis.closedloop.ClosedLoop` and returns one :class:`~.lanes.Lane` record
+per (scenario, plant, initial state); :func:`integrate` assembles them into one
+:class:`~.result.SimulationResult`.  Adding an engine is one module with
+``run_lanes(loop, lanes, request)`` (:mod:`.lanes`) and one line in :data:`ENGINES`.
 """
 
 from __future__ import annotations
@@ -25,17 +31,26 @@ from ..closedloop import ClosedLoop
 from ..errors import SmibInputError, check_choice, check_real
 from ..parameters import PlantParameters
 from ..scenarios import Scenario, get_case
-from . import compiled
-from .batch import MAX_STEPS, run_batch
-from .events import DEFAULT_METHOD, MAX_NFEV, SCIPY_METHODS, run_lane
+from . import batch, compiled, events
+from .batch import MAX_STEPS
+from .events import DEFAULT_METHOD, MAX_NFEV
+from .lanes import Engine, Lane, Request
 from .result import COLUMNS, STATE_COLUMNS, SimulationResult, stack
-from .sampling import assemble_lane, dense_samples
 
 __all__ = ["integrate", "tolerances", "ENGINES", "BACKENDS", "SimulationResult", "METHODS", "DEFAULT_METHOD", "DEFAULT_RTOL",
            "DEFAULT_ATOL", "DEFAULT_DT_OUT", "MIN_RTOL", "MAX_NFEV", "MAX_STEPS", "COLUMNS", "STATE_COLUMNS",
-           "output_grid"]
+           "output_grid", "Engine", "Lane", "Request"]
 
-ENGINES = ("events", "batch")
+#: engine name -> :class:`~.lanes.Engine` (one line per engine module)
+ENGINES: dict[str, Engine] = {e.name: e for e in (
+    Engine("events", events.run_lanes, "event-located SciPy lanes, actuator limits supported", limits=True,
+           freeze=True, methods=True, label=events.method_label),
+    Engine("batch", batch.run_lanes, "every lane in one vectorised Dormand-Prince integration (NumPy)",
+           compiled=True, label=lambda method: "DOPRI5 (NumPy lanes)"),
+)}
+#: the compiled implementation of both engines (chosen by ``backend``, see :func:`integrate`)
+COMPILED = Engine("compiled", compiled.run_lanes, "one Dormand-Prince 5(4) lane in machine code (numba)",
+                  freeze=True, label=lambda method: "DOPRI5 (compiled)")
 #: implementations: the compiled lane (numba) or SciPy / NumPy
 BACKENDS = ("auto", "compiled", "python")
 DEFAULT_RTOL = 1e-8
@@ -71,7 +86,7 @@ def tolerances(tol=None, rtol=None, atol=None) -> tuple[float, float]:
 
 def _use_compiled(backend, engine, method, loop) -> bool:
     """Whether the compiled lane runs (see :func:`integrate`, ``backend``)."""
-    wants = engine == "batch" or method == "DOPRI5"
+    wants = ENGINES[engine].compiled or method in _choices.COMPILED_METHODS
     if backend == "python" or not wants:
         return False
     if loop.limits is not None:
@@ -87,13 +102,9 @@ def _use_compiled(backend, engine, method, loop) -> bool:
     return False
 
 
-def _budget_lane(loop, sc, pl, y, wall_budget) -> dict:
-    """A lane not started because the call's wall-clock budget was spent."""
-    segs = loop.segments(sc, pl)
-    return {"ts": np.array([0.0]), "segidx": np.array([0]), "ys": np.array([y], float), "y_end": np.array(y, float),
-            "t_stop": 0.0, "status": "failed", "nfev": 0, "segments": segs,
-            "message": f"wall-clock budget exhausted: wall_budget = {wall_budget!r} s; stopped, not judged "
-                       f"(not started) in segment 0 (stage {segs[0][0].stage.name!r}) at t = 0 s"}
+def _engines_with(flag: str) -> str:
+    """``'events'`` (or ``'a' or 'b'``): the engines whose :class:`~.lanes.Engine` ``flag`` is set."""
+    return " or ".join(repr(n) for n, e in ENGINES.items() if getattr(e, flag))
 
 
 def _scenarios(scenarios):
@@ -213,17 +224,19 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
         raise SmibInputError("loop", loop, "a ClosedLoop")
     check_choice("engine", engine, ENGINES)
     check_choice("backend", backend, BACKENDS)
-    if freeze and engine == "batch":
-        raise SmibInputError("freeze", freeze, "only with engine='events'")
+    eng = ENGINES[engine]
+    if freeze and not eng.freeze:
+        raise SmibInputError("freeze", freeze, "only with engine=" + _engines_with("freeze"))
     rtol, atol = tolerances(tol, rtol, atol)
     rtol = check_real("rtol", rtol, lo=MIN_RTOL, hi=1.0, lo_open=False)
     atol = check_real("atol", atol, lo=0.0)
     max_step = bounds.check_max_step(max_step)
     wall_budget = bounds.check_time_budget("wall_budget", wall_budget)
-    if engine == "events":
+    if eng.methods:
         check_choice("method", method, METHODS)
-    elif loop.limits is not None:
-        raise SmibInputError("engine", engine, "'events' for a loop with actuator limits (their switches are located)")
+    if loop.limits is not None and not eng.limits:
+        raise SmibInputError("engine", engine, _engines_with("limits") + " for a loop with actuator limits (their "
+                                               "switches are located)")
     if t_end is not None:
         t_end = bounds.check_horizon("t_end", t_end)
         scenarios = [sc.with_t_end(t_end) for sc in _scenarios(scenarios)]
@@ -242,46 +255,12 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
             target = np.array([y0 for _, _, y0 in lanes])
         target = np.broadcast_to(np.asarray(target, float), (len(lanes), 4))
     wall = time.perf_counter()
-    parts = []
     use_compiled = _use_compiled(backend, engine, method, loop)
-    if use_compiled:
-        for i, (sc, pl, y) in enumerate(lanes):
-            if wall_budget is not None and time.perf_counter() - wall > wall_budget:
-                raw = _budget_lane(loop, sc, pl, y, wall_budget)
-            else:
-                raw = compiled.run_lane(loop, sc, pl, y, grid=grid, rtol=rtol, atol=atol, max_step=max_step,
-                                        band=band, target=None if band is None else target[i],
-                                        delta_low=delta_low, freeze=freeze or (),
-                                        max_nfev=bounds.nfev_budget(sc.t_end) if max_nfev is None else int(max_nfev))
-            parts.append(assemble_lane(loop, pl, raw["segments"], raw["ts"], raw["segidx"], raw["ys"],
-                                       y_end=raw["y_end"], t_stop=raw["t_stop"], status=raw["status"],
-                                       message=raw["message"], nfev=raw["nfev"], scenario=sc, y0=y, outputs=outputs))
-    elif engine == "events":
-        deadline = None if wall_budget is None else (wall + wall_budget, wall_budget)
-        scipy_method = "RK45" if method == "DOPRI5" else method
-        for i, (sc, pl, y) in enumerate(lanes):
-            raw = run_lane(loop, sc, pl, y, grid=grid, rtol=rtol, atol=atol, method=scipy_method, max_step=max_step,
-                           band=band, target=None if band is None else target[i], delta_low=delta_low,
-                           freeze=freeze or (), deadline=deadline,
-                           max_nfev=bounds.nfev_budget(sc.t_end) if max_nfev is None else int(max_nfev))
-            ts, segidx, ys = dense_samples(raw["pieces"], None if grid is None else grid[grid < sc.t_end],
-                                           raw["segments"])
-            modes = [(p[1], p[2], p[5]) for p in raw["pieces"] if p[5] is not None]
-            parts.append(assemble_lane(loop, pl, raw["segments"], ts, segidx, ys, y_end=raw["y_end"],
-                                       t_stop=raw["t_stop"], status=raw["status"], message=raw["message"],
-                                       nfev=raw["nfev"], scenario=sc, y0=y, modes=modes, switches=raw["switches"],
-                                       outputs=outputs))
-    else:
-        steps = (bounds.nfev_budget(horizon) if max_nfev is None else int(max_nfev)) // 7
-        raws = run_batch(loop, lanes, grid=grid, rtol=rtol, atol=atol, max_step=max_step, band=band,
-                         target=target, delta_low=delta_low, wall_budget=wall_budget, max_steps=steps)
-        for r in raws:
-            parts.append(assemble_lane(loop, r["plant"], r["segments"], r["ts"], r["segidx"], r["ys"],
-                                       y_end=r["y_end"], t_stop=r["t_stop"], status=r["status"],
-                                       message=r["message"], nfev=r["nfev"], scenario=r["scenario"], y0=r["y0"],
-                                       outputs=outputs))
-    used = ("DOPRI5 (compiled)" if use_compiled else
-            (("RK45 (SciPy)" if method == "DOPRI5" else method) if engine == "events" else "DOPRI5 (NumPy lanes)"))
+    impl = COMPILED if use_compiled else eng
+    request = Request(grid, rtol, atol, max_step, band, target, delta_low, tuple(freeze or ()), method, wall,
+                      wall_budget, max_nfev)
+    parts = [lane.assemble(loop, outputs) for lane in impl.run(loop, lanes, request)]
+    used = impl.label(method)
     options = dict(loop.describe(), engine=engine, method=used, backend="compiled" if use_compiled else "python",
                    rtol=rtol, atol=atol, dt_out=dt_out, max_step=max_step, t_end=horizon, wall_budget=wall_budget,
                    max_nfev=bounds.nfev_budget(horizon) if max_nfev is None else int(max_nfev),

@@ -233,3 +233,15 @@ def _dense(samples, G, gnext, acc, t0, h, y0, K, t1):
         samples[acc[idx], gi[idx]] = y0[idx] + h[idx, None] * np.einsum("nij,nj->ni", Q[idx], pw)
         g[idx] += 1
     gnext[acc] = g
+
+
+def run_lanes(loop, lanes, request) -> list:
+    """Every lane ``(scenario, plant, y0)`` in one :func:`run_batch`, as :class:`~.lanes.Lane` records."""
+    from .lanes import Lane
+    r = request
+    horizon = max(sc.t_end for sc, _, _ in lanes)
+    raws = run_batch(loop, lanes, grid=r.grid, rtol=r.rtol, atol=r.atol, max_step=r.max_step, band=r.band,
+                     target=r.target, delta_low=r.delta_low, wall_budget=r.wall_budget,
+                     max_steps=r.nfev(horizon) // 7)
+    return [Lane(w["scenario"], w["plant"], w["y0"], w["segments"], w["ts"], w["segidx"], w["ys"], w["y_end"],
+                 w["t_stop"], w["status"], w["message"], w["nfev"]) for w in raws]

@@ -107,3 +107,22 @@ def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, max_step=math.inf, 
                f"at t = {t_stop:.6g} s")
     return {"ts": ts[:ns].copy(), "segidx": segi[:ns].copy(), "ys": ys[:ns].copy(), "y_end": yend.copy(),
             "t_stop": float(t_stop), "status": st, "message": msg, "nfev": int(nfev), "segments": segs}
+
+
+def run_lanes(loop, lanes, request) -> list:
+    """Every lane ``(scenario, plant, y0)`` by :func:`run_lane`, as :class:`~.lanes.Lane` records.
+
+    The wall-clock budget is checked between lanes: the lanes not started are ``failed`` records.
+    """
+    from .lanes import Lane, budget_lane
+    r = request
+    out = []
+    for i, (sc, pl, y) in enumerate(lanes):
+        if r.over_budget():
+            out.append(budget_lane(loop, sc, pl, y, r.wall_budget))
+            continue
+        raw = run_lane(loop, sc, pl, y, grid=r.grid, rtol=r.rtol, atol=r.atol, max_step=r.max_step, band=r.band,
+                       target=r.target_of(i), delta_low=r.delta_low, freeze=r.freeze, max_nfev=r.nfev(sc.t_end))
+        out.append(Lane(sc, pl, y, raw["segments"], raw["ts"], raw["segidx"], raw["ys"], raw["y_end"],
+                        raw["t_stop"], raw["status"], raw["message"], raw["nfev"]))
+    return out

@@ -13,14 +13,14 @@ import numpy as np
 from numba import types
 from scipy.integrate import RK45
 
+from ..kernel import KERNEL_SIGNATURE  # the signature the kernel is compiled with, defined beside it (re-exported)
+
 _A = ((0.2,), (0.075, 0.225), (0.9777777777777777, -3.7333333333333334, 3.5555555555555554),
       (2.9525986892242035, -11.595793324188385, 9.822892851699436, -0.2908093278463649),
       (2.8462752525252526, -10.757575757575758, 8.906422717743473, 0.2784090909090909, -0.2735313036020583))
 #: the kernel's numba type: ``f(y, pp, pc, k, out) -> None`` on contiguous float64 arrays
 ARR = types.float64[::1]
 KERNEL = types.FunctionType(types.void(ARR, ARR, ARR, ARR, ARR))
-#: the kernel signature string the generated module compiles with
-KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
 B = np.ascontiguousarray(RK45.B, dtype=np.float64)
 E = np.ascontiguousarray(RK45.E, dtype=np.float64)
 P = np.ascontiguousarray(RK45.P, dtype=np.float64)

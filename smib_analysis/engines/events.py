@@ -240,3 +240,31 @@ def _rhs(f, pp, pc, k, frozen, before, after, closed):
         after(dy, y)
         return dy
     return rhs
+
+
+def method_label(method: str) -> str:
+    """The integrator this engine runs for ``method`` (a compiled method falls back to SciPy's RK45)."""
+    return f"{_stand_in(method)} (SciPy)" if method in _choices.COMPILED_METHODS else method
+
+
+def _stand_in(method: str) -> str:
+    return "RK45" if method in _choices.COMPILED_METHODS else method
+
+
+def run_lanes(loop, lanes, request) -> list:
+    """Every lane ``(scenario, plant, y0)`` by :func:`run_lane`, as :class:`~.lanes.Lane` records."""
+    from .lanes import Lane
+    from .sampling import dense_samples
+    r = request
+    deadline = None if r.wall_budget is None else (r.started + r.wall_budget, r.wall_budget)
+    out = []
+    for i, (sc, pl, y) in enumerate(lanes):
+        raw = run_lane(loop, sc, pl, y, grid=r.grid, rtol=r.rtol, atol=r.atol, method=_stand_in(r.method),
+                       max_step=r.max_step, band=r.band, target=r.target_of(i), delta_low=r.delta_low,
+                       freeze=r.freeze, deadline=deadline, max_nfev=r.nfev(sc.t_end))
+        ts, segidx, ys = dense_samples(raw["pieces"], None if r.grid is None else r.grid[r.grid < sc.t_end],
+                                       raw["segments"])
+        modes = [(p[1], p[2], p[5]) for p in raw["pieces"] if p[5] is not None]
+        out.append(Lane(sc, pl, y, raw["segments"], ts, segidx, ys, raw["y_end"], raw["t_stop"], raw["status"],
+                        raw["message"], raw["nfev"], modes, raw["switches"]))
+    return out
