@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 __all__ = ["TR_READINGS", "TR_READING_TEXT", "DEFAULT_TR_READING", "MeasurementModel", "MEASUREMENTS",
            "DEFAULT_MEASUREMENT", "METHODS", "DEFAULT_METHOD", "SCIPY_METHODS", "COMPILED_METHODS", "EXECUTORS",
-           "DEFAULT_EXECUTOR", "CASES", "DEFAULT_CASE", "LIMITS_READINGS", "DEFAULT_LIMITS", "MODEL_OPTIONS",
+           "DEFAULT_EXECUTOR", "IN_PROCESS_EXECUTOR", "CASES", "DEFAULT_CASE", "LIMITS_READINGS", "DEFAULT_LIMITS", "MODEL_OPTIONS",
            "MODEL_DEFAULTS", "DEFAULT_LAG", "DEFAULT_CONVENTION", "DEFAULT_E_DYNAMICS", "described"]
 
 #: The two values of the SVC time constant ``T_r`` (s) printed in Section 4.
@@ -89,6 +89,8 @@ EXECUTORS: dict[str, str] = {
     "dask": "a Dask cluster (the [dask] extra)",
 }
 DEFAULT_EXECUTOR = "processes"
+#: the executor that runs every task in the calling process
+IN_PROCESS_EXECUTOR = "serial"
 
 #: paper case -> description (:mod:`smib_analysis.scenarios`)
 CASES: dict[str, str] = {

@@ -115,3 +115,149 @@ def test_the_checks_can_fail(tmp_path, monkeypatch):
     mods = {_module_name(p): p for p in sorted(pkg.rglob("*.py"))}
     assert _private_imports(mods) == ["smib_analysis.a:1 imports _hidden from smib_analysis.b"]
     assert _cycles(mods) == [["smib_analysis.a", "smib_analysis.b"]]
+
+
+# ------------------------------------------------------------------ floors (docs/design.md)
+#: the floors of the package, lowest first; a module may import its own floor and those below.
+#: A name is a module or a subpackage (``smib_analysis.<name>``); the package face imports lazily.
+FLOORS = (
+    # infrastructure: errors, sizes, the named choices, files, the cache, executors
+    ("errors", "bounds", "choices", "jsonsafe", "optional", "progress", "fileio", "tomlio", "cache", "executor",
+     "executor_dask"),
+    # the plant, its stages and events; the printed equations
+    ("parameters", "symbols", "model", "network", "scenarios", "saturation", "transcription"),
+    # the one compile site (below the laws: a law's numeric form is compiled there)
+    ("codegen",),
+    # the laws and the verification engine that checks them
+    ("controllers", "zdynamics"),
+    ("checks",),
+    # the closed loop, its spec, and the figure style (labels of the controllers)
+    ("kernel", "closedloop", "spec", "plotting"),
+    # numeric work on a ClosedLoop
+    ("engines", "simulate", "linear", "modal", "metrics"),
+    ("studies",),
+    # verdicts on evidence (the pipeline calls them: they import nothing of it)
+    ("claims",),
+    ("config",),
+    ("pipeline_jobs", "pipeline"),
+    ("report",),
+    ("commands", "cli", "__main__"),
+)
+#: upward imports that remain, each with its reason (the test fails on any other and on a stale entry)
+KNOWN_UPWARD = {
+    # a user's declaration is validated when it is instantiated, by the checks' equilibrium and
+    # definiteness tests (docs/design.md: moving them below the laws is open work)
+    ("smib_analysis.controllers.declare", "smib_analysis.checks.user"),
+}
+
+
+def _unit(mod: str) -> str:
+    parts = mod.split(".")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def _floor_of():
+    return {name: i for i, floor in enumerate(FLOORS) for name in floor}
+
+
+def _upward_imports(mods):
+    floor = _floor_of()
+    bad = set()
+    for mod, found in _imports(mods).items():
+        src = _unit(mod)
+        for target, _, line in found:
+            dst = _unit(target)
+            if not src or not dst or src == dst:
+                continue
+            if floor[dst] > floor[src]:
+                bad.add((mod, target))
+    return bad
+
+
+def test_every_module_has_a_floor():
+    names = {_unit(m) for m in _modules()} - {""}
+    assert sorted(names - set(_floor_of())) == []
+
+
+def test_no_module_imports_upward():
+    assert _upward_imports(_modules()) == KNOWN_UPWARD
+
+
+# ------------------------------------------------------------------ registry keys
+def _registries():
+    """``{axis name: (keys, modules allowed to spell them)}``: where a key may be written as a string."""
+    from smib_analysis import choices as C
+    impl = ("smib_analysis.choices",)
+    # the errata and Lyapunov checks judge the printed variants of the model by name
+    model = impl + ("smib_analysis.model", "smib_analysis.checks.errata", "smib_analysis.checks.lyapunov")
+    return {
+        "measurement": (set(C.MEASUREMENTS), impl),
+        "tr_reading": (set(C.TR_READINGS), impl),
+        "lag": (set(C.MODEL_OPTIONS["lag"]), model),
+        "convention": (set(C.MODEL_OPTIONS["convention"]), model),
+        "e_dynamics": (set(C.MODEL_OPTIONS["e_dynamics"]), model),
+        "executor": (set(C.EXECUTORS), impl + ("smib_analysis.executor",)),
+        "method": (set(C.METHODS), impl + ("smib_analysis.engines",)),
+        "case": (set(C.CASES), impl + ("smib_analysis.scenarios",)),
+    }
+
+
+def _axis_of(node):
+    """The axis a node names (``measurement``, ``x.measurement``, ``"measurement"`` keyword), or None."""
+    if isinstance(node, ast.Name):
+        return node.id
+    if isinstance(node, ast.Attribute):
+        return node.attr
+    return None
+
+
+def _key_literals(mods, registries):
+    """``module:line axis='key'`` for a registry key written as a string where an axis takes a value."""
+    bad = []
+    for mod, path in mods.items():
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        hits = []
+        for node in ast.walk(tree):
+            pairs = []
+            if isinstance(node, ast.keyword) and node.arg:
+                pairs.append((node.arg, node.value))
+            elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                a = node.args
+                pos = a.posonlyargs + a.args
+                pairs += list(zip([x.arg for x in pos[len(pos) - len(a.defaults):]], a.defaults))
+                pairs += [(x.arg, d) for x, d in zip(a.kwonlyargs, a.kw_defaults) if d is not None]
+            elif isinstance(node, ast.AnnAssign) and node.value is not None:
+                pairs.append((_axis_of(node.target), node.value))
+            elif isinstance(node, ast.Compare) and len(node.comparators) == 1:
+                pairs += [(_axis_of(node.left), node.comparators[0]), (_axis_of(node.comparators[0]), node.left)]
+            for axis, value in pairs:
+                if axis in registries and isinstance(value, ast.Constant) and isinstance(value.value, str):
+                    keys, allowed = registries[axis]
+                    if value.value in keys and not any(mod == m or mod.startswith(m + ".") for m in allowed):
+                        hits.append(f"{mod}:{value.lineno} {axis}={value.value!r}")
+        bad += sorted(set(hits))
+    return bad
+
+
+def test_no_registry_key_is_spelled_outside_its_registry():
+    assert _key_literals(_modules(), _registries()) == []
+
+
+def test_the_floor_and_registry_checks_can_fail(tmp_path, monkeypatch):
+    """A planted upward import and a planted registry-key literal are both found."""
+    pkg = tmp_path / "smib_analysis"
+    (pkg / "engines").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "engines" / "__init__.py").write_text("")
+    (pkg / "kernel.py").write_text("def f():\n    from .engines import run\n")
+    (pkg / "studies.py").write_text("def g(measurement='measured'):\n    return measurement == 'oracle'\n")
+    mods = {_module_name_in(pkg, p): p for p in sorted(pkg.rglob("*.py"))}
+    assert _upward_imports(mods) == {("smib_analysis.kernel", "smib_analysis.engines")}
+    assert _key_literals(mods, _registries()) == ["smib_analysis.studies:1 measurement='measured'",
+                                                  "smib_analysis.studies:2 measurement='oracle'"]
+
+
+def _module_name_in(pkg, path):
+    rel = path.relative_to(pkg.parent).with_suffix("")
+    parts = list(rel.parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 
+from .. import choices as C
 from . import options as O
 
 __all__ = ["register", "run", "DESCRIPTION", "STUDIES"]
@@ -94,7 +95,7 @@ def run(args) -> int:
     except TaskError as exc:
         return O.task_failed(exc)
     summary = dict(res.summary if args.out else res.summary())
-    summary["meta"] = dict(summary["meta"], T_r=params.T_r, measurement="measured")
+    summary["meta"] = dict(summary["meta"], T_r=params.T_r, measurement=C.DEFAULT_MEASUREMENT)
     if args.csv is not None:
         O.emit(args.csv, (load(res) if args.out else res).to_csv())
     if args.json is not None:

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAULT_MEASUREMENT
+from ..choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAULT_MEASUREMENT, IN_PROCESS_EXECUTOR
 from ..errors import SmibInputError, check_choice, check_real
 from ..fileio import atomic_write
 
@@ -117,7 +117,8 @@ class SweepResult:
 
 def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, controllers=None,
                      measurement=DEFAULT_MEASUREMENT, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
-                     e_dynamics=DEFAULT_E_DYNAMICS, quiet=True, executor="serial", workers=None, scheduler=None) -> SweepResult:
+                     e_dynamics=DEFAULT_E_DYNAMICS, quiet=True, executor=IN_PROCESS_EXECUTOR, workers=None,
+                     scheduler=None) -> SweepResult:
     """Closed-loop eigenvalues of every controller as one plant parameter moves.
 
     Parameters
