@@ -68,7 +68,6 @@ at most 1 MiB).
 
 from __future__ import annotations
 
-import math
 import os
 import sys
 from dataclasses import dataclass, field, fields, replace
@@ -78,6 +77,7 @@ from . import choices as _choices
 from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG
 from .errors import SmibInputError, check_choice, check_real
 from .tomlio import read_toml
+from .tomlio import toml_value as _toml_value
 
 __all__ = ["ReportConfig", "load_config", "config_from_dict", "to_toml", "PAPER_CONTROLLERS",
            "LIMIT_KEYS", "library_versions", "DEFAULT_READING_REASON"]
@@ -350,25 +350,7 @@ def load_config(path) -> ReportConfig:
     return config_from_dict(data, source=os.fspath(path))
 
 
-# ------------------------------------------------------------------ writing TOML
-def _toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if not math.isfinite(v):
-            return "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf")
-        return repr(v)
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    if isinstance(v, dict):
-        return "{" + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + "}"
-    raise TypeError(f"cannot write {type(v).__name__} as TOML")
-
-
+# ------------------------------------------------------------------ writing TOML (smib_analysis.tomlio)
 def library_versions() -> dict[str, str]:
     """Versions of python, the package and the numerical libraries used."""
     import control

@@ -27,7 +27,6 @@ __all__ = [
     "DEFAULT_TR_READING",
     "PlantParameters",
     "Equilibrium",
-    "paper_parameters",
     "PARAMETER_FIELDS",
     "parameter_vector",
 ]
@@ -353,8 +352,3 @@ PARAMETER_FIELDS: tuple[str, ...] = ("omega_s", "D", "M", "T_d0", "T_r", "V_inf"
 def parameter_vector(params) -> tuple[float, ...]:
     """Numeric values of :data:`PARAMETER_FIELDS` for a :class:`PlantParameters` (units as there; cached per value)."""
     return tuple(float(getattr(params, f)) for f in PARAMETER_FIELDS)
-
-
-def paper_parameters(tr_reading: str = DEFAULT_TR_READING) -> PlantParameters:
-    """Shorthand for :meth:`PlantParameters.paper`."""
-    return PlantParameters.paper(tr_reading)

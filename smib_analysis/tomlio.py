@@ -1,4 +1,5 @@
-"""Reading TOML files (``tomllib`` on Python >= 3.11, ``tomli`` on 3.10) with the package's input errors.
+"""Reading TOML files (``tomllib`` on Python >= 3.11, ``tomli`` on 3.10) with the package's input errors, and
+writing the values the package writes (:func:`toml_value`, used for a report's ``config.toml``).
 
 The file is read by :func:`smib_analysis.fileio.read_text` (regular files only, at most
 :data:`~smib_analysis.bounds.MAX_INPUT_BYTES`, UTF-8); every failure, including TOML
@@ -8,12 +9,13 @@ nested too deeply for the parser and integers too long to convert, is a
 
 from __future__ import annotations
 
+import math
 import sys
 
 from .errors import SmibInputError
 from .fileio import read_text
 
-__all__ = ["toml_module", "read_toml", "loads"]
+__all__ = ["toml_module", "read_toml", "loads", "toml_value"]
 
 
 def toml_module():
@@ -54,3 +56,26 @@ def read_toml(path, what: str) -> dict:
         raise SmibInputError(what, str(path), "valid TOML (nested too deeply to parse)") from None
     except ValueError as exc:  # e.g. an integer of more than 4300 digits
         raise SmibInputError(what, str(path), f"valid TOML ({exc})") from None
+
+
+def toml_value(v) -> str:
+    """The TOML text of ``v``: a bool, int, float (``nan``, ``inf`` included), str, list/tuple or dict of these.
+
+    :func:`loads` of ``f"k = {toml_value(v)}"`` gives ``{"k": v}`` back (tuples as lists).
+    Raises :class:`TypeError` for any other type.
+    """
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            return "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf")
+        return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {toml_value(x)}" for k, x in v.items()) + "}"
+    raise TypeError(f"cannot write {type(v).__name__} as TOML")

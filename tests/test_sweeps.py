@@ -31,8 +31,11 @@ def test_sweep_shapes_and_nominal_point(pm_sweep):
 
 
 def test_sweep_export_and_plot(pm_sweep, tmp_path):
-    pm_sweep.to_json(tmp_path / "s.json")
-    pm_sweep.to_csv(tmp_path / "s.csv")
+    text = pm_sweep.to_json(tmp_path / "s.json")
+    csv_text = pm_sweep.to_csv(tmp_path / "s.csv")
+    # the export protocol of every result: the text is returned, and written to the path when given
+    assert text == (tmp_path / "s.json").read_text() == pm_sweep.to_json()
+    assert csv_text == (tmp_path / "s.csv").read_text() == pm_sweep.to_csv()
     data = json.loads((tmp_path / "s.json").read_text())
     assert data["parameter"] == "P_m" and len(data["eigenvalues"][0]) == 3
     assert len((tmp_path / "s.csv").read_text().splitlines()) == 1 + 3 * 3 * 4

@@ -80,18 +80,27 @@ class SweepResult:
                 "equilibria": clean(self.equilibria.tolist()), "converged": self.converged.tolist(),
                 "metadata": self.metadata}
 
-    def to_json(self, path) -> None:
-        """Write :meth:`as_dict` to ``path`` (atomically)."""
-        atomic_write(path, json.dumps(self.as_dict(), indent=1))
+    def to_json(self, path=None) -> str:
+        """JSON text of :meth:`as_dict`; written atomically to ``path`` when given (as every result's)."""
+        text = json.dumps(self.as_dict(), indent=1)
+        if path is not None:
+            atomic_write(path, text)
+        return text
 
-    def to_csv(self, path) -> None:
-        """One row per (system, point, eigenvalue): ``system, <parameter>, k, re, im, converged``."""
+    def to_csv(self, path=None) -> str:
+        """One row per (system, point, eigenvalue): ``system, <parameter>, k, re, im, converged``.
+
+        The CSV text; written atomically to ``path`` when given (as every result's).
+        """
         lines = [f"system,{self.parameter},k,re_per_s,im_rad_per_s,converged"]
         for i, name in enumerate(self.systems):
             for j, v in enumerate(self.values):
                 for k, lam in enumerate(self.eigenvalues[i, j]):
                     lines.append(f"{name},{v!r},{k},{lam.real!r},{lam.imag!r},{bool(self.converged[i, j])}")
-        atomic_write(path, "\n".join(lines) + "\n")
+        text = "\n".join(lines) + "\n"
+        if path is not None:
+            atomic_write(path, text)
+        return text
 
     def to_pandas(self):
         """A :class:`pandas.DataFrame` of one row per (system, point, eigenvalue), as :meth:`to_csv`.
