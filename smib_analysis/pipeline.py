@@ -245,14 +245,6 @@ class Pipeline:
             self.data.sweeps[par] = eigenvalue_sweep(par, nominal=self.plant, controllers=ctrls,
                                                      measurement=self.config.measurement, quiet=self.quiet)
 
-    def _spec(self, r, controller):
-        """The :class:`~smib_analysis.spec.LoopSpec` of ``controller`` under the variant ``r`` (a Reading)."""
-        from .kernel import ModelOptions
-        from .spec import LoopSpec
-        lim = "off" if r.limits == "off" else self.config.limits
-        return LoopSpec(controller, tr_reading=r.tr_reading, measurement=r.measurement, limits=lim,
-                        options=ModelOptions(r.lag, r.convention, r.e_dynamics))
-
     def jobs(self) -> list:
         """The :class:`SimulationJob` s (every controller at the default reading, the paper's under every
         reading) and the :class:`LinearJob` s of the paper's controllers under every reading."""
@@ -262,9 +254,9 @@ class Pipeline:
         out = []
         for key, r in d.variants.items():
             names = self.names if key == d.default_variant else tuple(cfg.paper_controllers)
-            out += [SimulationJob(key, case, self._spec(r, n), cfg.t_end, cfg.dt_out, cfg.method,
+            out += [SimulationJob(key, case, r.spec(n, cfg.limits), cfg.t_end, cfg.dt_out, cfg.method,
                                   cfg.fallback_method, cfg.run_budget) for case in cfg.cases for n in names]
-            out += [LinearJob(key, self._spec(r, n)) for n in cfg.paper_controllers]
+            out += [LinearJob(key, r.spec(n, cfg.limits)) for n in cfg.paper_controllers]
         return out
 
     def simulations(self):

@@ -67,3 +67,11 @@ def test_build_refuses_gains_for_the_open_loop_and_limits_without_the_equilibriu
         LoopSpec(None, BacksteppingLikeGains()).build()
     with pytest.raises(SmibInputError, match="limits"):
         LoopSpec("backstepping_like", limits=Limits(0.0, 1e-3, 0.0, 1e-3)).build()
+
+
+def test_a_reading_of_the_claims_is_built_on_the_spec():
+    from smib_analysis.claims.readings import Reading
+    on = Reading(tr_reading="first", measurement="oracle", limits="on", lag="printed")
+    assert on.spec("lqr", "default") == LoopSpec("lqr", tr_reading="first", measurement="oracle", limits="default",
+                                                 options=ModelOptions(lag="printed"))
+    assert Reading().spec("lqr", "default") == LoopSpec("lqr")  # the default reading has no limits

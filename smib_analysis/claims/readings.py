@@ -113,6 +113,18 @@ class Reading:
         """Human name, e.g. ``T_r = 0.2 s, measured, no limits``."""
         return ", ".join(value_text(a, getattr(self, a)) for a in self._shown())
 
+    def spec(self, controller, limits="default"):
+        """The :class:`~smib_analysis.spec.LoopSpec` of ``controller`` under this variant.
+
+        ``limits`` is the bounds of the ``"on"`` reading (``"default"``, a :class:`Limits` or a table of
+        its fields, pu); the ``"off"`` reading has none.
+        """
+        from ..kernel import ModelOptions
+        from ..spec import LoopSpec
+        return LoopSpec(controller, tr_reading=self.tr_reading, measurement=self.measurement,
+                        limits=DEFAULT_LIMITS if self.limits == DEFAULT_LIMITS else limits,
+                        options=ModelOptions(self.lag, self.convention, self.e_dynamics))
+
     @property
     def short(self) -> str:
         """Compact column header, e.g. ``0.2 s / measured / no lim``."""
