@@ -134,12 +134,12 @@ FLOORS = (
     # the closed loop, its spec, and the figure style (labels of the controllers)
     ("kernel", "closedloop", "spec", "plotting"),
     # numeric work on a ClosedLoop
-    ("engines", "simulate", "linear", "modal", "metrics"),
+    ("engines", "simulate", "linear", "modal", "metrics", "systems"),
     ("studies",),
     # verdicts on evidence (the pipeline calls them: they import nothing of it)
     ("claims",),
     ("config",),
-    ("pipeline_jobs", "pipeline"),
+    ("pipeline_jobs", "pipeline_claims", "pipeline"),
     ("report",),
     ("commands", "cli", "__main__"),
 )
