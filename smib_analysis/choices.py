@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["TR_READINGS", "TR_READING_TEXT", "DEFAULT_TR_READING", "MeasurementModel", "MEASUREMENTS",
+__all__ = ["TR_READINGS", "DEFAULT_TR_READING", "MeasurementModel", "MEASUREMENTS",
            "DEFAULT_MEASUREMENT", "METHODS", "DEFAULT_METHOD", "SCIPY_METHODS", "COMPILED_METHODS", "EXECUTORS",
            "DEFAULT_EXECUTOR", "IN_PROCESS_EXECUTOR", "CASES", "DEFAULT_CASE", "LIMITS_READINGS", "DEFAULT_LIMITS", "MODEL_OPTIONS",
            "MODEL_DEFAULTS", "DEFAULT_LAG", "DEFAULT_CONVENTION", "DEFAULT_E_DYNAMICS", "described"]
@@ -28,9 +28,6 @@ __all__ = ["TR_READINGS", "TR_READING_TEXT", "DEFAULT_TR_READING", "MeasurementM
 #: ``"first"`` is the value printed on the second line of the list (0.2 s),
 #: ``"second"`` the value printed on the fourth line (0.02 s).
 TR_READINGS: dict[str, float] = {"first": 0.2, "second": 0.02}
-#: reading -> description
-TR_READING_TEXT: dict[str, str] = {"first": "T_r = 0.2 s (the second line of the printed list)",
-                                   "second": "T_r = 0.02 s (the fourth line of the printed list)"}
 #: the default reading (see :data:`smib_analysis.parameters.DEFAULT_TR_READING` for why)
 DEFAULT_TR_READING = "second"
 

@@ -18,9 +18,9 @@ reading read (:meth:`PlantParameters.paper`), the limits turned into bounds
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
-from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAULT_LIMITS, LIMITS_READINGS
+from .choices import DEFAULT_LIMITS, LIMITS_READINGS
 from .closedloop import DEFAULT_MEASUREMENT, MEASUREMENTS, OPEN_LOOP, ClosedLoop, resolve_controller
 from .errors import SmibInputError, check_choice
 from .kernel import ModelOptions
@@ -104,16 +104,6 @@ class LoopSpec:
             object.__setattr__(self, "controller", None)
         if self.u0 is not None:
             object.__setattr__(self, "u0", tuple(self.u0))
-
-    @classmethod
-    def of(cls, controller=None, *, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION,
-           e_dynamics: str = DEFAULT_E_DYNAMICS, **fields):
-        """A spec with the model options given one by one (``lag=``, ``convention=``, ``e_dynamics=``)."""
-        return cls(controller, options=ModelOptions(lag, convention, e_dynamics), **fields)
-
-    def replace(self, **changes) -> "LoopSpec":
-        """A copy with ``changes`` (field names of this class)."""
-        return replace(self, **changes)
 
     # ------------------------------------------------------------------ the choices, read
     def design_parameters(self) -> PlantParameters:
