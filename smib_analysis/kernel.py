@@ -36,18 +36,23 @@ from functools import cached_property, lru_cache
 import numpy as np
 import sympy as sp
 
+from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG
 from . import model
 from . import symbols as S
 from .codegen import compiled_module
 from .errors import check_choice
 
 __all__ = ["ModelOptions", "Kernel", "Compiled", "kernel_for", "controller_key", "OUTPUT_NAMES", "Y", "PC",
-           "BACKENDS"]
+           "BACKENDS", "KERNEL_SIGNATURE"]
 
 #: the outputs function returns these, in order (x1 rad, x2 rad/s, the rest pu)
 OUTPUT_NAMES = ("x1", "x2", "x3", "x4", "u_f_cmd", "u_r", "P_E", "P_e", "P_svc", "V_t")
 #: compiled backends
 BACKENDS = ("math", "numpy")
+#: the numba signature the kernel's ``rhs_diag_into(y, pp, pc, k, out)`` is compiled with: contiguous
+#: float64 arrays in, ``out[:4]`` = dy/dt and ``out[4:]`` = the diagnostics (the compiled lane calls it;
+#: defined here, not there, so that making the kernel never imports the compiled lane)
+KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
 
 _DW = sp.Symbol("omega_dev", real=True)
 #: the integrated state symbols: delta, omega - omega_s, E, B_L
@@ -60,18 +65,13 @@ _K_OPEN = (sp.Symbol("u_f0", real=True), sp.Symbol("u_r0", real=True))
 _U = (S.u_f, S.u_r)
 _I_T0, _I_TR = S.PARAM_ORDER.index(S.T0), S.PARAM_ORDER.index(S.T_r)
 
-#: the signature string the generated numba kernel compiles with (numba's type: ``engines.dopri_numba.KERNEL``;
-#: here, not there, so that making the kernel never imports the compiled lane)
-KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
-
-
 @dataclass(frozen=True)
 class ModelOptions:
     """Model options of :mod:`smib_analysis.model`: ``lag``, ``convention``, ``e_dynamics`` (validated)."""
 
-    lag: str = "corrected"
-    convention: str = "printed"
-    e_dynamics: str = "paper"
+    lag: str = DEFAULT_LAG
+    convention: str = DEFAULT_CONVENTION
+    e_dynamics: str = DEFAULT_E_DYNAMICS
 
     def __post_init__(self):
         check_choice("lag", self.lag, model.LAG_VARIANTS)

@@ -19,6 +19,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 from functools import lru_cache
 
 from . import bounds
+from . import choices as _choices
 from .errors import SmibInputError, check_choice, check_real
 
 __all__ = [
@@ -26,15 +27,15 @@ __all__ = [
     "DEFAULT_TR_READING",
     "PlantParameters",
     "Equilibrium",
-    "paper_parameters",
     "PARAMETER_FIELDS",
     "parameter_vector",
 ]
 
-#: The two values of the SVC time constant ``T_r`` (s) printed in Section 4.
+#: The two values of the SVC time constant ``T_r`` (s) printed in Section 4
+#: (:data:`smib_analysis.choices.TR_READINGS`, where the registry is written).
 #: ``"first"`` is the value printed on the second line of the list (0.2 s),
 #: ``"second"`` the value printed on the fourth line (0.02 s).
-TR_READINGS: dict[str, float] = {"first": 0.2, "second": 0.02}
+TR_READINGS: dict[str, float] = _choices.TR_READINGS
 
 #: Default reading of ``T_r``: 0.02 s, one to two cycles at 60 Hz, the usual
 #: order of a thyristor-controlled reactor's firing and measurement lag.
@@ -63,7 +64,7 @@ TR_READINGS: dict[str, float] = {"first": 0.2, "second": 0.02}
 #:   1/s) and the SVC input ``u_r = T_r v2`` the laws command.
 #:
 #: The report judges every claim under both readings (:mod:`smib_analysis.claims.readings`).
-DEFAULT_TR_READING = "second"
+DEFAULT_TR_READING = _choices.DEFAULT_TR_READING
 
 
 @dataclass(frozen=True)
@@ -351,8 +352,3 @@ PARAMETER_FIELDS: tuple[str, ...] = ("omega_s", "D", "M", "T_d0", "T_r", "V_inf"
 def parameter_vector(params) -> tuple[float, ...]:
     """Numeric values of :data:`PARAMETER_FIELDS` for a :class:`PlantParameters` (units as there; cached per value)."""
     return tuple(float(getattr(params, f)) for f in PARAMETER_FIELDS)
-
-
-def paper_parameters(tr_reading: str = DEFAULT_TR_READING) -> PlantParameters:
-    """Shorthand for :meth:`PlantParameters.paper`."""
-    return PlantParameters.paper(tr_reading)

@@ -55,6 +55,7 @@ from dataclasses import dataclass, field
 
 from . import claims as C
 from .executor import parallel_map
+from .choices import DEFAULT_MEASUREMENT
 from .pipeline_jobs import CCTJob, LinearJob, SimulationJob, group_jobs, run_group
 from .progress import Progress
 
@@ -109,7 +110,7 @@ def variants_of(config) -> dict:
     return {r.key: r for r in config.readings()}
 
 
-def linear_analysis(params, controllers, *, measurement: str = "measured") -> tuple[dict, dict]:
+def linear_analysis(params, controllers, *, measurement: str = DEFAULT_MEASUREMENT) -> tuple[dict, dict]:
     """``({name: ModalResult}, {name: StateSpace})`` of the open loop and each controller at ``x_e`` of ``params``.
 
     ``controllers`` are registry names (a numerically designed one, e.g. LQR, is designed at
@@ -178,14 +179,12 @@ class Pipeline:
     """
 
     def __init__(self, config, quiet: bool = False):
-        from .controllers import get_controller
-        from .parameters import PlantParameters
+        from .spec import LoopSpec
         self.config, self.quiet = config, quiet
         self.names = tuple(dict.fromkeys(config.controllers + config.paper_controllers))
         # numerically designed controllers are designed at the analysed plant, as in every simulation
-        # (smib_analysis.closedloop.resolve_controller) and in `smib-analysis linear`
-        design = PlantParameters.paper(config.tr_reading)
-        self.controllers = {n: get_controller(n, design_parameters=design) for n in self.names}
+        # (LoopSpec.build) and in `smib-analysis linear`
+        self.controllers = {n: LoopSpec(n, tr_reading=config.tr_reading).resolved_controller() for n in self.names}
         self.data = Evidence(config)
 
     def run(self) -> Evidence:
@@ -250,12 +249,6 @@ class Pipeline:
             self.data.sweeps[par] = eigenvalue_sweep(par, nominal=self.plant, controllers=ctrls,
                                                      measurement=self.config.measurement, quiet=self.quiet)
 
-    def _job_fields(self, r):
-        cfg = self.config
-        lim = "off" if r.limits == "off" else cfg.limits
-        return dict(tr_reading=r.tr_reading, measurement=r.measurement, limits=lim, lag=r.lag,
-                    convention=r.convention, e_dynamics=r.e_dynamics)
-
     def jobs(self) -> list:
         """The :class:`SimulationJob` s (every controller at the default reading, the paper's under every
         reading) and the :class:`LinearJob` s of the paper's controllers under every reading."""
@@ -265,11 +258,9 @@ class Pipeline:
         out = []
         for key, r in d.variants.items():
             names = self.names if key == d.default_variant else tuple(cfg.paper_controllers)
-            f = self._job_fields(r)
-            out += [SimulationJob(key, case, n, f["tr_reading"], f["measurement"], f["limits"], cfg.t_end,
-                                  cfg.dt_out, cfg.method, cfg.fallback_method, cfg.run_budget, f["lag"],
-                                  f["convention"], f["e_dynamics"]) for case in cfg.cases for n in names]
-            out += [LinearJob(key, n, **f) for n in cfg.paper_controllers]
+            out += [SimulationJob(key, case, r.spec(n, cfg.limits), cfg.t_end, cfg.dt_out, cfg.method,
+                                  cfg.fallback_method, cfg.run_budget) for case in cfg.cases for n in names]
+            out += [LinearJob(key, r.spec(n, cfg.limits)) for n in cfg.paper_controllers]
         return out
 
     def long_jobs(self) -> list:
@@ -280,10 +271,8 @@ class Pipeline:
         cfg, d = self.config, self.data
         out = []
         for key, r in d.variants.items():
-            f = self._job_fields(r)
-            out += [SimulationJob(key, case, n, f["tr_reading"], f["measurement"], f["limits"], LONG_HORIZON,
-                                  cfg.dt_out, cfg.method, cfg.fallback_method, cfg.run_budget, f["lag"],
-                                  f["convention"], f["e_dynamics"]) for case in cfg.cases for n in cfg.paper_controllers]
+            out += [SimulationJob(key, case, r.spec(n, cfg.limits), LONG_HORIZON, cfg.dt_out, cfg.method,
+                                  cfg.fallback_method, cfg.run_budget) for case in cfg.cases for n in cfg.paper_controllers]
         return out
 
     def simulations(self):
@@ -355,21 +344,23 @@ class Pipeline:
                      for p in d.studies["cct"].points if p.controller == "open_loop"})
         laws = ("open_loop", C.PROPOSED, *d.user_controllers)
         wanted = [(n, tr, meas, rc) for tr, meas in combos for n in laws for rc in (True, False)]
+        open_meas = DEFAULT_MEASUREMENT  # the open loop has no measurement model
+        from .spec import LoopSpec
         jobs = {}
         for n, tr, meas, rc in wanted:
-            key = (n, tr, meas if n != "open_loop" else "measured", rc)
+            key = (n, tr, meas if n != "open_loop" else open_meas, rc)
             if (n, tr, meas, rc) not in have and key not in jobs:
-                jobs[key] = CCTJob(n, tr, key[2], rc)
-        tasks = group_jobs(list(jobs.values()), key=lambda j: (j.controller, j.measurement))
+                jobs[key] = CCTJob(LoopSpec(n, tr_reading=tr, measurement=key[2]), rc)
+        tasks = group_jobs(list(jobs.values()), key=lambda j: (j.controller, j.spec.measurement))
         with Progress(len(jobs), "CCT of the proposed law and the open loop under every reading", self.quiet) as p:
             parts = parallel_map(run_group, tasks, workers=cfg.workers, progress=p)
-        done = {(j.controller, j.tr_reading, j.measurement, j.reclose): pt
+        done = {(j.controller, j.spec.tr_reading, j.spec.measurement, j.reclose): pt
                 for task, part in zip(tasks, parts) for j, pt in zip(task.jobs, part)}
         for tr, meas in combos:
             pts = []
             for n in laws:
                 for rc in (True, False):
-                    pt = have.get((n, tr, meas, rc)) or done.get((n, tr, meas if n != "open_loop" else "measured", rc))
+                    pt = have.get((n, tr, meas, rc)) or done.get((n, tr, meas if n != "open_loop" else open_meas, rc))
                     pts.append(pt)
             d.claim_cct[(tr, meas)] = CCTResult(pts, {"tol_s": TOL, "measurement": meas, "tr_reading": tr})
 

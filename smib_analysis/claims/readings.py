@@ -23,6 +23,9 @@ from __future__ import annotations
 import itertools
 from dataclasses import asdict, dataclass, fields
 
+from ..choices import (DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAULT_LIMITS, DEFAULT_MEASUREMENT,
+                       DEFAULT_TR_READING)
+
 __all__ = ["Reading", "AXIS_ORDER", "AXIS_LABELS", "axis_choices", "model_defaults", "product", "value_text"]
 
 #: the axes, in the order they are listed, varied and named
@@ -77,12 +80,12 @@ class Reading:
         One value of each axis; ``limits`` is ``"off"`` or ``"on"``.
     """
 
-    tr_reading: str = "second"
-    measurement: str = "measured"
-    limits: str = "off"
-    lag: str = "corrected"
-    convention: str = "printed"
-    e_dynamics: str = "paper"
+    tr_reading: str = DEFAULT_TR_READING
+    measurement: str = DEFAULT_MEASUREMENT
+    limits: str = DEFAULT_LIMITS
+    lag: str = DEFAULT_LAG
+    convention: str = DEFAULT_CONVENTION
+    e_dynamics: str = DEFAULT_E_DYNAMICS
 
     def get(self, axis: str) -> str:
         """The value on ``axis``."""
@@ -109,6 +112,18 @@ class Reading:
     def label(self) -> str:
         """Human name, e.g. ``T_r = 0.2 s, measured, no limits``."""
         return ", ".join(value_text(a, getattr(self, a)) for a in self._shown())
+
+    def spec(self, controller, limits="default"):
+        """The :class:`~smib_analysis.spec.LoopSpec` of ``controller`` under this variant.
+
+        ``limits`` is the bounds of the ``"on"`` reading (``"default"``, a :class:`Limits` or a table of
+        its fields, pu); the ``"off"`` reading has none.
+        """
+        from ..kernel import ModelOptions
+        from ..spec import LoopSpec
+        return LoopSpec(controller, tr_reading=self.tr_reading, measurement=self.measurement,
+                        limits=DEFAULT_LIMITS if self.limits == DEFAULT_LIMITS else limits,
+                        options=ModelOptions(self.lag, self.convention, self.e_dynamics))
 
     @property
     def short(self) -> str:

@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import math
 
+from .. import choices as C
 from . import options as O
 
 __all__ = ["register", "run", "DESCRIPTION"]
@@ -59,7 +60,7 @@ def register(subparsers) -> None:
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
     src = p.add_mutually_exclusive_group()
     src.add_argument("--case", default=None, choices=O.CASE_NAMES,
-                     help="paper case: 1 (temporary fault, default) or 2 (P_m +20 %%)")
+                     help="paper case: " + O.described(C.CASES, C.DEFAULT_CASE))
     src.add_argument("--scenario", metavar="FILE.toml", help="a scenario file (format: examples/scenarios/)")
     p.add_argument("--controller", default="backstepping_like", metavar="NAME|SPEC",
                    help=O.controller_help("backstepping_like"))
@@ -108,7 +109,7 @@ def _run_two_area(args) -> int:
     for opt, value in refused:
         if value:
             raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
-    if args.method == "DOPRI5":
+    if args.method in C.COMPILED_METHODS:
         raise SmibInputError("--method", args.method, "a SciPy method with --system two-area (the compiled "
                                                       "DOPRI5 lane integrates the SMIB only)")
     O.check_outputs(args.json)
@@ -162,7 +163,7 @@ def _simulate(args, scenario, controller):
     return simulate(scenario, loop, t_end=args.t_end, wall_budget=args.wall_budget, **O.integrator_kwargs(args))
 
 
-def _finding(args, scenario, res):
+def _finding(args, scenario, res, controller):
     from .findings import MEANINGS, alternatives, finding
     if not args.explain or res.status not in MEANINGS:
         return None
@@ -170,7 +171,7 @@ def _finding(args, scenario, res):
     outcomes = []
     for text, alt in alternatives(args):  # the status is all a finding needs: no samples, no outputs
         kw = {k: v for k, v in O.integrator_kwargs(alt).items() if k != "dt_out"}
-        r = integrate(O.loop_from(alt, args.controller), scenario, t_end=args.t_end, dt_out=None, outputs=False,
+        r = integrate(O.loop_from(alt, controller), scenario, t_end=args.t_end, dt_out=None, outputs=False,
                       **kw)
         outcomes.append((text, str(r.status)))
     return finding(str(res.status), outcomes)
@@ -210,8 +211,9 @@ def _run(args) -> int:
         figure_format(args.plot)
         check_output(args.plot, "figure file")
     scenario = load_scenario(args.scenario) if args.scenario else get_case("1" if args.case is None else args.case)
-    res = _simulate(args, scenario, args.controller)
-    found = _finding(args, scenario, res)
+    controller = O.controller_name(args.controller)  # resolved once: a spec is imported here, then named
+    res = _simulate(args, scenario, controller)
+    found = _finding(args, scenario, res, controller)
     if args.plot is not None:
         from ..plotting import save_figure
         save_figure(res.plot(), args.plot)

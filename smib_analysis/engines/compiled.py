@@ -120,3 +120,30 @@ def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, max_step=math.inf, 
                f"at t = {t_stop:.6g} s")
     return {"ts": ts[:ns].copy(), "segidx": segi[:ns].copy(), "ys": ys[:ns].copy(), "y_end": yend.copy(),
             "t_stop": float(t_stop), "status": st, "message": msg, "nfev": int(nfev), "segments": segs}
+
+
+def run_lanes(loop, lanes, request) -> list:
+    """Every lane ``(scenario, plant, y0)`` by :func:`run_lane`, as :class:`~.lanes.Lane` records.
+
+    The wall-clock budget is checked between lanes: the lanes not started are ``failed`` records.
+    """
+    from .grids import lane_metrics, metric_grid, split_samples
+    from .lanes import Lane, budget_lane
+    r = request
+    out = []
+    for i, (sc, pl, y) in enumerate(lanes):
+        if r.over_budget():
+            out.append(budget_lane(loop, sc, pl, y, r.wall_budget))
+            continue
+        mg = metric_grid(sc.t_end) if r.metrics else None
+        grid = r.grid if mg is None else (np.union1d(r.grid, mg) if r.grid is not None else mg)
+        raw = run_lane(loop, sc, pl, y, grid=grid, rtol=r.rtol, atol=r.atol, max_step=r.max_step, band=r.band,
+                       target=r.target_of(i), delta_low=r.delta_low, freeze=r.freeze, max_nfev=r.nfev(sc.t_end))
+        samples, metric = split_samples(raw, r.grid, mg) if mg is not None else ((raw["ts"], raw["segidx"],
+                                                                                   raw["ys"]), None)
+        lane = Lane(sc, pl, y, raw["segments"], *samples, raw["y_end"], raw["t_stop"], raw["status"],
+                    raw["message"], raw["nfev"])
+        if metric is not None:
+            lane.exact = lane_metrics(loop, lane, *metric)
+        out.append(lane)
+    return out

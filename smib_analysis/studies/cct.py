@@ -49,6 +49,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..choices import DEFAULT_MEASUREMENT
 from .. import bounds, network
 from ..closedloop import DELTA_MARGIN, ClosedLoop
 from ..engines import integrate
@@ -56,6 +57,7 @@ from ..errors import SmibInputError, check_real
 from ..parameters import PlantParameters
 from ..scenarios import Event, Scenario
 from ..executor import DEFAULT_WORKERS, resolve_executor
+from ..spec import LoopSpec
 from .common import STABLE_MARGIN, loops_for, write_table
 from .cct_tasks import COLUMNS, PARSERS, CCTTask, cct_records, summarize_cct
 from .runner import Plan, check_chunk, run_plan
@@ -107,11 +109,11 @@ def _setup(controller, location, P_m, reclose, params, measurement, classical):
         base = base.replace(P_m=check_real("P_m", P_m, lo=0.0))
     check_real("lambda", location, lo=0.0, hi=1.0, lo_open=False, hi_open=False)
     if classical:
-        loop = ClosedLoop(controller, measurement, base.replace(D=0.0))
+        loop = LoopSpec(controller, measurement=measurement, params=base.replace(D=0.0)).build()
         if loop.closed:
             raise SmibInputError("classical", True, "only with the open loop (controller 'open_loop')")
         return _Setup(loop, loop.equilibrium(), None, "", True)
-    loop = ClosedLoop(controller, measurement, base)
+    loop = LoopSpec(controller, measurement=measurement, params=base).build()
     pre = loop.find_equilibrium()
     if pre is None:
         raise SmibInputError("operating point", {"P_m": base.P_m}, "one with a pre-fault closed-loop equilibrium")
@@ -137,7 +139,7 @@ def _verdict(s: _Setup, t_c, location, reclose, t0, settle):
     return r.status == "settled", ("not settled by the horizon" if r.status == "ok" else r.status)
 
 
-def is_stable(controller, t_c, *, location=0.5, P_m=None, reclose=True, params=None, measurement="measured",
+def is_stable(controller, t_c, *, location=0.5, P_m=None, reclose=True, params=None, measurement=DEFAULT_MEASUREMENT,
               classical=False, t0=T_FAULT, settle=SETTLE_TIME) -> tuple[bool, str]:
     """``(stable, status)`` of one clearing time ``t_c`` (s) by the criterion of the module docstring."""
     s = _setup(controller, location, P_m, reclose, params, measurement, classical)
@@ -183,7 +185,7 @@ class CCTPoint:
 
 
 def critical_clearing_time(controller=None, *, location=0.5, P_m=None, reclose=True, params=None,
-                           measurement="measured", classical=False, t0=T_FAULT, t_max=T_MAX, tol=TOL,
+                           measurement=DEFAULT_MEASUREMENT, classical=False, t0=T_FAULT, t_max=T_MAX, tol=TOL,
                            settle=SETTLE_TIME) -> CCTPoint:
     """Critical clearing time (s) of ``controller`` (name, instance, or ``None``/"open_loop").
 
@@ -303,8 +305,8 @@ def _job(task: CCTTask) -> list:
 
 
 def cct_study(controllers=None, *, locations=(0.5,), pms=(None,), reclose=(True, False), params=None,
-              measurement="measured", tol=TOL, t_max=T_MAX, workers=DEFAULT_WORKERS, executor=None, scheduler=None,
-              out=None, resume=False, chunk_size=None, quiet=True):
+              measurement=DEFAULT_MEASUREMENT, tol=TOL, t_max=T_MAX, workers=DEFAULT_WORKERS, executor=None,
+              scheduler=None, out=None, resume=False, chunk_size=None, quiet=True):
     """CCT for every controller (default: the registry and the open loop) over locations, ``P_m`` and reclosing.
 
     At most :data:`~smib_analysis.bounds.MAX_CCT_POINTS` configurations ``locations x pms x

@@ -15,11 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..closedloop import ClosedLoop
+from ..choices import DEFAULT_MEASUREMENT
 from ..engines import integrate
 from ..errors import SmibInputError
 from ..parameters import PlantParameters
 from ..scenarios import get_case
+from ..spec import LoopSpec
 from .cct import BAND
 
 __all__ = ["DRAWN", "DEFAULT_SPREAD", "SEEDING", "METRICS", "COLUMNS", "PARSERS", "Chunk", "draw_factors",
@@ -83,7 +84,7 @@ class Chunk:
     spread: float
     start: int
     stop: int
-    measurement: str = "measured"
+    measurement: str = DEFAULT_MEASUREMENT
 
     @property
     def size(self) -> int:
@@ -116,7 +117,7 @@ def run_chunk(chunk: Chunk) -> dict:
         (rad, rad/s, s; NaN when not stable).
     """
     from ..metrics import settling_time
-    loop = ClosedLoop(chunk.controller, chunk.measurement, chunk.nominal)
+    loop = LoopSpec(chunk.controller, measurement=chunk.measurement, params=chunk.nominal).build()
     nom = chunk.nominal
     factors = draw_factors(chunk.start, chunk.stop, chunk.seed, chunk.spread, nom)
     plants = [nom.replace(**{k: getattr(nom, k) * fk for k, fk in zip(DRAWN, row)}) for row in factors]

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAULT_MEASUREMENT, IN_PROCESS_EXECUTOR
 from ..errors import SmibInputError, check_choice, check_real
 from ..fileio import atomic_write
 
@@ -79,18 +80,27 @@ class SweepResult:
                 "equilibria": clean(self.equilibria.tolist()), "converged": self.converged.tolist(),
                 "metadata": self.metadata}
 
-    def to_json(self, path) -> None:
-        """Write :meth:`as_dict` to ``path`` (atomically)."""
-        atomic_write(path, json.dumps(self.as_dict(), indent=1))
+    def to_json(self, path=None) -> str:
+        """JSON text of :meth:`as_dict`; written atomically to ``path`` when given (as every result's)."""
+        text = json.dumps(self.as_dict(), indent=1)
+        if path is not None:
+            atomic_write(path, text)
+        return text
 
-    def to_csv(self, path) -> None:
-        """One row per (system, point, eigenvalue): ``system, <parameter>, k, re, im, converged``."""
+    def to_csv(self, path=None) -> str:
+        """One row per (system, point, eigenvalue): ``system, <parameter>, k, re, im, converged``.
+
+        The CSV text; written atomically to ``path`` when given (as every result's).
+        """
         lines = [f"system,{self.parameter},k,re_per_s,im_rad_per_s,converged"]
         for i, name in enumerate(self.systems):
             for j, v in enumerate(self.values):
                 for k, lam in enumerate(self.eigenvalues[i, j]):
                     lines.append(f"{name},{v!r},{k},{lam.real!r},{lam.imag!r},{bool(self.converged[i, j])}")
-        atomic_write(path, "\n".join(lines) + "\n")
+        text = "\n".join(lines) + "\n"
+        if path is not None:
+            atomic_write(path, text)
+        return text
 
     def to_pandas(self):
         """A :class:`pandas.DataFrame` of one row per (system, point, eigenvalue), as :meth:`to_csv`.
@@ -115,8 +125,9 @@ class SweepResult:
 
 
 def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, controllers=None,
-                     measurement="measured", lag="corrected", convention="printed", e_dynamics="paper",
-                     quiet=True, executor="serial", workers=None, scheduler=None) -> SweepResult:
+                     measurement=DEFAULT_MEASUREMENT, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
+                     e_dynamics=DEFAULT_E_DYNAMICS, quiet=True, executor=IN_PROCESS_EXECUTOR, workers=None,
+                     scheduler=None) -> SweepResult:
     """Closed-loop eigenvalues of every controller as one plant parameter moves.
 
     Parameters

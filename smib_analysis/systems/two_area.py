@@ -28,6 +28,7 @@ from functools import cached_property
 
 import numpy as np
 
+from .. import choices as C
 from ..errors import SmibInputError, check_choice, check_real
 from . import kundur_data, powerflow
 from . import two_area_model as TM
@@ -66,7 +67,7 @@ class TwoAreaSystem:
     """
 
     def __init__(self, svc_bus: int = DEFAULT_SVC_BUS, B_C: float | None = None, T_r: float | None = None,
-                 lag: str = "corrected", convention: str = "printed", case=None, case_source: str = "package"):
+                 lag: str = C.DEFAULT_LAG, convention: str = C.DEFAULT_CONVENTION, case=None, case_source: str = "package"):
         from .. import model as smib_model
         check_choice("case_source", case_source, kundur_data.CASE_SOURCES)
         self.case = kundur_data.load_case(case_source) if case is None else case

@@ -25,6 +25,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from .. import choices as C
 from .. import model as _smib_model
 from .. import symbols as S
 
@@ -89,7 +90,7 @@ def symbols_for(n: int) -> TwoAreaSymbols:
 
 
 @lru_cache(maxsize=None)
-def network_equations(n: int, convention: str = "printed") -> dict:
+def network_equations(n: int, convention: str = C.DEFAULT_CONVENTION) -> dict:
     """The reduced network solved for the SVC-node voltage.
 
     Returns
@@ -133,7 +134,7 @@ def network_equations(n: int, convention: str = "printed") -> dict:
 
 
 @lru_cache(maxsize=None)
-def rhs(n: int, lag: str = "corrected", convention: str = "printed") -> sp.ImmutableMatrix:
+def rhs(n: int, lag: str = C.DEFAULT_LAG, convention: str = C.DEFAULT_CONVENTION) -> sp.ImmutableMatrix:
     """Right-hand side ``dx/dt`` of the states of :func:`symbols_for` (units in the module docstring).
 
     Parameters

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import choices as C
 from ..errors import SmibInputError, check_real
 
 __all__ = ["ANDES_FAULT_IMPEDANCE", "TwoAreaScenario", "TwoAreaRun", "line_trip_scenario", "tie_fault_scenario",
@@ -197,7 +198,7 @@ class _Lane:
 
 
 def simulate_open_loop(system, scenario: TwoAreaScenario, *, rtol: float = 1e-10, atol: float = 1e-12,
-                       dt_out: float = 0.01, method: str = "LSODA", t_out=None) -> TwoAreaRun:
+                       dt_out: float = 0.01, method: str = C.DEFAULT_METHOD, t_out=None) -> TwoAreaRun:
     """Integrate the open loop of ``system`` from its equilibrium through ``scenario``.
 
     Parameters
