@@ -46,7 +46,7 @@ from ..controllers.backstepping_like import BacksteppingLike, BacksteppingLikeGa
 from ..errors import SmibInputError, check_choice
 from . import two_area_model as TM
 
-__all__ = ["REFERENCES", "MEASUREMENTS", "LawSymbols", "law_symbols", "local_model", "local_fg",
+__all__ = ["REFERENCES", "MEASUREMENTS", "LawSymbols", "law_symbols", "reference_angles", "local_model", "local_fg",
            "decentralised_law", "DecentralisedLaw16"]
 
 #: angle references of the local model (see the module docstring)
@@ -83,7 +83,8 @@ def law_symbols(n: int) -> LawSymbols:
     return LawSymbols(n)
 
 
-def _theta(n: int, reference: str, ref_machine: int) -> tuple:
+def reference_angles(n: int, reference: str, ref_machine: int) -> tuple:
+    """``theta_i = delta_i - delta_ref`` (rad), symbolic; ``ref_machine`` 0-based (for ``"machine"``)."""
     y = TM.symbols_for(n)
     if reference == "coi":
         ref = sp.Add(*[m * d for m, d in zip(y.M, y.delta)]) / sp.Add(*y.M)
@@ -162,7 +163,7 @@ def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_mach
     check_choice("measurement", measurement, MEASUREMENTS)
     y, ls = TM.symbols_for(n), law_symbols(n)
     net = TM.network_equations(n, convention)
-    thetas = _theta(n, reference, ref_machine)
+    thetas = reference_angles(n, reference, ref_machine)
     ctl = BacksteppingLike()
     c_sym = BacksteppingLikeGains.symbols()
     u_f, u_r = [], None
