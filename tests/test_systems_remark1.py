@@ -159,3 +159,17 @@ def test_composite_rate_equals_the_derivative_of_v_along_the_flow(law, system):
     h = 1e-6
     V = lambda y: 0.5 * st.z(y) @ st.z(y)  # noqa: E731
     assert np.isclose(rate, (V(x + h * f) - V(x - h * f)) / (2 * h), rtol=1e-5)
+
+
+# ---------------------------------------------------------------- 5. CLI
+def test_cli_linear_two_area_controllers(capsys):
+    from tests.helpers import run_cli
+    code, out, err = run_cli(["linear", "--system", "two-area", "--controller", "open-loop",
+                              "--controller", "avr-pss"], capsys)
+    assert code == 0 and "two-area, avr-pss: x_e asymptotically stable" in out and "inter-area mode" in out
+
+
+def test_cli_linear_two_area_unknown_controller_is_one_line_exit_2(capsys):
+    from tests.helpers import run_cli
+    code, out, err = run_cli(["linear", "--system", "two-area", "--controller", "lqr"], capsys)
+    assert code == 2 and "decentralised-16" in err and len(err.strip().splitlines()) == 1

@@ -11,7 +11,11 @@ same computation as the report's small-signal section, :func:`smib_analysis.pipe
 powers, the SVC at its equilibrium; :mod:`smib_analysis.systems.two_area_linear`), its modes named by
 participation (inter-area, local per area); ``--json`` prints ``{"open_loop": {"eigenvalues", "damping",
 "wn", "participation", "states", "modes": [...], "named_modes": [{"name", "kind", "eigenvalue",
-"frequency_hz", "zeta", "machines", "area_share"}]}}``.
+"frequency_hz", "zeta", "machines", "area_share"}]}}``.  With ``--controller NAME`` (repeatable; the
+names of :data:`smib_analysis.systems.two_area_study.CONTROLLERS`: ``open-loop``, ``decentralised-16``,
+``decentralised-16-ref1``, ``avr-pss``, ``avr-pss-tuned``): each closed loop's stability, inter-area mode
+and rightmost eigenvalue (:func:`~smib_analysis.systems.two_area_study.linear_study`); ``--json`` prints
+``{name: {"stable", "inter_area", "rightmost", "modes"}}``.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ examples:
   smib-analysis linear --tr-reading first --set H=3.5 --json
   smib-analysis linear --controller lqr --controller examples/controllers/pss_avr.py:PssAvr
   smib-analysis linear --system two-area --svc-bus 7
+  smib-analysis linear --system two-area --controller decentralised-16 --controller avr-pss
 """
 
 
@@ -80,12 +85,41 @@ def _two_area_table(system, named) -> str:
     return "\n".join(lines)
 
 
+def _two_area_closed_loops(system, names, json_out) -> int:
+    import json
+
+    from ..systems.two_area_study import linear_study
+    study = linear_study(system, names)
+    if json_out is not None:
+        O.emit(json_out, json.dumps({k: {"stable": v["stable"], "inter_area": v["inter_area"].as_dict(),
+                                         "rightmost": v["rightmost"].as_dict(),
+                                         "modes": [m.as_dict() for m in v["modes"]]}
+                                     for k, v in study.items()}, indent=1))
+    if O.wants_text(json_out):
+        for name, v in study.items():
+            ia, rm = v["inter_area"], v["rightmost"]
+            print(f"two-area, {name}: x_e {'asymptotically stable' if v['stable'] else 'UNSTABLE'}; inter-area "
+                  f"mode {ia.eigenvalue.real:.4f}{ia.eigenvalue.imag:+.4f}j 1/s, zeta {ia.zeta:.4f}, "
+                  f"{ia.frequency_hz:.3f} Hz, area share {ia.area_share[0]:.2f}/{ia.area_share[1]:.2f}; "
+                  f"rightmost {rm.eigenvalue.real:.4f}{rm.eigenvalue.imag:+.4f}j 1/s")
+    return 0
+
+
 def _run_two_area(args) -> int:
     import json
 
     from ..systems.two_area_linear import two_area_modes
     O.check_outputs(args.json)
+    names, args.controller = args.controller, None
+    if names:
+        from ..errors import SmibInputError
+        from ..systems.two_area_study import CONTROLLERS
+        for n in names:
+            if n not in CONTROLLERS:
+                raise SmibInputError("--controller", n, "with --system two-area one of " + ", ".join(CONTROLLERS))
     system = O.two_area_from(args, "linear")
+    if names:
+        return _two_area_closed_loops(system, names, args.json)
     res, named = two_area_modes(system)
     if args.json is not None:
         d = res.as_dict()

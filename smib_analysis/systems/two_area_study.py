@@ -11,8 +11,8 @@ Controllers (:data:`CONTROLLERS`, name -> builder of the closed loop's ``control
 
 The **inter-area mode** of a closed loop: among the modes (``|lambda| >=`` :data:`.two_area_linear.ZERO_TOL`)
 whose machine states (``delta``, ``omega``) hold at least half of the participation and each area at least
-:data:`.two_area_linear.INTER_AREA_SHARE` of that, the oscillatory one with the largest machine-state
-share; if none is oscillatory (under the COI-referenced (16) it is not), the real one.
+:data:`.two_area_linear.INTER_AREA_SHARE` of that, the one with the largest machine-state share (it need
+not stay oscillatory: under the COI-referenced (16) it is a real eigenvalue).
 
 **Stability** (the criterion of :func:`remark1_verdict`): every eigenvalue in the open left half plane
 except the angle-reference eigenvalues ``|lambda| < ZERO_TOL`` (the absolute angle, and with ``D = 0``
@@ -114,9 +114,8 @@ def inter_area(rows) -> ModeRow:
     """The inter-area mode among :func:`modes_of` rows (module docstring)."""
     cands = [r for r in rows if abs(r.eigenvalue) >= ZERO_TOL and r.machine_share >= 0.5
              and min(r.area_share) >= INTER_AREA_SHARE]
-    osc = [r for r in cands if r.eigenvalue.imag > 0]
-    if osc or cands:
-        return max(osc or cands, key=lambda r: r.machine_share)
+    if cands:
+        return max(cands, key=lambda r: r.machine_share)
     return max((r for r in rows if abs(r.eigenvalue) >= ZERO_TOL), key=lambda r: min(r.area_share))
 
 
