@@ -28,7 +28,7 @@ import numpy as np
 from .two_area_linear import INTER_AREA_SHARE, ZERO_TOL
 
 __all__ = ["CONTROLLERS", "ModeRow", "closed_loop", "modes_of", "inter_area", "tune_pss", "linear_study",
-           "remark1_verdict"]
+           "remark1_verdict", "remark1_evidence"]
 
 #: K_STAB values (pu/pu) searched by :func:`tune_pss`
 PSS_GAIN_GRID = tuple(float(k) for k in (1, 2, 5, 10, 15, 20, 25, 30, 40, 50))
@@ -181,8 +181,10 @@ def remark1_verdict(study: dict, proof=None) -> dict:
     Returns
     -------
     dict
-        ``"holds"`` (bool: every reading of the extension in ``study`` is stable and the proof, if given,
-        closes), ``"stable_by_reading"``, ``"criterion"``, ``"reasons"`` (list of str), ``"numbers"`` (dict).
+        ``"status"``: ``"supported"`` (every reading of the extension in ``study`` keeps ``x_e``
+        asymptotically stable and the proof, if given, closes), ``"partly supported"`` (some reading is
+        stable, but not every one or the Lyapunov argument does not close), ``"not supported"`` (no reading
+        is stable); ``"holds"`` (``status == "supported"``), ``"stable_by_reading"``, ``"criterion"``, ``"reasons"`` (list of str), ``"numbers"`` (dict).
     """
     reasons, numbers, stable = [], {}, {}
     for reading in ("decentralised-16", "decentralised-16-ref1"):
@@ -213,9 +215,35 @@ def remark1_verdict(study: dict, proof=None) -> dict:
         if lyap_ok:
             reasons.append("Lyapunov argument closes: composite dV/dt negative definite near x_e")
     reasons.append("fault survival not judged: the two-area time domain is open loop only")
-    holds = bool(stable) and all(stable.values()) and lyap_ok is not False
-    return {"holds": holds, "stable_by_reading": stable,
+    if stable and all(stable.values()) and lyap_ok is not False:
+        status = "supported"
+    elif any(stable.values()):
+        status = "partly supported"
+    else:
+        status = "not supported"
+    return {"holds": status == "supported", "status": status, "stable_by_reading": stable,
             "criterion": ("the decentralised extension of (16) keeps x_e asymptotically stable (all closed-loop "
                           "eigenvalues but the angle reference in the open left half plane) and its Lyapunov "
                           "argument closes, or fails with the reason"),
             "reasons": reasons, "numbers": numbers}
+
+
+def remark1_evidence(system=None, sample=None) -> dict:
+    """The whole Remark 1 evidence: :func:`linear_study`, the PSS tuning, the proof records of both readings of
+    the decentralised law (:func:`.two_area_proof.proof_records`) and :func:`remark1_verdict`.
+
+    Returns
+    -------
+    dict
+        ``"study"``, ``"tuning"``, ``"proof"`` (``{reading: [CheckRecord]}``), ``"verdict"``.
+    """
+    from .two_area import TwoAreaSystem
+    from .two_area_control import DecentralisedLaw16
+    from .two_area_proof import proof_records
+    system = TwoAreaSystem() if system is None else system
+    study = linear_study(system)
+    proof = {"decentralised-16": proof_records(DecentralisedLaw16(system), sample),
+             "decentralised-16-ref1": proof_records(DecentralisedLaw16(system, reference="machine", ref_machine=1),
+                                                    sample)}
+    return {"study": study, "tuning": tune_pss(system), "proof": proof,
+            "verdict": remark1_verdict(study, [r for recs in proof.values() for r in recs])}
