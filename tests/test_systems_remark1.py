@@ -37,13 +37,13 @@ SMIB_VALUES = {S.X_dp: 0.3, S.X_T: 0.1, S.X_L: 0.5, S.V: 1.05, S.M: 0.04, S.D: 0
                S.B_C: 0.3, S.B_L0: 0.3, S.T_r: 0.02, S.P_m: 0.9, S.delta_e: 0.8, S.omega_s: 376.99}
 
 
-@pytest.mark.parametrize("measurement", TC.MEASUREMENTS)
-def test_law_reduces_to_the_smib_law_16_against_an_infinite_bus(measurement):
-    """Machine 1 against 'machine 2' = an infinite bus V/0 (reference machine 2), SVC between X'_d + X_T and
-    X_L: the decentralised law is the SMIB's law (16) (on the model with the network's I_d)."""
+@pytest.mark.parametrize("measurement,speed", [(m, "absolute") for m in TC.MEASUREMENTS] + [("measured", "reference")])
+def test_law_reduces_to_the_smib_law_16_against_an_infinite_bus(measurement, speed):
+    """Machine 1 against 'machine 2' = an infinite bus V/0 at omega_s (reference machine 2), SVC between
+    X'_d + X_T and X_L: the decentralised law is the SMIB's law (16) (on the model with the network's I_d)."""
     v = SMIB_VALUES
     y, ls = TM.symbols_for(2), TC.law_symbols(2)
-    law = TC.decentralised_law(2, 0, "machine", 1, measurement)
+    law = TC.decentralised_law(2, 0, "machine", 1, measurement, speed=speed)
     x1, xl = v[S.X_dp] + v[S.X_T], v[S.X_L]
     B = {(0, 0): -1 / x1, (0, 2): 1 / x1, (2, 0): 1 / x1, (1, 1): -1 / xl, (1, 2): 1 / xl, (2, 1): 1 / xl,
          (2, 2): -1 / x1 - 1 / xl}

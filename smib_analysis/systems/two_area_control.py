@@ -46,13 +46,17 @@ from ..controllers.backstepping_like import BacksteppingLike, BacksteppingLikeGa
 from ..errors import SmibInputError, check_choice
 from . import two_area_model as TM
 
-__all__ = ["REFERENCES", "MEASUREMENTS", "LawSymbols", "law_symbols", "reference_angles", "local_model", "local_fg",
+__all__ = ["REFERENCES", "MEASUREMENTS", "SPEEDS", "LawSymbols", "law_symbols", "reference_angles", "local_speeds",
+           "local_model", "local_fg",
            "decentralised_law", "DecentralisedLaw16"]
 
 #: angle references of the local model (see the module docstring)
 REFERENCES = ("coi", "machine")
 #: measurement models of the decentralised law
 MEASUREMENTS = ("measured", "local")
+#: the speed ``x2_i`` of the local model: ``"absolute"`` ``omega_i - omega_s`` (rad/s, the paper's x2, a local
+#: measurement); ``"reference"`` ``omega_i - omega_ref`` (the reference's speed: ``d x1/dt = x2`` exactly)
+SPEEDS = ("absolute", "reference")
 _CODEGEN_FORMAT = 1
 
 
@@ -83,14 +87,25 @@ def law_symbols(n: int) -> LawSymbols:
     return LawSymbols(n)
 
 
-def reference_angles(n: int, reference: str, ref_machine: int) -> tuple:
-    """``theta_i = delta_i - delta_ref`` (rad), symbolic; ``ref_machine`` 0-based (for ``"machine"``)."""
+def reference_angles(n: int, reference: str, ref_machine: int, what: str = "delta") -> tuple:
+    """``theta_i = delta_i - delta_ref`` (rad), symbolic; ``ref_machine`` 0-based (for ``"machine"``);
+    ``what="omega"``: the speeds ``omega_i - omega_ref`` (rad/s)."""
     y = TM.symbols_for(n)
+    v = y.delta if what == "delta" else y.omega
     if reference == "coi":
-        ref = sp.Add(*[m * d for m, d in zip(y.M, y.delta)]) / sp.Add(*y.M)
+        ref = sp.Add(*[m * d for m, d in zip(y.M, v)]) / sp.Add(*y.M)
     else:
-        ref = y.delta[ref_machine]
-    return tuple(d - ref for d in y.delta)
+        ref = v[ref_machine]
+    return tuple(d - ref for d in v)
+
+
+def local_speeds(n: int, reference: str, ref_machine: int, speed: str) -> tuple:
+    """``x2_i`` (rad/s) of :data:`SPEEDS`."""
+    check_choice("speed", speed, SPEEDS)
+    y = TM.symbols_for(n)
+    if speed == "absolute":
+        return tuple(w - S.omega_s for w in y.omega)
+    return reference_angles(n, reference, ref_machine, "omega")
 
 
 @lru_cache(maxsize=None)
@@ -137,7 +152,7 @@ def local_fg(n: int, i: int, lag: str = "corrected", convention: str = "printed"
 @lru_cache(maxsize=None)
 def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_machine: int = 0,
                       measurement: str = "measured", lag: str = "corrected",
-                      convention: str = "printed") -> sp.ImmutableMatrix:
+                      convention: str = "printed", speed: str = "absolute") -> sp.ImmutableMatrix:
     """The decentralised law (16): ``[u_f1, ..., u_fn, u_r]`` (pu), symbolic.
 
     Parameters
@@ -150,6 +165,8 @@ def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_mach
         :data:`REFERENCES`; ``ref_machine`` (0-based) for ``"machine"``.
     measurement : {"measured", "local"}
         :data:`MEASUREMENTS`.
+    speed : {"absolute", "reference"}
+        :data:`SPEEDS`.
     lag, convention : str
         As :func:`.two_area_model.rhs` (the law is designed on the same reading as the plant).
 
@@ -164,6 +181,7 @@ def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_mach
     y, ls = TM.symbols_for(n), law_symbols(n)
     net = TM.network_equations(n, convention)
     thetas = reference_angles(n, reference, ref_machine)
+    speeds = local_speeds(n, reference, ref_machine, speed)
     ctl = BacksteppingLike()
     c_sym = BacksteppingLikeGains.symbols()
     u_f, u_r = [], None
@@ -177,7 +195,7 @@ def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_mach
         g = sp.ImmutableMatrix([[0, 0], [0, 0], [g31, 0], [g41, g42]])
         v = ctl.law_from(f, g)
         x3 = lm["P3"]
-        sub = {S.x1: th - ls.theta_e[i], S.x2: y.omega[i] - S.omega_s, S.x3: x3, S.x4: P_E - x3,
+        sub = {S.x1: th - ls.theta_e[i], S.x2: speeds[i], S.x3: x3, S.x4: P_E - x3,
                S.M: y.M[i], S.D: y.D[i], S.P_m: y.P_m[i], S.T0: y.T0[i],
                **dict(zip(c_sym, ls.gains[3 * i:3 * i + 3]))}
         at = {th: thetas[i]}
@@ -202,6 +220,8 @@ class DecentralisedLaw16:
     svc_machine : int, optional
         1-based machine whose local model carries the SVC row (default: largest ``|Y_ks|``).
     measurement : {"measured", "local"}
+    speed : {"absolute", "reference"}
+        :data:`SPEEDS` (default ``"absolute"``, the paper's ``x2 = omega - omega_s``).
     """
 
     system: object
@@ -210,6 +230,7 @@ class DecentralisedLaw16:
     ref_machine: int = 1
     svc_machine: int | None = None
     measurement: str = "measured"
+    speed: str = "absolute"
 
     name = "decentralised_16"
     label = "Decentralised (16)"
@@ -220,6 +241,7 @@ class DecentralisedLaw16:
         n = self.system.n
         check_choice("reference", self.reference, REFERENCES)
         check_choice("measurement", self.measurement, MEASUREMENTS)
+        check_choice("speed", self.speed, SPEEDS)
         gains = self.gains
         if gains is None:
             gains = tuple(BacksteppingLikeGains() for _ in range(n))
@@ -245,11 +267,11 @@ class DecentralisedLaw16:
         n, y, ls = s.n, s.symbols, law_symbols(s.n)
         key = {"system": "two-area", "law": "decentralised_16", "n": n, "svc": self.svc_machine,
                "reference": self.reference, "ref": self.ref_machine, "measurement": self.measurement,
-               "lag": s.lag, "convention": s.convention, "format": _CODEGEN_FORMAT}
+               "speed": self.speed, "lag": s.lag, "convention": s.convention, "format": _CODEGEN_FORMAT}
 
         def build():
             law = decentralised_law(n, self.svc_machine - 1, self.reference, self.ref_machine - 1,
-                                    self.measurement, s.lag, s.convention)
+                                    self.measurement, s.lag, s.convention, self.speed)
             groups = (y.states, y.params, ls.extra)
             return {"law": (law, groups), "law_jac": (law.jacobian(sp.Matrix(y.states)), groups)}, {}
         return compiled_module(key, build, "math")

@@ -80,6 +80,7 @@ def _z(n: int, law: TC.DecentralisedLaw16):
     y, ls = TM.symbols_for(n), TC.law_symbols(n)
     net = TM.network_equations(n, law.system.convention)
     thetas = TC.reference_angles(n, law.reference, law.ref_machine - 1)
+    speeds = TC.local_speeds(n, law.reference, law.ref_machine - 1, law.speed)
     c_sym = BacksteppingLikeGains.symbols()
     P, Q = pq()
     out = []
@@ -87,7 +88,7 @@ def _z(n: int, law: TC.DecentralisedLaw16):
         lm = TC.local_model(n, i, law.system.convention)
         x3 = lm["P3"].xreplace({lm["theta"]: thetas[i]})
         P_E = net["P_E"][i] if law.measurement == "measured" else lm["P"].xreplace({lm["theta"]: thetas[i]})
-        sub = {S_.x1: thetas[i] - ls.theta_e[i], S_.x2: y.omega[i] - S_.omega_s, S_.x3: x3, S_.x4: P_E - x3,
+        sub = {S_.x1: thetas[i] - ls.theta_e[i], S_.x2: speeds[i], S_.x3: x3, S_.x4: P_E - x3,
                S_.M: y.M[i], S_.D: y.D[i], S_.P_m: y.P_m[i], **dict(zip(c_sym, ls.gains[3 * i:3 * i + 3]))}
         c1 = ls.gains[3 * i]
         out += [sub[S_.x1], c1 * sub[S_.x1] + sub[S_.x2], P.xreplace(sub), Q.xreplace(sub)]
@@ -107,7 +108,8 @@ class LyapunovStudy:
         s, law = self.system, self.law
         n, y, ls = s.n, s.symbols, TC.law_symbols(s.n)
         key = {"system": "two-area", "what": "V3 z", "n": n, "reference": law.reference, "ref": law.ref_machine,
-               "measurement": law.measurement, "convention": s.convention, "format": _CODEGEN_FORMAT}
+               "measurement": law.measurement, "speed": law.speed, "convention": s.convention,
+               "format": _CODEGEN_FORMAT}
 
         def build():
             z = _z(n, law)

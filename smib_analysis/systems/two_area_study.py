@@ -184,7 +184,8 @@ def remark1_verdict(study: dict, proof=None) -> dict:
         ``"status"``: ``"supported"`` (every reading of the extension in ``study`` keeps ``x_e``
         asymptotically stable and the proof, if given, closes), ``"partly supported"`` (some reading is
         stable, but not every one or the Lyapunov argument does not close), ``"not supported"`` (no reading
-        is stable); ``"holds"`` (``status == "supported"``), ``"stable_by_reading"``, ``"criterion"``, ``"reasons"`` (list of str), ``"numbers"`` (dict).
+        is stable); ``"holds"`` (``status == "supported"``), ``"stable_by_reading"``, ``"criterion"``,
+        ``"reasons"`` (list of str), ``"numbers"`` (dict).
     """
     reasons, numbers, stable = [], {}, {}
     for reading in ("decentralised-16", "decentralised-16-ref1"):
