@@ -215,7 +215,7 @@ def remark1_verdict(study: dict, proof=None) -> dict:
                 reasons.append(f"Lyapunov argument fails: {r.item} ({r.note})")
         if lyap_ok:
             reasons.append("Lyapunov argument closes: composite dV/dt negative definite near x_e")
-    reasons.append("fault survival not judged: the two-area time domain is open loop only")
+    reasons.append("fault survival not judged: no closed-loop tie-fault run or CCT in this evidence")
     if stable and all(stable.values()) and lyap_ok is not False:
         status = "supported"
     elif any(stable.values()):
