@@ -5,7 +5,9 @@
 ANDES's ``kundur_full`` case with flux-decay machines (the paper's (1) per machine) and the paper's
 TCR-FC SVC at a tie-corridor bus: data :mod:`.kundur_data`, power flow :mod:`.powerflow`, model
 :mod:`.two_area`, linear analysis :mod:`.two_area_linear`, open-loop time domain :mod:`.two_area_tds`,
-ANDES references :mod:`.andes_reference`.
+ANDES references :mod:`.andes_reference`; Remark 1 (the decentralised law (16) :mod:`.two_area_control`, the AVR+PSS
+baseline :mod:`.two_area_baseline`, the composite Lyapunov argument :mod:`.two_area_proof`, the study and
+verdict :mod:`.two_area_study`, the closed-loop time domain :mod:`.two_area_closed_tds`).
 Nothing here is imported at package import (no import-time work).
 """
 

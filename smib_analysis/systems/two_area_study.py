@@ -176,7 +176,8 @@ def remark1_verdict(study: dict, proof=None) -> dict:
     eigenvalue but the angle reference in the open left half plane), and its Lyapunov argument closes
     (``proof``: the :func:`.two_area_proof.proof_records` records; the composite ``dV/dt`` negative
     definite near ``x_e``) or fails with the reason.  The fault survival is not part of this judgement
-    (no closed-loop time domain of the two-area system yet); the verdict says so.
+    (the closed-loop tie fault and its CCT are not computed: :mod:`.two_area_closed_tds` has the line trip
+    only); the verdict says so.
 
     Returns
     -------
