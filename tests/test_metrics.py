@@ -71,3 +71,59 @@ def test_signal_metrics_keys_and_offset():
     assert m["overshoot"] == 0.0 and m["max"] == pytest.approx(y[-1])
     assert set(m) >= {"peak_deviation", "settling_2", "settling_5", "min", "final"}
     assert math.isnan(signal_metrics(t, y, stopped_early=True)["settling_2"])
+
+
+# ---------------------------------------------------------------- coarse grids with exactly known crossings
+# piecewise-linear signals on a 1 s grid: linear interpolation is exact, so the crossing is known by hand
+
+
+def test_settling_crossing_on_a_coarse_grid_is_interpolated_between_the_last_exit_and_the_next_sample():
+    t = np.arange(0.0, 21.0)                                  # 0, 1, ..., 20 s
+    y = np.zeros_like(t)
+    y[:3] = [1.0, 0.6, 0.2]                                   # final value 0, A = 1
+    # 2 % band (0.02): last sample outside is t = 2 (0.2), next inside t = 3 (0): 2 + 0.18/0.2 = 2.9 s
+    assert settling_time(t, y, 0.02) == pytest.approx(2.9, abs=1e-12)
+    # 5 % band (0.05): 2 + 0.15/0.2 = 2.75 s
+    assert settling_time(t, y, 0.05) == pytest.approx(2.75, abs=1e-12)
+
+
+def test_settling_crossing_on_a_coarse_grid_counts_from_t0_and_uses_the_final_value():
+    t = np.arange(0.0, 41.0, 2.0)                             # 0, 2, ..., 40 s
+    y = np.full_like(t, 3.0)                                  # final value 3, pre-event 3
+    y[2:5] = [3.0 - 0.5, 3.0 + 0.25, 3.0 + 0.05]              # t = 4, 6, 8; event at t0 = 4
+    # A = 0.5; band 2 % = 0.01: last exit t = 8 (0.05), next t = 10 (0): 8 + 2 * 0.04/0.05 = 9.6; minus t0
+    assert settling_time(t, y, 0.02, t0=4.0) == pytest.approx(9.6 - 4.0, abs=1e-12)
+    # band 5 % = 0.025: 8 + 2 * 0.025/0.05 = 9.0
+    assert settling_time(t, y, 0.05, t0=4.0) == pytest.approx(9.0 - 4.0, abs=1e-12)
+
+
+def test_settled_after_on_a_coarse_grid():
+    from smib_analysis.metrics import settled_after
+    t = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 10.0, 20.0])
+    dev = np.array([0.0, 1.0, 0.8, 0.4, 0.1, 0.0, 0.0])
+    # lim 0.3: last outside t = 3 (0.4), next t = 4 (0.1): 3 + 0.1/0.3 = 3.333...; from t0 = 1
+    assert settled_after(t, dev, 0.3, 1.0, 0.05) == pytest.approx(3.0 + 1.0 / 3.0 - 1.0, abs=1e-12)
+    # lim 0.05: last outside t = 4 (0.1), next t = 10 (0): 4 + 6 * 0.05/0.1 = 7
+    assert settled_after(t, dev, 0.05, 0.0, 0.05) == pytest.approx(7.0, abs=1e-12)
+    assert settled_after(t, dev, 1.0, 0.0, 0.05) == 0.0           # never outside
+    # a crossing at 7 s lies in the last 70 % of the window: not settled
+    assert settled_after(t, dev, 0.05, 0.0, 0.7) is None
+    assert settled_after(t, np.append(dev[:-1], 0.2), 0.05, 0.0, 0.05) is None  # outside at the end
+    # a flat step between samples (equal deviations): the next sample
+    assert settled_after(np.array([0.0, 1.0, 2.0]), np.array([0.5, 0.5, 0.5]), 0.1, 0.0, 0.0) is None
+
+
+def test_crossing_in_the_last_five_percent_is_not_settled_and_just_before_is():
+    t = np.arange(0.0, 101.0)                                 # 0..100 s: the tail is t > 95
+    y = np.zeros_like(t)
+    y[0], y[94] = 1.0, 0.04                                   # last exit at t = 94, band 0.02: 94.5
+    assert settling_time(t, y, 0.02) == pytest.approx(94.5, abs=1e-12)
+    y[94], y[95] = 0.0, 0.04                                  # crossing at 95.5 > 95: in the tail
+    assert math.isnan(settling_time(t, y, 0.02))
+
+
+def test_documented_metric_constants():
+    from smib_analysis import metrics
+    assert metrics.BANDS == (0.02, 0.05)
+    assert metrics.UNSETTLED_TAIL == 0.05
+    assert metrics.STEP_RATIO == 0.1
