@@ -236,3 +236,34 @@ def test_limits_are_documented_in_one_table():
         assert name in bounds.__doc__, name
     assert bounds.nfev_budget(1.0) == bounds.NFEV_BUDGET_FLOOR
     assert bounds.nfev_budget(3600.0) == 3600 * bounds.NFEV_PER_SECOND
+
+
+# the limits as the README's Reliability table states them, typed in: changing one is a visible decision
+README_LIMITS = {
+    "MAX_T_END": 3600.0, "MAX_OUTPUT_SAMPLES": 500_000, "MAX_EVENTS": 1000, "EVENT_TOL": 1e-9,
+    "MAX_DRAWS": 10_000, "MAX_STREAMED_DRAWS": 1_000_000,
+    "MAX_REGION_POINTS": 40_401, "MAX_STREAMED_REGION_POINTS": 1_002_001,
+    "MAX_CCT_POINTS": 1000, "MAX_STREAMED_CCT_POINTS": 20_000, "MIN_CCT_TOL": 1e-6, "MAX_CCT_T_MAX": 60.0,
+    "MAX_CHUNK_SIZE": 2000, "MAX_TASKS": 100_000, "MIN_TIME_BUDGET": 1e-3, "MAX_TIME_BUDGET": 86_400.0,
+    "MIN_MAX_STEP": 1e-6, "NFEV_BUDGET_FLOOR": 200_000, "NFEV_PER_SECOND": 20_000,
+    "MAX_PARAMETER": 1e6, "MIN_POSITIVE_PARAMETER": 1e-6, "MAX_WORKERS": 64, "MAX_INPUT_BYTES": 1024 * 1024,
+}
+
+
+@pytest.mark.parametrize("name, value", sorted(README_LIMITS.items()))
+def test_documented_limit_has_the_readme_value(name, value):
+    from smib_analysis import bounds
+    assert getattr(bounds, name) == value
+    assert bounds.LIMITS[name][0] == value
+
+
+def test_every_limit_is_in_the_readme_table():
+    from smib_analysis import bounds
+    assert set(bounds.LIMITS) <= set(README_LIMITS), set(bounds.LIMITS) - set(README_LIMITS)
+
+
+def test_evaluation_budget_formula():
+    from smib_analysis import bounds
+    # max(200 000, 20 000 x t_end / s): the floor holds up to t_end = 10 s
+    assert bounds.nfev_budget(0.5) == 200_000 and bounds.nfev_budget(10.0) == 200_000
+    assert bounds.nfev_budget(11.0) == 220_000 and bounds.nfev_budget(3600.0) == 72_000_000

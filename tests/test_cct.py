@@ -75,3 +75,23 @@ def test_result_export(tmp_path):
     text = (tmp_path / "c.csv").read_text()
     assert text.splitlines()[0].startswith("controller,location,P_m,reclose,cct")
     assert res.points[0].cct == pytest.approx(cct.critical_clearing_time(None, reclose=False).cct)
+
+
+def test_default_precision_without_passing_tol_matches_equal_area():
+    """The default tolerance (1 ms, documented) against the equal-area CCT, tol NOT passed."""
+    ref = _equal_area_cct(0.5)
+    got = cct.critical_clearing_time(None, location=0.5, reclose=False, classical=True)
+    assert not got.censored
+    # within 1 ms (plus the integrator's small error) of the independent value
+    assert got.cct - 2e-4 <= ref <= got.cct + 1e-3 + 2e-4, (got, ref)
+    # the bracket [T_MIN, T_MAX] = [1 ms, 2 s] halved until below 1 ms: ceil(log2(1.999 / 1e-3)) = 11
+    # bisection runs after the two end-point runs
+    assert got.runs == 2 + 11
+
+
+def test_cct_documented_values():
+    assert cct.TOL == 1e-3                      # "default 1 ms"
+    assert (cct.T_MIN, cct.T_MAX) == (1e-3, 2.0)
+    assert cct.T_FAULT == 0.5 and cct.RECLOSE_DELAY == 0.5 and cct.SETTLE_TIME == 20.0
+    assert cct.BAND == (0.01, 0.01, 0.01, 0.01)
+    assert (cct.RUN_METHOD, cct.RUN_RTOL, cct.RUN_ATOL) == ("DOPRI5", 1e-7, 1e-9)
