@@ -95,3 +95,26 @@ def test_cct_documented_values():
     assert cct.T_FAULT == 0.5 and cct.RECLOSE_DELAY == 0.5 and cct.SETTLE_TIME == 20.0
     assert cct.BAND == (0.01, 0.01, 0.01, 0.01)
     assert (cct.RUN_METHOD, cct.RUN_RTOL, cct.RUN_ATOL) == ("DOPRI5", 1e-7, 1e-9)
+
+
+def test_export_values_are_the_points_values(tmp_path):
+    """CSV and JSON cells parse back to the study's own numbers (exact), and to the documented meta."""
+    import csv
+    import json
+    res = cct.cct_study(["open_loop"], locations=(0.5, 0.2), reclose=(False,), workers=1)
+    res.to_csv(tmp_path / "c.csv")
+    res.to_json(tmp_path / "c.json")
+    with open(tmp_path / "c.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    data = json.loads((tmp_path / "c.json").read_text())
+    assert len(rows) == len(data["rows"]) == 2
+    assert [float(r["location"]) for r in rows] == [js["location"] for js in data["rows"]] == [0.2, 0.5]
+    for lam, row, js in zip((0.2, 0.5), rows, data["rows"]):
+        ref = cct.critical_clearing_time(None, location=lam, reclose=False)
+        assert (row["controller"], float(row["location"]), float(row["P_m"])) == ("open_loop", lam, 1.0)
+        assert (row["reclose"], row["censored"], row["classical"]) == ("False", "False", "False")
+        assert float(row["cct"]) == ref.cct and int(row["runs"]) == ref.runs == 2 + 11
+        assert js["cct"] == ref.cct and js["location"] == lam and js["reclose"] is False
+    assert data["meta"]["tol_s"] == 1e-3 and data["meta"]["t_fault_s"] == 0.5
+    # a fault nearer the SVC bus (lower fault-on power) clears sooner
+    assert float(rows[0]["cct"]) < float(rows[1]["cct"])

@@ -128,3 +128,31 @@ def test_bad_inputs_are_named():
         resolve_controller(get_controller("lqr"), gains=get_controller("lqr").gains)
     with pytest.raises(SmibInputError, match="limits"):
         ClosedLoop("lqr", limits="on")
+
+
+def test_guard_thresholds_are_the_documented_values():
+    from smib_analysis import closedloop as CL
+    assert CL.DELTA_MARGIN == 1e-3          # rad
+    assert CL.POWER_EPS == 1e-6             # pu
+    assert CL.XEQ_RATIO == 1e-2             # P_E 100 times its value without the SVC
+    assert CL.LAW_SINGULAR_RATIO == 1e-2    # of the divisor's magnitude at x_e
+    assert CL.EQ_TOL == 1e-9                # max |dy/dt| of an accepted equilibrium
+
+
+def test_guards_change_sign_at_literal_thresholds():
+    """Margins just inside and just outside the documented numbers (typed in, not the constants)."""
+    loop = ClosedLoop("immersion_invariance")
+    sync_lo, sync_hi, res, sing, law = loop.guards()
+    d = [1.0, 1.0, 1.0, 1.0]
+    assert sync_lo.margin([0.9e-3, 0, 1, 0.3], d) < 0 < sync_lo.margin([1.1e-3, 0, 1, 0.3], d)
+    assert sync_hi.margin([math.pi - 0.9e-3, 0, 1, 0.3], d) < 0 < sync_hi.margin([math.pi - 1.1e-3, 0, 1, 0.3], d)
+    y = [0.5, 0, 1, 0.3]
+    assert res.margin(y, [1, 1, 0.009]) < 0 < res.margin(y, [1, 1, 0.011])
+    assert sing.margin(y, [0.9e-6, 1.0, 1.0]) < 0 < sing.margin(y, [1.1e-6, 1.0, 1.0])
+    assert sing.margin(y, [1.0, -0.9e-6, 1.0]) < 0 < sing.margin(y, [1.0, -1.1e-6, 1.0])
+    (sc,) = loop.law_scales()
+    assert sc > 0
+    assert law.margin(y, [1, 1, 1, 0.009 * sc]) < 0 < law.margin(y, [1, 1, 1, -0.011 * sc])
+    # the open loop's lower synchronism bound for the classical model: -pi + 1e-3
+    lo = ClosedLoop(None).guards(delta_low=-math.pi + 1e-3)[0]
+    assert lo.margin([-math.pi + 0.9e-3, 0, 1, 0.3], d) < 0 < lo.margin([-math.pi + 1.1e-3, 0, 1, 0.3], d)

@@ -199,3 +199,39 @@ def test_cli_json(capsys, tmp_path):
     assert main(["simulate", "--scenario", str(f), "--controller", "open_loop", "--csv", str(tmp_path / "o.csv")]) == 0
     assert (tmp_path / "o.csv").exists()
     assert main(["simulate", "--measurement", "psychic"]) == 2
+
+
+def test_csv_export_values_follow_the_hand_network_formulas(tmp_path):
+    """Every CSV row: the network outputs recomputed by hand from the row's own delta, E, B_L and the stage.
+
+    Stage Thevenin values of Case 1 by hand (X_L = 0.2, each line 0.4, bolted fault mid-line):
+    pre-fault / reclosed (1, 0.2); fault (V_inf/3, 0.4 * 0.2 / 0.6); line open (1, 0.4).
+    """
+    import cmath
+    import csv
+    r = simulate("1", "lqr", t_end=3.0)
+    r.to_csv(tmp_path / "r.csv")
+    with open(tmp_path / "r.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == len(r.t)
+    stages = {"prefault": (1.0, 0.2), "fault": (1.0 / 3.0, 0.4 * 0.2 / 0.6), "line_open": (1.0, 0.4),
+              "reclosed": (1.0, 0.2)}
+    x1, b_c, delta_e, omega_s = 0.2 + 0.1, 0.3, 0.4964, 2 * math.pi * 60.0
+    seen = set()
+    for k, row in enumerate(rows):
+        v = {c: float(x) for c, x in row.items()}
+        name = r.segments[int(row["segment"])]["stage"]
+        seen.add(name)
+        V, X = stages[name]
+        d, E, bsh = v["delta"], v["E"], v["B_L"] - b_c
+        vm = (E * cmath.exp(1j * d) / x1 + V / X) / (1 / x1 + 1 / X - bsh)
+        p_e = E * V * math.sin(d) / (x1 + X)
+        P_E = E * V * math.sin(d) / (x1 + X - x1 * X * bsh)
+        assert v["V_t"] == pytest.approx(abs(vm), rel=1e-9), (k, name)
+        assert (v["P_E"], v["P_e"], v["P_svc"]) == pytest.approx((P_E, p_e, P_E - p_e), rel=1e-9, abs=1e-12), k
+        assert (v["x1"], v["x2"]) == pytest.approx((d - delta_e, v["omega"] - omega_s), abs=1e-9)
+        assert (v["x3"], v["x4"]) == pytest.approx((p_e, P_E - p_e), rel=1e-9, abs=1e-12)  # measured: the stage's
+        assert v["u_f"] == v["u_f_cmd"]                                                  # no limits
+        # the exported numbers are the result's own, exactly (repr round trip)
+        assert (v["t"], v["delta"], v["V_t"]) == (r.t[k], r.delta[k], r.V_t[k])
+    assert seen == set(stages)
