@@ -127,3 +127,74 @@ def test_documented_metric_constants():
     assert metrics.BANDS == (0.02, 0.05)
     assert metrics.UNSETTLED_TAIL == 0.05
     assert metrics.STEP_RATIO == 0.1
+
+
+def test_non_finite_or_too_short_signals_have_no_metrics():
+    t = np.arange(0.0, 5.0)
+    assert math.isnan(settling_time(t, [0.0, 1.0, math.nan, 0.0, 0.0]))
+    assert math.isnan(settling_time(t, [0.0, 1.0, math.inf, 0.0, 0.0]))
+    assert math.isnan(settling_time([0.0], [1.0]))
+    assert math.isnan(settling_time(t, [1.0, 0.5, 0.0, 0.0, 0.0], t0=4.0))  # one sample after t0
+    assert math.isnan(overshoot(t, [0.0, 1.0, math.nan, 0.0, 0.0]))
+    assert math.isnan(overshoot([0.0], [1.0]))
+    assert math.isnan(peak_deviation(t, np.zeros(5), t0=9.0))
+    assert control_effort([0.0], [2.0], 1.5) == (0.5, 0.0)
+
+
+class _FakeResult:
+    """The attributes result_metrics reads, on a 1 s grid with hand-made signals."""
+
+    def __init__(self, status="ok"):
+        self.t = np.arange(0.0, 11.0)                                     # 0..10 s
+        self.events = [{"t": 1.0, "kind": "fault"}]
+        self.status, self.synchronism, self.t_stop = status, True, 10.0
+        self.delta = np.array([0.5, 0.5, 1.5, 0.9, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5])
+        self.speed_deviation = np.array([0.0, 0.0, 2.0, -3.0, 1.0, 0, 0, 0, 0, 0, 0])
+        self.V_t = np.array([1.0, 1.0, 0.8, 0.9, 1.0, 1, 1, 1, 1, 1, 1])
+        self.P_E = np.array([1.0, 1.0, 0.0, 2.0, 1.0, 1, 1, 1, 1, 1, 1])
+        self.u_f = np.array([1.5, 1.5, 3.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5])
+        self.B_L = np.array([0.3, 0.3, 0.3, -0.7, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3])
+        self.equilibrium = {"u_f": 1.5, "B_L": 0.3}
+        self.limit_time = {"u_f": 0.25}
+
+
+def test_result_metrics_by_hand():
+    from smib_analysis.metrics import result_metrics
+    m = result_metrics(_FakeResult())
+    assert (m["status"], m["synchronism"], m["t_stop"]) == ("ok", True, 10.0)
+    assert (m["delta_max"], m["delta_min"], m["delta_final"]) == (1.5, 0.5, 0.5)
+    assert m["omega_dev_max"] == 3.0 and m["vt_min"] == 0.8
+    assert (m["uf_min"], m["uf_max"], m["bl_min"], m["bl_max"]) == (1.5, 3.5, -0.7, 0.3)
+    # |u_f - 1.5| = 2 at t = 2 only: a triangle of base 2 s, integral 2 pu s; |B_L - 0.3| = 1 at t = 3: 1 pu s
+    assert (m["uf_effort_peak"], m["uf_effort_integral"]) == (2.0, 2.0)
+    assert (m["bl_effort_peak"], m["bl_effort_integral"]) == (1.0, 1.0)
+    assert m["limit_time_u_f"] == 0.25
+    # delta: A = 1 (at t = 2), 2 % band: last exit t = 3 (0.4), next t = 4 (0): 3 + 0.38/0.4 = 3.95, minus t0 = 1
+    assert m["settling_time_delta"] == pytest.approx(2.95, abs=1e-12) == m["delta_settling_2"]
+    assert m["settling_time_delta_5"] == pytest.approx(3.0 + 0.35 / 0.4 - 1.0, abs=1e-12)
+    assert m["delta_peak_deviation"] == 1.0 and m["omega_peak_deviation"] == -3.0
+    assert m["vt_peak_deviation"] == pytest.approx(-0.2) and m["pe_peak_deviation"] in (-1.0, 1.0)
+    # P_E: deviation -1 at t = 2 (first of the two equal magnitudes), recovery overshoot past the final value
+    # on the opposite side after the peak: +1 / |-1| = 1
+    assert m["pe_peak_deviation"] == -1.0 and m["pe_overshoot"] == 1.0
+    assert m["omega_overshoot"] == pytest.approx(1.0 / 3.0)
+
+
+def test_result_metrics_of_a_run_that_stopped_early_have_no_settling_time():
+    from smib_analysis.metrics import result_metrics
+    m = result_metrics(_FakeResult(status="lost_synchronism"))
+    assert math.isnan(m["settling_time_delta"]) and math.isnan(m["settling_time_delta_5"])
+    assert math.isnan(m["vt_settling_2"]) and m["delta_max"] == 1.5
+
+
+def test_signal_metrics_values_on_a_coarse_grid():
+    t = np.arange(0.0, 11.0)
+    y = np.array([2.0, 2.0, 3.0, 2.5, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0])
+    m = signal_metrics(t, y, t0=1.0)
+    assert (m["max"], m["min"], m["final"], m["final_offset"], m["peak_deviation"]) == (3.0, 2.0, 2.0, 0.0, 1.0)
+    # 2 %: last exit t = 3 (0.5), next t = 4 (0): 3 + 0.48/0.5 = 3.96 -> 2.96 from t0; 5 %: 3 + 0.45/0.5 - 1
+    assert m["settling_2"] == pytest.approx(2.96, abs=1e-12) and m["settling_5"] == pytest.approx(2.9, abs=1e-12)
+    assert m["overshoot"] == 0.0
+    # y0 given explicitly: the offset and the peak are relative to it
+    m = signal_metrics(t, y, t0=1.0, y0=1.0)
+    assert m["final_offset"] == 1.0 and m["peak_deviation"] == 2.0
