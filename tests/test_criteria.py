@@ -96,3 +96,21 @@ def test_claim_verdict_at_one_and_a_half_percent(ratio, verdict):
     ev["cases"]["2"][PROPOSED] = _run(ratio)
     (res,) = evaluate_claims({"only": ev}, claims=[c for c in CLAIMS if c.key == "case2_better_than_ii"])
     assert res.verdict == verdict, res.evidence
+
+
+def test_tie_includes_the_exact_boundary_and_equal_zeros():
+    # |100 - 99| = 1 = 0.01 * 100 exactly (binary floating point): on the boundary is a tie
+    assert 0.01 * 100.0 == 1.0
+    assert K.tie(100.0, 99.0) and K.tie(99.0, 100.0) and not K.better(99.0, 100.0)
+    assert K.tie(0.0, 0.0) and not K.better(0.0, 0.0)
+
+
+def test_better_passes_its_own_tolerance_to_the_tie():
+    # 3 % apart: better at the default 1 %, a tie at rel = 5 %, better again at rel = 2 %
+    assert K.better(0.97, 1.0) and not K.better(0.97, 1.0, rel=0.05) and K.better(0.97, 1.0, rel=0.02)
+    assert K.tie(0.97, 1.0, rel=0.05) and not K.tie(0.97, 1.0, rel=0.02)
+
+
+def test_nan_is_never_better_even_against_inf():
+    assert not K.better(math.nan, math.inf) and not K.better(math.inf, math.nan)
+    assert not K.better(math.nan, math.nan)
