@@ -119,3 +119,31 @@ def test_bad_fault_options_raise_named_error(kw):
 def test_unknown_stage_name():
     with pytest.raises(SmibInputError, match="stage"):
         N.stage("postfault", P)
+
+
+def test_stage_by_name_passes_the_parameters_and_the_fault_options():
+    p = P.replace(X_L=0.3, V_inf=1.05)
+    # by hand: one line 0.6; a bolted fault at 0.25 of a line: V_inf 0.25/1.25, 0.6 * 0.25/1.25
+    st = N.stage("fault", p, location=0.25)
+    assert (st.name, st.location, st.reactance) == ("fault", 0.25, 0.0)
+    assert (st.V_th, st.X_th) == pytest.approx((1.05 * 0.2, 0.6 * 0.2), rel=1e-12)
+    # a fault through X_f = 0.1 at 0.5: F is 0.3 from m, 0.3 from inf, 0.1 to ground (star-delta by hand)
+    st = N.stage("fault", p, location=0.5, reactance=0.1)
+    # Thevenin at m: the healthy line 0.6 to inf in parallel with 0.3 + (0.3 || 0.1) to a source
+    # V_inf 0.1/(0.3 + 0.1) = 0.25 V_inf
+    z_f = 0.3 + 0.3 * 0.1 / 0.4
+    v_f = 1.05 * 0.1 / 0.4
+    x_th = 0.6 * z_f / (0.6 + z_f)
+    v_th = (1.05 / 0.6 + v_f / z_f) * x_th
+    assert (st.V_th, st.X_th, st.reactance) == pytest.approx((v_th, x_th, 0.1), rel=1e-12)
+    for name, v, x in (("prefault", 1.05, 0.3), ("line_open", 1.05, 0.6), ("reclosed", 1.05, 0.3)):
+        st = N.stage(name, p)
+        assert (st.name, st.V_th, st.X_th) == (name, pytest.approx(v, rel=1e-12), pytest.approx(x, rel=1e-12))
+    assert N.line_reactance(p) == 0.6
+
+
+def test_unknown_stage_message_names_the_value_and_the_choices():
+    with pytest.raises(SmibInputError) as exc:
+        N.stage("postfault", P)
+    assert str(exc.value) == ("stage = 'postfault' is invalid: allowed one of 'prefault', 'fault', 'line_open', "
+                              "'reclosed'")

@@ -1,6 +1,6 @@
 """Mutation testing of the core modules with mutmut 3, one module at a time, with a fast targeted test selection.
 
-Usage (from the repository root, a fresh clone is enough; mutmut is in the ``test`` extra)::
+Usage (from the repository root of a fresh clone, after ``pip install -e .[mutation]``)::
 
     python tools/mutation.py                          # every module of MODULES (slow: hours on 2 cores)
     python tools/mutation.py --module metrics          # one module, every mutant
