@@ -10,7 +10,7 @@ from smib_analysis.claims import Claim, MissingEvidence, Reading, closest_readin
 from smib_analysis.claims import criteria as K
 from smib_analysis.claims.evidence import settle_time
 from smib_analysis.claims.readings import AXIS_ORDER, model_defaults
-from smib_analysis.claims.verdicts import NOT_MEASURABLE, dependence
+from smib_analysis.claims.verdicts import NOT_MEASURABLE, Cell, dependence
 from smib_analysis.config import ReportConfig
 
 VARIANTS = {r.key: r for r in product({"tr_reading": ("second", "first"), "measurement": ("measured", "nominal",
@@ -155,3 +155,104 @@ def test_ties_and_better():
     assert K.tie(5.054627435, 5.054627399) and not K.better(5.054627399, 5.054627435)
     assert K.better(1.0, 1.0 / (1 - 2 * K.TIE_REL)) and not K.better(1.0, 1.005)
     assert K.better(3.0, math.inf) and not K.better(math.inf, math.inf) and not K.better(math.inf, 3.0)
+
+
+# ---------------------------------------------------------------- the framework's plain data and edge cases
+
+def test_claim_result_as_dict_and_per_variant_by_hand():
+    two = {"a": {"axis": "x"}, "b": {"axis": "y"}}
+
+    def check(ev):
+        if ev["v"] == "b":
+            return "b-text", False
+        return "a-text", True
+    (r,) = evaluate_claims({"a": {"v": "a"}, "b": {"v": "b"}}, two, claims=[Claim("k", "S", "Q", "C", check)],
+                           axes=("axis",))
+    assert r.verdict == "depends on axis" and r.depends_on == ("axis",) and r.evidence == "a-text"
+    assert r.per_variant == {"a": ("a-text", True), "b": ("b-text", False)}
+    assert r.as_dict() == {
+        "key": "k", "source": "S", "quote": "Q", "criterion": "C", "verdict": "depends on axis",
+        "evidence": "a-text", "depends_on": ["axis"],
+        "by_reading": [{"reading": ["x"], "outcome": "holds"}, {"reading": ["y"], "outcome": "fails"}],
+        "coverage": {"evaluated": 2, "variants": 2},
+        "cells": {"a": {"outcome": "holds", "evidence": "a-text"}, "b": {"outcome": "fails", "evidence": "b-text"}}}
+
+
+def test_default_variant_gives_the_evidence_text_and_readings_default_to_the_variants():
+    ev = {"a": {"t": "first"}, "b": {"t": "second"}}
+    claim = [Claim("k", "S", "Q", "C", lambda e: (e["t"], e["t"] == "first"))]
+    (r,) = evaluate_claims(ev, claims=claim)
+    assert r.evidence == "first" and r.verdict == "depends on variant" and r.depends_on == ("variant",)
+    (r,) = evaluate_claims(ev, claims=claim, default="b")
+    assert r.evidence == "second"
+    assert dict(r.by_reading) == {("a",): "holds", ("b",): "fails"}
+
+
+def test_where_evaluated_verdicts_and_not_measurable():
+    def check(ev):
+        if ev["v"] == "c":
+            raise MissingEvidence("gone")
+        return "t", ev["out"]
+    for out, verdict in ((False, "not supported where evaluated"), (NOT_MEASURABLE, "not measurable where evaluated"),
+                         (True, "supported where evaluated")):
+        ev = {v: {"v": v, "out": out} for v in "abc"}
+        (r,) = evaluate_claims(ev, claims=[Claim("k", "S", "Q", "C", check)])
+        assert r.verdict == verdict and r.coverage == (2, 3)
+        assert r.cells["c"] == Cell("not evaluated", "missing evidence: gone")
+        assert r.per_variant["c"] == ("missing evidence: gone", None)
+    # a truthy non-boolean is "holds", a falsy one "fails"
+    (r,) = evaluate_claims({"a": {}}, claims=[Claim("k", "S", "Q", "C", lambda e: ("t", 1))])
+    assert r.cells["a"] == Cell("holds", "t")
+    (r,) = evaluate_claims({"a": {}}, claims=[Claim("k", "S", "Q", "C", lambda e: ("t", 0))])
+    assert r.cells["a"] == Cell("fails", "t")
+
+
+def test_not_evaluated_combination_in_the_reading_table():
+    readings = {"a": {"x": 1, "y": 1}, "b": {"x": 2, "y": 1}, "c": {"x": 3, "y": 2}}
+
+    def check(ev):
+        if ev["v"] == "c":
+            raise MissingEvidence("m")
+        return "t", ev["v"] == "a"
+    (r,) = evaluate_claims({v: {"v": v} for v in "abc"}, readings, claims=[Claim("k", "S", "Q", "C", check)],
+                           axes=("y", "x"))
+    # y does not separate a from b; x does
+    assert r.depends_on == ("x",) and r.verdict == "depends on x"
+    assert dict(r.by_reading) == {(1,): "holds", (2,): "fails", (3,): "not evaluated"}
+
+
+def test_dependence_on_every_varying_axis_when_no_subset_decides():
+    readings = {"a": {"x": 1, "y": 1}, "b": {"x": 1, "y": 1}, "c": {"x": 2, "y": 1}}
+    # a and b read alike but differ: no set of axes determines the outcome; only x varies
+    assert dependence({"a": "holds", "b": "fails", "c": "holds"}, readings, ("x", "y")) == ("x",)
+    # among sets of one size the first axis in the given order wins
+    both = {"a": {"x": 1, "y": 1}, "b": {"x": 2, "y": 2}}
+    assert dependence({"a": "holds", "b": "fails"}, both, ("y", "x")) == ("y",)
+    assert dependence({"a": "holds", "b": "fails"}, both, ("x", "y")) == ("x",)
+
+
+def test_all_parts_joins_texts_and_needs_every_part_true():
+    from smib_analysis.claims.verdicts import all_parts
+    assert all_parts([("a", True), ("b", True)]) == ("a; b", True)
+    assert all_parts([("a", True), ("b", False)]) == ("a; b", False)
+    assert all_parts([("a", True), ("b", 1)]) == ("a; b", False)   # only True counts
+    assert all_parts([]) == ("", True)
+
+
+def test_evaluate_claims_refuses_inconsistent_arguments():
+    claim = [Claim("k", "S", "Q", "C", lambda e: ("t", True))]
+    with pytest.raises(ValueError, match="^evidence of at least one variant is needed$"):
+        evaluate_claims({}, claims=claim)
+    with pytest.raises(ValueError, match=r"^no reading given for variant\(s\) b, c$"):
+        evaluate_claims({"a": {}, "b": {}, "c": {}}, {"a": {"v": 1}}, claims=claim)
+    with pytest.raises(ValueError, match="^default variant 'z' has no evidence$"):
+        evaluate_claims({"a": {}}, claims=claim, default="z")
+
+
+def test_framework_vocabulary():
+    from smib_analysis.claims import verdicts as V
+    assert V.NOT_MEASURABLE == "not measurable"
+    assert V.OUTCOMES == ("holds", "fails", "not measurable", "not evaluated")
+    assert V.VERDICTS == ("supported", "not supported", "not measurable", "supported where evaluated",
+                          "not supported where evaluated", "not measurable where evaluated", "depends on <axes>",
+                          "not evaluated")
