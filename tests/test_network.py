@@ -147,3 +147,44 @@ def test_unknown_stage_message_names_the_value_and_the_choices():
         N.stage("postfault", P)
     assert str(exc.value) == ("stage = 'postfault' is invalid: allowed one of 'prefault', 'fault', 'line_open', "
                               "'reclosed'")
+
+
+# ---------------------------------------------------------------- thevenin on small hand-solved networks
+
+def test_thevenin_refuses_a_shorted_infinite_bus():
+    for branches in ([("inf", "gnd", 0.0), ("m", "inf", 0.3)], [("m", "inf", 0.3), ("gnd", "inf", 0.0)],
+                     [("inf", "a", 0.0), ("m", "inf", 0.3), ("a", "gnd", 0.0)]):
+        with pytest.raises(ValueError, match="^the infinite bus is short-circuited to ground$"):
+            N.thevenin(branches, 1.0)
+
+
+@pytest.mark.parametrize("short", [("a", "gnd", 0.0), ("gnd", "a", 0.0)])
+def test_thevenin_with_a_bus_grounded_through_zero_reactance(short):
+    # m -0.2- a, a grounded; m -0.4- inf: divider 0.2/0.6 and 0.4 || 0.2
+    v, x = N.thevenin([("m", "a", 0.2), short, ("m", "inf", 0.4)], 1.2)
+    assert (v, x) == pytest.approx((1.2 * 0.2 / 0.6, 0.4 * 0.2 / 0.6), rel=1e-12)
+
+
+@pytest.mark.parametrize("short", [("b", "inf", 0.0), ("inf", "b", 0.0)])
+def test_thevenin_with_a_bus_tied_to_the_infinite_bus(short):
+    # m -0.3- b, b is the infinite bus; m -0.6- ground: divider 0.6/0.9 and 0.3 || 0.6
+    v, x = N.thevenin([("m", "b", 0.3), short, ("m", "gnd", 0.6)], 0.9)
+    assert (v, x) == pytest.approx((0.9 * 0.6 / 0.9, 0.3 * 0.6 / 0.9), rel=1e-12)
+
+
+def test_thevenin_of_a_port_merged_into_the_infinite_bus_or_ground():
+    assert N.thevenin([("m", "inf", 0.0), ("m", "gnd", 0.5)], 1.1) == (1.1, 0.0)
+    assert N.thevenin([("inf", "m", 0.0), ("m", "gnd", 0.5)], 1.1) == (1.1, 0.0)
+    assert N.thevenin([("m", "gnd", 0.0), ("m", "inf", 0.5)], 1.1) == (0.0, 0.0)
+
+
+def test_thevenin_skips_a_branch_shorted_by_a_zero_reactance_and_keeps_the_rest():
+    # the 0.7 branch joins m to a, which is m itself: it carries nothing; the rest is 0.4 to inf, 0.2 to ground
+    v, x = N.thevenin([("m", "a", 0.0), ("m", "a", 0.7), ("m", "inf", 0.4), ("m", "gnd", 0.2)], 1.0)
+    assert (v, x) == pytest.approx((0.2 / 0.6, 0.4 * 0.2 / 0.6), rel=1e-12)
+
+
+def test_thevenin_of_another_port_and_a_ladder():
+    # inf -0.1- p -0.2- q -0.3- gnd, port q: V = 0.3/0.6, X = 0.3 || 0.3
+    v, x = N.thevenin([("inf", "p", 0.1), ("p", "q", 0.2), ("q", "gnd", 0.3)], 1.0, port="q")
+    assert (v, x) == pytest.approx((0.5, 0.15), rel=1e-12)
