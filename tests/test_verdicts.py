@@ -256,3 +256,35 @@ def test_framework_vocabulary():
     assert V.VERDICTS == ("supported", "not supported", "not measurable", "supported where evaluated",
                           "not supported where evaluated", "not measurable where evaluated", "depends on <axes>",
                           "not evaluated")
+
+
+def test_coverage_in_plain_data_counts_evaluated_and_all_cells():
+    def check(ev):
+        if ev["v"] == "c":
+            raise MissingEvidence("m")
+        return "t", True
+    (r,) = evaluate_claims({v: {"v": v} for v in "abc"}, claims=[Claim("k", "S", "Q", "C", check)])
+    assert r.as_dict()["coverage"] == {"evaluated": 2, "variants": 3}
+
+
+def test_readings_may_be_plain_objects_with_attributes():
+    from types import SimpleNamespace
+    readings = {"a": SimpleNamespace(x=1), "b": SimpleNamespace(x=2)}
+    (r,) = evaluate_claims({"a": {"v": "a"}, "b": {"v": "b"}}, readings,
+                           claims=[Claim("k", "S", "Q", "C", lambda e: ("t", e["v"] == "a"))], axes=("x",))
+    assert r.depends_on == ("x",) and dict(r.by_reading) == {(1,): "holds", (2,): "fails"}
+
+
+def test_a_reading_combination_with_an_evaluated_cell_shows_its_outcome():
+    # variants sharing a value of the deciding axis: one evaluated, one not; the evaluated outcome is shown
+    readings = {f"{o}{i}": {"x": o, "y": i} for o in ("h", "f", "n") for i in (0, 1)}
+    out = {"h": True, "f": False, "n": NOT_MEASURABLE}
+
+    def check(ev):
+        if ev["v"].endswith("1"):
+            raise MissingEvidence("m")
+        return "t", out[ev["v"][0]]
+    (r,) = evaluate_claims({v: {"v": v} for v in readings}, readings, claims=[Claim("k", "S", "Q", "C", check)],
+                           axes=("x", "y"))
+    assert r.depends_on == ("x",)
+    assert dict(r.by_reading) == {("h",): "holds", ("f",): "fails", ("n",): NOT_MEASURABLE}
