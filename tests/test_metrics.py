@@ -198,3 +198,14 @@ def test_signal_metrics_values_on_a_coarse_grid():
     # y0 given explicitly: the offset and the peak are relative to it
     m = signal_metrics(t, y, t0=1.0, y0=1.0)
     assert m["final_offset"] == 1.0 and m["peak_deviation"] == 2.0
+
+
+def test_result_metrics_without_events_count_from_zero():
+    from smib_analysis.metrics import result_metrics
+    r = _FakeResult()
+    r.events = []
+    m = result_metrics(r)
+    # the same delta as above, now counted from t = 0: last exit t = 3 (0.4), next t = 4: 3.95 s
+    assert m["settling_time_delta"] == pytest.approx(3.95, abs=1e-12)
+    # the peak deviation is taken over the whole run, from the first sample (0.5 rad)
+    assert m["delta_peak_deviation"] == 1.0
