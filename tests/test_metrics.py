@@ -209,3 +209,20 @@ def test_result_metrics_without_events_count_from_zero():
     assert m["settling_time_delta"] == pytest.approx(3.95, abs=1e-12)
     # the peak deviation is taken over the whole run, from the first sample (0.5 rad)
     assert m["delta_peak_deviation"] == 1.0
+
+
+def test_overshoot_on_coarse_grids_by_hand():
+    t = np.arange(0.0, 11.0)
+    # a step from the given y0 = 0 to 1 with a 1.2 peak: overshoot 0.2 / 1 (not relative to y[0] = 0.5)
+    y = np.array([0.5, 0.5, 1.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+    assert overshoot(t, y, t0=1.0, y0=0.0) == pytest.approx(0.2, abs=1e-12)
+    assert overshoot(t, y, t0=1.0) == pytest.approx(0.2 / 0.5, abs=1e-12)      # y0 = y[0] = 0.5
+    # net change 0.1 against A = 0.5: a step (0.1 > STEP_RATIO * A = 0.05), overshoot 0.1 / 0.1
+    z = np.array([0.0, -0.4, 0.2, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1])
+    assert overshoot(t, z) == pytest.approx(1.0, abs=1e-12)
+    # net change 0.04 against A = 0.5: a recovery; the excursion past the final value after the peak, 0.1/0.5
+    w = z + np.where(t == 0.0, 0.06, 0.0)                                      # y0 = 0.06, final 0.1
+    assert overshoot(t, w) == pytest.approx(0.1 / 0.5, abs=1e-12)
+    # two samples after t0 are enough
+    assert overshoot([0.0, 1.0], [0.0, 1.0]) == 0.0
+    assert overshoot([0.0, 1.0, 2.0], [0.0, 0.0, 1.0], t0=1.0) == 0.0
