@@ -288,3 +288,9 @@ def test_a_reading_combination_with_an_evaluated_cell_shows_its_outcome():
                            axes=("x", "y"))
     assert r.depends_on == ("x",)
     assert dict(r.by_reading) == {("h",): "holds", ("f",): "fails", ("n",): NOT_MEASURABLE}
+
+
+def test_a_uniform_verdict_has_no_reading_table():
+    for holds in (True, False, NOT_MEASURABLE):
+        r = _judge(lambda ev, h=holds: ("t", h))
+        assert r.depends_on == () and r.by_reading == ()
