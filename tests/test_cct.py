@@ -75,3 +75,46 @@ def test_result_export(tmp_path):
     text = (tmp_path / "c.csv").read_text()
     assert text.splitlines()[0].startswith("controller,location,P_m,reclose,cct")
     assert res.points[0].cct == pytest.approx(cct.critical_clearing_time(None, reclose=False).cct)
+
+
+def test_default_precision_without_passing_tol_matches_equal_area():
+    """The default tolerance (1 ms, documented) against the equal-area CCT, tol NOT passed."""
+    ref = _equal_area_cct(0.5)
+    got = cct.critical_clearing_time(None, location=0.5, reclose=False, classical=True)
+    assert not got.censored
+    # within 1 ms (plus the integrator's small error) of the independent value
+    assert got.cct - 2e-4 <= ref <= got.cct + 1e-3 + 2e-4, (got, ref)
+    # the bracket [T_MIN, T_MAX] = [1 ms, 2 s] halved until below 1 ms: ceil(log2(1.999 / 1e-3)) = 11
+    # bisection runs after the two end-point runs
+    assert got.runs == 2 + 11
+
+
+def test_cct_documented_values():
+    assert cct.TOL == 1e-3                      # "default 1 ms"
+    assert (cct.T_MIN, cct.T_MAX) == (1e-3, 2.0)
+    assert cct.T_FAULT == 0.5 and cct.RECLOSE_DELAY == 0.5 and cct.SETTLE_TIME == 20.0
+    assert cct.BAND == (0.01, 0.01, 0.01, 0.01)
+    assert (cct.RUN_METHOD, cct.RUN_RTOL, cct.RUN_ATOL) == ("DOPRI5", 1e-7, 1e-9)
+
+
+def test_export_values_are_the_points_values(tmp_path):
+    """CSV and JSON cells parse back to the study's own numbers (exact), and to the documented meta."""
+    import csv
+    import json
+    res = cct.cct_study(["open_loop"], locations=(0.5, 0.2), reclose=(False,), workers=1)
+    res.to_csv(tmp_path / "c.csv")
+    res.to_json(tmp_path / "c.json")
+    with open(tmp_path / "c.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    data = json.loads((tmp_path / "c.json").read_text())
+    assert len(rows) == len(data["rows"]) == 2
+    assert [float(r["location"]) for r in rows] == [js["location"] for js in data["rows"]] == [0.2, 0.5]
+    for lam, row, js in zip((0.2, 0.5), rows, data["rows"]):
+        ref = cct.critical_clearing_time(None, location=lam, reclose=False)
+        assert (row["controller"], float(row["location"]), float(row["P_m"])) == ("open_loop", lam, 1.0)
+        assert (row["reclose"], row["censored"], row["classical"]) == ("False", "False", "False")
+        assert float(row["cct"]) == ref.cct and int(row["runs"]) == ref.runs == 2 + 11
+        assert js["cct"] == ref.cct and js["location"] == lam and js["reclose"] is False
+    assert data["meta"]["tol_s"] == 1e-3 and data["meta"]["t_fault_s"] == 0.5
+    # a fault nearer the SVC bus (lower fault-on power) clears sooner
+    assert float(rows[0]["cct"]) < float(rows[1]["cct"])

@@ -71,3 +71,158 @@ def test_signal_metrics_keys_and_offset():
     assert m["overshoot"] == 0.0 and m["max"] == pytest.approx(y[-1])
     assert set(m) >= {"peak_deviation", "settling_2", "settling_5", "min", "final"}
     assert math.isnan(signal_metrics(t, y, stopped_early=True)["settling_2"])
+
+
+# ---------------------------------------------------------------- coarse grids with exactly known crossings
+# piecewise-linear signals on a 1 s grid: linear interpolation is exact, so the crossing is known by hand
+
+
+def test_settling_crossing_on_a_coarse_grid_is_interpolated_between_the_last_exit_and_the_next_sample():
+    t = np.arange(0.0, 21.0)                                  # 0, 1, ..., 20 s
+    y = np.zeros_like(t)
+    y[:3] = [1.0, 0.6, 0.2]                                   # final value 0, A = 1
+    # 2 % band (0.02): last sample outside is t = 2 (0.2), next inside t = 3 (0): 2 + 0.18/0.2 = 2.9 s
+    assert settling_time(t, y, 0.02) == pytest.approx(2.9, abs=1e-12)
+    # 5 % band (0.05): 2 + 0.15/0.2 = 2.75 s
+    assert settling_time(t, y, 0.05) == pytest.approx(2.75, abs=1e-12)
+
+
+def test_settling_crossing_on_a_coarse_grid_counts_from_t0_and_uses_the_final_value():
+    t = np.arange(0.0, 41.0, 2.0)                             # 0, 2, ..., 40 s
+    y = np.full_like(t, 3.0)                                  # final value 3, pre-event 3
+    y[2:5] = [3.0 - 0.5, 3.0 + 0.25, 3.0 + 0.05]              # t = 4, 6, 8; event at t0 = 4
+    # A = 0.5; band 2 % = 0.01: last exit t = 8 (0.05), next t = 10 (0): 8 + 2 * 0.04/0.05 = 9.6; minus t0
+    assert settling_time(t, y, 0.02, t0=4.0) == pytest.approx(9.6 - 4.0, abs=1e-12)
+    # band 5 % = 0.025: 8 + 2 * 0.025/0.05 = 9.0
+    assert settling_time(t, y, 0.05, t0=4.0) == pytest.approx(9.0 - 4.0, abs=1e-12)
+
+
+def test_settled_after_on_a_coarse_grid():
+    from smib_analysis.metrics import settled_after
+    t = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 10.0, 20.0])
+    dev = np.array([0.0, 1.0, 0.8, 0.4, 0.1, 0.0, 0.0])
+    # lim 0.3: last outside t = 3 (0.4), next t = 4 (0.1): 3 + 0.1/0.3 = 3.333...; from t0 = 1
+    assert settled_after(t, dev, 0.3, 1.0, 0.05) == pytest.approx(3.0 + 1.0 / 3.0 - 1.0, abs=1e-12)
+    # lim 0.05: last outside t = 4 (0.1), next t = 10 (0): 4 + 6 * 0.05/0.1 = 7
+    assert settled_after(t, dev, 0.05, 0.0, 0.05) == pytest.approx(7.0, abs=1e-12)
+    assert settled_after(t, dev, 1.0, 0.0, 0.05) == 0.0           # never outside
+    # a crossing at 7 s lies in the last 70 % of the window: not settled
+    assert settled_after(t, dev, 0.05, 0.0, 0.7) is None
+    assert settled_after(t, np.append(dev[:-1], 0.2), 0.05, 0.0, 0.05) is None  # outside at the end
+    # a flat step between samples (equal deviations): the next sample
+    assert settled_after(np.array([0.0, 1.0, 2.0]), np.array([0.5, 0.5, 0.5]), 0.1, 0.0, 0.0) is None
+
+
+def test_crossing_in_the_last_five_percent_is_not_settled_and_just_before_is():
+    t = np.arange(0.0, 101.0)                                 # 0..100 s: the tail is t > 95
+    y = np.zeros_like(t)
+    y[0], y[94] = 1.0, 0.04                                   # last exit at t = 94, band 0.02: 94.5
+    assert settling_time(t, y, 0.02) == pytest.approx(94.5, abs=1e-12)
+    y[94], y[95] = 0.0, 0.04                                  # crossing at 95.5 > 95: in the tail
+    assert math.isnan(settling_time(t, y, 0.02))
+
+
+def test_documented_metric_constants():
+    from smib_analysis import metrics
+    assert metrics.BANDS == (0.02, 0.05)
+    assert metrics.UNSETTLED_TAIL == 0.05
+    assert metrics.STEP_RATIO == 0.1
+
+
+def test_non_finite_or_too_short_signals_have_no_metrics():
+    t = np.arange(0.0, 5.0)
+    assert math.isnan(settling_time(t, [0.0, 1.0, math.nan, 0.0, 0.0]))
+    assert math.isnan(settling_time(t, [0.0, 1.0, math.inf, 0.0, 0.0]))
+    assert math.isnan(settling_time([0.0], [1.0]))
+    assert math.isnan(settling_time(t, [1.0, 0.5, 0.0, 0.0, 0.0], t0=4.0))  # one sample after t0
+    assert math.isnan(overshoot(t, [0.0, 1.0, math.nan, 0.0, 0.0]))
+    assert math.isnan(overshoot([0.0], [1.0]))
+    assert math.isnan(peak_deviation(t, np.zeros(5), t0=9.0))
+    assert control_effort([0.0], [2.0], 1.5) == (0.5, 0.0)
+
+
+class _FakeResult:
+    """The attributes result_metrics reads, on a 1 s grid with hand-made signals."""
+
+    def __init__(self, status="ok"):
+        self.t = np.arange(0.0, 11.0)                                     # 0..10 s
+        self.events = [{"t": 1.0, "kind": "fault"}]
+        self.status, self.synchronism, self.t_stop = status, True, 10.0
+        self.delta = np.array([0.5, 0.5, 1.5, 0.9, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5])
+        self.speed_deviation = np.array([0.0, 0.0, 2.0, -3.0, 1.0, 0, 0, 0, 0, 0, 0])
+        self.V_t = np.array([1.0, 1.0, 0.8, 0.9, 1.0, 1, 1, 1, 1, 1, 1])
+        self.P_E = np.array([1.0, 1.0, 0.0, 2.0, 1.0, 1, 1, 1, 1, 1, 1])
+        self.u_f = np.array([1.5, 1.5, 3.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5])
+        self.B_L = np.array([0.3, 0.3, 0.3, -0.7, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3])
+        self.equilibrium = {"u_f": 1.5, "B_L": 0.3}
+        self.limit_time = {"u_f": 0.25}
+
+
+def test_result_metrics_by_hand():
+    from smib_analysis.metrics import result_metrics
+    m = result_metrics(_FakeResult())
+    assert (m["status"], m["synchronism"], m["t_stop"]) == ("ok", True, 10.0)
+    assert (m["delta_max"], m["delta_min"], m["delta_final"]) == (1.5, 0.5, 0.5)
+    assert m["omega_dev_max"] == 3.0 and m["vt_min"] == 0.8
+    assert (m["uf_min"], m["uf_max"], m["bl_min"], m["bl_max"]) == (1.5, 3.5, -0.7, 0.3)
+    # |u_f - 1.5| = 2 at t = 2 only: a triangle of base 2 s, integral 2 pu s; |B_L - 0.3| = 1 at t = 3: 1 pu s
+    assert (m["uf_effort_peak"], m["uf_effort_integral"]) == (2.0, 2.0)
+    assert (m["bl_effort_peak"], m["bl_effort_integral"]) == (1.0, 1.0)
+    assert m["limit_time_u_f"] == 0.25
+    # delta: A = 1 (at t = 2), 2 % band: last exit t = 3 (0.4), next t = 4 (0): 3 + 0.38/0.4 = 3.95, minus t0 = 1
+    assert m["settling_time_delta"] == pytest.approx(2.95, abs=1e-12) == m["delta_settling_2"]
+    assert m["settling_time_delta_5"] == pytest.approx(3.0 + 0.35 / 0.4 - 1.0, abs=1e-12)
+    assert m["delta_peak_deviation"] == 1.0 and m["omega_peak_deviation"] == -3.0
+    assert m["vt_peak_deviation"] == pytest.approx(-0.2) and m["pe_peak_deviation"] in (-1.0, 1.0)
+    # P_E: deviation -1 at t = 2 (first of the two equal magnitudes), recovery overshoot past the final value
+    # on the opposite side after the peak: +1 / |-1| = 1
+    assert m["pe_peak_deviation"] == -1.0 and m["pe_overshoot"] == 1.0
+    assert m["omega_overshoot"] == pytest.approx(1.0 / 3.0)
+
+
+def test_result_metrics_of_a_run_that_stopped_early_have_no_settling_time():
+    from smib_analysis.metrics import result_metrics
+    m = result_metrics(_FakeResult(status="lost_synchronism"))
+    assert math.isnan(m["settling_time_delta"]) and math.isnan(m["settling_time_delta_5"])
+    assert math.isnan(m["vt_settling_2"]) and m["delta_max"] == 1.5
+
+
+def test_signal_metrics_values_on_a_coarse_grid():
+    t = np.arange(0.0, 11.0)
+    y = np.array([2.0, 2.0, 3.0, 2.5, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0])
+    m = signal_metrics(t, y, t0=1.0)
+    assert (m["max"], m["min"], m["final"], m["final_offset"], m["peak_deviation"]) == (3.0, 2.0, 2.0, 0.0, 1.0)
+    # 2 %: last exit t = 3 (0.5), next t = 4 (0): 3 + 0.48/0.5 = 3.96 -> 2.96 from t0; 5 %: 3 + 0.45/0.5 - 1
+    assert m["settling_2"] == pytest.approx(2.96, abs=1e-12) and m["settling_5"] == pytest.approx(2.9, abs=1e-12)
+    assert m["overshoot"] == 0.0
+    # y0 given explicitly: the offset and the peak are relative to it
+    m = signal_metrics(t, y, t0=1.0, y0=1.0)
+    assert m["final_offset"] == 1.0 and m["peak_deviation"] == 2.0
+
+
+def test_result_metrics_without_events_count_from_zero():
+    from smib_analysis.metrics import result_metrics
+    r = _FakeResult()
+    r.events = []
+    m = result_metrics(r)
+    # the same delta as above, now counted from t = 0: last exit t = 3 (0.4), next t = 4: 3.95 s
+    assert m["settling_time_delta"] == pytest.approx(3.95, abs=1e-12)
+    # the peak deviation is taken over the whole run, from the first sample (0.5 rad)
+    assert m["delta_peak_deviation"] == 1.0
+
+
+def test_overshoot_on_coarse_grids_by_hand():
+    t = np.arange(0.0, 11.0)
+    # a step from the given y0 = 0 to 1 with a 1.2 peak: overshoot 0.2 / 1 (not relative to y[0] = 0.5)
+    y = np.array([0.5, 0.5, 1.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+    assert overshoot(t, y, t0=1.0, y0=0.0) == pytest.approx(0.2, abs=1e-12)
+    assert overshoot(t, y, t0=1.0) == pytest.approx(0.2 / 0.5, abs=1e-12)      # y0 = y[0] = 0.5
+    # net change 0.1 against A = 0.5: a step (0.1 > STEP_RATIO * A = 0.05), overshoot 0.1 / 0.1
+    z = np.array([0.0, -0.4, 0.2, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1])
+    assert overshoot(t, z) == pytest.approx(1.0, abs=1e-12)
+    # net change 0.04 against A = 0.5: a recovery; the excursion past the final value after the peak, 0.1/0.5
+    w = z + np.where(t == 0.0, 0.06, 0.0)                                      # y0 = 0.06, final 0.1
+    assert overshoot(t, w) == pytest.approx(0.1 / 0.5, abs=1e-12)
+    # two samples after t0 are enough
+    assert overshoot([0.0, 1.0], [0.0, 1.0]) == 0.0
+    assert overshoot([0.0, 1.0, 2.0], [0.0, 0.0, 1.0], t0=1.0) == 0.0

@@ -119,3 +119,72 @@ def test_bad_fault_options_raise_named_error(kw):
 def test_unknown_stage_name():
     with pytest.raises(SmibInputError, match="stage"):
         N.stage("postfault", P)
+
+
+def test_stage_by_name_passes_the_parameters_and_the_fault_options():
+    p = P.replace(X_L=0.3, V_inf=1.05)
+    # by hand: one line 0.6; a bolted fault at 0.25 of a line: V_inf 0.25/1.25, 0.6 * 0.25/1.25
+    st = N.stage("fault", p, location=0.25)
+    assert (st.name, st.location, st.reactance) == ("fault", 0.25, 0.0)
+    assert (st.V_th, st.X_th) == pytest.approx((1.05 * 0.2, 0.6 * 0.2), rel=1e-12)
+    # a fault through X_f = 0.1 at 0.5: F is 0.3 from m, 0.3 from inf, 0.1 to ground (star-delta by hand)
+    st = N.stage("fault", p, location=0.5, reactance=0.1)
+    # Thevenin at m: the healthy line 0.6 to inf in parallel with 0.3 + (0.3 || 0.1) to a source
+    # V_inf 0.1/(0.3 + 0.1) = 0.25 V_inf
+    z_f = 0.3 + 0.3 * 0.1 / 0.4
+    v_f = 1.05 * 0.1 / 0.4
+    x_th = 0.6 * z_f / (0.6 + z_f)
+    v_th = (1.05 / 0.6 + v_f / z_f) * x_th
+    assert (st.V_th, st.X_th, st.reactance) == pytest.approx((v_th, x_th, 0.1), rel=1e-12)
+    for name, v, x in (("prefault", 1.05, 0.3), ("line_open", 1.05, 0.6), ("reclosed", 1.05, 0.3)):
+        st = N.stage(name, p)
+        assert (st.name, st.V_th, st.X_th) == (name, pytest.approx(v, rel=1e-12), pytest.approx(x, rel=1e-12))
+    assert N.line_reactance(p) == 0.6
+
+
+def test_unknown_stage_message_names_the_value_and_the_choices():
+    with pytest.raises(SmibInputError) as exc:
+        N.stage("postfault", P)
+    assert str(exc.value) == ("stage = 'postfault' is invalid: allowed one of 'prefault', 'fault', 'line_open', "
+                              "'reclosed'")
+
+
+# ---------------------------------------------------------------- thevenin on small hand-solved networks
+
+def test_thevenin_refuses_a_shorted_infinite_bus():
+    for branches in ([("inf", "gnd", 0.0), ("m", "inf", 0.3)], [("m", "inf", 0.3), ("gnd", "inf", 0.0)],
+                     [("inf", "a", 0.0), ("m", "inf", 0.3), ("a", "gnd", 0.0)]):
+        with pytest.raises(ValueError, match="^the infinite bus is short-circuited to ground$"):
+            N.thevenin(branches, 1.0)
+
+
+@pytest.mark.parametrize("short", [("a", "gnd", 0.0), ("gnd", "a", 0.0)])
+def test_thevenin_with_a_bus_grounded_through_zero_reactance(short):
+    # m -0.2- a, a grounded; m -0.4- inf: divider 0.2/0.6 and 0.4 || 0.2
+    v, x = N.thevenin([("m", "a", 0.2), short, ("m", "inf", 0.4)], 1.2)
+    assert (v, x) == pytest.approx((1.2 * 0.2 / 0.6, 0.4 * 0.2 / 0.6), rel=1e-12)
+
+
+@pytest.mark.parametrize("short", [("b", "inf", 0.0), ("inf", "b", 0.0)])
+def test_thevenin_with_a_bus_tied_to_the_infinite_bus(short):
+    # m -0.3- b, b is the infinite bus; m -0.6- ground: divider 0.6/0.9 and 0.3 || 0.6
+    v, x = N.thevenin([("m", "b", 0.3), short, ("m", "gnd", 0.6)], 0.9)
+    assert (v, x) == pytest.approx((0.9 * 0.6 / 0.9, 0.3 * 0.6 / 0.9), rel=1e-12)
+
+
+def test_thevenin_of_a_port_merged_into_the_infinite_bus_or_ground():
+    assert N.thevenin([("m", "inf", 0.0), ("m", "gnd", 0.5)], 1.1) == (1.1, 0.0)
+    assert N.thevenin([("inf", "m", 0.0), ("m", "gnd", 0.5)], 1.1) == (1.1, 0.0)
+    assert N.thevenin([("m", "gnd", 0.0), ("m", "inf", 0.5)], 1.1) == (0.0, 0.0)
+
+
+def test_thevenin_skips_a_branch_shorted_by_a_zero_reactance_and_keeps_the_rest():
+    # the 0.7 branch joins m to a, which is m itself: it carries nothing; the rest is 0.4 to inf, 0.2 to ground
+    v, x = N.thevenin([("m", "a", 0.0), ("m", "a", 0.7), ("m", "inf", 0.4), ("m", "gnd", 0.2)], 1.0)
+    assert (v, x) == pytest.approx((0.2 / 0.6, 0.4 * 0.2 / 0.6), rel=1e-12)
+
+
+def test_thevenin_of_another_port_and_a_ladder():
+    # inf -0.1- p -0.2- q -0.3- gnd, port q: V = 0.3/0.6, X = 0.3 || 0.3
+    v, x = N.thevenin([("inf", "p", 0.1), ("p", "q", 0.2), ("q", "gnd", 0.3)], 1.0, port="q")
+    assert (v, x) == pytest.approx((0.5, 0.15), rel=1e-12)
