@@ -28,6 +28,15 @@ Layout of a report folder::
                     data of the studies)
     config.toml     the exact options and the library versions
     .smib-report    the marker: package version and the list of every file above
+
+Reproducible: two builds of the same inputs are byte-identical except :data:`TIMINGS`
+(``data/timings.json``: the wall time of every step and run, s, and the build's date), the one file
+that holds wall-clock quantities; no date or wall time is written anywhere else (figures carry no
+date or software metadata, SVG ids are salted with a constant).  ``SOURCE_DATE_EPOCH`` (the
+reproducible-builds convention, integer seconds since 1970-01-01 UTC) is honoured: when set it is
+the build date recorded in :data:`TIMINGS` and every file's modification time; otherwise the
+date is the current time and the files keep theirs.  ``reports/default/data/timings.json`` is
+therefore not under version control (``.gitignore``), and nothing links to it.
 """
 
 from __future__ import annotations
@@ -44,12 +53,33 @@ from .. import pipeline
 from . import sections as _sections
 from ..config import ReportConfig, library_versions, to_toml
 
-__all__ = ["build_report", "BuildInfo", "DEFAULT_OUT", "replace_folder", "REPORT_ENTRIES"]
+__all__ = ["build_report", "BuildInfo", "DEFAULT_OUT", "replace_folder", "REPORT_ENTRIES", "TIMINGS",
+           "source_date_epoch"]
 
 #: default output folder, relative to the current directory
 DEFAULT_OUT = os.path.join("reports", "default")
 #: the top-level names a report writes (what ``force`` accepts in an unmarked folder)
 REPORT_ENTRIES = ("index.html", "report.md", "figures", "data", "config.toml")
+#: the one file of a report that differs between two builds of the same inputs (wall times, the date)
+TIMINGS = "data/timings.json"
+
+
+def source_date_epoch():
+    """``SOURCE_DATE_EPOCH`` as an int (s since 1970-01-01 UTC), or ``None`` when unset or empty.
+
+    Raises
+    ------
+    SmibInputError
+        When it is set to anything but a non-negative integer (checked before any work).
+    """
+    from ..errors import SmibInputError
+
+    raw = os.environ.get("SOURCE_DATE_EPOCH", "").strip()
+    if not raw:
+        return None
+    if not raw.isdigit():
+        raise SmibInputError("SOURCE_DATE_EPOCH", raw, "an integer number of seconds since 1970-01-01 UTC")
+    return int(raw)
 
 
 @dataclass(frozen=True)
@@ -103,7 +133,8 @@ def _link(doc, rel):
 
 
 def _write_data(folder, data, doc, traces):
-    files = []
+    """Write every data file; returns ``(files, {(variant, case, controller): wall time (s)})``."""
+    files, walls = [], []
     for t in doc.tables():
         files.append(_write(folder, f"data/{t.key}.csv", t.to_csv()))
         files.append(_write(folder, f"data/{t.key}.json", t.to_json()))
@@ -113,8 +144,14 @@ def _write_data(folder, data, doc, traces):
     for vname, by_case in data.sims.items():
         for case, by in by_case.items():
             for n, r in by.items():
-                runs.append({"variant": vname, "case": case, "controller": n, **r.as_dict(signals=False),
-                             "metrics": data.metrics[vname][case][n]})
+                run = {"variant": vname, "case": case, "controller": n, **r.as_dict(signals=False),
+                       "metrics": data.metrics[vname][case][n]}
+                opts = run.get("options")
+                if isinstance(opts, dict) and "wall_time_s" in opts:  # wall clock: only in TIMINGS
+                    opts = run["options"] = dict(opts)
+                    walls.append({"variant": vname, "case": case, "controller": n,
+                                  "wall_time_s": opts.pop("wall_time_s")})
+                runs.append(run)
     variants = {k: (r.as_dict() if hasattr(r, "as_dict") else r) for k, r in data.variants.items()}
     files.append(_link(doc, _write(folder, "data/simulations.json",
                                    _json({"variants": variants, "default_variant": getattr(data, "default_variant", None),
@@ -126,7 +163,28 @@ def _write_data(folder, data, doc, traces):
     for par, sw in data.sweeps.items():
         files.append(_link(doc, _write(folder, f"data/sweep_{par}.json",
                                        json.dumps(sw.as_dict(), indent=1, default=str))))
-    return files
+    return files, walls
+
+
+def _timings_json(data, walls, epoch) -> str:
+    """The text of :data:`TIMINGS`: the build date, the wall time of every step and of every run (s)."""
+    import datetime
+
+    when = epoch if epoch is not None else time.time()
+    stamp = datetime.datetime.fromtimestamp(int(when), datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    steps = dict(data.timings)
+    return _json({"about": "wall-clock times of this build (s): the one file that differs between two builds "
+                           "of the same inputs", "built_at": stamp,
+                  "date_source": "SOURCE_DATE_EPOCH" if epoch is not None else "clock",
+                  "steps": steps, "total_s": sum(steps.values()), "runs": walls})
+
+
+def _stamp(folder, epoch) -> None:
+    """Set the modification time of every file and folder below ``folder`` to ``epoch`` (s)."""
+    for root, dirs, names in os.walk(folder, topdown=False):
+        for n in names + dirs:
+            os.utime(os.path.join(root, n), (epoch, epoch), follow_symlinks=False)
+    os.utime(folder, (epoch, epoch))
 
 
 def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: bool = False,
@@ -157,6 +215,7 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     """
     t0 = time.perf_counter()
     cfg = (config if config is not None else ReportConfig()).resolved()
+    source_date_epoch()  # a bad SOURCE_DATE_EPOCH is refused before any work
     with ReportFolder(out, force=force, legacy_entries=REPORT_ENTRIES) as folder:
         data = pipeline.run_pipeline(cfg, quiet)
         files = _render(data, cfg, folder, quiet)
@@ -172,13 +231,18 @@ def _render(data, cfg, folder, quiet):
             t1 = time.perf_counter()
             doc, traces = _sections.make_document(data, tmp, prog)
             files = [os.path.join("figures", f) for fig in doc.figures() for f in fig.files.values()]
-            files += _write_data(tmp, data, doc, traces)
-            data.timings["rendering"] = time.perf_counter() - t1
+            written, walls = _write_data(tmp, data, doc, traces)
+            files += written
             files.append(_write(tmp, "config.toml", to_toml(cfg, library_versions())))
             files.append(_write(tmp, "report.md", doc.to_markdown()))
             files.append(_write(tmp, "index.html", doc.to_html()))
+            data.timings["rendering"] = time.perf_counter() - t1
+            epoch = source_date_epoch()
+            files.append(_write(tmp, TIMINGS, _timings_json(data, walls, epoch)))
             write_marker(tmp)
             files.append(MARKER)
+            if epoch is not None:
+                _stamp(tmp, epoch)
             prog.step()
         replace_folder(tmp, target)
     except BaseException:

@@ -80,8 +80,6 @@ def _sec_summary(doc, ctx):
         f"{', '.join(cfg.paper_controllers)}.")
     for n in d.notes:
         s.p("Note: " + n)
-    s.add(T.Table("timings", "Computation time per step", ("step", "time (s)"),
-                  [(k, v) for k, v in d.timings.items()] + [("total", sum(d.timings.values()))]))
 
 
 def _sec_model(doc, ctx):
@@ -273,7 +271,10 @@ def _sec_repro(doc, ctx):
     s = doc.section("reproducibility", "Reproducibility")
     s.p("`config.toml` beside this report holds the exact options and the library versions; "
         "`smib-analysis report --config config.toml` rebuilds it. Every table is under `data/` as CSV and JSON; "
-        "every plotted trace is under `data/trace_*.csv` (t in s, angles in rad, speeds in rad/s, rest in pu).")
+        "every plotted trace is under `data/trace_*.csv` (t in s, angles in rad, speeds in rad/s, rest in pu). "
+        "Two builds of the same inputs are byte-identical except `data/timings.json`, the computation time of "
+        "each step and each run (s) and the build's date (`SOURCE_DATE_EPOCH` when set); the default report's "
+        "copy of that file is not under version control.")
 
 
 def _sec_claims(doc, ctx):

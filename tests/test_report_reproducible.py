@@ -1,0 +1,89 @@
+"""Reproducible report builds: two builds of the same inputs are byte-identical except ``data/timings.json``.
+
+The first build of the session runs on the session's cold cache and the second on the warm one, so
+the comparison also covers every cached result (a cached figure must give the bytes a drawn one gives).
+"""
+
+import datetime
+import json
+import os
+import re
+
+import pytest
+
+from smib_analysis import SmibInputError
+from smib_analysis.config import ReportConfig
+from smib_analysis.report import build as B
+
+from helpers import tree_bytes
+
+# the report's smallest useful sizes (smib_analysis.config): one case, one reading, no sweeps or studies
+_SMALL = dict(t_end=3.0, figure_horizon=3.0, cases=("2",), compare_tr_readings=[], compare_measurements=[],
+              limits="off", sweeps=False, studies=False, workers=1)
+_EPOCH = 1700000000  # 2023-11-14T22:13:20Z
+
+
+@pytest.fixture(scope="module")
+def two_builds(tmp_path_factory):
+    mp = pytest.MonkeyPatch()
+    mp.setenv("SOURCE_DATE_EPOCH", str(_EPOCH))
+    try:
+        root = tmp_path_factory.mktemp("repro")
+        B.build_report(ReportConfig(**_SMALL), root / "a", quiet=True)
+        B.build_report(ReportConfig(**_SMALL), root / "b", quiet=True)
+    finally:
+        mp.undo()
+    return root / "a", root / "b"
+
+
+@pytest.mark.slow
+def test_two_builds_identical_except_timings(two_builds):
+    a, b = (tree_bytes(p) for p in two_builds)
+    assert sorted(a) == sorted(b)
+    assert B.TIMINGS in a and ".smib-report" in a and any(k.endswith(".svg") for k in a)
+    differ = sorted(k for k in a if a[k] != b[k])
+    assert differ in ([], [B.TIMINGS])  # the timings may coincide by chance, nothing else may differ
+
+
+@pytest.mark.slow
+def test_no_wall_time_or_date_outside_timings(two_builds):
+    a = tree_bytes(two_builds[0])
+    stamp = "2023-11-14"
+    for rel, data in a.items():
+        if rel == B.TIMINGS or not rel.endswith((".md", ".html", ".toml", ".json", ".csv", ".svg")):
+            continue
+        text = data.decode("utf-8")
+        assert "wall_time" not in text and stamp not in text, rel
+        assert not re.search(r"\b20\d\d-\d\d-\d\dT\d\d:\d\d", text), rel  # no ISO date-times
+    assert b"timings" not in a["data/simulations.json"]
+    html = a["index.html"].decode("utf-8")
+    assert 'href="data/timings.json"' not in html  # the default report's copy is not committed: no link to it
+
+
+@pytest.mark.slow
+def test_source_date_epoch_is_the_build_date_and_mtime(two_builds):
+    a = two_builds[0]
+    t = json.loads((a / "data" / "timings.json").read_text(encoding="utf-8"))
+    assert t["built_at"] == datetime.datetime.fromtimestamp(_EPOCH, datetime.timezone.utc).strftime(
+        "%Y-%m-%dT%H:%M:%SZ") == "2023-11-14T22:13:20Z"
+    assert t["date_source"] == "SOURCE_DATE_EPOCH"
+    assert set(t["steps"]) >= {"errata", "simulations", "rendering"}
+    assert t["runs"] and all(r["wall_time_s"] >= 0 for r in t["runs"])
+    for root, dirs, files in os.walk(a):
+        for n in files + dirs:
+            assert os.lstat(os.path.join(root, n)).st_mtime == _EPOCH, n
+
+
+@pytest.mark.parametrize("value", ["yesterday", "-5", "1.5"])
+def test_bad_source_date_epoch_refused_before_work(tmp_path, monkeypatch, value):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", value)
+    with pytest.raises(SmibInputError, match="SOURCE_DATE_EPOCH"):
+        B.build_report(ReportConfig(**_SMALL), tmp_path / "r", quiet=True)
+    assert not (tmp_path / "r").exists()
+
+
+def test_gitignore_keeps_the_default_reports_timings_out_of_version_control():
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    with open(os.path.join(root, ".gitignore"), encoding="utf-8") as fh:
+        lines = fh.read().split()
+    assert "reports/default/" + B.TIMINGS in lines
