@@ -32,6 +32,23 @@ extensions = [
     "sphinx_gallery.gen_gallery",
 ]
 
+# ------------------------------------------------------------------ intersphinx (opt-in)
+# Links to NumPy, SciPy, python-control, Matplotlib and pandas objects need each project's objects.inv, which
+# intersphinx downloads from the project's site at build time.  The CI builds offline and none of the installed
+# distributions ships its inventory (nor may a copy be fetched into this repository), so the extension is on only
+# with SMIB_DOCS_INTERSPHINX=1 (a build with network access); offline the same references stay plain text and
+# `sphinx -W` passes either way.
+intersphinx_mapping = {
+    "python": ("https://docs.python.org/3", None),
+    "numpy": ("https://numpy.org/doc/stable", None),
+    "scipy": ("https://docs.scipy.org/doc/scipy", None),
+    "control": ("https://python-control.readthedocs.io/en/stable", None),
+    "matplotlib": ("https://matplotlib.org/stable", None),
+    "pandas": ("https://pandas.pydata.org/docs", None),
+}
+if os.environ.get("SMIB_DOCS_INTERSPHINX", "").strip() == "1":
+    extensions.append("sphinx.ext.intersphinx")
+
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 exclude_patterns = ["_build", "auto_examples/*.ipynb", "auto_examples/*.py", "auto_examples/*.zip"]
 root_doc = "index"

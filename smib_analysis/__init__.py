@@ -16,8 +16,25 @@ The layers, from the bottom: :mod:`~smib_analysis.parameters`, :mod:`~smib_analy
 """
 
 import importlib
+from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
+
+if TYPE_CHECKING:  # what a type checker sees (mypy, pyright; py.typed): the names below, from their modules
+    from .closedloop import MEASUREMENTS, ClosedLoop
+    from .config import ReportConfig
+    from .controllers import Controller, available_controllers, get_controller
+    from .engines import SimulationResult, integrate
+    from .errors import SmibInputError
+    from .linear import closed_loop_statespace, open_loop_statespace
+    from .metrics import result_metrics
+    from .modal import modal_analysis
+    from .parameters import DEFAULT_TR_READING, TR_READINGS, Equilibrium, PlantParameters
+    from .pipeline import run_pipeline
+    from .report import build_report
+    from .saturation import Limits
+    from .scenarios import Event, Scenario, get_case, load_scenario
+    from .simulate import simulate
 
 #: public name -> module (relative to this package) that defines it
 _LAZY = {"SmibInputError": ".errors", "PlantParameters": ".parameters", "Equilibrium": ".parameters",
