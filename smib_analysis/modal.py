@@ -141,6 +141,11 @@ class ModalResult:
     labels: tuple
     modes: tuple
 
+    def _repr_html_(self) -> str:
+        """The modes as a table for Jupyter (:func:`smib_analysis.richdisplay.modal_html`)."""
+        from .richdisplay import modal_html
+        return modal_html(self)
+
     def as_dict(self) -> dict:
         """JSON-friendly form: eigenvalues ``[[re, im], ...]``, damping, wn, participation ``[state][mode]``, modes."""
         return {"states": list(self.states),

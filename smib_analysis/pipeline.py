@@ -35,6 +35,10 @@ unless ``quiet``):
     (:func:`smib_analysis.claims.closest_reading`); the user's controllers against the paper's laws
     (:mod:`smib_analysis.claims.user`).
 
+Every simulation, linear summary and study task is kept in the persistent cache under what it
+computes (:mod:`smib_analysis.jobcache`): a rebuild computes only what changed -- after an edit of a
+user controller's file, that controller's jobs.
+
 A user's controllers (``config.user_controllers``, brought in by ``report --controller SPEC``) are in
 the resolved config's ``controllers``, ``paper_controllers`` and ``studies_controllers``: they go
 through every step beside the paper's laws (linearisation and sweeps, both cases under every reading,
@@ -53,6 +57,7 @@ from dataclasses import dataclass, field
 
 from . import claims as C
 from .executor import parallel_map
+from .jobcache import cached_map
 from .pipeline_jobs import CCTJob, LinearJob, SimulationJob, group_jobs, run_group
 from .progress import Progress
 
@@ -98,6 +103,11 @@ class Evidence:
     user_checks: list = field(default_factory=list)
     user_evidence: dict = field(default_factory=dict)
     user_claims: dict = field(default_factory=dict)
+
+    def ledger(self):
+        """The claims ledger: a :class:`smib_analysis.richdisplay.Ledger` (tuple of the claim results; a table in Jupyter)."""
+        from .richdisplay import Ledger
+        return Ledger(self.claims)
 
 
 def variants_of(config) -> dict:
@@ -150,6 +160,21 @@ def verification(quiet: bool = True) -> tuple[list, list]:
     return (_errata_records(quiet, "verify: errata checks"), _lyapunov_records(quiet, "verify: Lyapunov checks"))
 
 
+def _reproducible(result) -> bool:
+    """Whether a job's result follows from its inputs alone (not a wall-clock budget's stop or fallback)."""
+    opts = getattr(result, "options", None)
+    if not isinstance(opts, dict):
+        return True
+    return "fallback_from" not in opts and "wall-clock budget" not in str(getattr(result, "message", ""))
+
+
+def _from_cache(result) -> None:
+    """A result read from the cache took no wall time in this build (``wall_time_s`` = None)."""
+    opts = getattr(result, "options", None)
+    if isinstance(opts, dict) and "wall_time_s" in opts:
+        opts["wall_time_s"] = None
+
+
 class _Timer:
     def __init__(self, data, step):
         self.data, self.step = data, step
@@ -186,9 +211,11 @@ class Pipeline:
 
     def run(self) -> Evidence:
         """Every step of :data:`STEPS` in order; returns the evidence."""
-        for step in STEPS:
-            with _Timer(self.data, step):
-                getattr(self, step)()
+        from . import jobcache
+        with jobcache.enabled():  # every job and study task computed before is read back (smib_analysis.jobcache)
+            for step in STEPS:
+                with _Timer(self.data, step):
+                    getattr(self, step)()
         return self.data
 
     # ------------------------------------------------------------------ steps
@@ -271,19 +298,23 @@ class Pipeline:
     def simulations(self):
         d = self.data
         jobs = self.jobs()
-        tasks = group_jobs(jobs)
-        with Progress(len(jobs), "simulations (every reading)", self.quiet) as prog:
-            parts = parallel_map(run_group, tasks, workers=self.config.workers, progress=prog)
+
+        def compute(todo):
+            tasks = group_jobs(todo)
+            with Progress(len(todo), "simulations (every reading)", self.quiet) as prog:
+                parts = parallel_map(run_group, tasks, workers=self.config.workers, progress=prog)
+            done = {id(j): r for task, part in zip(tasks, parts) for j, r in zip(task.jobs, part)}
+            return [done[id(j)] for j in todo]
+        results, _ = cached_map("jobs", jobs, compute, keep=_reproducible, on_hit=_from_cache)
         sims, lin = {}, {}
-        for task, results in zip(tasks, parts):
-            for j, r in zip(task.jobs, results):
-                if isinstance(j, LinearJob):
-                    lin.setdefault(j.variant, {})[j.controller] = r
-                    continue
-                sims.setdefault(j.variant, {}).setdefault(j.case, {})[j.controller] = r
-                if "fallback_from" in r.options:
-                    d.notes.append(f"{j.variant}, case {j.case}, {j.controller}: {r.options['fallback_from']}; "
-                                   f"re-run with {r.options['method']}")
+        for j, r in zip(jobs, results):
+            if isinstance(j, LinearJob):
+                lin.setdefault(j.variant, {})[j.controller] = r
+                continue
+            sims.setdefault(j.variant, {}).setdefault(j.case, {})[j.controller] = r
+            if "fallback_from" in r.options:
+                d.notes.append(f"{j.variant}, case {j.case}, {j.controller}: {r.options['fallback_from']}; "
+                               f"re-run with {r.options['method']}")
         # in the configured order (variant, case, controller), whatever order the workers finished in
         order = list(self.names)
         d.sims = {v: {c: {n: sims[v][c][n] for n in order if n in sims[v][c]} for c in self.config.cases}
@@ -333,11 +364,16 @@ class Pipeline:
             key = (n, tr, meas if n != "open_loop" else "measured", rc)
             if (n, tr, meas, rc) not in have and key not in jobs:
                 jobs[key] = CCTJob(n, tr, key[2], rc)
-        tasks = group_jobs(list(jobs.values()), key=lambda j: (j.controller, j.measurement))
-        with Progress(len(jobs), "CCT of the proposed law and the open loop under every reading", self.quiet) as p:
-            parts = parallel_map(run_group, tasks, workers=cfg.workers, progress=p)
-        done = {(j.controller, j.tr_reading, j.measurement, j.reclose): pt
-                for task, part in zip(tasks, parts) for j, pt in zip(task.jobs, part)}
+
+        def compute(todo):
+            tasks = group_jobs(todo, key=lambda j: (j.controller, j.measurement))
+            with Progress(len(todo), "CCT of the proposed law and the open loop under every reading", self.quiet) as p:
+                parts = parallel_map(run_group, tasks, workers=cfg.workers, progress=p)
+            got = {id(j): pt for task, part in zip(tasks, parts) for j, pt in zip(task.jobs, part)}
+            return [got[id(j)] for j in todo]
+        todo = list(jobs.values())
+        points, _ = cached_map("jobs", todo, compute)
+        done = {(j.controller, j.tr_reading, j.measurement, j.reclose): pt for j, pt in zip(todo, points)}
         for tr, meas in combos:
             pts = []
             for n in laws:

@@ -68,7 +68,8 @@ def test_source_date_epoch_is_the_build_date_and_mtime(two_builds):
         "%Y-%m-%dT%H:%M:%SZ") == "2023-11-14T22:13:20Z"
     assert t["date_source"] == "SOURCE_DATE_EPOCH"
     assert set(t["steps"]) >= {"errata", "simulations", "rendering"}
-    assert t["runs"] and all(r["wall_time_s"] >= 0 for r in t["runs"])
+    # a run's wall time (s), or None: read from the cache in this build
+    assert t["runs"] and all(r["wall_time_s"] is None or r["wall_time_s"] >= 0 for r in t["runs"])
     for root, dirs, files in os.walk(a):
         for n in files + dirs:
             assert os.lstat(os.path.join(root, n)).st_mtime == _EPOCH, n

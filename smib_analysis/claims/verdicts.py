@@ -114,6 +114,11 @@ class ClaimResult:
     by_reading: tuple = ()
     coverage: tuple = (0, 0)
 
+    def _repr_html_(self) -> str:
+        """This claim as a one-row ledger table for Jupyter (:func:`smib_analysis.richdisplay.claims_html`)."""
+        from ..richdisplay import claims_html
+        return claims_html([self])
+
     @property
     def per_variant(self) -> dict:
         """``{variant: (text, holds)}`` with ``holds`` ``True``/``False``/``"not measurable"``/``None``."""

@@ -113,6 +113,11 @@ def _import_file(path: str, spec_text: str):
     if spec is None or spec.loader is None:
         raise SmibInputError("controller file", path, "a Python source file ending in .py")
     module = importlib.util.module_from_spec(spec)
+    try:  # the digest of the bytes imported: what identifies the law's cached results (smib_analysis.jobcache)
+        with open(path, "rb") as fh:
+            module.__smib_source_sha256__ = hashlib.sha256(fh.read()).hexdigest()
+    except OSError:
+        pass
     sys.modules[name] = module
     try:
         spec.loader.exec_module(module)

@@ -289,6 +289,11 @@ class SimulationResult:
                      f"limits {'on' if o.get('limits') else 'off'}" + (f" | T_r = {tr:g} s" if tr else ""))
         return plotting.signals_figure(self, signals, ncols=ncols, title=title, fig=fig)
 
+    def _repr_html_(self) -> str:
+        """A table of the lanes for Jupyter (:func:`smib_analysis.richdisplay.simulation_html`)."""
+        from ..richdisplay import simulation_html
+        return simulation_html(self)
+
     def __repr__(self):
         st = self._lanes["status"]
         if self.n_lanes == 1:

@@ -30,7 +30,8 @@ Layout of a report folder::
     .smib-report    the marker: package version and the list of every file above
 
 Reproducible: two builds of the same inputs are byte-identical except :data:`TIMINGS`
-(``data/timings.json``: the wall time of every step and run, s, and the build's date), the one file
+(``data/timings.json``: the wall time of every step and run, s -- ``null`` for a run read from the
+persistent cache -- and the build's date), the one file
 that holds wall-clock quantities; no date or wall time is written anywhere else (figures carry no
 date or software metadata, SVG ids are salted with a constant).  ``SOURCE_DATE_EPOCH`` (the
 reproducible-builds convention, integer seconds since 1970-01-01 UTC) is honoured: when set it is

@@ -89,7 +89,7 @@ def _paper_figs(ctx, s, vname, what, stem_tag):
         for kind, fn, fig_name, sig in (("states", plots.fig_states, f_states, "δ, ω − ω_s, E and B_L"),
                                         ("power_voltage", plots.fig_power_voltage, f_pv, "P_E and V_t")):
             notes = []
-            fig = fn(res, f"{fig_name} reproduction, {CASE_TEXT[case]}; {what}", notes, t_max=h)
+            fig = ctx.draw(fn, res, f"{fig_name} reproduction, {CASE_TEXT[case]}; {what}", notes, t_max=h)
             ctx.figure(s, fig, f"{stem_tag}_case{case}_{kind}",
                        f"{fig_name} ({what}): {sig}, case {case}, up to the figures' horizon {h:g} s. "
                        f"{_STYLES_TEXT}{_stops(res)}{_clips(notes)}{_identical(ctx, vname, case, res)}")
@@ -123,7 +123,7 @@ def figures_sections(doc, ctx):
             for n in by:
                 ctx.trace(v, case, n)
         for sig, ylabel, getter in (("delta", "δ (rad)", lambda r: r.delta), ("vt", "V_t (pu)", lambda r: r.V_t)):
-            fig = plots.fig_readings(runs, titles, ylabel, getter, f"{ylabel.split(' ')[0]} under every reading, "
+            fig = ctx.draw(plots.fig_readings, runs, titles, ylabel, getter, f"{ylabel.split(' ')[0]} under every reading, "
                                      f"{CASE_TEXT[case]}")
             ctx.figure(s2, fig, f"readings_case{case}_{sig}",
                        f"{ylabel} under every reading, case {case}, to t_end = {ctx.cfg.t_end:g} s. {_STYLES_TEXT} "
@@ -145,7 +145,7 @@ def linear_vs_nonlinear_section(doc, ctx):
         for kind, fn, sig in (("states", plots.fig_states, "δ, ω − ω_s, E, B_L"),
                               ("power_voltage", plots.fig_power_voltage, "P_E and V_t")):
             notes = []
-            fig = fn(res, f"All controllers, {CASE_TEXT[case]}; {default.label}", notes)
+            fig = ctx.draw(fn, res, f"All controllers, {CASE_TEXT[case]}; {default.label}", notes)
             ctx.figure(s, fig, f"lvn_case{case}_{kind}",
                        f"Linear and nonlinear designs, case {case} ({default.label}): {sig}.{_stops(res)}"
                        f"{_clips(notes)}")

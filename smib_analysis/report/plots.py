@@ -262,19 +262,18 @@ def fig_sweep(sweep, labels: dict | None = None):
 
 
 def save_figure(fig, folder, stem: str, dpi: int = 110) -> dict:
-    """Write ``fig`` as ``<stem>.png`` and ``<stem>.svg`` in ``folder``; returns ``{format: file name}``."""
-    import matplotlib
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.backends.backend_svg import FigureCanvasSVG
+    """Write ``fig`` as ``<stem>.png`` and ``<stem>.svg`` in ``folder``; returns ``{format: file name}``.
+
+    ``fig`` is a Matplotlib ``Figure`` (rendered here at ``dpi``) or a
+    :class:`~smib_analysis.report.figcache.RenderedFigure` (its bytes written as they are).
+    """
+    from ..plotting import figure_bytes
 
     out = {}
-    with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "smib-analysis"}):
-        for fmt_, canvas in (("png", FigureCanvasAgg), ("svg", FigureCanvasSVG)):
-            name = f"{stem}.{fmt_}"
-            canvas(fig)
-            kw = {"dpi": dpi} if fmt_ == "png" else {"metadata": {"Date": None}}
-            if fmt_ == "png":
-                kw["metadata"] = {"Software": None}
-            fig.savefig(os.path.join(folder, name), format=fmt_, **kw)
-            out[fmt_] = name
+    for fmt_ in ("png", "svg"):
+        name = f"{stem}.{fmt_}"
+        data = getattr(fig, fmt_) if isinstance(getattr(fig, fmt_, None), bytes) else figure_bytes(fig, fmt_, dpi)
+        with open(os.path.join(folder, name), "wb") as fh:
+            fh.write(data)
+        out[fmt_] = name
     return out

@@ -12,6 +12,7 @@ import os
 import numpy as np
 
 from . import equations as EQ
+from . import figcache
 from . import figures as F
 from . import plots
 from . import study_plots
@@ -39,6 +40,11 @@ class _Ctx:
         """The default reading in words (for captions)."""
         d = self.data
         return d.variants[d.default_variant].label if d.variants else f"T_r reading '{self.cfg.tr_reading}'"
+
+    @staticmethod
+    def draw(fn, *args, **kwargs):
+        """``fn(*args, **kwargs)`` rendered, from the figure cache when its content was drawn before (:mod:`.figcache`)."""
+        return figcache.render(fn, *args, **kwargs)
 
     def figure(self, sec, fig, stem, caption):
         files = plots.save_figure(fig, os.path.join(self.folder, "figures"), stem)
@@ -151,7 +157,7 @@ def _sec_linear(doc, ctx):
         "subspace, which is unique.")
     names = ["open_loop"] + list(ctx.cfg.controllers)
     eig = {n: d.modal[n].eigenvalues for n in names if n in d.modal}
-    ctx.figure(s, plots.fig_pole_map(eig, d.labels, f"Poles at x_e: open loop and every controller ({ctx.reading})"),
+    ctx.figure(s, ctx.draw(plots.fig_pole_map, eig, d.labels, f"Poles at x_e: open loop and every controller ({ctx.reading})"),
                "pole_map", f"Eigenvalues of the open loop and of every closed loop at x_e ({ctx.reading}). Law (16) "
                "and the I&I reconstruction have identical poles by construction: their markers coincide.")
     rows = []
@@ -178,7 +184,7 @@ def _sec_linear(doc, ctx):
         s.p("Operating-point sweeps: the plant parameter moves, every controller keeps its nominal design; the "
             "closed-loop equilibrium is re-solved and linearised at each point (smib_analysis.studies.sweeps).")
     for par, sw in d.sweeps.items():
-        ctx.figure(s, plots.fig_sweep(sw, d.labels), f"sweep_{par}",
+        ctx.figure(s, ctx.draw(plots.fig_sweep, sw, d.labels), f"sweep_{par}",
                    f"Least-damped eigenvalue and least damping ratio as the plant's {par} ({sw.unit}) moves "
                    f"({ctx.reading}).")
         rows = []
@@ -264,7 +270,7 @@ def _sec_studies(doc, ctx):
 
 
 def _study_plot(name, result):
-    return study_plots.STUDY_PLOTS[name](result)
+    return figcache.render(study_plots.STUDY_PLOTS[name], result)
 
 
 def _sec_repro(doc, ctx):

@@ -5,7 +5,9 @@ numbers, parameter dataclasses -- never compiled code), the module-level functio
 computes one task, and how a task's result becomes table rows.  :func:`run_plan` runs it
 on an :class:`~smib_analysis.executor.Executor`:
 
-* in memory (``out=None``): returns every task's result, in task order;
+* in memory (``out=None``): returns every task's result, in task order; a task computed before
+  with the same parameters and controller is read from the persistent cache
+  (:func:`smib_analysis.jobcache.cached_map`, namespace ``study.<name>``);
 * streamed (``out=FOLDER``): each result becomes one part of a
   :class:`~smib_analysis.studies.store.StudyStore` as it arrives (then dropped), the
   parts already on disk are skipped with ``resume``, and the summary is computed from
@@ -96,7 +98,8 @@ class StreamedStudy:
     summary : dict
         Computed from the parts on disk (e.g. ``fraction_stable``, ``area_fraction``).
     timing : dict
-        Wall time (s), scenarios per second, tasks computed and skipped (already on disk), executor.
+        Wall time (s), scenarios per second, tasks computed, skipped (already on disk) and read from the
+        persistent cache (in memory: :mod:`smib_analysis.jobcache`), executor.
     """
 
     study: str
@@ -125,11 +128,12 @@ def check_chunk(chunk, default: int) -> int:
     return default if chunk is None else bounds.check_count("chunk_size", chunk, "MAX_CHUNK_SIZE")
 
 
-def _timing(t0, plan, ex, computed, skipped) -> dict:
+def _timing(t0, plan, ex, computed, skipped, cached=0) -> dict:
     wall = time.perf_counter() - t0
     sc = plan.scenarios * computed / max(1, len(plan.tasks))
     return {"wall_time_s": wall, "scenarios": int(round(sc)), "scenarios_per_s": sc / wall if wall > 0 else math.inf,
-            "tasks": len(plan.tasks), "tasks_computed": computed, "tasks_skipped": skipped, **ex.describe()}
+            "tasks": len(plan.tasks), "tasks_computed": computed, "tasks_skipped": skipped, "tasks_cached": cached,
+            **ex.describe()}
 
 
 def run_plan(plan: Plan, ex: Executor, *, out=None, resume: bool = False, quiet: bool = True):
@@ -149,14 +153,19 @@ def run_plan(plan: Plan, ex: Executor, *, out=None, resume: bool = False, quiet:
         raise SmibInputError("resume", True, "only with an output folder (out / --out)")
     t0 = time.perf_counter()
     if out is None:
-        results = [None] * len(plan.tasks)
-        with ex:
-            if ex.forks:
-                warm(plan.loops)
-            with Progress(ex.progress_total(plan.tasks), _desc(plan, ex), quiet) as prog:
-                for i, res in ex.imap(plan.work, plan.tasks, progress=prog, describe=plan.describe):
-                    results[i] = res
-        return results, _timing(t0, plan, ex, len(plan.tasks), 0)
+        from ..jobcache import cached_map
+
+        def compute(todo):
+            results = [None] * len(todo)
+            with ex:
+                if ex.forks:
+                    warm(plan.loops)
+                with Progress(ex.progress_total(todo), _desc(plan, ex), quiet) as prog:
+                    for i, res in ex.imap(plan.work, todo, progress=prog, describe=plan.describe):
+                        results[i] = res
+            return results
+        results, computed = cached_map(f"study.{plan.study}", plan.tasks, compute)
+        return results, _timing(t0, plan, ex, computed, 0, cached=len(plan.tasks) - computed)
     with StudyStore(out, plan.study, plan.parameters, len(plan.tasks), plan.columns, resume=resume) as store:
         done = store.done() if resume else set()
         todo = [k for k in range(len(plan.tasks)) if k not in done]
