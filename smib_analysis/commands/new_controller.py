@@ -14,11 +14,13 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import tempfile
 
 from . import options as O
 
-__all__ = ["register", "run", "DESCRIPTION", "TEMPLATE", "render", "class_name", "write_new_file"]
+__all__ = ["register", "run", "DESCRIPTION", "TEMPLATE", "render", "class_name", "snake_name", "parse_name",
+           "write_new_file"]
 
 DESCRIPTION = """\
 Write a commented template of your own controller into a new Python file: law (16) of the
@@ -28,14 +30,18 @@ paper with other gains (c1 = 5, c2 = c3 = 8), its Lyapunov function V3 and the c
   smib-analysis simulate --controller FILE.py:ClassName
   smib-analysis report --controller FILE.py:ClassName --out /tmp/my-report
 
-NAME is the controller's name (lower-case letters, digits, _; not a registry name); the
-class is NAME in CamelCase.  The file (default NAME.py) must not exist: nothing is ever
-overwritten.  The declaration is described in docs/user_controllers.md.
+NAME is the controller's name (lower-case letters, digits, _; not a registry name), its class
+name (MyLaw) or the new file's name (my_law.py, path/to/MyLaw.py); the others are derived:
+my_law <-> class MyLaw <-> file my_law.py.  The file (default NAME.py) must not exist:
+nothing is ever overwritten.  The declaration is described in docs/user_controllers.md.
 
 examples:
   smib-analysis new-controller my_law
+  smib-analysis new-controller MyLaw
+  smib-analysis new-controller controllers/my_law.py
   smib-analysis new-controller my_law --out controllers/my_law.py
 """
+_CLASS_RE = re.compile(r"[A-Z][A-Za-z0-9]{0,39}\Z")
 
 #: the template: ``{name}``, ``{cls}`` are filled in by :func:`render`
 TEMPLATE = '''"""{cls}: the paper's law (16) with other gains -- a template of smib-analysis new-controller.
@@ -127,8 +133,31 @@ def class_name(name: str) -> str:
     return out if out[:1].isalpha() else "C" + out
 
 
-def render(name: str, file: str) -> str:
-    """The template for the controller ``name`` in ``file`` (the name is checked first)."""
+def snake_name(cls: str) -> str:
+    """``MyLaw`` -> ``my_law``, ``PIDLaw`` -> ``pid_law`` (the controller name of a class name)."""
+    return re.sub(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])", "_", cls).lower()
+
+
+def parse_name(text: str) -> tuple:
+    """``(name, class name, file or None)`` of new-controller's NAME: a name, a class name or a file name.
+
+    ``my_law`` -> ``("my_law", "MyLaw", None)``; ``MyLaw`` -> ``("my_law", "MyLaw", None)``;
+    ``dir/my_law.py`` -> ``("my_law", "MyLaw", "dir/my_law.py")``.  The name is checked by :func:`render`.
+    """
+    file = None
+    base = text
+    if isinstance(text, str) and text.endswith(".py"):
+        file, base = text, os.path.basename(text)[:-3]
+    if isinstance(base, str) and _CLASS_RE.match(base):
+        return snake_name(base), base, file
+    return base, class_name(base) if isinstance(base, str) else base, file
+
+
+def render(name: str, file: str, cls: str | None = None) -> str:
+    """The template for the controller ``name`` (class ``cls``, default :func:`class_name`) in ``file``.
+
+    The name is checked first.
+    """
     from ..controllers.declare import NAME_RE
     from ..controllers import REGISTRY
     from ..errors import SmibInputError
@@ -137,11 +166,14 @@ def render(name: str, file: str) -> str:
                                            "(at most 40 characters)")
     if name in REGISTRY or name == "open_loop":
         raise SmibInputError("NAME", name, "a name that is not a registry controller or 'open_loop'")
-    return TEMPLATE.format(name=name, cls=class_name(name), file=file)
+    return TEMPLATE.format(name=name, cls=cls or class_name(name), file=file)
 
 
-def write_new_file(path, text: str) -> str:
+def write_new_file(path, text: str, what: str = "--out") -> str:
     """Write ``text`` into the new file ``path`` (module docstring); returns the path.
+
+    ``what`` names the path in the errors: the option the user gave (``--out``) or where the default
+    came from (``"the file (default NAME.py)"``).
 
     Raises
     ------
@@ -151,19 +183,19 @@ def write_new_file(path, text: str) -> str:
     from ..errors import SmibInputError
     p = os.fsdecode(os.fspath(path))
     if not p or "\0" in p:
-        raise SmibInputError("--out", p, "a file name ending in .py")
+        raise SmibInputError(what, p, "a file name ending in .py")
     if not p.endswith(".py"):
-        raise SmibInputError("--out", p, "a file name ending in .py (it is imported as Python)")
+        raise SmibInputError(what, p, "a file name ending in .py (it is imported as Python)")
     if os.path.lexists(p):
         kind = "folder" if os.path.isdir(p) else "file"
-        raise SmibInputError("--out", p, f"a new file (a {kind} of that name exists; it is never overwritten)")
+        raise SmibInputError(what, p, f"a new file (a {kind} of that name exists; it is never overwritten)")
     folder = os.path.dirname(os.path.abspath(p))
     if not os.path.isdir(folder):
-        raise SmibInputError("--out", p, "a file in an existing folder")
+        raise SmibInputError(what, p, "a file in an existing folder")
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(p)}.tmp-", dir=folder)
     except OSError as exc:
-        raise SmibInputError("--out", p, f"a file in a writable folder ({exc.strerror})") from None
+        raise SmibInputError(what, p, f"a file in a writable folder ({exc.strerror})") from None
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
             fh.write(text)
@@ -175,12 +207,12 @@ def write_new_file(path, text: str) -> str:
         try:
             os.link(tmp, p)  # fails if the name appeared meanwhile: never replaces
         except FileExistsError:
-            raise SmibInputError("--out", p, "a new file (it was created meanwhile; it is not overwritten)") from None
+            raise SmibInputError(what, p, "a new file (it was created meanwhile; it is not overwritten)") from None
         except OSError:  # a file system without hard links: exclusive creation instead
             try:
                 fd2 = os.open(p, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
             except FileExistsError:
-                raise SmibInputError("--out", p, "a new file (it exists; it is not overwritten)") from None
+                raise SmibInputError(what, p, "a new file (it exists; it is not overwritten)") from None
             with os.fdopen(fd2, "w", encoding="utf-8", newline="") as fh:
                 fh.write(text)
     finally:
@@ -195,7 +227,8 @@ def register(subparsers) -> None:
                               help="write a template of your own controller (law (16), other gains) into a new file",
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
     p.add_argument("name", metavar="NAME", nargs="?", default=None,
-                   help="the controller's name (lower-case letters, digits, _; required)")
+                   help="the controller's name (my_law: lower-case letters, digits, _), its class name (MyLaw) "
+                        "or the new file (my_law.py); required")
     p.add_argument("--out", metavar="FILE.py", default=None, help="the new file (default: NAME.py here; never "
                                                                   "overwritten)")
     p.set_defaults(func=run)
@@ -203,14 +236,22 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     """Write the template; prints the file and how to use it; returns 0."""
+    from ..errors import SmibInputError
     if args.name is None:
-        from ..errors import SmibInputError
         raise SmibInputError("NAME", None, "a controller name, e.g. smib-analysis new-controller my_law")
-    out = args.out if args.out is not None else f"{args.name}.py"
-    text = render(args.name, out)
-    write_new_file(out, text)
-    cls = class_name(args.name)
+    name, cls, file = parse_name(args.name)
+    if file is not None and args.out is not None:
+        raise SmibInputError("--out", args.out, f"no --out when NAME is a file name ({args.name!r}): give one of "
+                                                "them")
+    if args.out is not None:
+        out, what = args.out, "--out"
+    elif file is not None:
+        out, what = file, "NAME"
+    else:
+        out, what = f"{name}.py", f"the default file {name}.py (from NAME; --out chooses another)"
+    text = render(name, out, cls)
+    write_new_file(out, text, what)
     print(f"wrote {out} (class {cls}: law (16) with c1 = 5, c2 = c3 = 8); use it with\n"
           f"  smib-analysis simulate --controller {out}:{cls}\n"
-          f"  smib-analysis report --controller {out}:{cls} --out /tmp/report-{args.name}")
+          f"  smib-analysis report --controller {out}:{cls} --out /tmp/report-{name}")
     return 0
