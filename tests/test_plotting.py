@@ -55,8 +55,8 @@ def test_multi_lane_result_draws_one_line_per_lane():
     assert len(axes) == 2 and all(len(a.get_legend_handles_labels()[0]) == 2 for a in axes)
     pytest.importorskip("pandas")
     df = res.to_pandas()
-    assert list(df.columns[:2]) == ["lane", "t"]
-    assert (df.groupby("lane").size().to_numpy() == res.n_samples).all()
+    assert list(df.index.names) == ["lane", "t", "segment"] and df.index.is_unique
+    assert (df.groupby(level="lane").size().to_numpy() == res.n_samples).all()
 
 
 def test_figure_bytes_png_svg_and_deterministic(runs, tmp_path):
@@ -85,9 +85,24 @@ def test_to_pandas_one_lane(runs):
     from smib_analysis.engines.result import COLUMNS
     r = runs["stopped"]
     df = r.to_pandas()
-    assert isinstance(df, pd.DataFrame) and tuple(df.columns) == COLUMNS
-    assert np.array_equal(df["delta"].to_numpy(), r.delta) and df["segment"].dtype.kind == "i"
+    assert isinstance(df, pd.DataFrame) and tuple(df.columns) == COLUMNS[2:]
+    assert list(df.index.names) == ["t", "segment"] and df.index.is_unique  # events: one row per side
+    assert np.array_equal(df.index.get_level_values("t").to_numpy(), r.t)
+    assert np.array_equal(df["delta"].to_numpy(), r.delta)
+    assert np.array_equal(df.index.get_level_values("segment").to_numpy(), r.column("segment").astype(int))
     assert df.attrs["status"] == "resonance" and df.attrs["controller"] == "backstepping_like"
+    assert df.attrs["units"]["t"] == "s" and df.attrs["units"]["delta"] == "rad"
+    assert df.attrs["units"]["omega"] == "rad/s" and df.attrs["units"]["V_t"] == "pu"
+    assert tuple(df.reset_index().columns) == COLUMNS  # the flat table of to_csv
+
+
+def test_to_pandas_events_give_duplicate_instants_only_across_segments(runs):
+    pytest.importorskip("pandas")
+    r = runs["ok"]
+    df = r.to_pandas()
+    t = df.index.get_level_values("t")
+    assert t.has_duplicates  # the case's events are sampled on both sides
+    assert df.index.is_unique
 
 
 def test_without_pandas_one_line_saying_how_to_install(runs, monkeypatch):

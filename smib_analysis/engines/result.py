@@ -26,13 +26,17 @@ from ..closedloop import STATUSES
 from ..jsonsafe import clean
 from ..fileio import atomic_write
 
-__all__ = ["SimulationResult", "COLUMNS", "STATE_COLUMNS", "STATUSES"]
+__all__ = ["SimulationResult", "COLUMNS", "STATE_COLUMNS", "STATUSES", "UNITS"]
 
 #: every sampled column, in order (units in the module docstring)
 COLUMNS = ("t", "segment", "delta", "omega", "E", "B_L", "x1", "x2", "x3", "x4",
            "u_f", "u_f_cmd", "u_r", "P_E", "P_e", "P_svc", "V_t")
 #: the columns of a result sampled without outputs
 STATE_COLUMNS = COLUMNS[:6]
+#: the unit of every column (``segment``: the index of the constant-network interval)
+UNITS = {"t": "s", "segment": "-", "delta": "rad", "omega": "rad/s", "E": "pu", "B_L": "pu", "x1": "rad",
+         "x2": "rad/s", "x3": "pu", "x4": "pu", "u_f": "pu", "u_f_cmd": "pu", "u_r": "pu", "P_E": "pu", "P_e": "pu",
+         "P_svc": "pu", "V_t": "pu"}
 
 _LANE_FIELDS = ("status", "message", "t_stop", "nfev", "segments", "events", "limit_time", "limit_switches",
                 "equilibrium", "scenario")
@@ -229,9 +233,13 @@ class SimulationResult:
     def to_pandas(self):
         """The sampled signals as a :class:`pandas.DataFrame` (the optional extra ``smib-analysis[pandas]``).
 
-        One row per sample and one column per :data:`COLUMNS` entry (units in the module docstring),
-        with a ``lane`` column first for several lanes; ``df.attrs`` holds ``status``, ``message``,
-        ``t_stop`` (s, per lane for several), ``controller`` and ``measurement``.
+        Indexed by time: a :class:`pandas.MultiIndex` of ``t`` (s) and ``segment`` (the constant-network
+        interval), so that the two samples at an event instant (the end of one interval, the start of the
+        next) are distinct rows; ``lane`` is the first level for several lanes.  One column per other
+        :data:`COLUMNS` entry.  ``df.attrs`` holds ``units`` (``{column or level: unit}``, :data:`UNITS`),
+        ``status``, ``message``, ``t_stop`` (s, per lane for several), ``controller`` and ``measurement``.
+        ``df.reset_index()`` gives the flat table of :meth:`to_csv`; ``df.xs(0, level="segment")`` one
+        interval.
 
         Raises
         ------
@@ -249,9 +257,11 @@ class SimulationResult:
                 df.insert(0, "lane", i)
             frames.append(df)
         out = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(self.columns_names))
+        out = out.set_index((["lane"] if self.n_lanes != 1 else []) + ["t", "segment"])
         st = self._lanes
         one = self.n_lanes == 1
-        out.attrs = {"status": str(st["status"][0]) if one else [str(s) for s in st["status"]],
+        out.attrs = {"units": {k: UNITS[k] for k in ("lane", *self.columns_names) if k in UNITS},
+                     "status": str(st["status"][0]) if one else [str(s) for s in st["status"]],
                      "message": str(st["message"][0]) if one else [str(s) for s in st["message"]],
                      "t_stop": float(st["t_stop"][0]) if one else [float(v) for v in st["t_stop"]],
                      "controller": self.options.get("controller"), "measurement": self.options.get("measurement")}
