@@ -118,6 +118,9 @@ def test_list_json_covers_every_registry(capsys):
     d = json.loads(out)
     assert code == 0
     assert [c["name"] for c in d["controllers"]] == ["open_loop", *REGISTRY]
+    from smib_analysis import available_controllers
+    assert [c["name"] for c in d["controllers"]] == list(available_controllers(open_loop=True))  # they agree
+    assert available_controllers() == tuple(REGISTRY)
     by = {c["name"]: c for c in d["controllers"]}
     assert by["backstepping_like"]["label"] == "Backstepping-like (16)"
     assert by["backstepping_like"]["gains"] == {"c1": 10.0, "c2": 10.0, "c3": 10.0}

@@ -183,3 +183,12 @@ def test_example_cct_comparison(tmp_path):
     assert {r["controller"] for r in rows} == {"open_loop", "lqr", "conventional"}
     assert all(0.0 <= r["cct"] <= 2.0 for r in rows)
     assert "equal-area CCT" in out
+
+
+def test_example_rich_display(tmp_path):
+    out = _run_script("plot_rich_display.py", tmp_path)
+    assert "SimulationResult('2', 'backstepping_like'" in out
+    n_modes = int(re.search(r"^(\d+) modes;", out, re.M).group(1))
+    assert n_modes >= 2
+    counts = re.search(r"^(\d+) claims: (.*)$", out, re.M)
+    assert int(counts.group(1)) == sum(int(x) for x in re.findall(r" (\d+)(?:,|$)", counts.group(2)))

@@ -76,33 +76,50 @@ def _plugins() -> list:
 
 
 def collect(user=()) -> dict:
-    """Everything :func:`run` prints, as plain data (see the module docstring); ``user``: user controller names."""
+    """Everything :func:`run` prints, as plain data (see the module docstring); ``user``: user controller names.
+
+    What the package's own registries give is kept in the persistent cache (keyed by the package's
+    source tree): a warm run imports no SymPy unless a plug-in or a user controller is listed.
+    """
+    from .. import cache
+
+    d = json.loads(cache.get_or_compute("commands", {"what": "list command"}, lambda: json.dumps(_registries()),
+                                        codec="text"))
+    plug = _plugins()
+    names = list(dict.fromkeys([*user, *(p["name"] for p in plug if "error" not in p)]))
+    out = {"controllers": d.pop("controllers"), "user_controllers": [_user_entry(n) for n in names], "plugins": plug}
+    out.update(d)
+    return out
+
+
+def _registries() -> dict:
+    """The registries' part of :func:`collect` (no plug-in, no user controller)."""
     import dataclasses
 
     from .. import model
     from ..closedloop import DEFAULT_MEASUREMENT, MEASUREMENTS
-    from ..controllers import REGISTRY
+    from ..controllers import REGISTRY, available_controllers
     from ..engines import DEFAULT_METHOD, METHODS
     from ..kernel import ModelOptions
     from ..parameters import DEFAULT_TR_READING, TR_READINGS, PlantParameters
     from ..saturation import Limits
     from ..scenarios import CASES
 
-    ctrls = [{"name": "open_loop", "label": "Open loop", "gains": {},
-              "provenance": "no controller: the constant inputs u_f0, u_r0 that hold the equilibrium"}]
-    for name, cls in REGISTRY.items():
+    ctrls = []
+    for name in available_controllers(open_loop=True):  # the same names, in the same order
+        if name not in REGISTRY:  # the open loop
+            ctrls.append({"name": name, "label": "Open loop", "gains": {},
+                          "provenance": "no controller: the constant inputs u_f0, u_r0 that hold the equilibrium"})
+            continue
+        cls = REGISTRY[name]
         ctrls.append({"name": name, "label": cls.label or name, "provenance": cls.provenance,
                       "gains": dataclasses.asdict(cls.gains_type())})
     defaults = ModelOptions()
     choices = {"lag": tuple(model.LAG_VARIANTS), "convention": tuple(model.SVC_CONVENTIONS),
                "e_dynamics": tuple(model.E_DYNAMICS)}
     p = PlantParameters.paper()
-    plug = _plugins()
-    names = list(dict.fromkeys([*user, *(p["name"] for p in plug if "error" not in p)]))
     return {
         "controllers": ctrls,
-        "user_controllers": [_user_entry(n) for n in names],
-        "plugins": plug,
         "cases": [{"name": k, "description": f().description, "t_end": f().t_end} for k, f in CASES.items()],
         "measurements": [{"name": k, "description": m.description, "default": k == DEFAULT_MEASUREMENT}
                          for k, m in MEASUREMENTS.items()],

@@ -15,7 +15,7 @@ from .declare import Design, UserController
 from .immersion_invariance import IIGains, ImmersionInvariance
 from .linear import Conventional, LinearisedBacksteppingLike, Lqr
 
-__all__ = ["REGISTRY", "get_controller", "available_controllers", "Controller", "Gains",
+__all__ = ["REGISTRY", "OPEN_LOOP", "get_controller", "available_controllers", "Controller", "Gains",
            "BacksteppingLike", "BacksteppingLikeGains", "Backstepping", "BacksteppingConsistent",
            "BacksteppingGains", "ImmersionInvariance", "IIGains", "UserController", "Design", "load_controller",
            "known_controllers", "resolve_controller_name"]
@@ -32,9 +32,18 @@ REGISTRY: dict[str, type[Controller]] = {
 }
 
 
-def available_controllers() -> tuple[str, ...]:
-    """Names of every registered controller."""
-    return tuple(REGISTRY)
+#: the baseline every command accepts beside the registry: no controller, the constant inputs of x_e
+OPEN_LOOP = "open_loop"
+
+
+def available_controllers(open_loop: bool = False) -> tuple[str, ...]:
+    """Names of every registered controller; with ``open_loop``, :data:`OPEN_LOOP` first.
+
+    ``available_controllers(open_loop=True)`` is exactly what ``smib-analysis list`` shows under
+    "controllers" (and what every command's ``--controller`` accepts by name); ``open_loop`` is not in
+    :data:`REGISTRY` (it has no law to construct: :func:`get_controller` refuses it).
+    """
+    return ((OPEN_LOOP,) if open_loop else ()) + tuple(REGISTRY)
 
 
 def known_controllers() -> tuple[str, ...]:
