@@ -63,3 +63,18 @@ def test_lazy_package_attributes():
         smib_analysis.no_such_name  # noqa: B018
     with pytest.raises(ImportError):
         from smib_analysis import no_such_name  # noqa: F401
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv", [["verify", "--json", "-"], ["list", "--json"], ["linear", "--json", "-"],
+                                  ["linear", "--set", "H=4.5"]])
+def test_warm_commands_import_no_sympy(argv):
+    """A second run of the same command reads its answer from the persistent cache and never imports SymPy."""
+    first = subprocess.run([sys.executable, "-m", "smib_analysis.cli", *argv], capture_output=True, text=True,
+                           timeout=900)
+    assert first.returncode == 0, first.stderr
+    got = _imports(argv)
+    assert "sympy" not in got["heavy"] and not got["model"]
+    again = subprocess.run([sys.executable, "-m", "smib_analysis.cli", *argv], capture_output=True, text=True,
+                           timeout=300)
+    assert again.returncode == 0 and again.stdout == first.stdout  # the cached answer is the computed one

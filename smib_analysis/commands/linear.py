@@ -63,22 +63,34 @@ def run(args) -> int:
     """Print the modal analysis of every system (JSON with ``--json``)."""
     import json
 
+    O.check_outputs(args.json)
+    params = O.plant_from(args)
+    if args.controller is None:  # the registry's controllers: the answer is cached (a warm run imports no SymPy)
+        from .. import cache
+        out = json.loads(cache.get_or_compute("commands", {"what": "linear command", "params": params.as_dict()},
+                                              lambda: json.dumps(_compute(params, None)), codec="text"))
+    else:
+        out = _compute(params, args.controller)
+    if args.json is not None:
+        O.emit(args.json, json.dumps(out["payload"], indent=1))
+    if O.wants_text(args.json):
+        print(out["table"])
+    return 0
+
+
+def _compute(params, controllers) -> dict:
+    """``{"payload": the JSON of every system, "table": the text table}`` for ``--controller`` values (or all)."""
     from ..closedloop import DEFAULT_MEASUREMENT as measurement
     from ..controllers import available_controllers
     from ..pipeline import linear_analysis
     from ..plotting import controller_label
 
-    O.check_outputs(args.json)
-    params = O.plant_from(args)
-    names = O.controller_names(args.controller, open_loop=False) or available_controllers()
+    names = O.controller_names(controllers, open_loop=False) or available_controllers()
     results, _ = linear_analysis(params, names, measurement=measurement)
-    if args.json is not None:
-        payload = {}
-        for name, r in results.items():
-            d = r.as_dict()
-            payload[name] = {k: d[k] for k in ("eigenvalues", "damping", "wn", "participation", "modes")}
-            payload[name]["states"] = d["states"]
-        O.emit(args.json, json.dumps(payload, indent=1))
-    if O.wants_text(args.json):
-        print(_table(params, measurement, results, {n: controller_label(n) for n in results}))
-    return 0
+    payload = {}
+    for name, r in results.items():
+        d = r.as_dict()
+        payload[name] = {k: d[k] for k in ("eigenvalues", "damping", "wn", "participation", "modes")}
+        payload[name]["states"] = d["states"]
+    return {"payload": payload, "table": _table(params, measurement, results,
+                                                {n: controller_label(n) for n in results})}

@@ -62,7 +62,21 @@ def _user_entry(name) -> dict:
             "gains": dataclasses.asdict(cls.gains_type()), "spec": getattr(name, "spec", "")}
 
 
+def _plugin_group() -> str:
+    """The plug-ins' entry-point group (cached: reading it from its registry would import every law, and SymPy)."""
+    from .. import cache
+
+    def group():
+        from ..controllers.plugins import ENTRY_POINT_GROUP
+        return ENTRY_POINT_GROUP
+    return cache.get_or_compute("commands", {"what": "plug-in group"}, group, codec="text")
+
+
 def _plugins() -> list:
+    from importlib import metadata
+
+    if not list(metadata.entry_points(group=_plugin_group())):  # none installed: nothing to import
+        return []
     from ..controllers import plugins
     from ..errors import SmibInputError
     out = []
@@ -148,8 +162,7 @@ def _text(d: dict) -> str:
             gains = ", ".join(f"{k}={v:g}" for k, v in c["gains"].items())
             out.append(f"  {c['name']:<29} {c['label']}: {c['provenance']}" + (f" [gains {gains}]" if gains else "")
                        + f" ({c['states']} states; {c['spec']})")
-    from ..controllers.plugins import ENTRY_POINT_GROUP
-    out.append(f"\ninstalled controller plug-ins (entry-point group {ENTRY_POINT_GROUP}):"
+    out.append(f"\ninstalled controller plug-ins (entry-point group {_plugin_group()}):"
                + ("" if d["plugins"] else " none"))
     for p in d["plugins"]:
         state = f"error: {p['error']}" if "error" in p else p["label"]
@@ -174,8 +187,11 @@ def _text(d: dict) -> str:
 def run(args) -> int:
     """Print the lists (JSON with ``--json``); returns 0."""
     O.check_outputs(args.json)
-    from ..controllers.plugins import is_user_controller
-    d = collect(tuple(n for n in O.controller_names(args.controller) or () if is_user_controller(n)))
+    user = ()
+    if args.controller is not None:  # only then the controllers' modules (and SymPy) are imported
+        from ..controllers.plugins import is_user_controller
+        user = tuple(n for n in O.controller_names(args.controller) if is_user_controller(n))
+    d = collect(user)
     if args.json is not None:
         O.emit(args.json, json.dumps(d, indent=1))
     if O.wants_text(args.json):

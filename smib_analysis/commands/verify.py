@@ -44,8 +44,20 @@ def collect(quiet: bool = True, controllers=None) -> dict:
 
     ``controllers`` (names, as :func:`~smib_analysis.commands.options.controller_names` gives them): keep
     the Lyapunov records of these only, and add the checks of the user controllers among them
-    (:func:`smib_analysis.checks.user.user_checks`).
+    (:func:`smib_analysis.checks.user.user_checks`).  Without ``controllers`` the answer is kept in the
+    persistent cache (namespace ``verify``, keyed by the package's source tree like the records themselves):
+    a warm run reads it back without importing SymPy.
     """
+    if controllers is None:  # every check: the whole answer is cached as JSON text (a warm run imports no SymPy)
+        import json
+
+        from .. import cache
+        return json.loads(cache.get_or_compute("verify", {"what": "verify command"},
+                                               lambda: json.dumps(_collect(quiet, None)), codec="text"))
+    return _collect(quiet, controllers)
+
+
+def _collect(quiet, controllers) -> dict:
     from ..pipeline import verification
 
     records, lyap = verification(quiet)
