@@ -33,12 +33,13 @@ import contextlib
 import contextvars
 import hashlib
 import inspect
+import pickle
 import sys
 
 from . import cache
 from .cache.content import Unknown, content_digest
 
-__all__ = ["controller_identity", "job_key", "cached_map", "enabled", "active", "VERSIONS"]
+__all__ = ["controller_identity", "job_key", "cached_map", "cached_step", "enabled", "active", "VERSIONS"]
 
 #: distributions whose versions are part of every key
 VERSIONS = ("numpy", "scipy", "control", "numba")
@@ -133,3 +134,31 @@ def cached_map(namespace: str, jobs, compute, keep=lambda result: True, on_hit=N
             if keys[i] is not None and keep(r):
                 cache.store(namespace, keys[i], r, versions=VERSIONS)
     return results, len(todo)
+
+
+def cached_step(namespace: str, parts, controllers, compute):
+    """``compute()``, kept under the content of ``parts`` and the identities of the ``controllers`` (names).
+
+    For a pipeline step that is not a list of jobs (the linearisations, the laws' operation counts, the
+    sweeps).  Computed every time outside :func:`enabled`, when a controller cannot be identified, or when
+    ``parts`` hold a value :func:`~smib_analysis.cache.content.content_digest` does not know; a value that
+    does not pickle is returned without being kept.
+    """
+    if not active():
+        return compute()
+    ids = {str(n): controller_identity(n) for n in controllers}
+    if any(v is None for v in ids.values()):
+        return compute()
+    try:
+        key = {"content": content_digest(parts), "controllers": ids}
+    except Unknown:
+        return compute()
+    hit = cache.load(namespace, key, versions=VERSIONS)
+    if hit is not cache.MISS:
+        return hit
+    value = compute()
+    try:
+        cache.store(namespace, key, value, versions=VERSIONS)
+    except (TypeError, AttributeError, pickle.PicklingError):
+        pass  # not picklable: computed again next time
+    return value

@@ -35,9 +35,9 @@ unless ``quiet``):
     (:func:`smib_analysis.claims.closest_reading`); the user's controllers against the paper's laws
     (:mod:`smib_analysis.claims.user`).
 
-Every simulation, linear summary and study task is kept in the persistent cache under what it
-computes (:mod:`smib_analysis.jobcache`): a rebuild computes only what changed -- after an edit of a
-user controller's file, that controller's jobs.
+Every simulation, linear summary and study task, the linearisations, the laws' operation counts and
+the sweeps are kept in the persistent cache under what they compute (:mod:`smib_analysis.jobcache`): a
+rebuild computes only what changed -- after an edit of a user controller's file, that controller's jobs.
 
 A user's controllers (``config.user_controllers``, brought in by ``report --controller SPEC``) are in
 the resolved config's ``controllers``, ``paper_controllers`` and ``studies_controllers``: they go
@@ -57,7 +57,7 @@ from dataclasses import dataclass, field
 
 from . import claims as C
 from .executor import parallel_map
-from .jobcache import cached_map
+from .jobcache import cached_map, cached_step
 from .pipeline_jobs import CCTJob, LinearJob, SimulationJob, group_jobs, run_group
 from .progress import Progress
 
@@ -256,13 +256,22 @@ class Pipeline:
         from . import linear
         from .modal import modal_analysis
         d, ctrls = self.data, [self.controllers[n] for n in self.names]
-        with Progress(len(self.names) + 3, "linearisation and modal analysis", self.quiet) as prog:
-            d.modal, d.linear = linear_analysis(self.plant, ctrls, measurement=self.config.measurement)
-            prog.step(len(self.names) + 1)
-            for r, s in linear.open_loop_by_tr_reading().items():
-                d.modal_by_reading[r] = modal_analysis(s)
-                prog.step()
-        d.complexity = {n: C.complexity_proxies(c) for n, c in self.controllers.items()}
+
+        def compute():
+            with Progress(len(self.names) + 3, "linearisation and modal analysis", self.quiet) as prog:
+                modal, systems = linear_analysis(self.plant, ctrls, measurement=self.config.measurement)
+                prog.step(len(self.names) + 1)
+                by_reading = {}
+                for r, s in linear.open_loop_by_tr_reading().items():
+                    by_reading[r] = modal_analysis(s)
+                    prog.step()
+            return modal, systems, by_reading
+        parts = {"step": "linear", "plant": self.plant, "measurement": self.config.measurement,
+                 "design": self.config.tr_reading, "names": list(self.names)}
+        d.modal, d.linear, d.modal_by_reading = cached_step("steps", parts, self.names, compute)
+        d.complexity = {n: cached_step("steps", {"step": "complexity", "name": n}, [n],
+                                       lambda c=c: C.complexity_proxies(c))
+                        for n, c in self.controllers.items()}
 
     def sweeps(self):
         if not self.config.sweeps:
@@ -270,8 +279,12 @@ class Pipeline:
         from .studies.sweeps import SWEEPS, eigenvalue_sweep
         ctrls = [self.controllers[n] for n in self.names]
         for par in SWEEPS:
-            self.data.sweeps[par] = eigenvalue_sweep(par, nominal=self.plant, controllers=ctrls,
-                                                     measurement=self.config.measurement, quiet=self.quiet)
+            parts = {"step": "sweep", "parameter": par, "plant": self.plant, "measurement": self.config.measurement,
+                     "design": self.config.tr_reading, "names": list(self.names)}
+            self.data.sweeps[par] = cached_step(
+                "steps", parts, self.names,
+                lambda par=par: eigenvalue_sweep(par, nominal=self.plant, controllers=ctrls,
+                                                 measurement=self.config.measurement, quiet=self.quiet))
 
     def _job_fields(self, r):
         cfg = self.config

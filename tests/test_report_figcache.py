@@ -76,3 +76,10 @@ def test_an_argument_it_cannot_hash_is_drawn_every_time():
     for _ in range(2):
         figcache.render(lambda s, t, n, o: _plot(s, t, n), {"a": [1.0]}, "o", [], Opaque())
     assert CALLS == ["o", "o"]
+
+
+def test_object_arrays_are_hashed_by_their_elements_not_their_addresses():
+    a = np.asarray(["ok", "resonance"], dtype=object)
+    b = np.asarray(["o" + "k", "reso" + "nance"], dtype=object)  # equal strings, other objects
+    assert figcache.content_digest(a) == figcache.content_digest(b)
+    assert figcache.content_digest(a) != figcache.content_digest(np.asarray(["ok", "failed"], dtype=object))

@@ -39,10 +39,12 @@ def _feed(h, obj, seen) -> None:
         raise Unknown("a reference cycle")
     seen = seen | {id(obj)}
     if hasattr(obj, "dtype") and hasattr(obj, "shape") and hasattr(obj, "tobytes"):  # NumPy array or scalar
-        if obj.dtype.hasobject:
+        h.update(f"{obj.dtype.str}{tuple(obj.shape)}".encode())
+        if obj.dtype.hasobject:  # by its elements: the raw bytes of an object array are addresses
             for v in obj.ravel().tolist():
                 _feed(h, v, seen)
-        h.update(f"{obj.dtype.str}{tuple(obj.shape)}".encode() + obj.tobytes())
+        else:
+            h.update(obj.tobytes())
         return
     if isinstance(obj, dict):
         h.update(len(obj).to_bytes(8, "little"))
