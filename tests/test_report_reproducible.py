@@ -88,3 +88,22 @@ def test_gitignore_keeps_the_default_reports_timings_out_of_version_control():
     with open(os.path.join(root, ".gitignore"), encoding="utf-8") as fh:
         lines = fh.read().split()
     assert "reports/default/" + B.TIMINGS in lines
+
+
+@pytest.mark.slow
+def test_a_warm_rebuild_draws_no_figure_and_runs_no_job(two_builds, tmp_path, monkeypatch):
+    """After two builds every figure and job is in the cache: a third build draws and simulates nothing."""
+    from smib_analysis import pipeline
+    from smib_analysis.report import figcache
+
+    drawn, ran = [], []
+    real_draw, real_group = figcache._draw, pipeline.run_group
+    monkeypatch.setattr(figcache, "_draw", lambda fn, a, k: drawn.append(fn.__name__) or real_draw(fn, a, k))
+    monkeypatch.setattr(pipeline, "run_group", lambda g: ran.append(g) or real_group(g))  # workers=1: in-process
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", str(_EPOCH))
+    B.build_report(ReportConfig(**_SMALL), tmp_path / "c", quiet=True)
+    assert drawn == [] and ran == []
+    a, c = tree_bytes(two_builds[0]), tree_bytes(tmp_path / "c")
+    assert sorted(a) == sorted(c) and [k for k in a if a[k] != c[k]] in ([], [B.TIMINGS])
+    timings = json.loads(c[B.TIMINGS])
+    assert timings["runs"] and all(r["wall_time_s"] is None for r in timings["runs"])  # all read from the cache
