@@ -319,8 +319,10 @@ class Pipeline:
             done = {id(j): r for task, part in zip(tasks, parts) for j, r in zip(task.jobs, part)}
             return [done[id(j)] for j in todo]
         results, _ = cached_map("jobs", jobs, compute, keep=_reproducible, on_hit=_from_cache)
+        got = {id(j): r for j, r in zip(jobs, results)}
         sims, lin = {}, {}
-        for j, r in zip(jobs, results):
+        for j in (j for task in group_jobs(jobs) for j in task.jobs):  # the groups' order: it orders variant_linear
+            r = got[id(j)]
             if isinstance(j, LinearJob):
                 lin.setdefault(j.variant, {})[j.controller] = r
                 continue
