@@ -7,6 +7,7 @@ the real /dev entries.
 """
 
 import errno
+import json
 import os
 import pathlib
 import socket
@@ -317,6 +318,7 @@ def test_symlinked_regular_input_file_is_read(tmp_path):
 from smib_analysis.report import build as B  # noqa: E402
 
 MARKER = ".smib-report"
+VOLATILE_MARKER = ".smib-report-volatile"
 
 
 def read_marker(folder):
@@ -444,8 +446,13 @@ def test_new_report_carries_a_marker_listing_every_file(tmp_path, fake):
     info = B.build_report(None, tmp_path / "rep", quiet=True)
     m = read_marker(info.folder)
     assert m["format"] == "smib-analysis report" and m["version"]
-    assert sorted(m["files"]) == sorted(f for f in tree_bytes(info.folder) if f != MARKER)
-    assert MARKER in info.files
+    # every file but the volatile timings in the marker; those (with their SHA-256) in the sidecar record
+    assert sorted(m["files"]) == sorted(f for f in tree_bytes(info.folder)
+                                        if f not in (MARKER, VOLATILE_MARKER, B.TIMINGS))
+    with open(os.path.join(info.folder, VOLATILE_MARKER), encoding="utf-8") as fh:
+        vol = json.load(fh)
+    assert sorted(vol["files"]) == [B.TIMINGS] and vol["build"] == m["build"]
+    assert MARKER in info.files and VOLATILE_MARKER in info.files
     B.build_report(None, tmp_path / "rep", quiet=True)  # a previous report is replaced
     assert fake["computed"] == 2 and _listing(tmp_path) == ["rep"]
 

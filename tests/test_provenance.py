@@ -533,3 +533,32 @@ def test_report_marker_is_the_same_for_the_same_files(tmp_path):
     assert ids[0] == ids[1] and marker[0] == marker[1]
     assert ids[2] != ids[0] and marker[2] != marker[0]
     assert json.loads(marker[0])["build"] == ids[0]
+
+
+def test_the_volatile_timings_are_proven_by_their_sidecar_record(tmp_path):
+    """data/timings.json is recorded with its SHA-256 in .smib-report-volatile, not in the marker: the marker
+    is the same for different timings, an edited timings file is refused, and so is a tampered sidecar."""
+    from smib_analysis.fileio.report_folder import MARKER, VOLATILE_MARKER, ReportFolder, write_marker
+    markers = []
+    for i, name in enumerate(("a", "b")):
+        (tmp_path / name / "data").mkdir(parents=True)
+        (tmp_path / name / "report.md").write_text("# report\n")
+        (tmp_path / name / "data" / "timings.json").write_text(f'{{"wall": {i + 1.5}}}\n')
+        write_marker(tmp_path / name, volatile=("data/timings.json",))
+        markers.append((tmp_path / name / MARKER).read_bytes())
+    assert markers[0] == markers[1]
+    assert b"timings" not in markers[0]
+    side = json.loads((tmp_path / "a" / VOLATILE_MARKER).read_text())
+    assert list(side["files"]) == ["data/timings.json"]
+    with ReportFolder(tmp_path / "a"):  # proven: accepted
+        pass
+    (tmp_path / "a" / "data" / "timings.json").write_text('{"wall": 99}\n')
+    with pytest.raises(SmibInputError, match="timings.json"):
+        with ReportFolder(tmp_path / "a"):
+            pass
+    side["build"] = "0.1.0+0000000000000000"
+    (tmp_path / "b" / VOLATILE_MARKER).write_text(json.dumps(side))
+    with pytest.raises(SmibInputError, match="smib-report-volatile"):
+        with ReportFolder(tmp_path / "b"):
+            pass
+    assert (tmp_path / "b" / "data" / "timings.json").exists()

@@ -73,7 +73,10 @@ MODULES = {
     "closedloop": Target("smib_analysis/closedloop.py", ("tests/test_closedloop.py", "tests/test_kernel.py")),
     "modal": Target("smib_analysis/modal.py", ("tests/test_modal.py",)),
     "cct": Target("smib_analysis/studies/cct.py", ("tests/test_cct.py",)),
-    "fileio": Target("smib_analysis/fileio.py", ("tests/test_fileio.py", "tests/test_atomic_writes.py")),
+    "fileio": Target("smib_analysis/fileio/provenance.py",
+                     ("tests/test_fileio.py", "tests/test_provenance.py", "tests/test_atomic_writes.py")),
+    "report_folder": Target("smib_analysis/fileio/report_folder.py",
+                            ("tests/test_fileio.py", "tests/test_provenance.py")),
 }
 
 _STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests", 34: "skipped",

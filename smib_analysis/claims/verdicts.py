@@ -176,6 +176,11 @@ class ClaimResult:
         """The verdict without the ``on the reconstruction:`` prefix."""
         return self.verdict[len(RECONSTRUCTION):] if self.verdict.startswith(RECONSTRUCTION) else self.verdict
 
+    def _repr_html_(self) -> str:
+        """This claim as a one-row ledger table for Jupyter (:func:`smib_analysis.richdisplay.claims_html`)."""
+        from ..richdisplay import claims_html
+        return claims_html([self])
+
     @property
     def per_variant(self) -> dict:
         """``{variant: (text, holds)}`` with ``holds`` ``True``/``False``/``"not measurable"``/``None``."""

@@ -62,7 +62,21 @@ def _user_entry(name) -> dict:
             "gains": dataclasses.asdict(cls.gains_type()), "spec": getattr(name, "spec", "")}
 
 
+def _plugin_group() -> str:
+    """The plug-ins' entry-point group (cached: reading it from its registry would import every law, and SymPy)."""
+    from .. import cache
+
+    def group():
+        from ..controllers.plugins import ENTRY_POINT_GROUP
+        return ENTRY_POINT_GROUP
+    return cache.get_or_compute("commands", {"what": "plug-in group"}, group, codec="text")
+
+
 def _plugins() -> list:
+    from importlib import metadata
+
+    if not list(metadata.entry_points(group=_plugin_group())):  # none installed: nothing to import
+        return []
     from ..controllers import plugins
     from ..errors import SmibInputError
     out = []
@@ -76,36 +90,53 @@ def _plugins() -> list:
 
 
 def collect(user=()) -> dict:
-    """Everything :func:`run` prints, as plain data (see the module docstring); ``user``: user controller names."""
+    """Everything :func:`run` prints, as plain data (see the module docstring); ``user``: user controller names.
+
+    What the package's own registries give is kept in the persistent cache (keyed by the package's
+    source tree): a warm run imports no SymPy unless a plug-in or a user controller is listed.
+    """
+    from .. import cache
+
+    d = json.loads(cache.get_or_compute("commands", {"what": "list command"}, lambda: json.dumps(_registries()),
+                                        codec="text"))
+    plug = _plugins()
+    names = list(dict.fromkeys([*user, *(p["name"] for p in plug if "error" not in p)]))
+    out = {"controllers": d.pop("controllers"), "user_controllers": [_user_entry(n) for n in names], "plugins": plug}
+    out.update(d)
+    return out
+
+
+def _registries() -> dict:
+    """The registries' part of :func:`collect` (no plug-in, no user controller)."""
     import dataclasses
 
     from .. import model
     from ..closedloop import DEFAULT_MEASUREMENT, MEASUREMENTS
-    from ..controllers import REGISTRY
+    from ..controllers import REGISTRY, available_controllers
     from ..engines import DEFAULT_METHOD, METHODS
     from ..kernel import ModelOptions
     from ..parameters import DEFAULT_TR_READING, TR_READINGS, PlantParameters
     from ..saturation import Limits
     from ..scenarios import CASES
 
-    ctrls = [{"name": "open_loop", "label": "Open loop", "gains": {},
-              "provenance": "no controller: the constant inputs u_f0, u_r0 that hold the equilibrium"}]
-    for name, cls in REGISTRY.items():
+    ctrls = []
+    for name in available_controllers(open_loop=True):  # the same names, in the same order
+        if name not in REGISTRY:  # the open loop
+            ctrls.append({"name": name, "label": "Open loop", "gains": {},
+                          "provenance": "no controller: the constant inputs u_f0, u_r0 that hold the equilibrium"})
+            continue
+        cls = REGISTRY[name]
         ctrls.append({"name": name, "label": cls.label or name, "provenance": cls.provenance,
                       "gains": dataclasses.asdict(cls.gains_type())})
     defaults = ModelOptions()
     choices = {"lag": tuple(model.LAG_VARIANTS), "convention": tuple(model.SVC_CONVENTIONS),
                "e_dynamics": tuple(model.E_DYNAMICS)}
     p = PlantParameters.paper()
-    plug = _plugins()
-    names = list(dict.fromkeys([*user, *(p["name"] for p in plug if "error" not in p)]))
     from ..systems import DEFAULT_SYSTEM, SYSTEMS
     return {
         "systems": [{"name": k, "description": v.description, "commands": list(v.commands),
                      "default": k == DEFAULT_SYSTEM} for k, v in SYSTEMS.items()],
         "controllers": ctrls,
-        "user_controllers": [_user_entry(n) for n in names],
-        "plugins": plug,
         "cases": [{"name": k, "description": f().description, "t_end": f().t_end} for k, f in CASES.items()],
         "measurements": [{"name": k, "description": m.description, "default": k == DEFAULT_MEASUREMENT}
                          for k, m in MEASUREMENTS.items()],
@@ -136,8 +167,7 @@ def _text(d: dict) -> str:
             gains = ", ".join(f"{k}={v:g}" for k, v in c["gains"].items())
             out.append(f"  {c['name']:<29} {c['label']}: {c['provenance']}" + (f" [gains {gains}]" if gains else "")
                        + f" ({c['states']} states; {c['spec']})")
-    from ..controllers.plugins import ENTRY_POINT_GROUP
-    out.append(f"\ninstalled controller plug-ins (entry-point group {ENTRY_POINT_GROUP}):"
+    out.append(f"\ninstalled controller plug-ins (entry-point group {_plugin_group()}):"
                + ("" if d["plugins"] else " none"))
     for p in d["plugins"]:
         state = f"error: {p['error']}" if "error" in p else p["label"]
@@ -162,8 +192,11 @@ def _text(d: dict) -> str:
 def run(args) -> int:
     """Print the lists (JSON with ``--json``); returns 0."""
     O.check_outputs(args.json)
-    from ..controllers.plugins import is_user_controller
-    d = collect(tuple(n for n in O.controller_names(args.controller) or () if is_user_controller(n)))
+    user = ()
+    if args.controller is not None:  # only then the controllers' modules (and SymPy) are imported
+        from ..controllers.plugins import is_user_controller
+        user = tuple(n for n in O.controller_names(args.controller) if is_user_controller(n))
+    d = collect(user)
     if args.json is not None:
         O.emit(args.json, json.dumps(d, indent=1))
     if O.wants_text(args.json):

@@ -21,9 +21,10 @@ from __future__ import annotations
 import tempfile  # noqa: F401 - kept importable as fileio.tempfile
 
 from .files import append_line, atomic_write, check_distinct, check_output, file_kind, read_text
-from .report_folder import ASIDE_MARKER, MARKER, TEMP_MARKER, ReportFolder, read_marker, replace_folder, write_marker
+from .report_folder import (ASIDE_MARKER, MARKER, TEMP_MARKER, VOLATILE_MARKER, ReportFolder, read_marker,
+                            replace_folder, write_marker)
 from .study_folder import STUDY_MARKER, StudyFolder, read_study_marker
 
 __all__ = ["atomic_write", "check_output", "check_distinct", "read_text", "ReportFolder", "replace_folder",
-           "write_marker", "read_marker", "MARKER", "TEMP_MARKER", "ASIDE_MARKER", "file_kind", "StudyFolder",
-           "STUDY_MARKER", "read_study_marker", "append_line"]
+           "write_marker", "read_marker", "MARKER", "TEMP_MARKER", "ASIDE_MARKER", "VOLATILE_MARKER", "file_kind",
+           "StudyFolder", "STUDY_MARKER", "read_study_marker", "append_line"]

@@ -40,33 +40,60 @@ from .lock import BuildLock
 from .provenance import (content_build_id, first_unproven, new_build_id, new_nonce, own_marker, read_json, read_own_marker, record,
                          unlink_quietly, valid_record, walk)
 
-__all__ = ["MARKER", "TEMP_MARKER", "ASIDE_MARKER", "ReportFolder", "replace_folder", "write_marker", "read_marker",
+__all__ = ["MARKER", "TEMP_MARKER", "ASIDE_MARKER", "VOLATILE_MARKER", "ReportFolder", "replace_folder", "write_marker", "read_marker",
            "protected"]
 
 #: name of the marker file of a report folder
 MARKER = ".smib-report"
 #: the own markers of a temporary build folder and of a set-aside previous report
 TEMP_MARKER, ASIDE_MARKER = ".smib-temp", ".smib-aside"
+#: the record of a report's *volatile* files (those that differ between two builds of the same inputs, such as
+#: the timings): kept beside the marker, not in it, so that the marker -- under version control for a committed
+#: report -- is the same for the same inputs, while every volatile file is still proven by its SHA-256
+VOLATILE_MARKER = ".smib-report-volatile"
+_VOLATILE_FORMAT = "smib-analysis report volatile files"
 _FORMAT = "smib-analysis report"
 _MARKER_FORMAT = 2
 _STATES = {"none": f"no {MARKER} marker", "invalid": f"a {MARKER} marker that is not valid",
            "legacy": f"a {MARKER} marker of an older format (names without SHA-256: it proves nothing)"}
 
 
-def write_marker(folder) -> str:
+def write_marker(folder, volatile=()) -> str:
     """Write :data:`MARKER` into ``folder``, recording every file now in it with its SHA-256 (call it last).
 
-    Returns the build identifier it records, :func:`~.provenance.content_build_id` of the files: two builds
-    that write the same files write the same marker.
+    The files named in ``volatile`` (relative ``/``-paths) are recorded, with their SHA-256 too, in
+    :data:`VOLATILE_MARKER` instead, which names the build.  Returns the build identifier,
+    :func:`~.provenance.content_build_id` of the other files: two builds that write the same files
+    (volatile ones aside) write the same marker.
     """
     from .. import __version__
     folder = os.fspath(folder)
-    files = record(folder, skip=(MARKER, TEMP_MARKER))
+    files = record(folder, skip=(MARKER, TEMP_MARKER, VOLATILE_MARKER))
+    vol = {k: files.pop(k) for k in volatile if k in files}
     build = content_build_id(files)
+    if not vol:  # no volatile file: a record of them left by an earlier marking of this folder is stale
+        unlink_quietly(os.path.join(folder, VOLATILE_MARKER))
+    else:
+        atomic_write(os.path.join(folder, VOLATILE_MARKER),
+                     json.dumps({"format": _VOLATILE_FORMAT, "build": build, "files": vol}, indent=0,
+                                sort_keys=True) + "\n", what="report marker", fsync=False)
     text = json.dumps({"format": _FORMAT, "marker": _MARKER_FORMAT, "version": __version__,
                        "build": build, "files": files}, indent=0, sort_keys=True)
     atomic_write(os.path.join(folder, MARKER), text + "\n", what="report marker", fsync=False)
     return build
+
+
+def _volatile_record(folder: str, build: str) -> dict | None:
+    """The volatile files' record of the report in ``folder`` with marker ``build``: ``{}`` when there is no
+    :data:`VOLATILE_MARKER`, ``None`` when there is one that is not valid or names another build."""
+    path = os.path.join(folder, VOLATILE_MARKER)
+    if not os.path.lexists(path):
+        return {}
+    data = read_json(path)
+    if not isinstance(data, dict) or data.get("format") != _VOLATILE_FORMAT or data.get("build") != build \
+            or not valid_record(data.get("files")):
+        return None
+    return data["files"]
 
 
 def _load_marker(folder: str) -> tuple[dict | None, str]:
@@ -230,7 +257,7 @@ class ReportFolder:
                      what="temporary-folder marker", fsync=False)
         return tmp
 
-    def write_marker(self, folder) -> None:
+    def write_marker(self, folder, volatile=()) -> None:
         """Write the report marker into the finished temporary ``folder`` (:func:`write_marker`).
 
         The build's identifier becomes the content identifier the marker records, and the folder's own
@@ -238,7 +265,7 @@ class ReportFolder:
         """
         own = os.path.join(folder, TEMP_MARKER)
         mine = read_own_marker(own, "temporary folder")
-        self.build = write_marker(folder)
+        self.build = write_marker(folder, volatile)
         if mine is not None:
             atomic_write(own, own_marker("temporary folder", self.build, mine["nonce"]),
                          what="temporary-folder marker", fsync=False)
@@ -344,7 +371,12 @@ class ReportFolder:
             return
         marker, state = _load_marker(self.target)
         if state == "ok":
-            bad = first_unproven(self.target, marker["files"], skip=(MARKER,), allowed=self._own_entry(marker["build"]))
+            vol = _volatile_record(self.target, marker["build"])
+            if vol is None:
+                self._refuse(f"a previous report holding only files the package wrote, unchanged (its "
+                             f"{VOLATILE_MARKER!r} is not the one the package wrote for it; move it out first)")
+            bad = first_unproven(self.target, {**marker["files"], **vol}, skip=(MARKER, VOLATILE_MARKER),
+                                 allowed=self._own_entry(marker["build"]))
             if bad:
                 self._refuse(f"a previous report holding only files the package wrote, unchanged (it also holds "
                              f"{bad}; move it out first; --force does not change this)")
