@@ -125,7 +125,7 @@ FLOORS = (
     ("errors", "bounds", "choices", "jsonsafe", "optional", "progress", "fileio", "tomlio", "cache", "executor",
      "executor_dask"),
     # the plant, its stages and events; the printed equations
-    ("parameters", "symbols", "model", "network", "scenarios", "saturation", "transcription"),
+    ("parameters", "symbols", "model", "network", "scenarios", "saturation", "transcription", "zerotest"),
     # the one compile site (below the laws: a law's numeric form is compiled there)
     ("codegen",),
     # the laws and the verification engine that checks them
@@ -143,14 +143,6 @@ FLOORS = (
     ("report",),
     ("commands", "cli", "__main__"),
 )
-#: upward imports that remain, each with its reason (the test fails on any other and on a stale entry)
-KNOWN_UPWARD = {
-    # a user's declaration is validated when it is instantiated, by the checks' equilibrium and
-    # definiteness tests (docs/design.md: moving them below the laws is open work)
-    ("smib_analysis.controllers.declare", "smib_analysis.checks.user"),
-}
-
-
 def _unit(mod: str) -> str:
     parts = mod.split(".")
     return parts[1] if len(parts) > 1 else ""
@@ -180,7 +172,7 @@ def test_every_module_has_a_floor():
 
 
 def test_no_module_imports_upward():
-    assert _upward_imports(_modules()) == KNOWN_UPWARD
+    assert sorted(_upward_imports(_modules())) == []
 
 
 # ------------------------------------------------------------------ registry keys

@@ -16,6 +16,7 @@ import numpy as np
 import sympy as sp
 
 from .. import symbols as S
+from ..zerotest import as_basic
 
 __all__ = ["sample_env", "default_env", "numeric_eval", "as_basic", "components", "numeric_residual"]
 
@@ -109,19 +110,6 @@ def numeric_eval(expr, env: dict, memo: dict | None = None):
     if memo is None:
         memo = {}
     return _ev(as_basic(expr), env, memo)
-
-
-def as_basic(value):
-    """A SymPy object for ``value`` (SymPy objects pass; Python numbers become exact/float numbers)."""
-    if isinstance(value, sp.Basic):
-        return value
-    if isinstance(value, bool):
-        return sp.true if value else sp.false
-    if isinstance(value, int):
-        return sp.Integer(value)
-    if isinstance(value, float):
-        return sp.Float(value)
-    raise TypeError(f"not a SymPy expression or number: {value!r}")
 
 
 def _ev(e, env, memo):

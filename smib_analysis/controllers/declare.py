@@ -42,9 +42,9 @@ What is checked when the controller is made (every failure one
 * the equilibrium: ``f(x_e) + g(x_e) u(x_e) = 0`` (rows 3, 4 of (3); rows 1, 2 hold for any
   law), exactly for every parameter value when SymPy decides it, otherwise numerically at the
   paper's parameters under both ``T_r`` readings, relative residual at most
-  :data:`smib_analysis.checks.user.EQUILIBRIUM_TOL`;
+  :data:`smib_analysis.controllers.declcheck.EQUILIBRIUM_TOL`;
 * the candidate ``V`` (if any): positive definite near ``x_e`` in the sense of
-  :func:`smib_analysis.checks.user.definiteness` (``V(x_e) = 0``, ``grad V(x_e) = 0`` and a
+  :func:`smib_analysis.controllers.declcheck.definiteness` (``V(x_e) = 0``, ``grad V(x_e) = 0`` and a
   positive definite Hessian at ``x_e``).
 
 The repr names the class, the gains and a digest of the declaration (the law, the candidate
@@ -67,6 +67,7 @@ from .. import model
 from .. import symbols as S
 from ..errors import SmibInputError
 from .base import Controller, Gains, design_model
+from .declcheck import check_equilibrium, check_expressions, definiteness
 
 __all__ = ["UserController", "Design", "Names", "STATE_SETS", "NAME_RE", "X_E", "paper_equilibrium_values",
            "check_style", "STYLE_KEYS", "register_loaded", "loaded_spec"]
@@ -278,7 +279,6 @@ class UserController(Controller):
         return expr.xreplace(model.inverse_map(convention))
 
     def _law_on(self, f, g, convention) -> sp.ImmutableMatrix:
-        from ..checks.user import check_expressions
         from .usercode import describe_class, user_call
         d = self.design(f, g, convention)
         raw = check_expressions(self, "law", user_call(describe_class(type(self)), "feedback", self.feedback, d), 2)
@@ -300,7 +300,6 @@ class UserController(Controller):
         return self._law_on(f, g, "printed")
 
     def _scalar(self, what, fn):
-        from ..checks.user import check_expressions
         from .usercode import describe_class, user_call
         value = user_call(describe_class(type(self)), fn.__name__, fn, self.design())
         if value is None:
@@ -322,7 +321,6 @@ class UserController(Controller):
     # ------------------------------------------------------------------ checks and identity
     def validate(self) -> None:
         """Check the declaration (module docstring); raises :class:`SmibInputError` naming what is wrong."""
-        from ..checks.user import check_equilibrium, definiteness
         law = self.law()
         check_equilibrium(self, law)
         V = self.lyapunov()
