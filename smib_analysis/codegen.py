@@ -186,11 +186,10 @@ def load_module(source: str):
     its name before every import, so a damaged file is rewritten, never imported.
     """
     import hashlib
-    import importlib.util
     import os
-    import sys
 
     from .fileio import atomic_write
+    from .fileio.modules import import_file
     digest = hashlib.sha256(source.encode("utf-8")).hexdigest()
     if digest in _LOADED:
         return _LOADED[digest]
@@ -211,15 +210,7 @@ def load_module(source: str):
     name = f"smib_analysis_generated_{digest[:24]}"
 
     def load():
-        spec = importlib.util.spec_from_file_location(name, path)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        try:
-            spec.loader.exec_module(mod)
-        except BaseException:
-            sys.modules.pop(name, None)
-            raise
-        return mod
+        return import_file(name, path)
     if "\nimport numba\n" in source:  # compiled at import: a damaged numba cache entry is removed and rebuilt
         from .cache.numba_files import import_healing
         mod = import_healing(load, path, f"the generated module {os.path.basename(path)}")

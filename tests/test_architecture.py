@@ -253,3 +253,24 @@ def _module_name_in(pkg, path):
     rel = path.relative_to(pkg.parent).with_suffix("")
     parts = list(rel.parts)
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+# ------------------------------------------------------------------ one site per idea
+def _calls(name: str) -> list:
+    """Modules whose code calls an attribute or function named ``name``."""
+    out = []
+    for mod, path in sorted(_modules().items()):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call):
+                f = node.func
+                called = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", None)
+                if called == name:
+                    out.append(mod)
+                    break
+    return out
+
+
+def test_files_are_imported_as_modules_in_one_place():
+    assert _calls("spec_from_file_location") == ["smib_analysis.fileio.modules"]
+    assert _calls("module_from_spec") == ["smib_analysis.fileio.modules"]

@@ -3,7 +3,7 @@
 A controller *spec* (:func:`parse_spec`) is one of
 
 ``path/to/file.py:ClassName``
-    a Python file, imported with :mod:`importlib` (``spec_from_file_location``) under the module
+    a Python file, imported with :func:`smib_analysis.fileio.modules.import_file` under the module
     name ``smib_user_<stem>_<12 hex digits of the absolute path>`` (one name per file, the same in
     every process);
 ``package.module:ClassName``
@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import hashlib
 import importlib
-import importlib.util
 import os
 import re
 import stat
@@ -39,6 +38,7 @@ import sys
 
 from .. import bounds
 from ..errors import SmibInputError
+from ..fileio.modules import import_file
 from .declare import UserController, loaded_spec, register_loaded
 from .usercode import describe_class, user_call
 
@@ -110,16 +110,10 @@ def _import_file(path: str, spec_text: str):
     name = f"smib_user_{stem}_{hashlib.sha256(path.encode('utf-8')).hexdigest()[:12]}"
     if name in sys.modules:
         return sys.modules[name]
-    spec = importlib.util.spec_from_file_location(name, path)
-    if spec is None or spec.loader is None:
+    module = import_file(name, path, lambda run, mod: user_call(spec_text, "import", run, mod,
+                                                                allowed="a file that imports cleanly"))
+    if module is None:
         raise SmibInputError("controller file", path, "a Python source file ending in .py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    try:
-        user_call(spec_text, "import", spec.loader.exec_module, module, allowed="a file that imports cleanly")
-    except BaseException:
-        sys.modules.pop(name, None)
-        raise
     return module
 
 

@@ -11,7 +11,9 @@ The package deletes or replaces only what it can prove it wrote.  One module per
   :data:`MARKER`), :func:`replace_folder`;
 * :mod:`.study_folder` -- :class:`StudyFolder`, the guard of a streamed study (marker
   :data:`STUDY_MARKER`);
-* :mod:`.lock` -- the build lock ``.NAME.lock`` beside either (it carries its own marker).
+* :mod:`.lock` -- the build lock ``.NAME.lock`` beside either (it carries its own marker);
+* :mod:`.modules` -- :func:`~.modules.import_file`, a Python file imported as a module (generated code,
+  a user's controller file).
 
 Every name of the former single module ``smib_analysis.fileio`` is importable from here.
 """
