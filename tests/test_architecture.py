@@ -122,7 +122,7 @@ def test_the_checks_can_fail(tmp_path, monkeypatch):
 #: A name is a module or a subpackage (``smib_analysis.<name>``); the package face imports lazily.
 FLOORS = (
     # infrastructure: errors, sizes, the named choices, files, the cache, executors
-    ("errors", "bounds", "choices", "jsonsafe", "optional", "progress", "fileio", "tomlio", "cache", "executor",
+    ("errors", "bounds", "choices", "jsonsafe", "optional", "progress", "fileio", "export", "tomlio", "cache", "executor",
      "executor_dask"),
     # the plant, its stages and events; the printed equations
     ("parameters", "symbols", "model", "network", "scenarios", "saturation", "transcription", "zerotest"),

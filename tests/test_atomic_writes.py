@@ -65,7 +65,7 @@ def test_simulation_exports_go_through_atomic_write(tmp_path, monkeypatch):
         path = tmp_path / f"r.{ext}"
         path.write_text("previous")
         calls = []
-        import smib_analysis.engines.result as R
+        import smib_analysis.export as R  # every result writes through the export protocol
         real = R.atomic_write
 
         def spy(p, text, real=real):
@@ -82,8 +82,8 @@ def test_simulation_exports_go_through_atomic_write(tmp_path, monkeypatch):
 
 
 def test_study_table_export_is_atomic():
-    common = pytest.importorskip("smib_analysis.studies.common")
-    assert common.atomic_write is atomic_write  # the studies write through results.atomic_write
+    export = pytest.importorskip("smib_analysis.export")
+    assert export.atomic_write is atomic_write  # every result (studies included) writes through the export protocol
 
 
 def test_sweep_export_is_atomic(tmp_path, monkeypatch):

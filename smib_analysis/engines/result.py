@@ -24,7 +24,7 @@ import numpy as np
 
 from ..closedloop import STATUSES
 from ..jsonsafe import clean
-from ..fileio import atomic_write
+from ..export import Exported
 
 __all__ = ["SimulationResult", "COLUMNS", "STATE_COLUMNS", "STATUSES"]
 
@@ -38,7 +38,7 @@ _LANE_FIELDS = ("status", "message", "t_stop", "nfev", "segments", "events", "li
                 "equilibrium", "scenario")
 
 
-class SimulationResult:
+class SimulationResult(Exported):
     """Sampled trajectories of ``L`` lanes (see the module docstring).
 
     Parameters
@@ -209,13 +209,14 @@ class SimulationResult:
         return clean(out)
 
     def to_json(self, path=None, signals: bool = True, indent: int | None = None) -> str:
-        """JSON text of :meth:`as_dict`; written atomically to ``path`` when given."""
-        text = json.dumps(self.as_dict(signals), indent=indent, allow_nan=False)
-        if path is not None:
-            atomic_write(path, text)
-        return text
+        """JSON text of :meth:`as_dict`; written atomically to ``path`` when given (:class:`~smib_analysis.export.Exported`)."""
+        return super().to_json(path, signals=signals, indent=indent)
 
-    def to_csv(self, path=None) -> str:
+    def json_text(self, signals: bool = True, indent: int | None = None) -> str:
+        """JSON text of :meth:`as_dict` (``signals``: with the sampled signals; ``indent`` as :func:`json.dumps`)."""
+        return json.dumps(self.as_dict(signals), indent=indent, allow_nan=False)
+
+    def csv_text(self) -> str:
         """CSV of the sampled signals (header row of column names; a ``lane`` column first for several lanes)."""
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
@@ -226,10 +227,19 @@ class SimulationResult:
             for row in self.data[i, :int(self.n_samples[i])]:
                 vals = [int(v) if j == iseg else repr(float(v)) for j, v in enumerate(row)]
                 w.writerow(([i] if multi else []) + vals)
-        text = buf.getvalue()
-        if path is not None:
-            atomic_write(path, text)
-        return text
+        return buf.getvalue()
+
+    def rows(self) -> list[dict]:
+        """One dict per sample, the rows of :meth:`csv_text` (``lane`` first for several lanes; units: :data:`COLUMNS`)."""
+        multi, names = self.n_lanes != 1, self.columns_names
+        iseg = names.index("segment")
+        out = []
+        for i in range(self.n_lanes):
+            for row in self.data[i, :int(self.n_samples[i])]:
+                d = {"lane": i} if multi else {}
+                d.update((n, int(v) if j == iseg else float(v)) for j, (n, v) in enumerate(zip(names, row)))
+                out.append(d)
+        return out
 
     def to_pandas(self):
         """The sampled signals as a :class:`pandas.DataFrame` (the optional extra ``smib-analysis[pandas]``).

@@ -57,8 +57,9 @@ from ..errors import SmibInputError, check_real
 from ..parameters import PlantParameters
 from ..scenarios import Event, Scenario
 from ..executor import DEFAULT_WORKERS, resolve_executor
+from ..export import Exported
 from ..spec import LoopSpec
-from .common import STABLE_MARGIN, loops_for, write_table
+from .common import STABLE_MARGIN, loops_for
 from .cct_tasks import COLUMNS, PARSERS, CCTTask, cct_records, summarize_cct
 from .runner import Plan, check_chunk, run_plan
 
@@ -231,7 +232,7 @@ def critical_clearing_time(controller=None, *, location=0.5, P_m=None, reclose=T
 
 
 @dataclass
-class CCTResult:
+class CCTResult(Exported):
     """A table of critical clearing times (see :class:`CCTPoint`), with CSV/JSON export.
 
     Attributes
@@ -262,20 +263,12 @@ class CCTResult:
         """Points whose attributes equal ``match`` (e.g. ``controller="lqr", reclose=True``)."""
         return [p for p in self.points if all(getattr(p, k) == v for k, v in match.items())]
 
-    def to_csv(self, path=None) -> str:
-        """CSV (one row per point; times in s, P_m in pu); written atomically to ``path``."""
-        return write_table(self.rows(), path, "csv", columns=COLUMNS)
+    def csv_columns(self) -> list:
+        """The CSV columns (:data:`~smib_analysis.studies.cct_tasks.COLUMNS`; times in s, P_m in pu).
 
-    def to_json(self, path=None) -> str:
-        """JSON ``{"meta", "rows"}``; written atomically to ``path``."""
-        return write_table(self.rows(), path, "json", self.meta)
-
-    def to_pandas(self):
-        """:meth:`rows` as a :class:`pandas.DataFrame` (the optional extra ``smib-analysis[pandas]``); ``attrs``: meta."""
-        from ..optional import require
-        df = require("pandas", "CCTResult.to_pandas()").DataFrame(self.rows())
-        df.attrs = dict(self.meta)
-        return df
+        ``to_csv(path)`` / ``to_json(path)`` / ``to_pandas()``: :class:`smib_analysis.export.Exported`.
+        """
+        return list(COLUMNS)
 
     def plot(self, fig=None, x="location"):
         """The study's figure (:func:`plot_cct`, against ``x``: "location" or "P_m"); a :class:`matplotlib.figure.Figure`."""

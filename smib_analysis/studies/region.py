@@ -21,14 +21,13 @@ from .. import bounds
 from ..engines import integrate
 from ..errors import SmibInputError, check_real
 from ..executor import DEFAULT_WORKERS, resolve_executor
-from ..fileio import atomic_write
+from ..export import Exported
 from ..parameters import PlantParameters
 from ..scenarios import Scenario
 from ..spec import LoopSpec
 from .cct import BAND
-from .common import loops_for, write_table
+from .common import loops_for
 from .runner import Plan, check_chunk, run_plan
-from .store import render_records
 
 __all__ = ["region_study", "RegionResult", "plot_region", "load_region", "DEFAULT_DELTA_RANGE",
            "DEFAULT_OMEGA_RANGE", "CHUNK", "COLUMNS"]
@@ -44,7 +43,7 @@ _PARSERS = (str, float, float, {"True": True, "False": False}.get, str)
 
 
 @dataclass
-class RegionResult:
+class RegionResult(Exported):
     """Converged flags on the grid, per controller.
 
     Attributes
@@ -91,23 +90,13 @@ class RegionResult:
         """One row (dict) per (controller, grid point)."""
         return [dict(zip(COLUMNS, r)) for r in self.records()]
 
-    def to_csv(self, path=None) -> str:
-        """CSV (rad, rad/s); atomic write to ``path``."""
-        text = render_records(self.records(), COLUMNS)
-        if path is not None:
-            atomic_write(path, text)
-        return text
+    def csv_columns(self) -> list:
+        """The CSV columns (``COLUMNS``; rad, rad/s); the protocol is :class:`smib_analysis.export.Exported`."""
+        return list(COLUMNS)
 
-    def to_json(self, path=None) -> str:
-        """JSON ``{"meta", "rows"}``; atomic write to ``path``."""
-        return write_table(self.rows(), path, "json", dict(self.meta, area_fraction=self.area_fraction()))
-
-    def to_pandas(self):
-        """:meth:`rows` as a :class:`pandas.DataFrame` (the optional extra ``smib-analysis[pandas]``); ``attrs``: meta."""
-        from ..optional import require
-        df = require("pandas", "RegionResult.to_pandas()").DataFrame(self.rows())
-        df.attrs = dict(self.meta)
-        return df
+    def json_meta(self) -> dict:
+        """The JSON ``"meta"``: the study's metadata and the stable area fractions."""
+        return dict(self.meta, area_fraction=self.area_fraction())
 
     def plot(self, fig=None):
         """The study's figure (:func:`plot_region`); a :class:`matplotlib.figure.Figure`."""

@@ -42,11 +42,11 @@ from ..choices import DEFAULT_MEASUREMENT
 from .. import bounds
 from ..errors import SmibInputError, check_real
 from ..executor import DEFAULT_WORKERS, resolve_executor
+from ..export import Exported
 from ..parameters import PlantParameters
-from .common import loops_for, write_table
+from .common import loops_for
 from .robustness_tasks import (COLUMNS, DEFAULT_SPREAD, DRAWN, METRICS, PARSERS, SEEDING, Chunk, assemble_rows,
                                chunk_records, draw_factors, payload_records, run_chunk, summarize_cells)
-from .store import render_records
 from .runner import Plan, check_chunk, run_plan
 
 __all__ = ["draw_factors", "draw_plants", "robustness_study", "RobustnessResult", "plot_robustness", "DRAWN",
@@ -75,7 +75,7 @@ def draw_plants(n: int, seed: int = 0, spread: float = DEFAULT_SPREAD, nominal=N
 
 
 @dataclass
-class RobustnessResult:
+class RobustnessResult(Exported):
     """Per controller and case: verdicts and metrics of every draw.
 
     Attributes
@@ -127,24 +127,13 @@ class RobustnessResult:
         """One row (dict) per (controller, case, draw)."""
         return [dict(zip(COLUMNS, r)) for r in self.records()]
 
-    def to_csv(self, path=None) -> str:
-        """CSV of :meth:`rows` (angles rad, speeds rad/s, times s); atomic write to ``path``."""
-        text = render_records(self.records(), COLUMNS)
-        if path is not None:
-            from ..fileio import atomic_write
-            atomic_write(path, text)
-        return text
+    def csv_columns(self) -> list:
+        """The CSV columns (``COLUMNS``; angles rad, speeds rad/s, times s); protocol: :class:`smib_analysis.export.Exported`."""
+        return list(COLUMNS)
 
-    def to_json(self, path=None) -> str:
-        """JSON ``{"meta" (with the stable fractions), "rows"}``; atomic write to ``path``."""
-        return write_table(self.rows(), path, "json", dict(self.meta, fraction_stable=self.fraction_stable()))
-
-    def to_pandas(self):
-        """:meth:`rows` as a :class:`pandas.DataFrame` (the optional extra ``smib-analysis[pandas]``); ``attrs``: meta."""
-        from ..optional import require
-        df = require("pandas", "RobustnessResult.to_pandas()").DataFrame(self.rows())
-        df.attrs = dict(self.meta)
-        return df
+    def json_meta(self) -> dict:
+        """The JSON ``"meta"``: the study's metadata and the stable fractions."""
+        return dict(self.meta, fraction_stable=self.fraction_stable())
 
     def plot(self, fig=None):
         """The study's figure (:func:`plot_robustness`); a :class:`matplotlib.figure.Figure`."""

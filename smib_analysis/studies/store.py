@@ -41,11 +41,11 @@ import csv
 import hashlib
 import io
 import json
-import math
 import os
 import re
 
 from ..errors import SmibInputError
+from ..export import render_records, render_rows
 from ..fileio import StudyFolder, append_line, atomic_write, file_kind, read_text
 from ..jsonsafe import clean
 
@@ -57,25 +57,6 @@ _JOURNAL_FORMAT, _PART_PREFIX = "smib-analysis journal", "# smib-analysis part "
 _PART_NAME = re.compile(r"part-\d{6}\.csv\Z")
 #: largest manifest / journal read back (bytes): the journal of MAX_TASKS parts is about 15 MB
 _MAX_META_BYTES = 64 << 20
-
-
-def render_records(records, columns=None) -> str:
-    r"""CSV text of ``records`` (lists in column order; a header line first when ``columns`` is given).
-
-    Non-finite floats are empty cells, lines end with ``"\n"``.  The one formatter of the studies'
-    tables: ``to_csv`` and the parts use it, so they agree byte for byte.
-    """
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    if columns is not None:
-        w.writerow(columns)
-    w.writerows([("" if isinstance(v, float) and not math.isfinite(v) else v) for v in r] for r in records)
-    return buf.getvalue()
-
-
-def render_rows(rows, columns, header: bool = True) -> str:
-    """CSV text of ``rows`` (dicts with the keys ``columns``), as :func:`render_records` formats it."""
-    return render_records(([r[k] for k in columns] for r in rows), list(columns) if header else None)
 
 
 def render_task(work, records, extra, task):

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAULT_MEASUREMENT, IN_PROCESS_EXECUTOR
 from ..errors import SmibInputError, check_choice, check_real
-from ..fileio import atomic_write
+from ..export import Exported
 
 __all__ = ["SWEEPS", "SweepResult", "eigenvalue_sweep", "plot_sweep"]
 
@@ -33,7 +33,7 @@ SWEEPS = {"P_m": (0.2, 1.4, "pu"), "X_L": (0.2, 0.4, "pu"), "H": (2.0, 10.0, "s"
 
 
 @dataclass(frozen=True)
-class SweepResult:
+class SweepResult(Exported):
     """Closed-loop eigenvalues along a plant-parameter sweep.
 
     Attributes
@@ -80,44 +80,36 @@ class SweepResult:
                 "equilibria": clean(self.equilibria.tolist()), "converged": self.converged.tolist(),
                 "metadata": self.metadata}
 
-    def to_json(self, path=None) -> str:
-        """JSON text of :meth:`as_dict`; written atomically to ``path`` when given (as every result's)."""
-        text = json.dumps(self.as_dict(), indent=1)
-        if path is not None:
-            atomic_write(path, text)
-        return text
+    def json_text(self) -> str:
+        """JSON text of :meth:`as_dict` (``to_json(path)``: :class:`smib_analysis.export.Exported`)."""
+        return json.dumps(self.as_dict(), indent=1)
 
-    def to_csv(self, path=None) -> str:
+    def csv_text(self) -> str:
         """One row per (system, point, eigenvalue): ``system, <parameter>, k, re, im, converged``.
 
-        The CSV text; written atomically to ``path`` when given (as every result's).
+        The CSV text (``to_csv(path)``: :class:`smib_analysis.export.Exported`).
         """
         lines = [f"system,{self.parameter},k,re_per_s,im_rad_per_s,converged"]
         for i, name in enumerate(self.systems):
             for j, v in enumerate(self.values):
                 for k, lam in enumerate(self.eigenvalues[i, j]):
                     lines.append(f"{name},{v!r},{k},{lam.real!r},{lam.imag!r},{bool(self.converged[i, j])}")
-        text = "\n".join(lines) + "\n"
-        if path is not None:
-            atomic_write(path, text)
-        return text
+        return "\n".join(lines) + "\n"
 
-    def to_pandas(self):
-        """A :class:`pandas.DataFrame` of one row per (system, point, eigenvalue), as :meth:`to_csv`.
+    def rows(self) -> list[dict]:
+        """One dict per (system, point, eigenvalue), as :meth:`csv_text` (the rows of ``to_pandas()``).
 
-        Columns ``system``, the parameter (its unit), ``k``, ``re_per_s`` (1/s), ``im_rad_per_s``
-        (rad/s), ``converged``; ``attrs``: parameter, unit, metadata.  Needs the optional extra
-        ``smib-analysis[pandas]``.
+        Keys ``system``, the parameter (its unit), ``k``, ``re_per_s`` (1/s), ``im_rad_per_s``
+        (rad/s), ``converged``.
         """
-        from ..optional import require
-        pd = require("pandas", "SweepResult.to_pandas()")
-        rows = [{"system": name, self.parameter: float(v), "k": k, "re_per_s": float(lam.real),
+        return [{"system": name, self.parameter: float(v), "k": k, "re_per_s": float(lam.real),
                  "im_rad_per_s": float(lam.imag), "converged": bool(self.converged[i, j])}
                 for i, name in enumerate(self.systems) for j, v in enumerate(self.values)
                 for k, lam in enumerate(self.eigenvalues[i, j])]
-        df = pd.DataFrame(rows)
-        df.attrs = {"parameter": self.parameter, "unit": self.unit, **self.metadata}
-        return df
+
+    def pandas_attrs(self) -> dict:
+        """``DataFrame.attrs`` of ``to_pandas()``: parameter, unit and the metadata."""
+        return {"parameter": self.parameter, "unit": self.unit, **self.metadata}
 
     def plot(self, fig=None):
         """The pole map and least-damped real part (:func:`plot_sweep`); a :class:`matplotlib.figure.Figure`."""
