@@ -52,8 +52,8 @@ def test_help_lists_allowed_values(capsys):
     assert "examples:" in out and "H=3.5" in text
 
 
-@pytest.mark.parametrize("command, measurement, limits", [("simulate", True, True), ("cct", True, False),
-                                                          ("sweep", False, False), ("linear", False, False),
+@pytest.mark.parametrize("command, measurement, limits", [("simulate", True, True), ("cct", True, True),
+                                                          ("sweep", True, True), ("linear", False, False),
                                                           ("report", True, True)])
 def test_every_command_takes_the_readings(command, measurement, limits, capsys):
     _, out, _ = run_cli([command, "--help"], capsys)

@@ -84,6 +84,36 @@ def test_sweep_passes_the_plant_to_the_study(study, module, name, key, monkeypat
     assert seen[key].T_r == 0.2 and seen[key].D == 0.5
 
 
+@pytest.mark.parametrize("measurement", ["nominal", "oracle"])
+def test_sweep_passes_the_measurement_to_the_robustness_study(measurement, monkeypatch):
+    import smib_analysis.studies.robustness as mod
+    seen = _capture(monkeypatch, mod, "robustness_study")
+    with pytest.raises(_Stop):
+        cli._run(cli.build_parser().parse_args(["sweep", "--measurement", measurement, "--quiet"]))
+    assert seen["measurement"] == measurement
+    with pytest.raises(_Stop):
+        cli._run(cli.build_parser().parse_args(["sweep", "--quiet"]))
+    assert seen["measurement"] == "measured"
+
+
+@pytest.mark.parametrize("argv, study, field", [
+    (["sweep", "--study", "region", "--measurement", "oracle"], ("region", "region_study"), "measurement"),
+    (["sweep", "--study", "region", "--limits"], ("region", "region_study"), "limits"),
+    (["sweep", "--limits", "default"], ("robustness", "robustness_study"), "limits"),
+    (["cct", "--limits"], ("cct", "cct_study"), "limits")])
+def test_what_a_study_cannot_run_is_one_line_and_exit_2_before_the_study(argv, study, field, monkeypatch, capsys):
+    import importlib
+    seen = _capture(monkeypatch, importlib.import_module(f"smib_analysis.studies.{study[0]}"), study[1])
+    code, out, err = run_cli(argv + ["--quiet"], capsys)
+    assert code == 2 and seen == {} and out == ""
+    line = err.strip()
+    assert "\n" not in line and line.startswith(f"smib-analysis: error: {field} = ") and study[0] in line.lower(), line
+    # the default is accepted: the study is called
+    ok = [a for a in argv if a not in ("--limits", "default", "--measurement", "oracle")]
+    with pytest.raises(_Stop):
+        cli._run(cli.build_parser().parse_args(ok + ["--limits", "off", "--measurement", "measured", "--quiet"]))
+
+
 def test_report_options_go_into_the_report_config(monkeypatch, tmp_path, capsys):
     import smib_analysis.report as report
     from smib_analysis.config import ReportConfig

@@ -43,7 +43,7 @@ def register(subparsers) -> None:
     p.add_argument("--no-reclose", dest="reclose", action="store_false", help="leave the faulted line open")
     p.add_argument("--controller", action="append", default=None, metavar="NAME|SPEC",
                    help=O.controller_help(repeatable=True))
-    O.add_readings(p, limits=False)
+    O.add_readings(p, limits_help=O.STUDY_LIMITS_HELP.format(study="CCT"))
     O.add_overrides(p, gains=False)
     O.add_quiet(p)
     O.add_outputs(p, csv=True)
@@ -59,6 +59,7 @@ def run(args) -> int:
     from ..jsonsafe import clean
     from ..studies import cct as C
     names = O.controller_names(args.controller)
+    O.refuse_limits(args, "CCT")
     for lam in args.location:
         check_real("lambda", lam, lo=0.0, hi=1.0, lo_open=False, hi_open=False)
     for pm in args.pm:

@@ -29,7 +29,7 @@ __all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_
            "PARAMETER_NAMES", "LIMITS_CHOICES", "STDOUT", "described", "add_readings", "add_overrides",
            "add_integrator", "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
            "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
-           "limits_from", "spec_from", "loop_from", "check_outputs", "check_paths", "emit", "wants_text",
+           "limits_from", "refuse_limits", "STUDY_LIMITS_HELP", "spec_from", "loop_from", "check_outputs", "check_paths", "emit", "wants_text",
            "integrator_kwargs", "PlainFormatter", "SYSTEM_NAMES", "CASE_SOURCE_NAMES", "add_system", "two_area_from"]
 
 #: the T_r readings (:data:`smib_analysis.choices.TR_READINGS`)
@@ -50,6 +50,9 @@ PARAMETER_NAMES = ("f", "D", "H", "T_d0", "T_r", "V_inf", "X_d", "X_d_prime", "X
 LIMITS_CHOICES = tuple(sorted(C.LIMITS_READINGS, key=lambda k: k == C.DEFAULT_LIMITS))
 #: the value of a bare --limits
 _LIMITS_ON = LIMITS_CHOICES[0]
+#: --limits help of a study that integrates without limits (:func:`refuse_limits`)
+STUDY_LIMITS_HELP = (f"actuator limits: only {C.DEFAULT_LIMITS!r} (the default): the {{study}} study integrates "
+                     f"without actuator limits; any other value ({', '.join(LIMITS_CHOICES[:-1])}) is refused")
 #: systems.SYSTEMS (the first is the default)
 SYSTEM_NAMES = ("smib", "two-area")
 #: systems.kundur_data.CASE_SOURCES
@@ -270,6 +273,14 @@ def gains_from(args, controller: str):
 def limits_from(args):
     """``True`` (the default limits of the plant) for ``--limits [default]``, ``None`` otherwise."""
     return True if getattr(args, "limits", None) == _LIMITS_ON else None
+
+
+def refuse_limits(args, study: str) -> None:
+    """A study whose tasks integrate without actuator limits: ``--limits`` on is one line, exit 2 (before any work)."""
+    from ..errors import SmibInputError
+    if limits_from(args):
+        raise SmibInputError("limits", args.limits, f"{C.DEFAULT_LIMITS!r}: the {study} study integrates its closed "
+                                                    "loops without actuator limits (limits: simulate, linear, report)")
 
 
 def spec_from(args, controller: str, params=None):

@@ -29,8 +29,9 @@ times a factor uniform in [1 - spread, 1 + spread]); the controllers keep the no
 design; the fraction of draws that stay stable in Cases 1 and 2.
 region: the fraction of a (delta_0, omega_0 - omega_s) grid from which each closed loop
 converges to its equilibrium.
-The nominal plant is the paper's at the chosen T_r reading with the --set changes.  These
-studies use the measured model (the study code has no other).
+The nominal plant is the paper's at the chosen T_r reading with the --set changes.  The
+robustness study's controllers see the chosen measurement model; the region study uses the
+default one (its tasks have no other); neither runs actuator limits.
 
 examples:
   smib-analysis sweep --study robustness --n 40 --controller backstepping_like
@@ -50,7 +51,9 @@ def register(subparsers) -> None:
                                                              "default 0.3)")
     p.add_argument("--controller", action="append", default=None, metavar="NAME|SPEC",
                    help=O.controller_help(repeatable=True))
-    O.add_readings(p, measurement=False, limits=False)
+    O.add_readings(p, measurement_help="what the controller measures (robustness; region: only the default): "
+                   + O.described(C.MEASUREMENTS, C.DEFAULT_MEASUREMENT),
+                   limits_help=O.STUDY_LIMITS_HELP.format(study="robustness or region"))
     O.add_overrides(p, gains=False)
     O.add_quiet(p)
     O.add_outputs(p, csv=True)
@@ -76,6 +79,12 @@ def run(args) -> int:
     check_choice("study", args.study, STUDIES)
     check_real("n", args.n, lo=0.0)
     names = O.controller_names(args.controller)
+    O.refuse_limits(args, args.study)
+    measurement = args.measurement or C.DEFAULT_MEASUREMENT
+    if args.study == "region" and measurement != C.DEFAULT_MEASUREMENT:
+        from ..errors import SmibInputError
+        raise SmibInputError("measurement", measurement, f"{C.DEFAULT_MEASUREMENT!r}: the region study integrates "
+                                                         "its closed loops with the default measurement model only")
     O.check_outputs(args.csv, args.json)  # judged before the sweep (smib_analysis.fileio)
     if args.csv is not None and args.out:
         _csv_fits(args)
@@ -86,7 +95,7 @@ def run(args) -> int:
         if args.study == "robustness":
             from ..studies import robustness as R
             res = R.robustness_study(names, n=args.n, seed=args.seed, spread=args.spread, nominal=params,
-                                     **common)
+                                     measurement=measurement, **common)
             load = R.load_robustness
         else:
             from ..studies import region as G
@@ -95,7 +104,7 @@ def run(args) -> int:
     except TaskError as exc:
         return O.task_failed(exc)
     summary = dict(res.summary if args.out else res.summary())
-    summary["meta"] = dict(summary["meta"], T_r=params.T_r, measurement=C.DEFAULT_MEASUREMENT)
+    summary["meta"] = dict(summary["meta"], T_r=params.T_r, measurement=measurement)
     if args.csv is not None:
         O.emit(args.csv, (load(res) if args.out else res).to_csv())
     if args.json is not None:
@@ -104,7 +113,7 @@ def run(args) -> int:
         return 0
     from ..plotting import controller_label
     key = "fraction_stable" if args.study == "robustness" else "area_fraction"
-    print(f"{args.study} | T_r = {params.T_r:g} s | measurement measured | {key.replace('_', ' ')}")
+    print(f"{args.study} | T_r = {params.T_r:g} s | measurement {measurement} | {key.replace('_', ' ')}")
     for c, v in summary[key].items():
         text = ", ".join(f"Case {k}: {f:.3f}" for k, f in v.items()) if isinstance(v, dict) else f"{v:.3f}"
         print(f"{controller_label(c):32s} {text}")
