@@ -122,10 +122,10 @@ def test_the_checks_can_fail(tmp_path, monkeypatch):
 #: A name is a module or a subpackage (``smib_analysis.<name>``); the package face imports lazily.
 FLOORS = (
     # infrastructure: errors, sizes, the named choices, files, the cache, executors
-    ("errors", "bounds", "choices", "jsonsafe", "optional", "progress", "fileio", "tomlio", "cache", "executor",
+    ("errors", "bounds", "choices", "jsonsafe", "optional", "progress", "fileio", "export", "tomlio", "cache", "executor",
      "executor_dask"),
     # the plant, its stages and events; the printed equations
-    ("parameters", "symbols", "model", "network", "scenarios", "saturation", "transcription"),
+    ("parameters", "symbols", "model", "network", "scenarios", "saturation", "transcription", "zerotest"),
     # the one compile site (below the laws: a law's numeric form is compiled there)
     ("codegen",),
     # the laws and the verification engine that checks them
@@ -143,14 +143,6 @@ FLOORS = (
     ("report",),
     ("commands", "cli", "__main__"),
 )
-#: upward imports that remain, each with its reason (the test fails on any other and on a stale entry)
-KNOWN_UPWARD = {
-    # a user's declaration is validated when it is instantiated, by the checks' equilibrium and
-    # definiteness tests (docs/design.md: moving them below the laws is open work)
-    ("smib_analysis.controllers.declare", "smib_analysis.checks.user"),
-}
-
-
 def _unit(mod: str) -> str:
     parts = mod.split(".")
     return parts[1] if len(parts) > 1 else ""
@@ -180,7 +172,7 @@ def test_every_module_has_a_floor():
 
 
 def test_no_module_imports_upward():
-    assert _upward_imports(_modules()) == KNOWN_UPWARD
+    assert sorted(_upward_imports(_modules())) == []
 
 
 # ------------------------------------------------------------------ registry keys
@@ -261,3 +253,24 @@ def _module_name_in(pkg, path):
     rel = path.relative_to(pkg.parent).with_suffix("")
     parts = list(rel.parts)
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+# ------------------------------------------------------------------ one site per idea
+def _calls(name: str) -> list:
+    """Modules whose code calls an attribute or function named ``name``."""
+    out = []
+    for mod, path in sorted(_modules().items()):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call):
+                f = node.func
+                called = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", None)
+                if called == name:
+                    out.append(mod)
+                    break
+    return out
+
+
+def test_files_are_imported_as_modules_in_one_place():
+    assert _calls("spec_from_file_location") == ["smib_analysis.fileio.modules"]
+    assert _calls("module_from_spec") == ["smib_analysis.fileio.modules"]

@@ -3,7 +3,7 @@
 A controller *spec* (:func:`parse_spec`) is one of
 
 ``path/to/file.py:ClassName``
-    a Python file, imported with :mod:`importlib` (``spec_from_file_location``) under the module
+    a Python file, imported with :func:`smib_analysis.fileio.modules.import_file` under the module
     name ``smib_user_<stem>_<12 hex digits of the absolute path>`` (one name per file, the same in
     every process);
 ``package.module:ClassName``
@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import hashlib
 import importlib
-import importlib.util
 import os
 import re
 import stat
@@ -39,6 +38,7 @@ import sys
 
 from .. import bounds
 from ..errors import SmibInputError
+from ..fileio.modules import import_file
 from .declare import UserController, loaded_spec, register_loaded
 from .usercode import describe_class, user_call
 
@@ -110,21 +110,16 @@ def _import_file(path: str, spec_text: str):
     name = f"smib_user_{stem}_{hashlib.sha256(path.encode('utf-8')).hexdigest()[:12]}"
     if name in sys.modules:
         return sys.modules[name]
-    spec = importlib.util.spec_from_file_location(name, path)
-    if spec is None or spec.loader is None:
+    def execute(run, mod):
+        try:  # the digest of the bytes imported: what identifies the law's cached results (smib_analysis.jobcache)
+            with open(path, "rb") as fh:
+                mod.__smib_source_sha256__ = hashlib.sha256(fh.read()).hexdigest()
+        except OSError:
+            pass
+        user_call(spec_text, "import", run, mod, allowed="a file that imports cleanly")
+    module = import_file(name, path, execute)
+    if module is None:
         raise SmibInputError("controller file", path, "a Python source file ending in .py")
-    module = importlib.util.module_from_spec(spec)
-    try:  # the digest of the bytes imported: what identifies the law's cached results (smib_analysis.jobcache)
-        with open(path, "rb") as fh:
-            module.__smib_source_sha256__ = hashlib.sha256(fh.read()).hexdigest()
-    except OSError:
-        pass
-    sys.modules[name] = module
-    try:
-        user_call(spec_text, "import", spec.loader.exec_module, module, allowed="a file that imports cleanly")
-    except BaseException:
-        sys.modules.pop(name, None)
-        raise
     return module
 
 
