@@ -39,6 +39,9 @@ A report configuration file is a TOML table with only these keys (every one opti
                                    # and the paper_controllers)
     studies_draws = 40             # robustness: plants drawn (integer, 1-1000)
     studies_grid = 21              # region of attraction: grid points per axis (integer, 2-101)
+    two_area = false               # Remark 1 on Kundur's two-area system (smib_analysis.systems.two_area_study):
+                                   # the claim remark1_multimachine and the section "Remark 1 on a multi-machine
+                                   # system"; off by default (the decentralised law's first compile is slow cold)
     workers = 2                    # processes for the simulations and studies (1 = in-process; at most 64)
     executor = "processes"         # where the studies run: "processes", "serial" or "dask" (the [dask] extra)
     scheduler = ""                 # dask: an existing scheduler's address ("" = $DASK_SCHEDULER_ADDRESS, else
@@ -168,6 +171,7 @@ class ReportConfig:
     studies_controllers: tuple | None = None
     studies_draws: int = 40
     studies_grid: int = 21
+    two_area: bool = False
     workers: int = 2
     executor: str = _choices.DEFAULT_EXECUTOR
     scheduler: str = ""
@@ -206,6 +210,8 @@ class ReportConfig:
             raise SmibInputError("sweeps", self.sweeps, "true or false")
         if not isinstance(self.studies, bool):
             raise SmibInputError("studies", self.studies, "true or false")
+        if not isinstance(self.two_area, bool):
+            raise SmibInputError("two_area", self.two_area, "true or false")
         object.__setattr__(self, "studies_controllers",
                            _names("studies_controllers", self.studies_controllers, ("open_loop", *names)))
         _integer("studies_draws", self.studies_draws, 1, 1000)

@@ -29,6 +29,10 @@ unless ``quiet``):
     expensive step: it stays at one reading), and the CCT of the proposed law and the open loop
     under every ``T_r`` reading x measurement model (one pool; about 30 s cold), for the claim
     "enhance transient stability";
+``two_area``
+    only with ``config.two_area``: :func:`smib_analysis.systems.two_area_study.remark1_evidence` once
+    (Remark 1 on Kundur's two-area system; about 114 s cold, 3 s warm), for the claim
+    ``remark1_multimachine`` and the report's section "Remark 1 on a multi-machine system";
 ``claims``
     per-variant evidence (:mod:`smib_analysis.claims.evidence`) up to the figures' horizon and, for
     the asymptotic claims, on the runs continued to the long horizon (60 s), the
@@ -63,7 +67,7 @@ __all__ = ["Evidence", "Pipeline", "SimulationJob", "LinearJob", "CCTJob", "run_
            "verification", "variants_of", "STEPS"]
 
 #: names of the timed steps, in order
-STEPS = ("parameters", "errata", "lyapunov", "linear", "sweeps", "simulations", "studies", "claims")
+STEPS = ("parameters", "errata", "lyapunov", "linear", "sweeps", "simulations", "studies", "two_area", "claims")
 
 
 @dataclass
@@ -103,6 +107,7 @@ class Evidence:
     user_checks: list = field(default_factory=list)
     user_evidence: dict = field(default_factory=dict)
     user_claims: dict = field(default_factory=dict)
+    two_area: dict | None = None
 
 
 def variants_of(config) -> dict:
@@ -364,6 +369,22 @@ class Pipeline:
                     pts.append(pt)
             d.claim_cct[(tr, meas)] = CCTResult(pts, {"tol_s": TOL, "measurement": meas, "tr_reading": tr})
 
+    def two_area(self):
+        """Remark 1 on the two-area system (:func:`~smib_analysis.systems.two_area_study.remark1_evidence`)."""
+        if not self.config.two_area:
+            return
+        from .systems.two_area_study import remark1_evidence
+        with Progress(0, "Remark 1 on the two-area system (decentralised law (16), AVR+PSS, proof)", self.quiet):
+            self.data.two_area = remark1_evidence()
+
+    def _remark1(self, results: list) -> list:
+        """``results`` with ``remark1_multimachine`` judged on the two-area evidence (unchanged when it is off)."""
+        if self.data.two_area is None:
+            return results
+        from .claims.structural import remark1_result
+        r = remark1_result(self.data.two_area)
+        return [r if c.key == r.key else c for c in results]
+
     def _evidence(self, horizon):
         from .claims.readings import model_defaults
         d, md = self.data, model_defaults()
@@ -388,10 +409,12 @@ class Pipeline:
         add_structure(self, d.evidence)
         d.claims = C.evaluate_claims(d.evidence, d.variants, claims=claims, default=d.default_variant)
         criterion_sensitivity(self, claims)
+        d.claims = self._remark1(d.claims)
         if cfg.t_end > cfg.figure_horizon:
             at_end = self._evidence(cfg.t_end)
             add_structure(self, at_end)
-            d.claims_at_t_end = C.evaluate_claims(at_end, d.variants, claims=claims, default=d.default_variant)
+            d.claims_at_t_end = self._remark1(C.evaluate_claims(at_end, d.variants, claims=claims,
+                                                                default=d.default_variant))
         d.closest = C.closest_reading(d.claims, d.variants)
         self._user_claims()
 

@@ -39,7 +39,16 @@ default runs -- :func:`structure_evidence`); a variant without it is "not evalua
     (``0 < delta_0 < pi/2``) to ``x_e``; a counter-example (the grid point closest to ``x_e``
     that does not converge) is shown.
 ``remark1_multimachine`` (Remark 1)
-    "not evaluated": the multi-machine study does not exist yet.
+    judged on Kundur's two-area system from :func:`smib_analysis.systems.two_area_study.remark1_evidence`
+    when the report's ``two_area`` option is on (else "not evaluated", with the reason and the measured cold
+    cost :data:`TWO_AREA_COLD_S`), on its own readings: the decentralised law (16) with the angles relative
+    to the centre of inertia (``"COI"``) or to machine 1 (``"machine 1"``), the axis
+    :data:`ANGLE_REFERENCE` (:func:`remark1_result`).  A reading holds when every closed-loop eigenvalue
+    but the angle reference is in the open left half plane and every proof record of that reading holds
+    (the composite Lyapunov argument closes); the text gives the rightmost eigenvalue (1/s) and each
+    failing record's reason.  The study's ``"partly supported"`` becomes "depends on angle reference" when
+    one reading holds and the other fails, "not supported" when both readings fail (e.g. stable but the
+    argument does not close in either).
 """
 
 from __future__ import annotations
@@ -50,7 +59,16 @@ from . import criteria as K
 from .checks import II, BS, PROPOSED
 from .verdicts import Claim, MissingEvidence
 
-__all__ = ["STRUCTURAL_CLAIMS", "structure_evidence", "symbolic_structure"]
+__all__ = ["STRUCTURAL_CLAIMS", "structure_evidence", "symbolic_structure", "remark1_by_reading", "remark1_result",
+           "ANGLE_REFERENCE", "REMARK1_READINGS", "TWO_AREA_COLD_S"]
+
+#: seconds :func:`smib_analysis.systems.two_area_study.remark1_evidence` takes cold (empty
+#: ``SMIB_ANALYSIS_CACHE_DIR``) on the project's 2-core machine (measured; warm it is a few seconds)
+TWO_AREA_COLD_S = 114
+#: the axis of the Remark 1 readings (the words of its "depends on" verdict)
+ANGLE_REFERENCE = "angle reference"
+#: Remark 1 reading (value of :data:`ANGLE_REFERENCE`) -> controller of the two-area study
+REMARK1_READINGS = {"COI": "decentralised-16", "machine 1": "decentralised-16-ref1"}
 
 
 def symbolic_structure() -> dict:
@@ -240,8 +258,66 @@ def c_region(ev):
     return head + f"; counter-example: δ0 = {d0:.4g} rad, ω0 − ω_s = {w0:.4g} rad/s ({st})", False
 
 
+def remark1_by_reading(two_area: dict) -> dict:
+    """``{reading: {"two_area": {...}}}``: the evidence of each Remark 1 reading (:data:`REMARK1_READINGS`).
+
+    Parameters
+    ----------
+    two_area : dict
+        :func:`smib_analysis.systems.two_area_study.remark1_evidence` (``"study"``, ``"proof"``, ``"verdict"``).
+
+    Returns
+    -------
+    dict
+        Per reading: ``"controller"``, ``"stable"`` (bool, from the verdict's ``stable_by_reading``),
+        ``"rightmost"`` ([Re, Im], 1/s), ``"proof"`` (``[(item, holds, note), ...]``), ``"status"`` (the
+        study's verdict).  Readings the study lacks are left out.
+    """
+    verdict, out = two_area["verdict"], {}
+    for label, name in REMARK1_READINGS.items():
+        if name not in verdict["stable_by_reading"]:
+            continue
+        lam = two_area["study"][name]["rightmost"].eigenvalue
+        recs = (two_area.get("proof") or {}).get(name, [])
+        out[label] = {"two_area": {"controller": name, "stable": bool(verdict["stable_by_reading"][name]),
+                                   "rightmost": [float(lam.real), float(lam.imag)],
+                                   "proof": [(str(r.item), bool(r.holds), str(r.note)) for r in recs],
+                                   "status": verdict["status"]}}
+    return out
+
+
 def c_remark1(ev):
-    raise MissingEvidence("the multi-machine study does not exist yet (Remark 1 promises it for the future)")
+    r = ev.get("two_area") if isinstance(ev, dict) else None
+    if r is None:
+        raise MissingEvidence("the two-area study is off in this report's configuration (two_area = true turns it "
+                              f"on; it costs about {TWO_AREA_COLD_S:.0f} s cold)")
+    re_, im = r["rightmost"]
+    bad = [(item, note) for item, holds, note in r["proof"] if not holds]
+    text = (f"two-area system, law (16) decentralised ({r['controller']}): x_e "
+            + ("asymptotically stable" if r["stable"] else "unstable")
+            + f", rightmost eigenvalue {re_:.4g}{im:+.4g}j 1/s; Lyapunov argument "
+            + ("closes (every proof record holds)" if not bad and r["proof"] else
+               "not attempted (no proof record)" if not r["proof"] else
+               "fails: " + "; ".join(f"{item} ({note})" for item, note in bad))
+            + "; fault survival not judged (no closed-loop tie-fault run or CCT)")
+    return text, r["stable"] and bool(r["proof"]) and not bad
+
+
+def remark1_result(two_area: dict):
+    """The ledger's ``remark1_multimachine`` judged on the Remark 1 readings (:data:`ANGLE_REFERENCE`).
+
+    Returns
+    -------
+    ClaimResult
+        Cells keyed by reading (``"COI"``, ``"machine 1"``): "supported", "not supported" or
+        "depends on angle reference" (:func:`smib_analysis.claims.verdicts.evaluate_claims`).
+    """
+    from .verdicts import evaluate_claims
+    ev = remark1_by_reading(two_area)
+    if not ev:
+        raise ValueError("the two-area evidence has no reading of the decentralised law (16)")
+    claim = next(c for c in STRUCTURAL_CLAIMS if c.key == "remark1_multimachine")
+    return evaluate_claims(ev, {k: {ANGLE_REFERENCE: k} for k in ev}, claims=[claim], axes=(ANGLE_REFERENCE,))[0]
 
 
 STRUCTURAL_CLAIMS: tuple = (
@@ -280,5 +356,8 @@ STRUCTURAL_CLAIMS: tuple = (
           "law (16): every grid point of the region study with 0 < δ0 < π/2 converges (the study's band and "
           "horizon)", c_region, kind="regional"),
     Claim("remark1_multimachine", "Remark 1", "we can extend the proposed strategy to multi-machine systems",
-          "judged from a multi-machine study (none exists yet)", c_remark1, kind="structural"),
+          "on Kundur's two-area system, each reading of the decentralised law (16) (angles relative to the centre "
+          "of inertia or to machine 1): every closed-loop eigenvalue but the angle reference in the open left "
+          "half plane, and the composite Lyapunov argument (sum of each machine's V3) closes, or fails with the "
+          "reason", c_remark1, kind="structural"),
 )

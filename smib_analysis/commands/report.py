@@ -26,7 +26,7 @@ The report is written atomically into --out (default reports/default): a failed 
 interrupted build keeps the previous report.  --out must be a new or empty folder or a
 previous report (marked .smib-report); --force also accepts an unmarked folder holding
 only a report's files, never the current folder, its parents, the home folder or /.
---tr-reading, --measurement and --limits override the same keys of --config FILE.toml
+--tr-reading, --measurement, --limits and --two-area override the same keys of --config FILE.toml
 (keys and defaults: the module smib_analysis.config, or the config.toml of a report).
 
 examples:
@@ -44,6 +44,9 @@ def register(subparsers):
     p.add_argument("--out", metavar="DIR", default=None, help="output folder (default: reports/default)")
     p.add_argument("--force", action="store_true",
                    help="also replace an unmarked folder holding only a report's files (an older report)")
+    p.add_argument("--two-area", dest="two_area", action="store_true", default=None,
+                   help="also judge Remark 1 on Kundur's two-area system (the config key two_area = true; "
+                        "off by default: slow cold)")
     O.add_readings(p, measurement_help="the report's default measurement model (the others are compared): "
                                        + ", ".join(O.MEASUREMENT_NAMES)
                                        + f" (default: the config's, {C.DEFAULT_MEASUREMENT})",
@@ -64,7 +67,8 @@ def config_of(args):
 
     from ..config import ReportConfig, load_config
     cfg = load_config(args.config) if args.config else ReportConfig()
-    changes = {k: getattr(args, k) for k in ("tr_reading", "measurement", "limits") if getattr(args, k) is not None}
+    changes = {k: getattr(args, k) for k in ("tr_reading", "measurement", "limits", "two_area")
+               if getattr(args, k, None) is not None}
     user = O.user_controllers_from(args)
     if user:
         changes["user_controllers"] = user

@@ -276,6 +276,27 @@ def _sec_repro(doc, ctx):
         "every plotted trace is under `data/trace_*.csv` (t in s, angles in rad, speeds in rad/s, rest in pu).")
 
 
+def _sec_remark1(doc, ctx):
+    """Remark 1 on the two-area system (only when the pipeline computed it: ``config.two_area``)."""
+    from .escape import user
+    d = ctx.data
+    ev = getattr(d, "two_area", None)
+    if ev is None:
+        return
+    s = doc.section("remark1", "Remark 1 on a multi-machine system")
+    v = ev["verdict"]
+    r = next((c for c in d.claims if c.key == "remark1_multimachine"), None)
+    s.p("Remark 1 says the strategy extends to multi-machine systems. On Kundur's two-area system "
+        "(smib_analysis.systems.two_area_study.remark1_evidence()) law (16) is applied on every machine in local "
+        "quantities and compared with the open loop and the AVR + PSS engineers install there. Criterion: "
+        + user(v["criterion"]) + ". The study's verdict: " + user(v["status"])
+        + (f"; the ledger's (claim remark1_multimachine, per angle reference): {user(r.verdict)}" if r else "")
+        + ".")
+    s.add(T.remark1_modes_table(ev["study"]))
+    s.add(T.remark1_proof_table(ev["proof"]))
+    s.p("Conclusion: " + user("; ".join(v["reasons"])) + ".")
+
+
 def _sec_claims(doc, ctx):
     V.claims_section(doc, ctx)
     ctx.traces["claims_per_variant"] = V.claims_per_variant_csv(ctx.data.claims, ctx.data.variants)
@@ -284,7 +305,7 @@ def _sec_claims(doc, ctx):
 
 
 SECTIONS = (_sec_summary, _sec_model, _sec_parameters, _sec_errata, _sec_lyapunov, _sec_linear, F.figures_sections,
-            F.linear_vs_nonlinear_section, F.metrics_section, _sec_studies, _sec_claims, user_controllers_section,
+            F.linear_vs_nonlinear_section, F.metrics_section, _sec_studies, _sec_remark1, _sec_claims, user_controllers_section,
             _sec_repro)
 
 

@@ -23,7 +23,7 @@ from .escape import html_text, md_code, md_text
 
 __all__ = ["WIDE_COLUMNS", "Table", "fmt", "parameters_table", "equilibrium_table", "errata_table", "lyapunov_table", "modal_table",
            "participation_table", "metrics_table", "claims_table", "verdict_matrix", "dependence_table",
-           "complexity_table", "criteria_table", "CELL_MARKS"]
+           "complexity_table", "criteria_table", "remark1_modes_table", "remark1_proof_table", "CELL_MARKS"]
 
 
 _SNAKE = re.compile(r"^[A-Za-z][A-Za-z0-9]*(?:_[A-Za-z0-9]+)+$")
@@ -395,3 +395,37 @@ def criteria_table(criteria) -> Table:
     """The named thresholds and tolerances of the claims (:data:`smib_analysis.claims.criteria.CRITERIA`)."""
     return Table("claim_criteria", "Thresholds and tolerances of the criteria", ("constant", "value", "unit", "meaning"),
                  [tuple(c) for c in criteria])
+
+
+def remark1_modes_table(study: dict) -> Table:
+    """The inter-area mode of every two-area closed loop (:func:`smib_analysis.systems.two_area_study.linear_study`).
+
+    One row per controller: its inter-area eigenvalue (1/s), damping ratio (-), frequency (Hz), the machine-state
+    participation share of each area, the two machines participating most (1-based), whether ``x_e`` is
+    asymptotically stable and the real part of the rightmost eigenvalue but the angle reference (1/s).
+    """
+    rows = []
+    for name, d in study.items():
+        m, top = d["inter_area"], d["rightmost"]
+        rows.append((name, m.eigenvalue, m.zeta, m.frequency_hz, m.area_share[0], m.area_share[1],
+                     ", ".join(str(k) for k in m.machines), bool(d["stable"]), top.eigenvalue.real))
+    return Table("remark1_inter_area", "Two-area system: the inter-area mode of every closed loop",
+                 ("controller", "inter-area eigenvalue (1/s)", "ζ (-)", "f (Hz)", "area 1 share (-)",
+                  "area 2 share (-)", "machines", "x_e stable", "rightmost Re λ (1/s)"), rows,
+                 note="Inter-area mode: the mode whose machine states (δ, ω) hold at least half of the participation "
+                      "with each area holding its share (smib_analysis.systems.two_area_study). 'x_e stable': every "
+                      "eigenvalue but the angle reference (|λ| below the zero tolerance) in the open left half "
+                      "plane. decentralised-16: law (16) on every machine, angles relative to the centre of "
+                      "inertia; -ref1: relative to machine 1.",
+                 badges=(("x_e stable", "holds"),))
+
+
+def remark1_proof_table(proof: dict) -> Table:
+    """The composite Lyapunov records of each reading of the decentralised law (16) (``{controller: [CheckRecord]}``)."""
+    rows = [(name, r.equation, r.item, r.holds, str(r.derived), r.note) for name, recs in proof.items() for r in recs]
+    return Table("remark1_proof", "Two-area system: the composite Lyapunov argument V = Σ V3_i of law (16)",
+                 ("controller", "eq.", "claim", "holds", "derived", "note"), rows,
+                 note="smib_analysis.systems.two_area_proof.proof_records: dV3_i/dt split into the terms (17) makes "
+                      "negative and the interconnection terms; the composite rate's definiteness near x_e "
+                      "(symbolic quadratic form, then a sample around x_e with the worst point).",
+                 badges=(("holds", "holds"),))

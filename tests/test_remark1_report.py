@@ -1,0 +1,162 @@
+"""Remark 1 in the report: the config option, the claim remark1_multimachine judged from the two-area evidence,
+the section "Remark 1 on a multi-machine system"."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from smib_analysis.claims.structural import (ANGLE_REFERENCE, STRUCTURAL_CLAIMS, TWO_AREA_COLD_S, remark1_by_reading,
+                                             remark1_result)
+from smib_analysis.claims.verdicts import evaluate_claims
+from smib_analysis.config import ReportConfig, config_from_dict, load_config, to_toml
+from smib_analysis.errors import SmibInputError
+from smib_analysis.systems.two_area_study import ModeRow, remark1_verdict
+
+CLAIM = next(c for c in STRUCTURAL_CLAIMS if c.key == "remark1_multimachine")
+
+
+def _row(re_, im=0.0):
+    return ModeRow(complex(re_, im), 0.1, abs(im) / (2 * np.pi), (0.5, 0.5), 0.9, (1, 3))
+
+
+def _record(item, holds, note):
+    return SimpleNamespace(item=item, holds=holds, note=note)
+
+
+def _evidence(coi_stable, coi_proof, ref_stable, ref_proof):
+    """Synthetic remark1_evidence(): the verdict from the study's own remark1_verdict."""
+    study = {}
+    for name, stable in (("decentralised-16", coi_stable), ("decentralised-16-ref1", ref_stable)):
+        lam = _row(-0.25 if stable else 0.125, 3.5)
+        study[name] = {"inter_area": lam, "stable": stable, "rightmost": lam, "modes": (lam,)}
+    proof = {"decentralised-16": [_record("composite dV/dt (COI)", coi_proof, "coupling term C12 dominates")],
+             "decentralised-16-ref1": [_record("composite dV/dt (machine 1)", ref_proof, "reference motion term")]}
+    return {"study": study, "proof": proof, "tuning": {},
+            "verdict": remark1_verdict(study, [r for v in proof.values() for r in v])}
+
+
+@pytest.mark.parametrize("flags, status, verdict, by_reading", [
+    ((True, True, True, True), "supported", "supported", None),
+    ((True, True, False, True), "partly supported", f"depends on {ANGLE_REFERENCE}", {"COI": "holds", "machine 1": "fails"}),
+    ((True, False, True, True), "partly supported", f"depends on {ANGLE_REFERENCE}", {"COI": "fails", "machine 1": "holds"}),
+    ((True, False, True, False), "partly supported", "not supported", None),   # stable, the argument never closes
+    ((False, True, False, True), "not supported", "not supported", None),
+])
+def test_claim_judged_from_each_verdict(flags, status, verdict, by_reading):
+    ev = _evidence(*flags)
+    assert ev["verdict"]["status"] == status
+    r = remark1_result(ev)
+    assert r.key == "remark1_multimachine"
+    assert r.verdict == verdict
+    assert r.coverage == (2, 2)
+    if by_reading is None:
+        assert r.depends_on == ()
+    else:
+        assert r.depends_on == (ANGLE_REFERENCE,)
+        assert {k[0]: o for k, o in r.by_reading} == by_reading
+    # the failing record's reason and the eigenvalue are in the evidence text
+    coi = r.cells["COI"].text
+    assert ("-0.25+3.5j" if flags[0] else "0.125+3.5j") in coi
+    assert ("coupling term C12 dominates" in coi) == (not flags[1])
+
+
+def test_claim_fails_without_proof_records():
+    ev = _evidence(True, True, True, True)
+    ev["proof"] = {}
+    ev["verdict"] = remark1_verdict(ev["study"], None)
+    assert ev["verdict"]["status"] == "supported"          # the study alone does not require the proof ...
+    r = remark1_result(ev)
+    assert r.verdict == "not supported"                    # ... the claim's criterion does
+    assert "not attempted" in r.evidence
+
+
+def test_by_reading_keeps_only_readings_in_the_study():
+    ev = _evidence(True, True, False, True)
+    del ev["study"]["decentralised-16-ref1"]
+    ev["verdict"] = remark1_verdict(ev["study"], ev["proof"]["decentralised-16"])
+    assert list(remark1_by_reading(ev)) == ["COI"]
+    assert remark1_result(ev).verdict == "supported"
+
+
+def test_off_is_not_evaluated_with_the_reason():
+    r = evaluate_claims({"v": {}}, claims=[CLAIM])[0]
+    assert r.verdict == "not evaluated"
+    assert "two_area = true turns it on" in r.evidence
+    assert f"about {TWO_AREA_COLD_S} s cold" in r.evidence
+
+
+@pytest.mark.parametrize("bad", ["yes", 1, 0, None, "true"])
+def test_config_two_area_must_be_bool(bad):
+    with pytest.raises(SmibInputError, match="two_area"):
+        ReportConfig(two_area=bad)
+    with pytest.raises(SmibInputError, match="two_area"):
+        config_from_dict({"two_area": bad})
+
+
+def test_config_two_area_default_off_and_round_trip(tmp_path):
+    assert ReportConfig().two_area is False
+    p = tmp_path / "config.toml"
+    p.write_text(to_toml(ReportConfig(two_area=True)))
+    assert load_config(p).two_area is True
+    assert "two_area = false" in to_toml(ReportConfig())
+
+
+def test_cli_flag_turns_it_on(tmp_path):
+    from smib_analysis.cli import build_parser
+    from smib_analysis.commands.report import config_of
+    parser = build_parser()
+    assert config_of(parser.parse_args(["report", "--two-area"])).two_area is True
+    assert config_of(parser.parse_args(["report"])).two_area is False
+    p = tmp_path / "c.toml"
+    p.write_text("two_area = true\n")
+    assert config_of(parser.parse_args(["report", "--config", str(p)])).two_area is True
+
+
+def test_pipeline_step_off_leaves_claims_unchanged():
+    from smib_analysis.pipeline import STEPS, Pipeline
+    assert STEPS.index("two_area") < STEPS.index("claims")
+    pipe = Pipeline.__new__(Pipeline)
+    pipe.config, pipe.quiet = ReportConfig(), True
+    pipe.data = SimpleNamespace(two_area=None)
+    pipe.two_area()
+    assert pipe.data.two_area is None
+    sentinel = [SimpleNamespace(key="remark1_multimachine")]
+    assert pipe._remark1(sentinel) is sentinel
+
+
+@pytest.mark.slow
+def test_section_from_the_real_evidence(tmp_path):
+    from smib_analysis.report.document import Document
+    from smib_analysis.report.sections import SECTIONS, _sec_remark1
+    from smib_analysis.systems.two_area import TwoAreaSystem
+    from smib_analysis.systems.two_area_linear import ZERO_TOL
+    from smib_analysis.systems.two_area_study import closed_loop, remark1_evidence
+    assert _sec_remark1 in SECTIONS
+    ev = remark1_evidence()
+    claim = remark1_result(ev)
+    doc = Document("t")
+    ctx = SimpleNamespace(data=SimpleNamespace(two_area=ev, claims=[claim]))
+    _sec_remark1(doc, ctx)
+    (sec,) = doc.sections
+    assert sec.title == "Remark 1 on a multi-machine system"
+    tables = {b.key: b for b in sec.blocks if hasattr(b, "rows")}
+    modes = tables["remark1_inter_area"]
+    assert [r[0] for r in modes.rows] == list(ev["study"])
+    system = TwoAreaSystem()
+    col = modes.columns.index("x_e stable")
+    for row in modes.rows:   # a second opinion: numpy's eigenvalues of each closed loop
+        lam = np.linalg.eigvals(closed_loop(system, row[0]).A)
+        assert row[col] == bool(np.all(lam[np.abs(lam) >= ZERO_TOL].real < 0)), row[0]
+    proof = tables["remark1_proof"]
+    assert len(proof.rows) == sum(len(v) for v in ev["proof"].values())
+    # the ledger agrees with the records: a reading holds iff stable and every record of it holds
+    for label, name in (("COI", "decentralised-16"), ("machine 1", "decentralised-16-ref1")):
+        stable = next(r[col] for r in modes.rows if r[0] == name)
+        ok = stable and all(r.holds for r in ev["proof"][name])
+        assert claim.cells[label].outcome == ("holds" if ok else "fails")
+    md = doc.to_markdown()
+    assert "Remark 1 on a multi-machine system" in md and "Conclusion:" in md
+    assert claim.verdict in md
