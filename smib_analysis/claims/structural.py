@@ -357,7 +357,7 @@ STRUCTURAL_CLAIMS: tuple = (
           "horizon)", c_region, kind="regional"),
     Claim("remark1_multimachine", "Remark 1", "we can extend the proposed strategy to multi-machine systems",
           "on Kundur's two-area system, each reading of the decentralised law (16) (angles relative to the centre "
-          "of inertia or to machine 1): every closed-loop eigenvalue but the angle reference in the open left "
-          "half plane, and the composite Lyapunov argument (sum of each machine's V3) closes, or fails with the "
-          "reason", c_remark1, kind="structural"),
+          "of inertia or to machine 1) holds when every closed-loop eigenvalue but the angle reference is in the "
+          "open left half plane and the composite Lyapunov argument (V = Σ V3_i) closes; the evidence gives the "
+          "reason when it fails", c_remark1, kind="structural"),
 )
