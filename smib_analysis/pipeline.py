@@ -31,8 +31,8 @@ unless ``quiet``):
     "enhance transient stability";
 ``two_area``
     only with ``config.two_area``: :func:`smib_analysis.systems.two_area_study.remark1_evidence` once
-    (Remark 1 on Kundur's two-area system; about 114 s cold, 3 s warm), for the claim
-    ``remark1_multimachine`` and the report's section "Remark 1 on a multi-machine system";
+    (Remark 1 on Kundur's two-area system; measured 114 s cold, 78 s in a new process with the cache
+    filled), for the claim ``remark1_multimachine`` and the report's section "Remark 1 on a multi-machine system";
 ``claims``
     per-variant evidence (:mod:`smib_analysis.claims.evidence`) up to the figures' horizon and, for
     the asymptotic claims, on the runs continued to the long horizon (60 s), the

@@ -63,7 +63,8 @@ __all__ = ["STRUCTURAL_CLAIMS", "structure_evidence", "symbolic_structure", "rem
            "ANGLE_REFERENCE", "REMARK1_READINGS", "TWO_AREA_COLD_S"]
 
 #: seconds :func:`smib_analysis.systems.two_area_study.remark1_evidence` takes cold (empty
-#: ``SMIB_ANALYSIS_CACHE_DIR``) on the project's 2-core machine (measured; warm it is a few seconds)
+#: ``SMIB_ANALYSIS_CACHE_DIR``) on the project's shared 2-core machine (measured: 114 s; 78 s in a new process
+#: with the cache filled, 3.3 s repeated in one process)
 TWO_AREA_COLD_S = 114
 #: the axis of the Remark 1 readings (the words of its "depends on" verdict)
 ANGLE_REFERENCE = "angle reference"
