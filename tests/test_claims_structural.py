@@ -80,7 +80,7 @@ def test_uniqueness_needs_one_equilibrium_in_d(sym):
 
 def test_remark1_is_not_evaluated_with_the_reason(sym):
     r = _judge(sym)["remark1_multimachine"]
-    assert r.verdict == "not evaluated" and "multi-machine study does not exist yet" in r.evidence
+    assert r.verdict == "not evaluated" and "the two-area study is off in this report's configuration" in r.evidence
 
 
 def test_eq26_left_side_as_printed_is_not_25_but_its_derivative(sym):
