@@ -160,3 +160,22 @@ def test_section_from_the_real_evidence(tmp_path):
     md = doc.to_markdown()
     assert "Remark 1 on a multi-machine system" in md and "Conclusion:" in md
     assert claim.verdict in md
+
+
+def test_pipeline_step_on_runs_the_study_once_and_replaces_only_the_claim(monkeypatch):
+    from smib_analysis.pipeline import Evidence, Pipeline
+    from smib_analysis.systems import two_area_study
+    calls = []
+    monkeypatch.setattr(two_area_study, "remark1_evidence",
+                        lambda: calls.append(1) or _evidence(True, True, False, True))
+    pipe = Pipeline.__new__(Pipeline)
+    pipe.config, pipe.quiet = ReportConfig(two_area=True), True
+    pipe.data = Evidence(pipe.config)
+    pipe.two_area()
+    assert calls == [1]
+    other = STRUCTURAL_CLAIMS[0]
+    before = evaluate_claims({"v": {}}, claims=[other, CLAIM])
+    assert before[1].verdict == "not evaluated"
+    after = pipe._remark1(before)
+    assert after[0] is before[0]
+    assert after[1].key == "remark1_multimachine" and after[1].verdict == f"depends on {ANGLE_REFERENCE}"
