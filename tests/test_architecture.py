@@ -123,7 +123,7 @@ def test_the_checks_can_fail(tmp_path, monkeypatch):
 FLOORS = (
     # infrastructure: errors, sizes, the named choices, files, the cache, executors
     ("errors", "bounds", "choices", "jsonsafe", "optional", "progress", "fileio", "export", "tomlio", "cache", "executor",
-     "executor_dask"),
+     "executor_dask", "richdisplay"),
     # the plant, its stages and events; the printed equations
     ("parameters", "symbols", "model", "network", "scenarios", "saturation", "transcription", "zerotest"),
     # the one compile site (below the laws: a law's numeric form is compiled there)
@@ -135,6 +135,8 @@ FLOORS = (
     ("kernel", "closedloop", "spec", "plotting"),
     # numeric work on a ClosedLoop
     ("engines", "simulate", "linear", "modal", "metrics", "systems"),
+    # results of jobs and study tasks kept by what they compute (it identifies a controller by its law)
+    ("jobcache",),
     ("studies",),
     # verdicts on evidence (the pipeline calls them: they import nothing of it)
     ("claims",),

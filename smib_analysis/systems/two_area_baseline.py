@@ -24,6 +24,7 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
+from .. import choices as C
 from ..errors import check_real
 from . import two_area_model as TM
 
@@ -57,7 +58,7 @@ KUNDUR_AVR_PSS = AvrPssGains()
 
 
 @lru_cache(maxsize=None)
-def terminal_voltage(n: int, convention: str = "printed") -> tuple:
+def terminal_voltage(n: int, convention: str = C.DEFAULT_CONVENTION) -> tuple:
     """``(|V_t1|, ..., |V_tn|)`` (pu), symbolic, and the armature resistance symbols ``r_a1..n`` (pu)."""
     y = TM.symbols_for(n)
     net = TM.network_equations(n, convention)

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import choices as C
+
 __all__ = ["simulate_closed_loop", "coi_angles"]
 
 
@@ -65,7 +67,7 @@ class _Lane:
 
 
 def simulate_closed_loop(law, scenario, *, rtol: float = 1e-8, atol: float = 1e-10, dt_out: float = 0.01,
-                         method: str = "LSODA"):
+                         method: str = C.DEFAULT_METHOD):
     """Integrate ``law`` (:class:`.two_area_control.DecentralisedLaw16`) on its system from ``x_e`` through
     ``scenario`` (:class:`.two_area_tds.TwoAreaScenario`); a :class:`.two_area_tds.TwoAreaRun`.
 

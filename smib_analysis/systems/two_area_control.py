@@ -40,6 +40,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 import sympy as sp
 
+from .. import choices as C
 from .. import model as smib_model
 from .. import symbols as S
 from ..controllers.backstepping_like import BacksteppingLike, BacksteppingLikeGains
@@ -54,6 +55,8 @@ __all__ = ["REFERENCES", "MEASUREMENTS", "SPEEDS", "LawSymbols", "law_symbols", 
 REFERENCES = ("coi", "machine")
 #: measurement models of the decentralised law
 MEASUREMENTS = ("measured", "local")
+#: the default of :data:`MEASUREMENTS`: the machine's measured electrical power (as the SMIB's ``measured``)
+MEASURED = MEASUREMENTS[0]
 #: the speed ``x2_i`` of the local model: ``"absolute"`` ``omega_i - omega_s`` (rad/s, the paper's x2, a local
 #: measurement); ``"reference"`` ``omega_i - omega_ref`` (the reference's speed: ``d x1/dt = x2`` exactly)
 SPEEDS = ("absolute", "reference")
@@ -109,7 +112,7 @@ def local_speeds(n: int, reference: str, ref_machine: int, speed: str) -> tuple:
 
 
 @lru_cache(maxsize=None)
-def local_model(n: int, i: int, convention: str = "printed") -> dict:
+def local_model(n: int, i: int, convention: str = C.DEFAULT_CONVENTION) -> dict:
     """Machine ``i``'s (0-based) local model: the network with the other machines frozen at equilibrium.
 
     Returns
@@ -129,7 +132,7 @@ def local_model(n: int, i: int, convention: str = "printed") -> dict:
     return {"theta": theta, "P": P, "I_d": I_d, "P3": P.xreplace({S.B_L: b_zero})}
 
 
-def local_fg(n: int, i: int, lag: str = "corrected", convention: str = "printed", measured_I_d=None):
+def local_fg(n: int, i: int, lag: str = C.DEFAULT_LAG, convention: str = C.DEFAULT_CONVENTION, measured_I_d=None):
     """``(f3, g31, f4, g41, g42)`` of (4) on machine ``i``'s local model (pu/s; ``g`` dimensionless).
 
     ``x2`` enters as :data:`smib_analysis.symbols.x2`; ``measured_I_d`` (an expression, pu) replaces the
@@ -151,8 +154,8 @@ def local_fg(n: int, i: int, lag: str = "corrected", convention: str = "printed"
 
 @lru_cache(maxsize=None)
 def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_machine: int = 0,
-                      measurement: str = "measured", lag: str = "corrected",
-                      convention: str = "printed", speed: str = "absolute") -> sp.ImmutableMatrix:
+                      measurement: str = MEASURED, lag: str = C.DEFAULT_LAG,
+                      convention: str = C.DEFAULT_CONVENTION, speed: str = "absolute") -> sp.ImmutableMatrix:
     """The decentralised law (16): ``[u_f1, ..., u_fn, u_r]`` (pu), symbolic.
 
     Parameters
@@ -188,7 +191,7 @@ def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_mach
     for i in range(n):
         lm = local_model(n, i, convention)
         th = lm["theta"]
-        meas = measurement == "measured"
+        meas = measurement == MEASURED
         f3, g31, f4, g41, g42 = local_fg(n, i, lag, convention, net["I_d"][i] if meas else None)
         P_E = net["P_E"][i] if meas else lm["P"].xreplace({th: thetas[i]})
         f = sp.ImmutableMatrix([S.x2, 0, f3, f4])
@@ -229,7 +232,7 @@ class DecentralisedLaw16:
     reference: str = "coi"
     ref_machine: int = 1
     svc_machine: int | None = None
-    measurement: str = "measured"
+    measurement: str = MEASURED
     speed: str = "absolute"
 
     name = "decentralised_16"

@@ -87,7 +87,7 @@ def _z(n: int, law: TC.DecentralisedLaw16):
     for i in range(n):
         lm = TC.local_model(n, i, law.system.convention)
         x3 = lm["P3"].xreplace({lm["theta"]: thetas[i]})
-        P_E = net["P_E"][i] if law.measurement == "measured" else lm["P"].xreplace({lm["theta"]: thetas[i]})
+        P_E = net["P_E"][i] if law.measurement == TC.MEASURED else lm["P"].xreplace({lm["theta"]: thetas[i]})
         sub = {S_.x1: thetas[i] - ls.theta_e[i], S_.x2: speeds[i], S_.x3: x3, S_.x4: P_E - x3,
                S_.M: y.M[i], S_.D: y.D[i], S_.P_m: y.P_m[i], **dict(zip(c_sym, ls.gains[3 * i:3 * i + 3]))}
         c1 = ls.gains[3 * i]
