@@ -202,7 +202,8 @@ def test_every_link_and_image_resolves_inside_the_folder(report):
     assert any(t == "img" for t, _, _ in p.refs)
     # every data file written is linked from the page (tables, traces, studies, claims, simulations)
     linked = {f for f in files if f.startswith("data/")}
-    assert sorted(set(f"data/{f}" for f in data_files) - linked) == []
+    # (but data/timings.json, the one file that differs between builds: not committed, so never linked)
+    assert sorted(set(f"data/{f}" for f in data_files) - linked - {B.TIMINGS}) == []
 
 
 # ------------------------------------------------------------------ in the browser

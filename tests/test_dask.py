@@ -86,7 +86,12 @@ def test_streamed_study_on_dask_writes_the_same_parts(cluster, tmp_path):
     parts = sorted(os.listdir(tmp_path / "d" / "parts"))
     assert parts == sorted(os.listdir(tmp_path / "l" / "parts")) and len(parts) == 6
     for f in parts:
-        assert (tmp_path / "d" / "parts" / f).read_bytes() == (tmp_path / "l" / "parts" / f).read_bytes()
+        # each part: its identity line (the folder's random study_id, the task, the chunk's seed), then the rows
+        d_head, d_rows = (tmp_path / "d" / "parts" / f).read_bytes().split(b"\n", 1)
+        l_head, l_rows = (tmp_path / "l" / "parts" / f).read_bytes().split(b"\n", 1)
+        assert d_rows == l_rows
+        d_id, l_id = (json.loads(h.split(b" ", 3)[3]) for h in (d_head, l_head))
+        assert d_id.pop("study_id") != l_id.pop("study_id") and d_id == l_id
     assert st.summary == local.summary
 
 

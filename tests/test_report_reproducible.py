@@ -24,14 +24,23 @@ _SMALL = dict(t_end=3.0, figure_horizon=3.0, cases=("2",), compare_tr_readings=[
 _EPOCH = 1700000000  # 2023-11-14T22:13:20Z
 
 
+def _build(out):
+    """A small build under Matplotlib's default rcParams: the figure cache keys hash the rcParams a figure is
+    drawn with, so a test elsewhere that left a global rcParam changed would otherwise change the keys."""
+    import matplotlib
+    with matplotlib.rc_context():
+        matplotlib.rcdefaults()
+        return B.build_report(ReportConfig(**_SMALL), out, quiet=True)
+
+
 @pytest.fixture(scope="module")
 def two_builds(tmp_path_factory):
     mp = pytest.MonkeyPatch()
     mp.setenv("SOURCE_DATE_EPOCH", str(_EPOCH))
     try:
         root = tmp_path_factory.mktemp("repro")
-        B.build_report(ReportConfig(**_SMALL), root / "a", quiet=True)
-        B.build_report(ReportConfig(**_SMALL), root / "b", quiet=True)
+        _build(root / "a")
+        _build(root / "b")
     finally:
         mp.undo()
     return root / "a", root / "b"
@@ -104,7 +113,7 @@ def test_a_warm_rebuild_draws_no_figure_and_runs_no_job(two_builds, tmp_path, mo
     monkeypatch.setattr(figcache, "_draw", lambda fn, a, k: drawn.append(fn.__name__) or real_draw(fn, a, k))
     monkeypatch.setattr(pipeline, "run_group", lambda g: ran.append(g) or real_group(g))  # workers=1: in-process
     monkeypatch.setenv("SOURCE_DATE_EPOCH", str(_EPOCH))
-    B.build_report(ReportConfig(**_SMALL), tmp_path / "c", quiet=True)
+    _build(tmp_path / "c")
     assert drawn == [] and ran == []
     a, c = tree_bytes(two_builds[0]), tree_bytes(tmp_path / "c")
     assert sorted(a) == sorted(c) and sorted(k for k in a if a[k] != c[k]) in ([], sorted(B.VOLATILE))

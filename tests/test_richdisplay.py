@@ -4,7 +4,10 @@ import re
 
 import numpy as np
 
-from smib_analysis import PlantParameters, modal_analysis, open_loop_statespace, simulate
+from smib_analysis import PlantParameters, modal_analysis, open_loop_statespace
+# the function, not the package attribute: once another test imported the module smib_analysis.simulate,
+# the import system has set the attribute `smib_analysis.simulate` to that module
+from smib_analysis.simulate import simulate
 from smib_analysis.claims.verdicts import Cell, ClaimResult
 from smib_analysis.pipeline import Evidence
 from smib_analysis.richdisplay import Ledger
