@@ -77,7 +77,7 @@ def simulate_closed_loop(law, scenario, *, rtol: float = 1e-8, atol: float = 1e-
     from ..bounds import nfev_budget
     from ..engines.events import SCIPY_METHODS, run_lane
     from ..errors import check_choice
-    from .two_area_tds import TwoAreaRun
+    from .two_area_tds import run_from_pieces
     check_choice("method", method, SCIPY_METHODS)
     s = law.system
     y0 = np.array(s.equilibrium["x"], float)
@@ -85,19 +85,7 @@ def simulate_closed_loop(law, scenario, *, rtol: float = 1e-8, atol: float = 1e-
     grid = np.arange(0.0, scenario.t_end + 0.5 * dt_out, dt_out)
     raw = run_lane(_Lane(law), scenario, None, y0, grid=grid, rtol=rtol, atol=atol, method=method,
                    max_nfev=nfev_budget(scenario.t_end) * 10)
-    ts, ys, vs = [], [], []
-    for iseg, ta, tb, sol, yb, _ in raw["pieces"]:
-        inner = grid[(grid > ta) & (grid < tb)]
-        tt = np.concatenate(([ta], inner, [tb]))
-        yy = sol(tt).T if sol is not None else np.tile(yb, (tt.size, 1))
-        yy[-1] = yb
-        yy[:, s.n:2 * s.n] += s.omega_s
-        st = raw["segments"][iseg][0].stage
-        vs.append(np.abs(s.bus_voltages(yy, st.out_of_service, {b: 1.0 / z for b, z in st.faults})))
-        ts.append(tt)
-        ys.append(yy)
-    return TwoAreaRun(np.concatenate(ts), np.concatenate(ys), s.symbols.state_names, raw["status"], raw["message"],
-                      raw["nfev"], np.concatenate(vs), s.case.bus_ids, scenario.name)
+    return run_from_pieces(s, scenario, raw, grid)
 
 
 def coi_angles(run, system) -> np.ndarray:

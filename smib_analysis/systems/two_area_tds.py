@@ -25,7 +25,7 @@ import numpy as np
 from .. import choices as C
 from ..errors import SmibInputError, check_real
 
-__all__ = ["ANDES_FAULT_IMPEDANCE", "TwoAreaScenario", "TwoAreaRun", "line_trip_scenario", "tie_fault_scenario",
+__all__ = ["ANDES_FAULT_IMPEDANCE", "TwoAreaScenario", "TwoAreaRun", "run_from_pieces", "line_trip_scenario", "tie_fault_scenario",
            "simulate_open_loop"]
 
 #: ANDES ``Fault`` defaults ``rf = 0``, ``xf = 1e-4`` (pu): the fault impedance used here
@@ -225,6 +225,12 @@ def simulate_open_loop(system, scenario: TwoAreaScenario, *, rtol: float = 1e-10
             else np.unique(np.asarray(t_out, float)))
     raw = run_lane(lane, scenario, None, y0, grid=grid, rtol=rtol, atol=atol, method=method,
                    max_nfev=nfev_budget(scenario.t_end))
+    return run_from_pieces(system, scenario, raw, grid)
+
+
+def run_from_pieces(system, scenario, raw, grid) -> TwoAreaRun:
+    """The :class:`TwoAreaRun` of an events-engine lane ``raw`` of ``system`` (its pieces sampled on ``grid``
+    (s) and at each stage's ends; speeds shifted back to absolute rad/s; bus voltages per stage, pu)."""
     ts, xs, vs = [], [], []
     for iseg, ta, tb, sol, yb, _ in raw["pieces"]:
         inner = grid[(grid > ta) & (grid < tb)]
