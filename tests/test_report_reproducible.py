@@ -34,16 +34,31 @@ def _build(out):
 
 
 @pytest.fixture(scope="module")
-def two_builds(tmp_path_factory):
+def builds(tmp_path_factory):
+    """Three builds back to back (cold, warm, warm: nothing of another test runs in between, which could change
+    the session's cache or the registries); the third records every figure it draws and job it runs."""
+    from smib_analysis import pipeline
+    from smib_analysis.report import figcache
+
+    drawn, ran = [], []
     mp = pytest.MonkeyPatch()
     mp.setenv("SOURCE_DATE_EPOCH", str(_EPOCH))
     try:
         root = tmp_path_factory.mktemp("repro")
         _build(root / "a")
         _build(root / "b")
+        real_draw, real_group = figcache._draw, pipeline.run_group
+        mp.setattr(figcache, "_draw", lambda fn, a, k: drawn.append(fn.__name__) or real_draw(fn, a, k))
+        mp.setattr(pipeline, "run_group", lambda g: ran.append(g) or real_group(g))  # workers=1: in-process
+        _build(root / "c")
     finally:
         mp.undo()
-    return root / "a", root / "b"
+    return {"a": root / "a", "b": root / "b", "c": root / "c", "drawn": drawn, "ran": ran}
+
+
+@pytest.fixture(scope="module")
+def two_builds(builds):
+    return builds["a"], builds["b"]
 
 
 @pytest.mark.slow
@@ -103,19 +118,10 @@ def test_gitignore_keeps_the_default_reports_timings_out_of_version_control():
 
 
 @pytest.mark.slow
-def test_a_warm_rebuild_draws_no_figure_and_runs_no_job(two_builds, tmp_path, monkeypatch):
+def test_a_warm_rebuild_draws_no_figure_and_runs_no_job(builds):
     """After two builds every figure and job is in the cache: a third build draws and simulates nothing."""
-    from smib_analysis import pipeline
-    from smib_analysis.report import figcache
-
-    drawn, ran = [], []
-    real_draw, real_group = figcache._draw, pipeline.run_group
-    monkeypatch.setattr(figcache, "_draw", lambda fn, a, k: drawn.append(fn.__name__) or real_draw(fn, a, k))
-    monkeypatch.setattr(pipeline, "run_group", lambda g: ran.append(g) or real_group(g))  # workers=1: in-process
-    monkeypatch.setenv("SOURCE_DATE_EPOCH", str(_EPOCH))
-    _build(tmp_path / "c")
-    assert drawn == [] and ran == []
-    a, c = tree_bytes(two_builds[0]), tree_bytes(tmp_path / "c")
+    assert builds["drawn"] == [] and builds["ran"] == []
+    a, c = tree_bytes(builds["a"]), tree_bytes(builds["c"])
     assert sorted(a) == sorted(c) and sorted(k for k in a if a[k] != c[k]) in ([], sorted(B.VOLATILE))
     timings = json.loads(c[B.TIMINGS])
     assert timings["runs"] and all(r["wall_time_s"] is None for r in timings["runs"])  # all read from the cache
