@@ -184,9 +184,8 @@ def main(argv=None) -> int:
     except SystemExit as exc:  # --help, --version (0) and argparse's one-line errors (2): returned, as below
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else EXIT_INPUT)
     _check_mplbackend()
-    if args.no_cache:
-        importlib.import_module(f"{__package__}.cache").set_enabled(False, environ=True)
-    with _signals(), warnings.catch_warnings():
+    off = importlib.import_module(f"{__package__}.cache").turned_off() if args.no_cache else contextlib.nullcontext()
+    with off, _signals(), warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
             return _run(args)

@@ -57,7 +57,8 @@ def test_cli_no_cache_flag_before_or_after_the_command(cache_folder, monkeypatch
         assert main(argv) == 0
         d = json.loads(capsys.readouterr().out)
         assert d["enabled"] is False and "turned off" in d["reason"]
-        assert os.environ[cache.ENV_OFF] == "1"  # worker processes follow
+        # set during the call (its spawned workers follow), restored after it (an in-process call leaks nothing)
+        assert cache.ENV_OFF not in os.environ and cache.enabled()
     monkeypatch.delenv(cache.ENV_OFF, raising=False)
     cache.set_enabled(None)
     assert main(["cache", "info", "--json"]) == 0 and json.loads(capsys.readouterr().out)["enabled"] is True
@@ -187,3 +188,25 @@ def test_model_from_a_warm_cache_equals_the_uncached_derivation(cache_folder):
     assert plain["stats"]["writes"] == 0 and not (cache_folder / "unused").exists()
     assert cold["out"] == warm["out"] == plain["out"]
     assert cache.info().namespaces["model"]["entries"] == cold["stats"]["writes"]
+
+
+def test_no_cache_of_one_in_process_cli_call_leaves_the_cache_as_it_was(monkeypatch):
+    """``main([... '--no-cache'])`` called from Python turns the cache off for that call only: afterwards the
+    process's cache is on again and SMIB_ANALYSIS_NO_CACHE is as before (it leaked into every later call)."""
+    from smib_analysis import cache
+    from smib_analysis.cli import main
+    monkeypatch.delenv(cache.ENV_OFF, raising=False)
+    cache.set_enabled(None)
+    assert main(["list", "--no-cache", "--json", "/dev/null"]) == 0
+    assert cache.ENV_OFF not in os.environ and cache.enabled()
+    monkeypatch.setenv(cache.ENV_OFF, "0")
+    assert main(["list", "--no-cache", "--json", "/dev/null"]) == 0
+    assert os.environ[cache.ENV_OFF] == "0"
+
+
+def test_no_cache_sets_the_environment_for_the_workers_during_the_call(monkeypatch):
+    from smib_analysis import cache
+    monkeypatch.delenv(cache.ENV_OFF, raising=False)
+    with cache.turned_off():
+        assert os.environ[cache.ENV_OFF] == "1" and not cache.enabled()
+    assert cache.ENV_OFF not in os.environ

@@ -40,9 +40,13 @@ def builds(tmp_path_factory):
     from smib_analysis import pipeline
     from smib_analysis.report import figcache
 
+    from smib_analysis import cache
+
     drawn, ran = [], []
     mp = pytest.MonkeyPatch()
     mp.setenv("SOURCE_DATE_EPOCH", str(_EPOCH))
+    mp.delenv(cache.ENV_OFF, raising=False)  # the cache on, whatever an earlier test of this worker left
+    cache.set_enabled(None)
     try:
         root = tmp_path_factory.mktemp("repro")
         _build(root / "a")

@@ -57,6 +57,7 @@ encode is a programming error and raises (when the cache is on).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import functools
 import hashlib
@@ -70,7 +71,7 @@ from . import disk as _disk
 from .disk import MARKER, MISS
 from .keys import CODECS, NAMESPACE_RE, canonical, check_namespace, env_digest, fingerprint, make_key
 
-__all__ = ["CODECS", "MISS", "MARKER", "ENV_DIR", "ENV_OFF", "CacheInfo", "cache_dir", "enabled", "set_enabled",
+__all__ = ["CODECS", "MISS", "MARKER", "ENV_DIR", "ENV_OFF", "CacheInfo", "cache_dir", "enabled", "set_enabled", "turned_off",
            "fingerprint", "key_digest", "usable_folder", "load", "store", "get_or_compute", "persistent", "info", "clear",
            "stats"]
 
@@ -112,6 +113,23 @@ def set_enabled(flag: bool | None, *, environ: bool = False) -> None:
             os.environ[ENV_OFF] = "1"
         else:
             os.environ.pop(ENV_OFF, None)
+
+
+@contextlib.contextmanager
+def turned_off():
+    """The cache off within the block, ``SMIB_ANALYSIS_NO_CACHE`` set for the workers it spawns; afterwards the
+    process's previous state and environment again (``--no-cache`` of one CLI call run in a Python process
+    leaves the cache of that process as it was)."""
+    prev, prev_env = _state["enabled"], os.environ.get(ENV_OFF)
+    set_enabled(False, environ=True)
+    try:
+        yield
+    finally:
+        _state["enabled"] = prev
+        if prev_env is None:
+            os.environ.pop(ENV_OFF, None)
+        else:
+            os.environ[ENV_OFF] = prev_env
 
 
 def _off_reason() -> str:
