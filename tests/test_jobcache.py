@@ -1,6 +1,5 @@
 """The pipeline's job cache: only inside the pipeline, only misses computed, a user law identified by its file."""
 
-import shutil
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,11 +66,14 @@ def test_a_user_law_is_identified_by_the_bytes_of_its_file(tmp_path):
     first, second = tmp_path / "a" / "pp.py", tmp_path / "b" / "pp.py"
     for p in (first, second):
         p.parent.mkdir()
-    shutil.copy(src, first)
     text = open(src, encoding="utf-8").read()
-    assert '"p4": 20.0' in text
-    second.write_text(text.replace('"p4": 20.0', '"p4": 21.0').replace('name = "pole_placement"',
-                                                                        'name = "pole_placement_b"'))
+    assert '"p4": 20.0' in text and 'name = "pole_placement"' in text
+    # names of their own: a user controller stays registered in the process, and other tests of this worker
+    # load the example itself under its own name
+    text = text.replace('name = "pole_placement"', 'name = "pole_placement_jobcache_a"')
+    first.write_text(text)
+    second.write_text(text.replace('"p4": 20.0', '"p4": 21.0').replace('name = "pole_placement_jobcache_a"',
+                                                                        'name = "pole_placement_jobcache_b"'))
     a = load_controller(f"{first}:PolePlacement")
     b = load_controller(f"{second}:PolePlacement")
     ia, ib = jobcache.controller_identity(a.name), jobcache.controller_identity(b.name)
