@@ -5,9 +5,11 @@ module is imported, for the whole session and every subprocess a test starts.  U
 pytest-xdist the controller creates the folder and its workers inherit it (they see
 ``_SMIB_TEST_CACHE_OWNER`` and keep it), so the workers share one cold cache per session.
 The controller deletes the folder at the end.  ``SMIB_ANALYSIS_NO_CACHE`` is removed, so
-that the suite always runs with the cache on.  Fixture ``cache_folder``: a folder of one test.
+that the suite always runs with the cache on.  Fixture ``cache_folder``: a folder of one test; fixture
+``system``: the two-area system (one per test module); a test marked ``andes`` is skipped without ANDES.
 """
 
+import importlib.util
 import os
 import shutil
 import tempfile
@@ -47,3 +49,17 @@ def cache_folder(tmp_path, monkeypatch):
     yield root
     cache.set_enabled(None)
     disk.forget_folders()
+
+
+@pytest.fixture(autouse=True)
+def _skip_without_andes(request):
+    """Tests marked ``andes`` are skipped when ANDES is not installed (extra ``validate``)."""
+    if request.node.get_closest_marker("andes") and importlib.util.find_spec("andes") is None:
+        pytest.skip("ANDES is not installed (pip install 'smib-analysis[validate]')")
+
+
+@pytest.fixture(scope="module")
+def system():
+    """Kundur's two-area system (:class:`smib_analysis.systems.two_area.TwoAreaSystem`), one per test module."""
+    from smib_analysis.systems.two_area import TwoAreaSystem
+    return TwoAreaSystem()

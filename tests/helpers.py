@@ -1,4 +1,5 @@
-"""Helpers the tests share: the in-process CLI runner, a folder's bytes, a process's liveness."""
+"""Helpers the tests share: the in-process CLI runner, a folder's bytes, a process's liveness, a study call
+captured, ANDES's Kundur case."""
 
 import os
 
@@ -16,6 +17,24 @@ def run_cli(argv, capsys):
         code = exc.code
     out, err = capsys.readouterr()
     return code, out, err
+
+
+class StopCommand(Exception):
+    """Raised by :func:`capture_call`'s stand-in: the command stops where it would have computed."""
+
+
+def capture_call(monkeypatch, module, name):
+    """Replace ``module.name`` (a study function) by one that records its arguments and raises :class:`StopCommand`.
+
+    Returns the dict the call fills: its keyword arguments and ``args``.
+    """
+    seen = {}
+
+    def fake(*args, **kw):
+        seen.update(kw, args=args)
+        raise StopCommand
+    monkeypatch.setattr(module, name, fake)
+    return seen
 
 
 def tree_bytes(folder) -> dict:
@@ -36,3 +55,22 @@ def alive(pid) -> bool:
             return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
     except OSError:
         return False
+
+
+def andes_module():
+    """ANDES with its logging quiet; the test is skipped when it is not installed (extra ``validate``)."""
+    import pytest
+
+    andes = pytest.importorskip("andes")
+    andes.config_logger(stream_level=50)
+    return andes
+
+
+def andes_kundur(tol=None):
+    """ANDES's Kundur two-area case (``kundur/kundur_full.xlsx``) after its power flow (tolerance ``tol``)."""
+    andes = andes_module()
+    ss = andes.load(andes.get_case("kundur/kundur_full.xlsx"), no_output=True, default_config=True)
+    if tol is not None:
+        ss.PFlow.config.tol = tol
+    ss.PFlow.run()
+    return ss

@@ -14,7 +14,7 @@ from smib_analysis.parameters import PlantParameters
 from smib_analysis.config import ReportConfig, config_from_dict
 from smib_analysis.scenarios import Event, Scenario, get_case, scenario_from_dict
 from smib_analysis.simulate import simulate
-from helpers import run_cli
+from tests.helpers import run_cli
 
 DENORMAL = 5e-324
 

@@ -53,7 +53,7 @@ def test_a_new_measurement_model_is_offered_on_the_command_line(hybrid, capsys):
     """The CLI's choices and help are generated from the registry when the parser is built."""
     import json
 
-    from helpers import run_cli
+    from tests.helpers import run_cli
     code, out, _ = run_cli(["simulate", "--help"], capsys)
     assert code == 0 and "measured,nominal,oracle,hybrid" in out and "the law knows the stage" in " ".join(out.split())
     code, out, _ = run_cli(["simulate", "--case", "2", "--measurement", hybrid, "--t-end", "3", "--no-explain",
