@@ -6,7 +6,8 @@ pytest-xdist the controller creates the folder and its workers inherit it (they 
 ``_SMIB_TEST_CACHE_OWNER`` and keep it), so the workers share one cold cache per session.
 The controller deletes the folder at the end.  ``SMIB_ANALYSIS_NO_CACHE`` is removed, so
 that the suite always runs with the cache on.  Fixture ``cache_folder``: a folder of one test; fixture
-``system``: the two-area system (one per test module); a test marked ``andes`` is skipped without ANDES.
+``system``: the two-area system (one per test module); fixture ``fake_build``: a report build that computes
+nothing; a test marked ``andes`` is skipped without ANDES.
 """
 
 import importlib.util
@@ -63,3 +64,53 @@ def system():
     """Kundur's two-area system (:class:`smib_analysis.systems.two_area.TwoAreaSystem`), one per test module."""
     from smib_analysis.systems.two_area import TwoAreaSystem
     return TwoAreaSystem()
+
+
+class _FakeDocument:
+    """The document of :func:`fake_build`: no figures, no tables, one line of Markdown and HTML."""
+
+    def figures(self):
+        return []
+
+    def tables(self):
+        return []
+
+    def to_markdown(self):
+        return "# new"
+
+    def to_html(self):
+        return "<html>new</html>"
+
+
+class _FakeEvidence:
+    """The evidence of :func:`fake_build`: every collection empty."""
+
+    config = None
+
+    def __init__(self):
+        self.sims, self.metrics, self.claims, self.sweeps, self.variants, self.timings = {}, {}, [], {}, {}, {}
+
+
+@pytest.fixture
+def fake_build(monkeypatch):
+    """``build_report`` computes nothing: the pipeline returns empty evidence, the document writes
+    ``figures/f.png`` and ``data/trace.csv``.  The dict returned counts the pipeline's runs (``"computed"``);
+    a callable put in ``"during"`` runs inside the pipeline call (an event while computing)."""
+    from smib_analysis.report import build as B
+
+    state = {"computed": 0, "during": None}
+
+    def compute(cfg, quiet=False):
+        state["computed"] += 1
+        if state["during"] is not None:
+            state["during"]()
+        return _FakeEvidence()
+
+    def make_document(data, folder, prog):
+        os.makedirs(os.path.join(folder, "figures"))
+        with open(os.path.join(folder, "figures", "f.png"), "wb") as fh:
+            fh.write(b"png")
+        return _FakeDocument(), {"trace": "t\n0\n"}
+    monkeypatch.setattr(B.pipeline, "run_pipeline", compute)
+    monkeypatch.setattr(B._sections, "make_document", make_document)
+    return state

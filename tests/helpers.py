@@ -1,7 +1,9 @@
 """Helpers the tests share: the in-process CLI runner, a folder's bytes, a process's liveness, a study call
-captured, ANDES's Kundur case."""
+captured, a parsed piece of HTML, ANDES's Kundur case,
+a counting compute function and the entries of a cache folder, a value of a Lyapunov check's expression."""
 
 import os
+from html.parser import HTMLParser
 
 from smib_analysis import cli
 
@@ -35,6 +37,38 @@ def capture_call(monkeypatch, module, name):
         raise StopCommand
     monkeypatch.setattr(module, name, fake)
     return seen
+
+
+class CountingCompute:
+    """A compute function of the cache's tests: returns ``value`` and counts its calls (``calls``)."""
+
+    def __init__(self, value):
+        self.value, self.calls = value, 0
+
+    def __call__(self):
+        self.calls += 1
+        return self.value
+
+
+def cache_entries(root):
+    """The cache entries (``*.bin``) below the cache folder ``root``, sorted."""
+    return sorted(root.rglob("*.bin"))
+
+
+#: a point of the region D (rad, rad/s, pu, pu) where the Lyapunov tests evaluate
+X_TEST = (0.2, 0.3, 1.1, 0.05)
+
+
+def value_at(expr, name, x=X_TEST):
+    """Numeric value of ``expr`` at ``x`` (rad, rad/s, pu, pu), nominal parameters, the default gains of ``name``."""
+    from smib_analysis import symbols as S
+    from smib_analysis.codegen import compile_expressions
+    from smib_analysis.controllers import get_controller
+    from smib_analysis.parameters import PlantParameters
+
+    c = get_controller(name)
+    fn = compile_expressions(expr, [S.X, S.PARAM_ORDER, c.gain_symbols], "math")
+    return fn(x, S.parameter_vector(PlantParameters()), c.gains.values())[0]
 
 
 def tree_bytes(folder) -> dict:
@@ -74,3 +108,34 @@ def andes_kundur(tol=None):
         ss.PFlow.config.tol = tol
     ss.PFlow.run()
     return ss
+
+
+class MarkupTree(HTMLParser):
+    """(tag, text) of every MathML token element, in document order; checks that tags balance."""
+
+    TOKENS = ("mi", "mn", "mo", "mtext")
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.stack, self.tokens, self.tags = [], [], []
+
+    def handle_starttag(self, tag, attrs):
+        self.stack.append(tag)
+        self.tags.append(tag)
+
+    def handle_endtag(self, tag):
+        assert self.stack and self.stack[-1] == tag, (self.stack, tag)
+        self.stack.pop()
+
+    def handle_data(self, data):
+        if self.stack and self.stack[-1] in self.TOKENS and data.strip():
+            self.tokens.append((self.stack[-1], data))
+
+
+def parse_markup(markup):
+    """The :class:`MarkupTree` of ``markup`` (HTML or MathML), its tags checked to balance."""
+    t = MarkupTree()
+    t.feed(markup)
+    t.close()
+    assert not t.stack
+    return t

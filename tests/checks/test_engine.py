@@ -1,8 +1,6 @@
-"""The verification engine: the zero test, its tolerance policy, vectors, radicals, the record type."""
+"""The verification engine (smib_analysis.checks.engine): the zero test, its tolerance policy, vectors, radicals."""
 
 from __future__ import annotations
-
-import dataclasses
 
 import numpy as np
 import pytest
@@ -11,7 +9,6 @@ import sympy as sp
 from smib_analysis import symbols as S
 from smib_analysis.checks.engine import TOLERANCE, compare, exact_test
 from smib_analysis.checks.numeric import numeric_residual, sample_env
-from smib_analysis.checks.record import VERDICTS, CheckRecord
 
 TH = S.x1 + S.delta_e
 
@@ -65,15 +62,3 @@ def test_declared_radicals():
     assert compare(r ** 3, q * r, env=env, algebraic={r: q}).equal
     assert compare(r ** 3, q * r, env=env).symbolic is False       # r alone is an independent symbol
     assert not compare(r ** 3, q * r + 1e-3, env=env, algebraic={r: q}).equal
-
-
-def test_record_type():
-    rec = CheckRecord("(4)", "(4) f1", S.x2, S.x2, "consistent", residual=0.0, controller=None)
-    assert rec.holds and not dataclasses.replace(rec, verdict="misprint").holds
-    d = rec.as_dict()
-    assert set(d) == {"equation", "item", "printed", "derived", "verdict", "correction", "note", "residual",
-                      "details", "controller"}
-    assert d["printed"] == "x2" and d["residual"] == 0.0
-    assert VERDICTS == ("consistent", "misprint", "ambiguous", "inconsistent")
-    with pytest.raises(ValueError, match="verdict"):
-        CheckRecord("(4)", "x", 0, 0, "holds")

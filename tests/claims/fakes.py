@@ -1,11 +1,12 @@
-"""Hand-made evidence of the claims' tests: a trajectory, one run's window metrics and convergence record, an ideal world.
+"""Hand-made evidence of the claims' tests: a trajectory, one run's window metrics and convergence record, an ideal
+world; the variants of three reading axes and a claim of a given criterion.
 
-Shared by ``tests/claims/test_checks.py``, ``test_sensitivity.py``, ``test_ledger.py`` and ``test_criteria.py``.
+Shared by the tests of ``tests/claims/`` and ``tests/report/test_verdicts.py``.
 """
 
 import numpy as np
 
-from smib_analysis.claims import criteria as K
+from smib_analysis.claims import Claim, criteria as K, product
 from smib_analysis.claims.checks import BS, II, PROPOSED
 from smib_analysis.claims.evidence import SIGNALS
 
@@ -63,3 +64,14 @@ def ideal_evidence():
             "complexity": {PROPOSED: px, II: dict(big), BS: dict(big)},
             "equilibrium": {"V_t": 0.98967},
             "asymptotic": {c: {k: convergence_record() for k in (PROPOSED, II, BS)} for c in ("1", "2")}}
+
+
+#: the 12 variants of the readings ``tr_reading`` x ``measurement`` x ``limits``
+VARIANTS = {r.key: r for r in product({"tr_reading": ("second", "first"), "measurement": ("measured", "nominal",
+                                                                                          "oracle"),
+                                       "limits": ("off", "on")})}
+
+
+def claim_of(fn, key="c"):
+    """A claim ``key`` judged by the criterion ``fn(evidence) -> (text, holds)``."""
+    return Claim(key, "src", "quote", "criterion", fn)

@@ -1,5 +1,7 @@
-"""The CLI says what it means: no Python None/nan, a CCT that does not exist is said in words, and `linear`
-lists every eigenvalue with its multiplicity (checked against the JSON eigenvalues, a second path)."""
+"""``smib-analysis cct``: the readings reach the study; a CCT that does not exist is said in words.
+
+Independent fact used: the issue's re-derivation found law (16)'s Case 1 CCT censored at the 2 s search bound
+at T_r = 0.2 s and 0 at T_r = 0.02 s (measured model, reclosing)."""
 
 import json
 
@@ -7,7 +9,6 @@ import pytest
 
 from smib_analysis import cli
 from tests.helpers import StopCommand, capture_call, run_cli
-from tests.helpers import run_cli
 
 
 def test_cct_unstable_at_every_clearing_time_is_said_in_words(capsys):

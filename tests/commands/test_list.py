@@ -1,7 +1,4 @@
-"""The two-area system (smib_analysis.systems): case data, power flow, model, linearisation, CLI.
-
-Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it.
-"""
+"""``smib-analysis list``: every registry in its JSON, controllers by their labels, the systems."""
 
 import json
 

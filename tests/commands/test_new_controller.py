@@ -1,9 +1,20 @@
-"""new-controller NAME: a controller name, a class name or a file name, the other two derived."""
+"""``smib-analysis new-controller NAME``: a controller name, a class name or a file name, the other two derived;
+the template it writes loads, holds x_e, runs Case 2 and runs as a script; nothing is overwritten."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import uuid
 
 import pytest
 
-from tests.helpers import run_cli
 from smib_analysis.commands.new_controller import class_name, parse_name, snake_name
+from smib_analysis.commands.new_controller import class_name, render, write_new_file
+from smib_analysis.controllers import load_controller
+from tests.helpers import run_cli
 
 
 @pytest.mark.parametrize("text, expected", [
@@ -50,3 +61,64 @@ def test_an_existing_default_file_is_named_as_the_default_not_as_an_option(tmp_p
 def test_a_file_name_and_out_together_are_refused(tmp_path, capsys):
     code, out, err = run_cli(["new-controller", str(tmp_path / "a.py"), "--out", str(tmp_path / "b.py")], capsys)
     assert code == 2 and "--out" in err and not list(tmp_path.iterdir())
+
+
+# ------------------------------------------------------------------ new-controller
+def test_new_controller_writes_a_template_that_loads_and_runs(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    name = f"law_{uuid.uuid4().hex[:6]}"
+    code, out, err = run_cli(["new-controller", name], capsys)
+    assert code == 0, err
+    path = tmp_path / f"{name}.py"
+    assert path.is_file() and f"wrote {name}.py" in out
+    spec = f"{path}:{class_name(name)}"
+    code, out, err = run_cli(["simulate", "--case", "2", "--controller", spec, "--no-explain"], capsys)
+    assert code == 0, err
+    assert "law (16), c1 = 5, c2 = c3 = 8" in out and "status: ok" in out
+    code, out, err = run_cli(["simulate", "--case", "2", "--t-end", "3", "--controller", spec, "--gain", "c1=4",
+                              "--json", "-", "--no-explain"], capsys)
+    assert code == 0 and json.loads(out)["gains"] == {"c1": 4.0, "c2": 8.0, "c3": 8.0}
+    code, out, err = run_cli(["simulate", "--controller", spec, "--gain", "k9=4"], capsys)
+    assert code == 2 and "a gain of" in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_template_runs_as_a_script(tmp_path):
+    name = f"script_{uuid.uuid4().hex[:6]}"
+    path = tmp_path / f"{name}.py"
+    write_new_file(path, render(name, str(path)))
+    out = subprocess.run([sys.executable, str(path)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert "Case 2 (T_r reading second): ok" in out.stdout and "Case 1 (T_r reading first): ok" in out.stdout
+    assert f"{class_name(name)}(gains=" in out.stdout
+
+
+@pytest.mark.parametrize("case", ["exists", "folder", "not py", "missing folder", "symlink"])
+def test_new_controller_never_overwrites_or_writes_elsewhere(tmp_path, capsys, case):
+    target = tmp_path / "law.py"
+    if case == "exists":
+        target.write_text("precious\n")
+    elif case == "folder":
+        target.mkdir()
+    elif case == "not py":
+        target = tmp_path / "law.txt"
+    elif case == "missing folder":
+        target = tmp_path / "nope" / "law.py"
+    elif case == "symlink":
+        os.symlink(tmp_path / "elsewhere.py", target)
+    before = sorted(p.name for p in tmp_path.iterdir())
+    code, out, err = run_cli(["new-controller", "law", "--out", str(target)], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    if case == "exists":
+        assert target.read_text() == "precious\n"
+
+
+@pytest.mark.parametrize("name", ["Bad-Name", "lqr", "open_loop", "1law"])
+def test_new_controller_refuses_a_bad_name(tmp_path, capsys, name):
+    code, out, err = run_cli(["new-controller", name, "--out", str(tmp_path / "x.py")], capsys)
+    assert code == 2 and "NAME" in err and not (tmp_path / "x.py").exists()
+
+
+def test_new_controller_without_a_name(capsys):
+    code, out, err = run_cli(["new-controller"], capsys)
+    assert code == 2 and "NAME" in err

@@ -1,22 +1,27 @@
-"""The options every command shares (smib_analysis.commands.options): catalogues, --set, --gain, help texts.
+"""The options every command shares (smib_analysis.commands.options): catalogues, --set, --gain, help texts, the
+system, a study's limits, a user's controller (--controller SPEC on every command, the config).
 
 The overrides are checked against values derived here from the paper's formulas (the
-pre-fault equilibrium voltage V_t for a changed X_L), not against what the code printed.
-"""
+pre-fault equilibrium voltage V_t for a changed X_L), not against what the code printed."""
+
+from __future__ import annotations
 
 import cmath
 import dataclasses
 import json
 import math
+import os
+import pathlib
 
 import pytest
 
 from smib_analysis import cli
-from smib_analysis.commands import COMMAND_MODULES
-from smib_analysis.commands import options as O
+from smib_analysis.commands import COMMAND_MODULES, options as O
+from smib_analysis.config import ReportConfig, config_from_dict, load_config, to_toml
+from smib_analysis.controllers import load_controller
 from smib_analysis.errors import SmibInputError
 from tests.helpers import StopCommand, capture_call, run_cli
-from tests.helpers import run_cli
+from tests.user_helpers import EXAMPLES
 
 
 # ------------------------------------------------------------------ catalogues shown in --help
@@ -176,3 +181,99 @@ def test_what_a_study_cannot_run_is_one_line_and_exit_2_before_the_study(argv, s
     ok = [a for a in argv if a not in ("--limits", "default", "--measurement", "oracle")]
     with pytest.raises(StopCommand):
         cli._run(cli.build_parser().parse_args(ok + ["--limits", "off", "--measurement", "measured", "--quiet"]))
+
+PSS = f"{EXAMPLES}/pss_avr.py:PssAvr"
+
+POLES = f"{EXAMPLES}/pole_placement.py:PolePlacement"
+
+
+# ------------------------------------------------------------------ --controller SPEC on the commands
+def test_simulate_linear_and_sweep_take_a_spec(capsys):
+    code, out, err = run_cli(["simulate", "--case", "2", "--controller", PSS, "--no-explain"], capsys)
+    assert code == 0 and "Nonlinear PSS + AVR (example)" in out
+    code, out, err = run_cli(["linear", "--controller", POLES, "--controller", "lqr", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    assert set(data) == {"open_loop", "pole_placement", "lqr"}
+    assert sorted(round(z[0], 6) for z in data["pole_placement"]["eigenvalues"]) == [-20.0, -5.0, -3.0, -2.0]
+    code, out, err = run_cli(["sweep", "--study", "region", "--n", "2", "--controller", PSS, "--executor", "serial",
+                              "--json"], capsys)
+    assert code == 0 and set(json.loads(out)["area_fraction"]) == {"pss_avr"}
+
+
+@pytest.mark.slow
+def test_cct_and_verify_take_a_spec(capsys):
+    code, out, err = run_cli(["cct", "--controller", POLES, "--executor", "serial", "--json", "--quiet"], capsys)
+    assert code == 0 and "pole_placement" in json.loads(out)
+    code, out, err = run_cli(["verify", "--controller", POLES, "--json", "-", "--quiet"], capsys)
+    assert code == 0
+    mine = [r for r in json.loads(out)["lyapunov"] if r["controller"] == "pole_placement"]
+    assert [r["verdict"] for r in mine] == ["consistent"] * 3
+
+
+@pytest.mark.parametrize("argv", [["simulate", "--controller"], ["linear", "--controller"], ["verify", "--controller"],
+                                  ["list", "--controller"], ["report", "--controller"], ["cct", "--controller"],
+                                  ["sweep", "--controller"]])
+@pytest.mark.parametrize("bad", ["no/such/file.py:Law", "examples/controllers/pss_avr.py:NoSuchClass", "x:y:z",
+                                 "__import__('os').getcwd()"])
+def test_a_bad_spec_is_one_line_exit_2(argv, bad, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(pathlib.Path(EXAMPLES).parents[1])
+    extra = ["--out", str(tmp_path / "r")] if argv[0] == "report" else []
+    code, out, err = run_cli(argv + [bad] + extra, capsys)
+    assert code == 2, (argv, bad, err)
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert not (tmp_path / "r").exists()
+
+
+def test_report_takes_only_user_controllers(capsys, tmp_path):
+    code, out, err = run_cli(["report", "--controller", "lqr", "--out", str(tmp_path / "r")], capsys)
+    assert code == 2 and "report config" in err
+
+
+# ------------------------------------------------------------------ the report config
+def test_user_controllers_never_come_from_a_file(tmp_path):
+    load_controller(PSS)
+    with pytest.raises(SmibInputError, match="command line"):
+        config_from_dict({"user_controllers": ["pss_avr"]})
+    (tmp_path / "c.toml").write_text(f'controllers = ["{PSS}"]\n')
+    with pytest.raises(SmibInputError, match="controllers"):
+        load_config(tmp_path / "c.toml")
+    (tmp_path / "d.toml").write_text('controllers = ["pss_avr"]\n')  # not even the name of a loaded one
+    with pytest.raises(SmibInputError, match="controllers"):
+        load_config(tmp_path / "d.toml")
+
+
+def test_user_controllers_join_every_list_and_config_toml_keeps_registry_names(tmp_path):
+    load_controller(PSS)
+    with pytest.raises(SmibInputError, match="loaded in this process"):
+        ReportConfig(user_controllers=("never_loaded_law",))
+    cfg = ReportConfig(user_controllers=("pss_avr",), paper_controllers=("backstepping_like",)).resolved()
+    assert cfg.controllers[-1] == "pss_avr" and cfg.paper_controllers == ("backstepping_like", "pss_avr")
+    assert cfg.studies_controllers == ("open_loop", "backstepping_like", "pss_avr")
+    assert cfg.resolved() == cfg  # idempotent
+    text = to_toml(cfg)
+    assert f"#   --controller {os.path.realpath(PSS.split(':')[0])}:PssAvr" in text
+    body = "\n".join(line for line in text.splitlines() if not line.startswith("#"))
+    assert "pss_avr" not in body
+    (tmp_path / "config.toml").write_text(text)
+    again = load_config(tmp_path / "config.toml")
+    assert again.user_controllers == () and "pss_avr" not in again.resolved().controllers
+
+
+def test_report_judges_its_folder_before_importing_the_controller(tmp_path, capsys):
+    """A refused --out is one error line, and the user's file is not even imported (it would leave a mark)."""
+    mark = tmp_path / "imported"
+    ctrl = tmp_path / "marking.py"
+    ctrl.write_text(f"open({str(mark)!r}, 'w').close()\n")
+    out = tmp_path / "busy"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine\n")
+    code, _, err = run_cli(["report", "--controller", f"{ctrl}:Law", "--out", str(out)], capsys)
+    assert code == 2 and "out" in err and len(err.strip().splitlines()) == 1
+    assert not mark.exists() and sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+
+
+def test_list_takes_registry_names_and_specs(capsys):
+    code, out, err = run_cli(["list", "--controller", "lqr", "--controller", POLES, "--json"], capsys)
+    assert code == 0
+    assert [c["name"] for c in json.loads(out)["user_controllers"]][:1] == ["pole_placement"]

@@ -1,7 +1,4 @@
-"""The two-area system (smib_analysis.systems): case data, power flow, model, linearisation, CLI.
-
-Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it.
-"""
+"""``smib-analysis powerflow``: the JSON is the power flow, the case read through ANDES gives the same one."""
 
 import json
 

@@ -1,9 +1,4 @@
-"""Issue 13, item 5: simulate, cct, sweep, linear and report take the same readings, into the same objects.
-
-Independent facts used: the open loop's SVC pole is -1/T_r (1/s) for constant u_r; the
-issue's re-derivation found law (16)'s Case 1 CCT censored at the 2 s search bound at
-T_r = 0.2 s and 0 at T_r = 0.02 s (measured model, reclosing).
-"""
+"""``smib-analysis sweep``: the plant and the measurement model reach the study."""
 
 import pytest
 

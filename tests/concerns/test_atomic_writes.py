@@ -143,7 +143,7 @@ def test_replace_folder_interrupted_at_either_rename_keeps_old_report(old_and_ne
     assert _listing(target.parent) == sorted(["report", new.name])  # the caller removes its temporary folder
 
 
-def test_build_report_interrupted_before_the_move_keeps_old_report(tmp_path, monkeypatch):
+def test_build_report_interrupted_before_the_move_keeps_old_report(tmp_path, monkeypatch, fake_build):
     """Everything (figures, data, index) written to the temporary folder, then an interruption at the move."""
     B = pytest.importorskip("smib_analysis.report.build")
     target = tmp_path / "default"
@@ -155,30 +155,7 @@ def test_build_report_interrupted_before_the_move_keeps_old_report(tmp_path, mon
         seen["files"] = tree_bytes(tmp)
         raise Boom()
 
-    class Doc:
-        def figures(self):
-            return []
-
-        def tables(self):
-            return []
-
-        def to_markdown(self):
-            return "# new"
-
-        def to_html(self):
-            return "<html>new</html>"
-
-    class Data:
-        config = None
-        sims, metrics, claims, sweeps, variants, timings = {}, {}, [], {}, {}, {}
-
-    def make_document(data, folder, prog):
-        os.makedirs(os.path.join(folder, "figures"))
-        open(os.path.join(folder, "figures", "f.png"), "wb").write(b"png")
-        return Doc(), {"trace": "t\n0\n"}
     monkeypatch.setattr(B, "replace_folder", replace_folder)
-    monkeypatch.setattr(B.pipeline, "run_pipeline", lambda cfg, quiet=False: Data())
-    monkeypatch.setattr(B._sections, "make_document", make_document)
     with pytest.raises(Boom):  # force: the unmarked old folder holds only a report's files (an older report)
         B.build_report(None, target, quiet=True, force=True)
     assert "index.html" in seen["files"] and "figures/f.png" in seen["files"]  # interrupted after writing

@@ -10,14 +10,13 @@ their largest delta equal to within the sampling.
 import numpy as np
 import pytest
 
-from smib_analysis.closedloop import MEASUREMENTS, ClosedLoop
+from smib_analysis.closedloop import ClosedLoop, MEASUREMENTS
 from smib_analysis.controllers import available_controllers
 from smib_analysis.engines import compiled, integrate
 from smib_analysis.errors import SmibInputError
 from smib_analysis.scenarios import Event, Scenario, get_case
 
 LOOPS = ("open_loop", *available_controllers())
-
 
 BACKENDS = ["python"] + (["compiled"] if compiled.available() else [])
 
@@ -51,18 +50,6 @@ def test_a_lane_does_not_depend_on_the_other_lanes():
         np.testing.assert_array_equal(one.states, both.lane(i).states)
 
 
-def test_result_has_a_lane_axis_and_squeezes_for_one_lane():
-    loop = ClosedLoop("lqr")
-    one = integrate(loop, "2", t_end=3.0)
-    assert one.n_lanes == 1 and one.t.ndim == 1 and isinstance(one.status, str)
-    many = integrate(loop, ["2", "1"], t_end=3.0, engine="events")
-    assert many.n_lanes == 2 and many.t.ndim == 2 and list(many.status) == [one.status, many.lane(1).status]
-    np.testing.assert_array_equal(many.lane(0).states, one.states)
-    assert np.isnan(many.t[0, many.n_samples[0]:]).all()  # padded after its own samples
-    assert [ln.scenario for ln in many] == ["2", "1"]
-    assert "lane" in many.to_csv().splitlines()[0]
-
-
 def test_settled_stops_the_lane_inside_the_band_after_the_last_event():
     loop = ClosedLoop("backstepping_like")
     band = (1e-3, 1e-3, 1e-3, 1e-3)
@@ -71,13 +58,6 @@ def test_settled_stops_the_lane_inside_the_band_after_the_last_event():
         r = integrate(loop, "2", engine=engine, band=band, target=y0, dt_out=None)
         assert r.status == "settled" and 2.5 < r.t_stop < 10.0
         assert np.all(np.abs(r.final[0] - (y0 + [0, loop.plant_params.omega_s, 0, 0])) <= np.array(band) + 1e-12)
-
-
-def test_batch_engine_refuses_limits_and_freeze():
-    with pytest.raises(SmibInputError, match="engine"):
-        integrate(ClosedLoop("backstepping_like", limits=True), "1", engine="batch")
-    with pytest.raises(SmibInputError, match="freeze"):
-        integrate(ClosedLoop(None), "1", engine="batch", freeze=(2, 3))
 
 
 def test_lane_count_mismatch_is_an_input_error():
@@ -108,16 +88,6 @@ def test_tol_bounds_the_error_in_delta_for_every_paper_case(tol):
 def test_tol_and_rtol_exclude_each_other():
     with pytest.raises(SmibInputError, match="tol"):
         integrate(ClosedLoop(None), "2", tol=1e-4, rtol=1e-6)
-
-
-def test_compiled_and_scipy_locate_the_same_stop():
-    """A resonance stop inside a step: the compiled lane interpolates it where LSODA's root finding puts it."""
-    loop = ClosedLoop("backstepping_like")
-    a = integrate(loop, "1", method="LSODA", rtol=1e-10, atol=1e-12, outputs=False)
-    b = integrate(loop, "1", method="DOPRI5", rtol=1e-10, atol=1e-12, outputs=False)
-    assert a.status == b.status == "resonance"
-    assert abs(a.t_stop - b.t_stop) < 1e-6
-    np.testing.assert_allclose(b.final, a.final, rtol=1e-4)
 
 
 def test_an_engine_is_one_registry_line(monkeypatch):

@@ -13,11 +13,11 @@ import time
 
 import pytest
 
-from tests.helpers import run_cli, tree_bytes
 from smib_analysis import fileio
 from smib_analysis.errors import SmibInputError
 from smib_analysis.fileio import provenance as P
 from smib_analysis.report import build as B
+from tests.helpers import run_cli, tree_bytes
 
 SCENARIO = '[scenario]\nname = "x"\nt_end = 0.5\n[[event]]\nt = 0.2\nkind = "set_pm"\nfactor = 1.1\n'
 
@@ -26,88 +26,46 @@ def _listing(folder):
     return sorted(os.listdir(folder))
 
 
-class _Doc:
-    def figures(self):
-        return []
-
-    def tables(self):
-        return []
-
-    def to_markdown(self):
-        return "# new"
-
-    def to_html(self):
-        return "<html>new</html>"
-
-
-class _Data:
-    config = None
-
-    def __init__(self):
-        self.sims, self.metrics, self.claims, self.sweeps, self.variants, self.timings = {}, {}, [], {}, {}, {}
-
-
-@pytest.fixture
-def fake(monkeypatch):
-    """A build that computes nothing (it writes figures/f.png, data/trace.csv, ...); counts compute calls."""
-    state = {"computed": 0, "during": None}
-
-    def compute(cfg, quiet=False):
-        state["computed"] += 1
-        if state["during"] is not None:
-            state["during"]()
-        return _Data()
-
-    def make_document(data, folder, prog):
-        os.makedirs(os.path.join(folder, "figures"))
-        with open(os.path.join(folder, "figures", "f.png"), "wb") as fh:
-            fh.write(b"png")
-        return _Doc(), {"trace": "t\n0\n"}
-    monkeypatch.setattr(B.pipeline, "run_pipeline", compute)
-    monkeypatch.setattr(B._sections, "make_document", make_document)
-    return state
-
-
 def _build(out, **kw):
     return B.build_report(None, out, quiet=True, **kw)
 
 
-def _refused(fake, out, match, force=False):
-    n = fake["computed"]
+def _refused(fake_build, out, match, force=False):
+    n = fake_build["computed"]
     with pytest.raises(SmibInputError, match=match) as info:
         _build(out, force=force)
-    assert fake["computed"] == n  # refused before any computation
+    assert fake_build["computed"] == n  # refused before any computation
     return str(info.value)
 
 
 # ------------------------------------------------------------------ the issue's examples (data loss)
-def test_a_hand_made_marker_listing_a_user_file_proves_nothing(tmp_path, fake):
+def test_a_hand_made_marker_listing_a_user_file_proves_nothing(tmp_path, fake_build):
     rep = tmp_path / "rep"
     rep.mkdir()
     (rep / "thesis.tex").write_text("years of work")
     (rep / ".smib-report").write_text(json.dumps({"format": "smib-analysis report", "version": "0.1.0",
                                                   "files": ["thesis.tex"]}))
     before = tree_bytes(rep)
-    _refused(fake, rep, "older format")
-    _refused(fake, rep, "thesis.tex", force=True)
+    _refused(fake_build, rep, "older format")
+    _refused(fake_build, rep, "thesis.tex", force=True)
     assert tree_bytes(rep) == before
 
 
-def test_a_report_edited_afterwards_is_refused_naming_the_file(tmp_path, fake):
+def test_a_report_edited_afterwards_is_refused_naming_the_file(tmp_path, fake_build):
     _build(tmp_path / "rep")
     (tmp_path / "rep" / "index.html").write_text("<html>my annotated copy</html>")
-    err = _refused(fake, tmp_path / "rep", "'index.html' .edited", force=True)
+    err = _refused(fake_build, tmp_path / "rep", "'index.html' .edited", force=True)
     assert "--force does not change this" in err
     assert (tmp_path / "rep" / "index.html").read_text() == "<html>my annotated copy</html>"
 
 
-def test_a_user_lock_file_is_left_alone_and_the_build_refused(tmp_path, fake):
+def test_a_user_lock_file_is_left_alone_and_the_build_refused(tmp_path, fake_build):
     (tmp_path / ".rep.lock").write_text("my notes")
-    _refused(fake, tmp_path / "rep", "lock file")
+    _refused(fake_build, tmp_path / "rep", "lock file")
     assert (tmp_path / ".rep.lock").read_text() == "my notes" and _listing(tmp_path) == [".rep.lock"]
 
 
-def test_a_user_tmp_look_alike_is_left_alone_and_named_in_a_warning(tmp_path, fake, capsys):
+def test_a_user_tmp_look_alike_is_left_alone_and_named_in_a_warning(tmp_path, fake_build, capsys):
     mine = tmp_path / ".rep.tmp-mine"
     mine.mkdir()
     (mine / "draft.txt").write_text("draft")
@@ -117,7 +75,7 @@ def test_a_user_tmp_look_alike_is_left_alone_and_named_in_a_warning(tmp_path, fa
     assert "warning" in err and ".rep.tmp-mine" in err and "left alone" in err
 
 
-def test_a_user_old_look_alike_is_not_moved_onto_a_missing_report(tmp_path, fake):
+def test_a_user_old_look_alike_is_not_moved_onto_a_missing_report(tmp_path, fake_build):
     mine = tmp_path / ".rep.old-mine"
     mine.mkdir()
     (mine / "photo.jpg").write_bytes(b"jpg")
@@ -125,12 +83,12 @@ def test_a_user_old_look_alike_is_not_moved_onto_a_missing_report(tmp_path, fake
     assert (mine / "photo.jpg").read_bytes() == b"jpg" and not (tmp_path / "rep" / "photo.jpg").exists()
 
 
-def test_force_refuses_a_nested_user_file(tmp_path, fake):
+def test_force_refuses_a_nested_user_file(tmp_path, fake_build):
     old = tmp_path / "rep"
     (old / "figures").mkdir(parents=True)
     (old / "index.html").write_text("old")
     (old / "figures" / "me.jpg").write_bytes(b"my face")
-    _refused(fake, old, "figures/me.jpg", force=True)
+    _refused(fake_build, old, "figures/me.jpg", force=True)
     assert (old / "figures" / "me.jpg").read_bytes() == b"my face"
 
 
@@ -153,17 +111,17 @@ def test_cli_json_and_csv_onto_one_file_is_refused(tmp_path, capsys, monkeypatch
 
 
 # ------------------------------------------------------------------ hostile report folders
-def test_a_user_file_three_levels_deep_is_refused(tmp_path, fake):
+def test_a_user_file_three_levels_deep_is_refused(tmp_path, fake_build):
     _build(tmp_path / "rep")
     deep = tmp_path / "rep" / "data" / "sub" / "deeper"
     deep.mkdir(parents=True)
     (deep / "x.txt").write_text("mine")
-    _refused(fake, tmp_path / "rep", "data/sub")
+    _refused(fake_build, tmp_path / "rep", "data/sub")
     assert (deep / "x.txt").read_text() == "mine"
 
 
 @pytest.mark.parametrize("what", ["file", "folder"])
-def test_a_symlink_inside_a_report_is_refused_and_its_target_untouched(tmp_path, fake, what):
+def test_a_symlink_inside_a_report_is_refused_and_its_target_untouched(tmp_path, fake_build, what):
     _build(tmp_path / "rep")
     (tmp_path / "photos").mkdir()
     (tmp_path / "photos" / "mine.txt").write_text("mine")
@@ -172,7 +130,7 @@ def test_a_symlink_inside_a_report_is_refused_and_its_target_untouched(tmp_path,
         os.rename(tmp_path / "rep" / "figures", tmp_path / "figs")
         link = tmp_path / "rep" / "figures"
     link.symlink_to(tmp_path / ("photos/mine.txt" if what == "file" else "photos"))
-    _refused(fake, tmp_path / "rep", "symlink")
+    _refused(fake_build, tmp_path / "rep", "symlink")
     assert (tmp_path / "photos" / "mine.txt").read_text() == "mine" and link.is_symlink()
 
 
@@ -184,28 +142,28 @@ def _rewrite_marker(folder, edit):
         json.dump(m, fh)
 
 
-def test_a_marker_naming_a_file_outside_the_folder_is_invalid(tmp_path, fake):
+def test_a_marker_naming_a_file_outside_the_folder_is_invalid(tmp_path, fake_build):
     _build(tmp_path / "rep")
     victim = tmp_path / "victim.txt"
     victim.write_text("outside")
     size, digest = P.file_digest(str(victim))
     _rewrite_marker(tmp_path / "rep", lambda m: m["files"].update({"../victim.txt": {"bytes": size, "sha256": digest}}))
     (tmp_path / "rep" / "extra.txt").write_text("mine")
-    _refused(fake, tmp_path / "rep", "not valid")
+    _refused(fake_build, tmp_path / "rep", "not valid")
     assert victim.read_text() == "outside" and (tmp_path / "rep" / "extra.txt").read_text() == "mine"
 
 
-def test_a_hard_link_to_a_user_file_inside_a_report_is_refused(tmp_path, fake):
+def test_a_hard_link_to_a_user_file_inside_a_report_is_refused(tmp_path, fake_build):
     _build(tmp_path / "rep")
     mine = tmp_path / "measurements.csv"
     mine.write_text("1,2,3")
     os.unlink(tmp_path / "rep" / "data" / "trace.csv")
     os.link(mine, tmp_path / "rep" / "data" / "trace.csv")
-    _refused(fake, tmp_path / "rep", "data/trace.csv")
+    _refused(fake_build, tmp_path / "rep", "data/trace.csv")
     assert mine.read_text() == "1,2,3"
 
 
-def test_a_hard_link_out_of_a_report_keeps_its_content_after_a_rebuild(tmp_path, fake):
+def test_a_hard_link_out_of_a_report_keeps_its_content_after_a_rebuild(tmp_path, fake_build):
     _build(tmp_path / "rep")
     keep = tmp_path / "keep.html"
     os.link(tmp_path / "rep" / "index.html", keep)
@@ -214,93 +172,93 @@ def test_a_hard_link_out_of_a_report_keeps_its_content_after_a_rebuild(tmp_path,
     assert keep.read_bytes() == before
 
 
-def test_a_huge_marker_is_not_read_and_proves_nothing(tmp_path, fake):
+def test_a_huge_marker_is_not_read_and_proves_nothing(tmp_path, fake_build):
     _build(tmp_path / "rep")
     with open(tmp_path / "rep" / ".smib-report", "w") as fh:
         fh.write('{"format": "smib-analysis report", "files": {}, "pad": "' + "x" * (P.MAX_RECORD_BYTES + 10) + '"}')
     t0 = time.perf_counter()
-    _refused(fake, tmp_path / "rep", "not valid")
+    _refused(fake_build, tmp_path / "rep", "not valid")
     assert time.perf_counter() - t0 < 5
 
 
 @pytest.mark.parametrize("text", ['{"format": "smib-analysis report", "files": {', "[" * 100000, "\xff\xfe",
                                   '{"format": "smib-analysis report", "marker": 2, "build": "b", "files": '
                                   '{"index.html": {"bytes": -1, "sha256": "zz"}}}'])
-def test_a_garbled_marker_proves_nothing(tmp_path, fake, text):
+def test_a_garbled_marker_proves_nothing(tmp_path, fake_build, text):
     _build(tmp_path / "rep")
     (tmp_path / "rep" / ".smib-report").write_text(text, encoding="latin-1")
     (tmp_path / "rep" / "mine.txt").write_text("mine")
-    _refused(fake, tmp_path / "rep", "not valid")
+    _refused(fake_build, tmp_path / "rep", "not valid")
     assert (tmp_path / "rep" / "mine.txt").read_text() == "mine"
 
 
-def test_a_marker_that_is_a_folder_is_refused_even_with_force(tmp_path, fake):
+def test_a_marker_that_is_a_folder_is_refused_even_with_force(tmp_path, fake_build):
     rep = tmp_path / "rep"
     (rep / ".smib-report").mkdir(parents=True)
     (rep / ".smib-report" / "inside.txt").write_text("mine")
     (rep / "index.html").write_text("old")
-    _refused(fake, rep, ".smib-report", force=True)
+    _refused(fake_build, rep, ".smib-report", force=True)
     assert (rep / ".smib-report" / "inside.txt").read_text() == "mine"
 
 
-def test_unicode_names_are_judged_and_named(tmp_path, fake):
+def test_unicode_names_are_judged_and_named(tmp_path, fake_build):
     out = tmp_path / "rapport été 報告"
     _build(out)
     (out / "data" / "résumé ü 数据.txt").write_text("mine")
-    err = _refused(fake, out, "résumé ü 数据.txt")
+    err = _refused(fake_build, out, "résumé ü 数据.txt")
     assert "added" in err and (out / "data" / "résumé ü 数据.txt").read_text() == "mine"
 
 
-def test_a_file_added_during_the_build_is_seen_before_anything_is_replaced(tmp_path, fake):
+def test_a_file_added_during_the_build_is_seen_before_anything_is_replaced(tmp_path, fake_build):
     _build(tmp_path / "rep")
     before = tree_bytes(tmp_path / "rep")
-    fake["during"] = lambda: (tmp_path / "rep" / "data" / "new_notes.txt").write_text("written meanwhile")
+    fake_build["during"] = lambda: (tmp_path / "rep" / "data" / "new_notes.txt").write_text("written meanwhile")
     with pytest.raises(SmibInputError, match="new_notes.txt"):
         _build(tmp_path / "rep")
     assert tree_bytes(tmp_path / "rep") == {**before, "data/new_notes.txt": b"written meanwhile"}
     assert _listing(tmp_path) == ["rep"]  # the temporary folder and the lock are gone
 
 
-def test_a_same_size_one_byte_edit_is_seen(tmp_path, fake):
+def test_a_same_size_one_byte_edit_is_seen(tmp_path, fake_build):
     _build(tmp_path / "rep")
     p = tmp_path / "rep" / "data" / "trace.csv"
     b = bytearray(p.read_bytes())
     b[0] ^= 0x20
     p.write_bytes(bytes(b))
-    _refused(fake, tmp_path / "rep", "edited")
+    _refused(fake_build, tmp_path / "rep", "edited")
     assert p.read_bytes() == bytes(b)
 
 
-def test_an_empty_folder_added_by_a_user_is_refused(tmp_path, fake):
+def test_an_empty_folder_added_by_a_user_is_refused(tmp_path, fake_build):
     _build(tmp_path / "rep")
     (tmp_path / "rep" / "my_drafts").mkdir()
-    _refused(fake, tmp_path / "rep", "my_drafts")
+    _refused(fake_build, tmp_path / "rep", "my_drafts")
     assert (tmp_path / "rep" / "my_drafts").is_dir()
 
 
-def test_a_fifo_inside_a_report_is_refused_at_once(tmp_path, fake):
+def test_a_fifo_inside_a_report_is_refused_at_once(tmp_path, fake_build):
     _build(tmp_path / "rep")
     os.mkfifo(tmp_path / "rep" / "data" / "pipe.csv")
     result = {}
-    t = threading.Thread(target=lambda: result.setdefault("err", _refused(fake, tmp_path / "rep", "FIFO")))
+    t = threading.Thread(target=lambda: result.setdefault("err", _refused(fake_build, tmp_path / "rep", "FIFO")))
     t.start()
     t.join(10)
     assert not t.is_alive() and "FIFO" in result["err"]
     assert stat.S_ISFIFO(os.lstat(tmp_path / "rep" / "data" / "pipe.csv").st_mode)
 
 
-def test_an_old_format_marker_with_a_nested_user_file_is_refused_even_with_force(tmp_path, fake):
+def test_an_old_format_marker_with_a_nested_user_file_is_refused_even_with_force(tmp_path, fake_build):
     rep = tmp_path / "rep"
     (rep / "data" / "mine").mkdir(parents=True)
     (rep / "index.html").write_text("old")
     (rep / "data" / "mine" / "x.csv").write_text("1")
     (rep / ".smib-report").write_text(json.dumps({"format": "smib-analysis report", "version": "0.0.9",
                                                   "files": ["index.html", "data/mine/x.csv"]}))
-    _refused(fake, rep, "data/mine", force=True)
+    _refused(fake_build, rep, "data/mine", force=True)
     assert (rep / "data" / "mine" / "x.csv").read_text() == "1"
 
 
-def test_force_never_drops_a_report_like_file_this_build_does_not_write(tmp_path, fake):
+def test_force_never_drops_a_report_like_file_this_build_does_not_write(tmp_path, fake_build):
     old = tmp_path / "rep"
     (old / "data").mkdir(parents=True)
     (old / "index.html").write_text("old")
@@ -311,21 +269,21 @@ def test_force_never_drops_a_report_like_file_this_build_does_not_write(tmp_path
     assert tree_bytes(old) == before and _listing(tmp_path) == ["rep"]
 
 
-def test_an_old_format_report_of_report_files_is_adopted_with_force(tmp_path, fake):
+def test_an_old_format_report_of_report_files_is_adopted_with_force(tmp_path, fake_build):
     old = tmp_path / "rep"
     (old / "data").mkdir(parents=True)
     (old / "index.html").write_text("old")
     (old / "data" / "trace.csv").write_text("old trace")
     (old / ".smib-report").write_text(json.dumps({"format": "smib-analysis report", "version": "0.0.9",
                                                   "files": ["index.html", "data/trace.csv"]}))
-    _refused(fake, old, "older format")
+    _refused(fake_build, old, "older format")
     _build(old, force=True)
     m = fileio.read_marker(old)
     assert (old / "index.html").read_text() == "<html>new</html>" and m["marker"] == 2
     assert m["files"]["index.html"]["sha256"] == P.file_digest(str(old / "index.html"))[1]
 
 
-def test_a_tmp_look_alike_with_a_copied_marker_of_another_nonce_is_left_alone(tmp_path, fake):
+def test_a_tmp_look_alike_with_a_copied_marker_of_another_nonce_is_left_alone(tmp_path, fake_build):
     fake_tmp = tmp_path / ".rep.tmp-0123456789abcdef"
     fake_tmp.mkdir()
     (fake_tmp / fileio.TEMP_MARKER).write_text(P.own_marker("temporary folder", "b", "fedcba9876543210"))
@@ -334,7 +292,7 @@ def test_a_tmp_look_alike_with_a_copied_marker_of_another_nonce_is_left_alone(tm
     assert (fake_tmp / "work.txt").read_text() == "mine"
 
 
-def test_a_set_aside_report_edited_since_is_neither_restored_nor_deleted(tmp_path, fake):
+def test_a_set_aside_report_edited_since_is_neither_restored_nor_deleted(tmp_path, fake_build):
     _build(tmp_path / "rep")
     nonce = "00112233445566ab"
     (tmp_path / "rep" / fileio.ASIDE_MARKER).write_text(P.own_marker(
@@ -347,17 +305,17 @@ def test_a_set_aside_report_edited_since_is_neither_restored_nor_deleted(tmp_pat
     assert (tmp_path / "rep" / "index.html").read_text() == "<html>new</html>"
 
 
-def test_a_marker_copied_from_another_report_proves_nothing_here(tmp_path, fake):
+def test_a_marker_copied_from_another_report_proves_nothing_here(tmp_path, fake_build):
     _build(tmp_path / "a")
     mine = tmp_path / "mine"
     (mine / "data").mkdir(parents=True)
     (mine / "data" / "trace.csv").write_text("my own trace")
     os.link(tmp_path / "a" / ".smib-report", mine / ".smib-report")
-    _refused(fake, mine, "data/trace.csv")
+    _refused(fake_build, mine, "data/trace.csv")
     assert (mine / "data" / "trace.csv").read_text() == "my own trace"
 
 
-def test_a_lock_that_is_a_symlink_is_refused_and_its_target_untouched(tmp_path, fake):
+def test_a_lock_that_is_a_symlink_is_refused_and_its_target_untouched(tmp_path, fake_build):
     (tmp_path / "notes.txt").write_text("mine")
     (tmp_path / ".rep.lock").symlink_to(tmp_path / "notes.txt")
     with pytest.raises(SmibInputError):

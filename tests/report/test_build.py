@@ -1,86 +1,23 @@
-"""The report: configuration, atomic folder replacement, a full (reduced) build, interruption safety."""
+"""The report build (smib_analysis.report.build): a full (reduced) build, interruption safety."""
 
 import os
 import re
 
 import pytest
 
-from smib_analysis import SmibInputError
+from smib_analysis.config import ReportConfig
 from smib_analysis.controllers import available_controllers
 from smib_analysis.report import build as B
 from smib_analysis.report import sections as S
-from smib_analysis.config import ReportConfig, config_from_dict, load_config, to_toml
 
 SECTION_KEYS = ("summary", "model", "parameters", "errata", "lyapunov", "small-signal", "figures", "variants",
                 "linear-vs-nonlinear", "metrics", "claims", "reproducibility")
 
 
-# ------------------------------------------------------------------ config
-@pytest.mark.parametrize("data", [
-    {"t_end_s": 5.0},                       # unknown key
-    {"t_end": "10"},                        # not a number
-    {"t_end": 1.0},                         # before the last event of case 2
-    {"cases": ["3"]},
-    {"cases": "1"},
-    {"controllers": ["no_such_law"]},
-    {"controllers": ["lqr", "lqr"]},
-    {"measurement": "psychic"},
-    {"limits": {"uf_min": 0.0, "uf_max": 5.0, "bl_min": 0.0}},
-    {"limits": {"uf_min": 1.0, "uf_max": 0.5, "bl_min": 0.0, "bl_max": 1.0}},
-    {"limits": "sometimes"},
-    {"workers": 0},
-    {"sweeps": "yes"},
-    {"tr_reading": "third"},
-    {"method": "Euler"},
-])
-def test_bad_config_raises_input_error(data):
-    with pytest.raises(SmibInputError):
-        config_from_dict(data)
-
-
-def test_config_round_trips_through_config_toml(tmp_path):
-    cfg = ReportConfig(t_end=4.0, cases=("2",), limits={"uf_min": 0.0, "uf_max": 6.0, "bl_min": 0.0,
-                                                        "bl_max": 0.6}).resolved()
-    path = tmp_path / "config.toml"
-    path.write_text(to_toml(cfg, {"python": "3.x"}))
-    assert load_config(path).resolved() == cfg
-
-
-def test_unreadable_or_invalid_toml(tmp_path):
-    with pytest.raises(SmibInputError):
-        load_config(tmp_path / "missing.toml")
-    p = tmp_path / "bad.toml"
-    p.write_text("t_end = = 3")
-    with pytest.raises(SmibInputError):
-        load_config(p)
-
-
-def test_cli_bad_config_exits_2(tmp_path, capsys):
-    from smib_analysis.cli import main
-
-    p = tmp_path / "c.toml"
-    p.write_text('colour = "blue"\n')
-    assert main(["report", "--config", str(p), "--out", str(tmp_path / "r"), "--quiet"]) == 2
-    assert "colour" in capsys.readouterr().err
-    assert not (tmp_path / "r").exists()
-
-
-# ------------------------------------------------------------------ atomic folder
-def test_replace_folder_keeps_old_until_new_in_place(tmp_path):
-    target = tmp_path / "rep"
-    target.mkdir()
-    (target / "a.txt").write_text("old")
-    new = tmp_path / "new"
-    new.mkdir()
-    (new / "a.txt").write_text("new")
-    B.replace_folder(str(new), str(target))
-    assert (target / "a.txt").read_text() == "new"
-    assert sorted(os.listdir(tmp_path)) == ["rep"]
-
-
 # ------------------------------------------------------------------ full build (reduced)
 _SMALL = dict(t_end=4.0, figure_horizon=4.0, compare_measurements=("nominal",), sweeps=False, studies=False,
               workers=2)
+
 DEFAULT = "tr-second_measured_lim-off"
 
 

@@ -1,4 +1,4 @@
-"""The report's studies section: config keys, a small build with the studies, the CCT claim flips with its evidence."""
+"""The report's studies section (smib_analysis.report.sections): a small build with the studies."""
 
 from __future__ import annotations
 
@@ -7,44 +7,8 @@ import os
 
 import pytest
 
-from smib_analysis.errors import SmibInputError
+from smib_analysis.config import ReportConfig
 from smib_analysis.report import build as B
-from smib_analysis.claims import evaluate_claims
-from smib_analysis.config import ReportConfig, config_from_dict, to_toml
-from smib_analysis.claims.studies import STUDY_CLAIMS, c_enhances_transient_stability
-
-
-@pytest.mark.parametrize("data", [{"studies": "yes"}, {"studies_draws": 0}, {"studies_draws": 2.5},
-                                  {"studies_grid": 1}, {"studies_grid": True}, {"studies_controllers": ["nope"]},
-                                  {"studies_controllers": "open_loop"}])
-def test_bad_studies_options_raise_input_error(data):
-    with pytest.raises(SmibInputError):
-        config_from_dict(data)
-
-
-def test_studies_controllers_default_is_open_loop_and_paper_set():
-    cfg = ReportConfig().resolved()
-    assert cfg.studies_controllers == ("open_loop", *cfg.paper_controllers)
-    assert "studies = true" in to_toml(ReportConfig())
-
-
-def _ev(p, o, p_cens=False, o_cens=False, tol=1e-3):
-    cct = {"backstepping_like": {k: (p, p_cens, "lost_synchronism") for k in ("reclose", "no_reclose")},
-           "open_loop": {k: (o, o_cens, "lost_synchronism") for k in ("reclose", "no_reclose")}}
-    return {"studies": {"cct": cct, "cct_tol": tol}}
-
-
-def test_enhanced_transient_stability_claim_flips_with_the_ccts():
-    assert c_enhances_transient_stability(_ev(0.30, 0.20))[1] is True
-    assert c_enhances_transient_stability(_ev(0.20, 0.30))[1] is False
-    assert c_enhances_transient_stability(_ev(0.2005, 0.20))[1] is False  # within the bisection tolerance
-    assert c_enhances_transient_stability(_ev(2.0, 0.5, p_cens=True))[1] is True
-    assert c_enhances_transient_stability(_ev(0.5, 2.0, o_cens=True))[1] is False
-    ledger = evaluate_claims({"default": _ev(2.0, 2.0, True, True)}, claims=STUDY_CLAIMS)
-    assert ledger[0].verdict == "not evaluated"  # both censored: cannot compare
-    assert evaluate_claims({"default": {}}, claims=STUDY_CLAIMS)[0].verdict == "not evaluated"
-    flips = {evaluate_claims({"default": _ev(p, 0.25)}, claims=STUDY_CLAIMS)[0].verdict for p in (0.1, 0.4)}
-    assert flips == {"supported", "not supported"}
 
 
 @pytest.mark.slow
@@ -91,18 +55,3 @@ def test_small_build_has_the_studies_section(tmp_path):
         value = [float(str(v).lstrip("≥ ")) for v in prop]
         holds = all(p_ >= o + 1e-3 or str(v).startswith("≥") for p_, o, v in zip(value, ol, prop))
         assert cct["cells"][key]["outcome"] == ("holds" if holds else "fails")
-
-
-def test_summary_runs_every_study_on_the_executor_it_is_given():
-    from smib_analysis.executor import Executor
-    from smib_analysis.studies.summary import summary
-    ex = Executor("serial")
-    res = summary(controllers=["open_loop"], n_draws=2, grid=2, executor=ex)
-    assert {k: r.timing["executor"] for k, r in res.items()} == {"cct": "serial", "robustness": "serial",
-                                                                    "region": "serial"}
-    local = summary(controllers=["open_loop"], n_draws=2, grid=2, workers=2)
-    assert res["robustness"].timing["tasks"] == 2 and local["robustness"].timing["executor"] == "processes"
-    for k in res:
-        assert res[k].to_csv() == local[k].to_csv()
-    with pytest.raises(SmibInputError, match="executor"):
-        summary(controllers=["open_loop"], executor="threads")

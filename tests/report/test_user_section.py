@@ -16,7 +16,6 @@ import pytest
 
 from smib_analysis import cli
 from smib_analysis.config import load_config
-
 from tests.user_helpers import EXAMPLES
 
 pytestmark = pytest.mark.slow

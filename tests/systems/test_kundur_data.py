@@ -1,7 +1,6 @@
-"""The two-area system (smib_analysis.systems): case data, power flow, model, linearisation, CLI.
+"""Kundur's two-area case data (smib_analysis.systems.kundur_data): its shape, the system-base conversion.
 
-Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it.
-"""
+Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it."""
 
 import numpy as np
 import pytest

@@ -1,7 +1,6 @@
-"""The two-area system (smib_analysis.systems): case data, power flow, model, linearisation, CLI.
+"""The power flow of the two-area system (smib_analysis.systems.powerflow): the line equations hold, ANDES agrees.
 
-Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it.
-"""
+Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it."""
 
 import numpy as np
 import pytest

@@ -1,7 +1,4 @@
-"""The two-area system (smib_analysis.systems): case data, power flow, model, linearisation, CLI.
-
-Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it.
-"""
+"""The registry of systems (smib_analysis.systems): the CLI's catalogue equals it."""
 
 from smib_analysis.systems import kundur_data as K
 

@@ -1,8 +1,6 @@
-"""Remark 1 on the two-area system: the decentralised law (16), the AVR+PSS baseline, the study, the proof.
+"""The AVR + PSS baseline of the two-area system (smib_analysis.systems.two_area_baseline).
 
-Expectations are independent of the code under test: the SMIB's own law (16) (a machine against an
-infinite bus), central differences, the power flow's voltages, the open loop's eigenvalues.
-"""
+Expectations are independent of the code under test: the power flow's voltages, the open loop's eigenvalues."""
 
 import dataclasses
 

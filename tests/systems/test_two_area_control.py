@@ -1,8 +1,7 @@
-"""Remark 1 on the two-area system: the decentralised law (16), the AVR+PSS baseline, the study, the proof.
+"""Remark 1 on the two-area system: the decentralised law (16) (smib_analysis.systems.two_area_control).
 
 Expectations are independent of the code under test: the SMIB's own law (16) (a machine against an
-infinite bus), central differences, the power flow's voltages, the open loop's eigenvalues.
-"""
+infinite bus), central differences."""
 
 import numpy as np
 import pytest

@@ -1,7 +1,7 @@
-"""The two-area system (smib_analysis.systems): case data, power flow, model, linearisation, CLI.
+"""Linearisation of the two-area system (smib_analysis.systems.two_area_linear): python-control objects, the
+SVC pole, modes named by participation, ANDES's eigenvalues.
 
-Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it.
-"""
+Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it."""
 
 import numpy as np
 import pytest

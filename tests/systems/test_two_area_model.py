@@ -1,7 +1,5 @@
-"""The two-area system (smib_analysis.systems): case data, power flow, model, linearisation, CLI.
-
-Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it.
-"""
+"""The two-area model (smib_analysis.systems.two_area_model): the equilibrium, the reduced network's SVC bus,
+the Jacobian."""
 
 import numpy as np
 import pytest

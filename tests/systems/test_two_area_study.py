@@ -1,8 +1,4 @@
-"""Remark 1 on the two-area system: the decentralised law (16), the AVR+PSS baseline, the study, the proof.
-
-Expectations are independent of the code under test: the SMIB's own law (16) (a machine against an
-infinite bus), central differences, the power flow's voltages, the open loop's eigenvalues.
-"""
+"""Remark 1's verdict on the two-area system (smib_analysis.systems.two_area_study), on hand-made mode rows."""
 
 import pytest
 

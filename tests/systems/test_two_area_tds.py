@@ -1,7 +1,7 @@
-"""The two-area system (smib_analysis.systems): case data, power flow, model, linearisation, CLI.
+"""The two-area system in the time domain (smib_analysis.systems.two_area_tds): equilibrium kept, tolerance
+convergence, faults, ANDES's TDS.
 
-Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it.
-"""
+Tests marked ``andes`` compare with ANDES 2.0 (extra ``validate``) and are skipped without it."""
 
 import numpy as np
 import pytest

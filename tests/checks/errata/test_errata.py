@@ -1,14 +1,12 @@
-"""Errata verdicts: each verdict kind, the known misprints and their corrections, the engine itself."""
+"""Errata verdicts (smib_analysis.checks.errata): each verdict kind, the known misprints of the model and their
+corrections, the engine itself."""
 
-import sympy as sp
 import pytest
+import sympy as sp
 
-from smib_analysis import model
-from smib_analysis import symbols as S
-from smib_analysis.checks.corrections import search_correction
+from smib_analysis import model, symbols as S
 from smib_analysis.checks.engine import TOLERANCE, compare, symbolic_zero
 from smib_analysis.checks.errata import run_errata
-from smib_analysis.checks.numeric import sample_env
 from smib_analysis.transcription import PRINTED, REFS
 
 
@@ -94,14 +92,6 @@ def test_wrong_derived_expression_is_not_consistent():
     assert not c.equal and c.symbolic is False
     # and a genuinely equal but differently written expression is
     assert compare(sp.sin(2 * _th()), 2 * sp.sin(_th()) * sp.cos(_th())).equal
-
-
-def test_search_finds_symbol_replacement_and_none_when_hopeless():
-    c, c1 = sp.symbols("c c1", positive=True)
-    env = sample_env(100, extra={c: (1.0, 20.0), c1: (1.0, 20.0)})
-    corr = search_correction((c + 1) * S.x1 + S.x2, (c1 + 1) * S.x1 + S.x2, env=env)
-    assert corr is not None and "replace c by c1" in corr.description
-    assert search_correction(S.x1 + S.x2, sp.exp(S.x3), env=env) is None
 
 
 def test_symbolic_zero_uses_pythagoras():

@@ -1,4 +1,5 @@
-"""Errata verdicts of Section 3 and the Appendix (computed by the engine, checked against hand analysis)."""
+"""Errata verdicts of Section 3 (smib_analysis.checks.errata.section3_checks), computed by the engine and checked
+against hand analysis."""
 
 from __future__ import annotations
 

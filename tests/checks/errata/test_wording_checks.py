@@ -1,4 +1,5 @@
-"""Errata verdicts of Section 3 and the Appendix (computed by the engine, checked against hand analysis)."""
+"""The wording checks (smib_analysis.checks.errata.wording_checks): is the law 'adaptive'? An estimate with an
+update law decides, read from the transcription."""
 
 from __future__ import annotations
 
