@@ -13,6 +13,12 @@ NumPy, SymPy or the plant.
 
 A registry is a ``dict`` from key to a record or a description; its first entry is not
 necessarily the default -- each has its ``DEFAULT_*`` beside it.
+
+Two catalogues name what heavy modules define, so that the command line can list them without
+importing SymPy: :data:`CONTROLLERS` (the keys of :data:`smib_analysis.controllers.REGISTRY`, which
+is built from it) and :data:`PLANT_PARAMETERS` (the fields of
+:class:`smib_analysis.parameters.PlantParameters`).  Each heavy module checks its names against its
+catalogue with :func:`check_catalogue` when it is imported, so the two cannot drift apart.
 """
 
 from __future__ import annotations
@@ -22,7 +28,8 @@ from dataclasses import dataclass
 __all__ = ["TR_READINGS", "DEFAULT_TR_READING", "MeasurementModel", "MEASUREMENTS",
            "DEFAULT_MEASUREMENT", "METHODS", "DEFAULT_METHOD", "SCIPY_METHODS", "COMPILED_METHODS", "EXECUTORS",
            "DEFAULT_EXECUTOR", "IN_PROCESS_EXECUTOR", "CASES", "DEFAULT_CASE", "LIMITS_READINGS", "DEFAULT_LIMITS", "MODEL_OPTIONS",
-           "MODEL_DEFAULTS", "DEFAULT_LAG", "DEFAULT_CONVENTION", "DEFAULT_E_DYNAMICS", "described"]
+           "MODEL_DEFAULTS", "DEFAULT_LAG", "DEFAULT_CONVENTION", "DEFAULT_E_DYNAMICS", "described",
+           "OPEN_LOOP", "CONTROLLERS", "PLANT_PARAMETERS", "check_catalogue"]
 
 #: The two values of the SVC time constant ``T_r`` (s) printed in Section 4.
 #: ``"first"`` is the value printed on the second line of the list (0.2 s),
@@ -118,6 +125,28 @@ MODEL_DEFAULTS: dict[str, str] = {"lag": "corrected", "convention": "printed", "
 DEFAULT_LAG = MODEL_DEFAULTS["lag"]
 DEFAULT_CONVENTION = MODEL_DEFAULTS["convention"]
 DEFAULT_E_DYNAMICS = MODEL_DEFAULTS["e_dynamics"]
+
+#: the baseline every command accepts beside the controllers: no controller, the constant inputs of x_e
+OPEN_LOOP = "open_loop"
+#: the built-in controllers, in the order of :data:`smib_analysis.controllers.REGISTRY` (its keys: each
+#: class's ``name``, checked when the registry is built)
+CONTROLLERS: tuple[str, ...] = ("backstepping_like", "backstepping", "backstepping_consistent",
+                                "immersion_invariance", "linearised_backstepping_like", "lqr", "conventional")
+#: the plant parameters: the fields of :class:`smib_analysis.parameters.PlantParameters`, in order (checked
+#: when the class is defined)
+PLANT_PARAMETERS: tuple[str, ...] = ("f", "D", "H", "T_d0", "T_r", "V_inf", "X_d", "X_d_prime", "X_T", "X_L",
+                                     "delta_e", "P_m", "B_L0", "B_C")
+
+
+def check_catalogue(what: str, names, catalogue) -> None:
+    """Raise ``RuntimeError`` unless ``names`` (what a heavy module defines, in order) equal ``catalogue``.
+
+    Called at the import of the module that defines them (a programming error, never a user's).
+    """
+    names = tuple(names)
+    if names != tuple(catalogue):
+        raise RuntimeError(f"{what}: {names} differ from their catalogue in smib_analysis.choices: "
+                           f"{tuple(catalogue)}")
 
 
 def described(registry: dict, default=None, text=None) -> str:

@@ -41,7 +41,7 @@ TR_READINGS: dict[str, float] = _choices.TR_READINGS
 #: order of a thyristor-controlled reactor's firing and measurement lag.
 #:
 #: What does and does not depend on ``T_r`` (measured with the paper's cases,
-#: default integrator, 10 s; ``tests/test_tr_reading.py`` re-measures it):
+#: default integrator, 10 s; ``tests/concerns/test_tr_reading.py`` re-measures it):
 #:
 #: * independent: the equilibrium ``x_e`` (``B_L = B_C``, ``u_r0 = B_C - B_L0``);
 #:   the small-signal poles of every closed loop at ``x_e`` (law (16): -10, -10,
@@ -277,6 +277,10 @@ class PlantParameters:
         :class:`PlantParameters` is made (:class:`~smib_analysis.errors.SmibInputError`).
         """
         return Equilibrium.of(self)
+
+
+# the command line names the fields from the catalogue (without importing this module): they must agree
+_choices.check_catalogue("PlantParameters", (f.name for f in fields(PlantParameters)), _choices.PLANT_PARAMETERS)
 
 
 @dataclass(frozen=True)

@@ -81,3 +81,18 @@ def test_the_owning_modules_take_their_keys_from_the_registries():
 def test_described_marks_the_default_and_every_key():
     text = choices.described(choices.TR_READINGS, "second", lambda v: f"{v:g} s")
     assert text == "first (0.2 s), second (0.02 s; default)"
+
+
+def test_the_catalogues_are_their_registries_and_a_drift_is_refused():
+    """The command line's catalogues (no SymPy at start-up) are checked against the heavy registries."""
+    from smib_analysis import systems
+    from smib_analysis.controllers import OPEN_LOOP, REGISTRY
+    from smib_analysis.parameters import PlantParameters
+    from smib_analysis.systems import kundur_data
+    assert choices.CONTROLLERS == tuple(REGISTRY) and choices.OPEN_LOOP == OPEN_LOOP == "open_loop"
+    assert choices.PLANT_PARAMETERS == tuple(f.name for f in dataclasses.fields(PlantParameters))
+    assert kundur_data.CASE_SOURCES is systems.CASE_SOURCES
+    choices.check_catalogue("x", iter(("a", "b")), ("a", "b"))
+    for drifted in (("b", "a"), ("a",), ("a", "b", "c")):
+        with pytest.raises(RuntimeError, match=r"x: .* differ from their catalogue"):
+            choices.check_catalogue("x", drifted, ("a", "b"))

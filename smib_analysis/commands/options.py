@@ -10,11 +10,11 @@ a file named ``-`` is never created).
 
 The allowed values and their descriptions shown in ``--help`` come from the registries of
 :mod:`smib_analysis.choices` (which imports nothing, so building the parser loads neither NumPy
-nor SymPy and ``--help`` stays fast).  Two catalogues are still written here, because their
-registries are heavy: the controller names (the classes of :mod:`smib_analysis.controllers`) and
-the plant parameters (the fields of :class:`~smib_analysis.parameters.PlantParameters`);
-``tests/test_cli_options.py`` checks that they equal their registries.  Values are always
-validated against the registries themselves when a command runs.
+nor SymPy and ``--help`` stays fast) and of :mod:`smib_analysis.systems` (as light).  The
+controller names and the plant parameters, whose registries are heavy, come from the catalogues
+:data:`~smib_analysis.choices.CONTROLLERS` and :data:`~smib_analysis.choices.PLANT_PARAMETERS`, which
+the registries are checked against when they are imported.  Values are always validated against
+the registries themselves when a command runs.
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ import re
 import sys
 
 from .. import choices as C
+from .. import systems as _systems
 
 __all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_NAMES", "CASE_NAMES",
            "PARAMETER_NAMES", "LIMITS_CHOICES", "STDOUT", "described", "add_readings", "add_overrides",
@@ -38,14 +39,12 @@ TR_READING_NAMES = tuple(C.TR_READINGS)
 MEASUREMENT_NAMES = tuple(C.MEASUREMENTS)
 #: the integrator methods (:data:`smib_analysis.choices.METHODS`)
 METHOD_NAMES = tuple(C.METHODS)
-#: "open_loop" and controllers.REGISTRY
-CONTROLLER_NAMES = ("open_loop", "backstepping_like", "backstepping", "backstepping_consistent",
-                    "immersion_invariance", "linearised_backstepping_like", "lqr", "conventional")
+#: the open loop and the controllers (:data:`smib_analysis.choices.CONTROLLERS`, the keys of controllers.REGISTRY)
+CONTROLLER_NAMES = (C.OPEN_LOOP, *C.CONTROLLERS)
 #: the paper cases (:data:`smib_analysis.choices.CASES`)
 CASE_NAMES = tuple(C.CASES)
-#: the fields of parameters.PlantParameters
-PARAMETER_NAMES = ("f", "D", "H", "T_d0", "T_r", "V_inf", "X_d", "X_d_prime", "X_T", "X_L", "delta_e", "P_m",
-                   "B_L0", "B_C")
+#: the fields of parameters.PlantParameters (:data:`smib_analysis.choices.PLANT_PARAMETERS`)
+PARAMETER_NAMES = C.PLANT_PARAMETERS
 #: --limits values (:data:`smib_analysis.choices.LIMITS_READINGS`; a bare --limits is the non-default one)
 LIMITS_CHOICES = tuple(sorted(C.LIMITS_READINGS, key=lambda k: k == C.DEFAULT_LIMITS))
 #: the value of a bare --limits
@@ -54,9 +53,9 @@ _LIMITS_ON = LIMITS_CHOICES[0]
 STUDY_LIMITS_HELP = (f"actuator limits: only {C.DEFAULT_LIMITS!r} (the default): the {{study}} study integrates "
                      f"without actuator limits; any other value ({', '.join(LIMITS_CHOICES[:-1])}) is refused")
 #: systems.SYSTEMS (the first is the default)
-SYSTEM_NAMES = ("smib", "two-area")
-#: systems.kundur_data.CASE_SOURCES
-CASE_SOURCE_NAMES = ("package", "andes", "auto")
+SYSTEM_NAMES = tuple(_systems.SYSTEMS)
+#: where the two-area case is read (systems.CASE_SOURCES)
+CASE_SOURCE_NAMES = _systems.CASE_SOURCES
 #: the file name meaning standard output
 STDOUT = "-"
 
@@ -99,7 +98,7 @@ def controller_name(text, *, open_loop: bool = True) -> str:
     from ..controllers import resolve_controller_name
     from ..errors import SmibInputError
     name = resolve_controller_name(text)
-    if name == "open_loop" and not open_loop:
+    if name == C.OPEN_LOOP and not open_loop:
         raise SmibInputError("--controller", text, "a controller (not the open loop)")
     return name
 

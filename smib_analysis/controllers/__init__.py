@@ -7,6 +7,7 @@ BacksteppingLikeGains(c1=10.0, c2=10.0, c3=10.0)
 
 from __future__ import annotations
 
+from .. import choices as _choices
 from ..errors import check_choice
 from .backstepping_like import BacksteppingLike, BacksteppingLikeGains
 from .backstepping import Backstepping, BacksteppingConsistent, BacksteppingGains
@@ -21,23 +22,15 @@ __all__ = ["REGISTRY", "OPEN_LOOP", "get_controller", "available_controllers", "
            "known_controllers", "resolve_controller_name", "lookup",
            "OPEN_LOOP"]
 
-#: the name of the open loop (constant inputs, no controller): accepted wherever a controller name is
-OPEN_LOOP = "open_loop"
-
-#: registry key -> controller class (call with optional gains)
-REGISTRY: dict[str, type[Controller]] = {
-    BacksteppingLike.name: BacksteppingLike,
-    Backstepping.name: Backstepping,
-    BacksteppingConsistent.name: BacksteppingConsistent,
-    ImmersionInvariance.name: ImmersionInvariance,
-    LinearisedBacksteppingLike.name: LinearisedBacksteppingLike,
-    Lqr.name: Lqr,
-    Conventional.name: Conventional,
-}
-
-
 #: the baseline every command accepts beside the registry: no controller, the constant inputs of x_e
-OPEN_LOOP = "open_loop"
+OPEN_LOOP = _choices.OPEN_LOOP
+
+#: registry key -> controller class (call with optional gains); the keys are the catalogue
+#: :data:`smib_analysis.choices.CONTROLLERS` (the command line lists it without importing SymPy)
+REGISTRY: dict[str, type[Controller]] = {cls.name: cls for cls in (
+    BacksteppingLike, Backstepping, BacksteppingConsistent, ImmersionInvariance, LinearisedBacksteppingLike, Lqr,
+    Conventional)}
+_choices.check_catalogue("controllers.REGISTRY", REGISTRY, _choices.CONTROLLERS)
 
 
 def available_controllers(open_loop: bool = False) -> tuple[str, ...]:

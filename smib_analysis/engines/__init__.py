@@ -180,7 +180,7 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
         The accuracy wanted for ``delta`` (rad), instead of ``rtol``/``atol``: ``rtol = tol / 10``,
         ``atol = tol / 1000`` (:func:`tolerances`).  Measured on every paper case of every registered
         controller with ``method="DOPRI5"`` (``benchmarks/bench_precision.py``; checked by
-        ``tests/test_engines.py``): the largest error in ``delta`` against a tight reference is between
+        ``tests/engines/test_engines.py``): the largest error in ``delta`` against a tight reference is between
         ``tol / 20`` and ``tol / 2``.
     method : str
         Events engine: one of :data:`METHODS`: a SciPy method, or ``"DOPRI5"``, the compiled

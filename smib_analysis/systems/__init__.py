@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from ..errors import SmibInputError
 
-__all__ = ["SystemInfo", "SYSTEMS", "DEFAULT_SYSTEM", "check_system"]
+__all__ = ["SystemInfo", "SYSTEMS", "DEFAULT_SYSTEM", "CASE_SOURCES", "check_system"]
 
 
 @dataclass(frozen=True)
@@ -38,6 +38,9 @@ SYSTEMS = {
                            ("simulate", "linear", "powerflow")),
 }
 DEFAULT_SYSTEM = next(iter(SYSTEMS))
+#: where :func:`.kundur_data.load_case` reads the two-area case: the transcription, ANDES, or ANDES when
+#: installed (here, not in :mod:`.kundur_data`, so that the command line lists them without NumPy)
+CASE_SOURCES = ("package", "andes", "auto")
 
 
 def check_system(name, command: str | None = None) -> SystemInfo:

@@ -10,7 +10,7 @@ mechanical power and field voltage).
 :data:`TRANSCRIPTION` holds the case's *input* values (ANDES ``as_df(vin=True)``: lines on 100 MVA,
 machines on their own 900 MVA base, powers of PV/Slack/PQ in pu of the 100 MVA system base), read
 from the spreadsheet through ANDES 2.0 and written out here so that the package works without ANDES;
-``tests/test_systems_two_area.py`` (marker ``andes``) checks it field by field against ANDES.
+``tests/systems/test_kundur_data.py`` (marker ``andes``) checks it field by field against ANDES.
 :func:`case_data` converts the machine data to the 100 MVA system base as ANDES does
 (``z=True`` parameters times ``(S_b/S_n) (V_n/V_b)^2``, ``M`` times ``S_n/S_b``).
 """
@@ -22,12 +22,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import SmibInputError
+from . import CASE_SOURCES as _CASE_SOURCES
 
 __all__ = ["SOURCE", "S_BASE", "MODEL_COUNTS", "TRANSCRIPTION", "CaseData", "case_data", "read_andes_tables",
            "table_dicts", "CASE_SOURCES", "load_case", "andes_installed"]
 
-#: where :func:`load_case` reads the case: the transcription, ANDES, or ANDES when installed
-CASE_SOURCES = ("package", "andes", "auto")
+#: where :func:`load_case` reads the case (:data:`smib_analysis.systems.CASE_SOURCES`)
+CASE_SOURCES = _CASE_SOURCES
 
 #: where :data:`TRANSCRIPTION` comes from
 SOURCE = "ANDES 2.0, andes/cases/kundur/kundur_full.xlsx (andes.get_case('kundur/kundur_full.xlsx'))"
@@ -207,7 +208,7 @@ def load_case(source: str = "package") -> CaseData:
     """The case from ``source`` (:data:`CASE_SOURCES`): ``"package"`` the transcription (default: no ANDES
     needed, and reading the spreadsheet through ANDES takes ~3-7 s), ``"andes"`` read through ANDES (its
     extra ``validate``), ``"auto"`` through ANDES when it is installed, else the transcription.  The
-    tables are equal (``tests/test_systems_two_area.py``, marker ``andes``)."""
+    tables are equal (``tests/systems/test_kundur_data.py``, marker ``andes``)."""
     from ..errors import check_choice
     check_choice("case_source", source, CASE_SOURCES)
     if source == "andes" or (source == "auto" and andes_installed()):
