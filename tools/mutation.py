@@ -61,22 +61,25 @@ class Target:
 
 #: module name -> Target.  The test selection is the module's own test file(s) plus the few files whose
 #: tests read its results directly; each selection runs in seconds to about a minute.
+_VERDICTS = ("tests/claims/test_verdicts.py", "tests/claims/test_readings.py", "tests/claims/test_closest.py",
+             "tests/report/test_verdicts.py", "tests/test_config.py")
+_FILEIO = ("tests/fileio/test_files.py", "tests/fileio/test_report_folder.py", "tests/fileio/test_lock.py",
+           "tests/test_tomlio.py")
 MODULES = {
-    "metrics": Target("smib_analysis/metrics.py", ("tests/test_metrics.py", "tests/test_verdicts.py")),
+    "metrics": Target("smib_analysis/metrics.py", ("tests/test_metrics.py", *_VERDICTS)),
     "criteria": Target("smib_analysis/claims/criteria.py",
-                       ("tests/test_criteria.py", "tests/test_claims.py", "tests/test_verdicts.py")),
+                       ("tests/claims/test_criteria.py", "tests/claims/test_ledger.py", *_VERDICTS)),
     "verdicts": Target("smib_analysis/claims/verdicts.py",
-                       ("tests/test_verdicts.py", "tests/test_claims.py", "tests/test_criteria.py")),
+                       (*_VERDICTS, "tests/claims/test_ledger.py", "tests/claims/test_criteria.py")),
     "network": Target("smib_analysis/network.py", ("tests/test_network.py", "tests/test_kernel.py")),
     "model": Target("smib_analysis/model.py", ("tests/test_model.py", "tests/test_kernel.py"), cache="off"),
     "kernel": Target("smib_analysis/kernel.py", ("tests/test_kernel.py", "tests/test_closedloop.py"), cache="off"),
     "closedloop": Target("smib_analysis/closedloop.py", ("tests/test_closedloop.py", "tests/test_kernel.py")),
     "modal": Target("smib_analysis/modal.py", ("tests/test_modal.py",)),
-    "cct": Target("smib_analysis/studies/cct.py", ("tests/test_cct.py",)),
+    "cct": Target("smib_analysis/studies/cct.py", ("tests/studies/test_cct.py",)),
     "fileio": Target("smib_analysis/fileio/provenance.py",
-                     ("tests/test_fileio.py", "tests/test_provenance.py", "tests/test_atomic_writes.py")),
-    "report_folder": Target("smib_analysis/fileio/report_folder.py",
-                            ("tests/test_fileio.py", "tests/test_provenance.py")),
+                     (*_FILEIO, "tests/fileio/test_provenance.py", "tests/concerns/test_atomic_writes.py")),
+    "report_folder": Target("smib_analysis/fileio/report_folder.py", (*_FILEIO, "tests/fileio/test_provenance.py")),
 }
 
 _STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests", 34: "skipped",

@@ -7,6 +7,7 @@ cycle from Python but not from a reader).  ``smib_analysis/x/__init__.py`` is th
 
 import ast
 import pathlib
+import sys
 
 import smib_analysis
 
@@ -111,7 +112,7 @@ def test_the_checks_can_fail(tmp_path, monkeypatch):
     (pkg / "__init__.py").write_text("")
     (pkg / "a.py").write_text("from .b import _hidden\n")
     (pkg / "b.py").write_text("def f():\n    from . import a\n_hidden = 1\n")
-    monkeypatch.setattr(__import__(__name__), "PKG", pkg)
+    monkeypatch.setattr(sys.modules[__name__], "PKG", pkg)
     mods = {_module_name(p): p for p in sorted(pkg.rglob("*.py"))}
     assert _private_imports(mods) == ["smib_analysis.a:1 imports _hidden from smib_analysis.b"]
     assert _cycles(mods) == [["smib_analysis.a", "smib_analysis.b"]]

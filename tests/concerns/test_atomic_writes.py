@@ -1,6 +1,6 @@
 """Data files and report folders are replaced atomically: an interruption at any point keeps the old version.
 
-Complements tests/test_report.py (interruption while rendering the sections) with interruptions at
+Complements tests/report/test_build.py (interruption while rendering the sections) with interruptions at
 the moves themselves: during the temporary file's write, at ``os.replace``, and inside
 ``replace_folder`` after the old report was set aside but before the new one was moved in.
 """

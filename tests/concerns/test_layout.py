@@ -7,6 +7,7 @@ list is kept current: an exempt module that gets its test module, or no longer e
 """
 
 import pathlib
+import re
 
 import smib_analysis
 
@@ -141,3 +142,41 @@ def test_the_checks_can_fail(tmp_path):
     assert stale(pkg, tests, {"pkg.a": "has tests/test_a.py", "pkg.gone": "no such module", "pkg.b": "why"}) \
         == ["pkg.a", "pkg.gone"]
     assert orphans(pkg, tests) == ["sub/test_zzz.py"]
+
+
+# ------------------------------------------------------------------ references to test files
+ROOT = TESTS.parent
+#: the files that name test files (the changelog is history: it keeps the names of its time)
+NAMING = ("README.md", "pyproject.toml", "tox.ini", ".ci/run", "docs/**/*.md", "benchmarks/*.md", "tools/*.py",
+          "smib_analysis/**/*.py", "tests/**/*.py")
+_REF = re.compile(r"\btests/[\w/]+\.py(?:::\w+)?")
+
+
+def dangling_references(root: pathlib.Path = ROOT, patterns=NAMING) -> list[str]:
+    """``file: reference`` for every ``tests/...py`` (or ``tests/...py::test``) named that does not exist."""
+    bad = []
+    for pattern in patterns:
+        for path in sorted(root.glob(pattern)):
+            if path == pathlib.Path(__file__).resolve():
+                continue  # this file names made-up ones
+            for ref in _REF.findall(path.read_text(encoding="utf-8")):
+                name, _, func = ref.partition("::")
+                target = root / name
+                if not target.is_file() or (func and not re.search(rf"^(?:def|class) {func}\b",
+                                                                  target.read_text(encoding="utf-8"), re.M)):
+                    bad.append(f"{path.relative_to(root)}: {ref}")
+    return bad
+
+
+def test_every_test_file_named_in_the_docs_and_tools_exists():
+    """The mutation selections (pyproject.toml, tools/mutation.py), the docs and the docstrings name real files."""
+    assert dangling_references() == []
+
+
+def test_the_reference_check_can_fail(tmp_path):
+    (tmp_path / "tests").mkdir()
+    (tmp_path / "tests" / "test_a.py").write_text("def test_x():\n    pass\n")
+    (tmp_path / "README.md").write_text("see tests/test_a.py, tests/test_a.py::test_x, tests/test_a.py::test_y "
+                                        "and tests/test_gone.py\n")
+    assert dangling_references(tmp_path, ("README.md",)) == ["README.md: tests/test_a.py::test_y",
+                                                            "README.md: tests/test_gone.py"]
