@@ -1,6 +1,7 @@
 """Helpers the tests share: the in-process CLI runner, a folder's bytes, a process's liveness, a study call
 captured, a parsed piece of HTML, ANDES's Kundur case,
-a counting compute function and the entries of a cache folder, a value of a Lyapunov check's expression."""
+a counting compute function and the entries of a cache folder, a value of a Lyapunov check's expression, writes that
+break half-way."""
 
 import os
 from html.parser import HTMLParser
@@ -69,6 +70,22 @@ def value_at(expr, name, x=X_TEST):
     c = get_controller(name)
     fn = compile_expressions(expr, [S.X, S.PARAM_ORDER, c.gain_symbols], "math")
     return fn(x, S.parameter_vector(PlantParameters()), c.gains.values())[0]
+
+
+def break_writes_half_way(monkeypatch, error):
+    """Every file opened by ``os.fdopen`` writes half of what it is given, then raises ``error()``."""
+    real = os.fdopen
+
+    def fdopen(fd, *a, **k):
+        fh = real(fd, *a, **k)
+        orig = fh.write
+
+        def write(data):
+            orig(data[: len(data) // 2])
+            raise error()
+        fh.write = write
+        return fh
+    monkeypatch.setattr(os, "fdopen", fdopen)
 
 
 def tree_bytes(folder) -> dict:

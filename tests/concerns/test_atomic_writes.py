@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from smib_analysis.fileio import atomic_write
-from tests.helpers import tree_bytes
+from tests.helpers import break_writes_half_way, tree_bytes
 
 
 class Boom(KeyboardInterrupt):
@@ -38,18 +38,7 @@ def test_atomic_write_interrupted_at_replace_keeps_old_file(tmp_path, monkeypatc
 def test_atomic_write_interrupted_while_writing_keeps_old_file(tmp_path, monkeypatch):
     path = tmp_path / "out.json"
     path.write_text("{}")
-    real_fdopen = os.fdopen
-
-    def fdopen(fd, *a, **k):
-        fh = real_fdopen(fd, *a, **k)
-        orig = fh.write
-
-        def write(text):
-            orig(text[: len(text) // 2])
-            raise Boom()
-        fh.write = write
-        return fh
-    monkeypatch.setattr(os, "fdopen", fdopen)
+    break_writes_half_way(monkeypatch, Boom)
     with pytest.raises(Boom):
         atomic_write(path, '{"a": 1}')
     assert path.read_text() == "{}"

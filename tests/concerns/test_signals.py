@@ -60,11 +60,17 @@ pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="us
 
 
 # ------------------------------------------------------------------ a real sweep
-def test_sigint_during_a_sweep(tmp_path):
-    p = _start(["sweep", "--n", "4000", "--controller", "open_loop", "--quiet", "--csv", str(tmp_path / "s.csv")])
+def _workers_of(p):
+    """The worker processes of ``p`` once it has two (the test fails when ``p`` exits first)."""
     workers = _wait_for(lambda: (lambda c: c if len(c) >= 2 else None)(_children(p.pid)) or
                         (p.poll() is not None and ["exited"]))
     assert workers != ["exited"], p.communicate()
+    return workers
+
+
+def test_sigint_during_a_sweep(tmp_path):
+    p = _start(["sweep", "--n", "4000", "--controller", "open_loop", "--quiet", "--csv", str(tmp_path / "s.csv")])
+    workers = _workers_of(p)
     dt, err = _stop(p, signal.SIGINT, workers)
     assert p.returncode == 130 and dt < 2.0
     assert err.splitlines() == ["smib-analysis: interrupted by SIGINT"]
@@ -128,9 +134,7 @@ def _script(tmp_path, in_compute):
 def test_sigterm_during_the_computation_of_a_report(tmp_path):
     rep, before = _previous_report(tmp_path)
     p = _start(script=_script(tmp_path, True))
-    workers = _wait_for(lambda: (lambda c: c if len(c) >= 2 else None)(_children(p.pid)) or
-                        (p.poll() is not None and ["exited"]))
-    assert workers != ["exited"], p.communicate()
+    workers = _workers_of(p)
     dt, err = _stop(p, signal.SIGTERM, workers)
     assert p.returncode == 143 and dt < 2.0
     assert err.splitlines() == ["smib-analysis: interrupted by SIGTERM"]

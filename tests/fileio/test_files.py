@@ -19,7 +19,7 @@ from smib_analysis.config import load_config
 from smib_analysis.errors import SmibInputError
 from smib_analysis.fileio import atomic_write
 from smib_analysis.scenarios import load_scenario
-from tests.helpers import run_cli
+from tests.helpers import break_writes_half_way, run_cli
 
 SCENARIO = '[scenario]\nname = "x"\nt_end = 3.0\n[[event]]\nt = 0.5\nkind = "set_pm"\nfactor = 1.1\n'
 
@@ -159,18 +159,7 @@ def test_symlink_loop_is_refused(tmp_path):
 
 
 def _enospc_after_half(monkeypatch):
-    real = os.fdopen
-
-    def fdopen(fd, *a, **k):
-        fh = real(fd, *a, **k)
-        orig = fh.write
-
-        def write(data):
-            orig(data[: len(data) // 2])
-            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
-        fh.write = write
-        return fh
-    monkeypatch.setattr(os, "fdopen", fdopen)
+    break_writes_half_way(monkeypatch, lambda: OSError(errno.ENOSPC, os.strerror(errno.ENOSPC)))
 
 
 def test_full_disk_keeps_the_old_file_and_names_it(tmp_path, monkeypatch):
