@@ -129,7 +129,7 @@ def test_every_test_folder_is_a_package():
     assert sorted(str(f.relative_to(TESTS.parent)) for f in folders if not (f / "__init__.py").is_file()) == []
 
 
-def test_the_checks_can_fail(tmp_path):
+def test_the_layout_checks_can_fail(tmp_path):
     pkg, tests = tmp_path / "pkg", tmp_path / "tests"
     for f in ("__init__.py", "a.py", "b.py", "sub/__init__.py", "sub/c.py"):
         (pkg / f).parent.mkdir(parents=True, exist_ok=True)
