@@ -9,7 +9,6 @@ from smib_analysis.systems import kundur_data as K
 from tests.helpers import andes_kundur
 
 
-# ---------------------------------------------------------------- 1. case data
 def test_case_has_the_documented_shape():
     c = K.case_data()
     assert len(c.bus_ids) == 10 and len(c.lines) == 15 and len(c.gen_bus) == 4

@@ -10,7 +10,6 @@ from smib_analysis.systems import powerflow as PF
 from tests.helpers import andes_kundur
 
 
-# ---------------------------------------------------------------- 2. power flow
 def _branch_flows_balance(case, r):
     """Injections summed line by line from ANDES's printed Line equations (not through Y_bus)."""
     p = np.zeros(len(case.bus_ids))

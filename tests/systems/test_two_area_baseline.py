@@ -10,7 +10,6 @@ import pytest
 pytestmark = pytest.mark.slow
 
 
-# ---------------------------------------------------------------- 2. AVR + PSS
 def test_terminal_voltage_at_the_equilibrium_is_the_power_flow_voltage(system):
     from smib_analysis.systems.two_area_baseline import terminal_voltage_jacobian
     vt, _ = terminal_voltage_jacobian(system)

@@ -8,7 +8,6 @@ from smib_analysis.systems import two_area_control as TC
 pytestmark = pytest.mark.slow
 
 
-# ---------------------------------------------------------------- 6. closed-loop time domain
 def test_closed_loop_line_trip_settles_at_a_post_trip_equilibrium(system):
     from smib_analysis.systems import two_area_closed_tds as CT
     from smib_analysis.systems import two_area_tds as TD

@@ -23,7 +23,6 @@ def law(system):
     return TC.DecentralisedLaw16(system)
 
 
-# ---------------------------------------------------------------- 1. the law
 SMIB_VALUES = {S.X_dp: 0.3, S.X_T: 0.1, S.X_L: 0.5, S.V: 1.05, S.M: 0.04, S.D: 0.01, S.T0: 6.0, S.X_d: 1.8,
                S.B_C: 0.3, S.B_L0: 0.3, S.T_r: 0.02, S.P_m: 0.9, S.delta_e: 0.8, S.omega_s: 376.99}
 

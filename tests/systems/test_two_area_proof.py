@@ -16,7 +16,6 @@ def law(system):
     return TC.DecentralisedLaw16(system)
 
 
-# ---------------------------------------------------------------- 4. the proof
 def test_rate_decomposition_is_exact_and_is_17_without_coupling():
     from smib_analysis.systems.two_area_proof import rate_decomposition
     d = rate_decomposition()

@@ -5,7 +5,6 @@ import pytest
 pytestmark = pytest.mark.slow
 
 
-# ---------------------------------------------------------------- 3. the verdict's logic
 def _fake(stable):
     from smib_analysis.systems.two_area_study import ModeRow
     r = ModeRow(complex(-1.0 if stable else 1.0, 2.0), 0.1, 0.3, (0.5, 0.5), 0.9, (1, 3))
