@@ -116,6 +116,9 @@ def test_every_module_has_its_test_module_or_an_exemption():
 def test_every_exemption_is_current_and_gives_a_reason():
     assert stale() == []
     assert [m for m, why in EXEMPT.items() if not why.strip() or "\n" in why] == []
+    # the tests a reason points to exist
+    named = {ref for why in EXEMPT.values() for ref in re.findall(r"\btests/[\w/.]*\w", why)}
+    assert sorted(ref for ref in named if not (TESTS.parent / ref).exists()) == []
 
 
 def test_every_test_module_outside_concerns_mirrors_a_module():
