@@ -9,14 +9,17 @@ equation blocks of :mod:`.equations`).  Each section also lists the data files w
 (:meth:`Section.attach`: traces, per-point study data, the claims' cells), linked at its end.
 
 The HTML is one self-contained file (inline CSS from :mod:`.style`, no script, no external
-address): a contents sidebar that stays on screen, the report beside it, a print stylesheet.
+address): a contents sidebar that stays on screen, the report beside it, a print stylesheet.  It is
+rendered from the Jinja2 templates ``templates/document.html.j2`` and ``templates/blocks.html.j2``
+(one macro per built-in block) with autoescaping on (:mod:`.templating`); the Markdown is written
+here, escaped by :mod:`.escape`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .escape import html_inline, html_text, md_code, md_fence, md_inline, md_text, md_url
+from .escape import html_text, md_code, md_fence, md_inline, md_text, md_url
 from .style import CSS
 from .tables import Table
 
@@ -74,9 +77,6 @@ class Section:
             self.files.append((path, description))
 
 
-_inline_html = html_inline  # paragraph text: the package's code spans, everything else escaped (.escape)
-
-
 def _table_links(key):
     return f"data/{key}.csv", f"data/{key}.json"
 
@@ -109,39 +109,14 @@ def _md_files(s):
 
 
 # ------------------------------------------------------------------ HTML
-def _html_table(b, taken=()):
-    csv_, json_ = _table_links(b.key)
-    anchor = f"table-{b.key}" if b.key in taken else b.key   # a table never takes a section's anchor
-    return f'{b.to_html(anchor)}<p class="note">Data: <a href="{csv_}">CSV</a>, <a href="{json_}">JSON</a></p>'
+#: the template macro of each built-in block (templates/blocks.html.j2); any other block renders itself
+_HTML_KINDS = {Paragraph: "paragraph", Preformatted: "preformatted", Table: "table", FigureRef: "figure"}
 
 
-def _html_figure(b):
-    png, svg = b.files.get("png"), b.files.get("svg")
-    cap = html_text(b.caption)
-    return (f'<figure id="fig-{b.stem}"><a href="figures/{svg}"><img src="figures/{png}" alt="{cap}"></a>'
-            f'<figcaption>{cap} (<a href="figures/{svg}">SVG</a>)</figcaption></figure>')
-
-
-_HTML = {
-    Paragraph: lambda b, taken: f"<p>{_inline_html(b.text)}</p>",
-    Preformatted: lambda b, taken: f"<pre>{html_text(b.text)}</pre>",
-    Table: _html_table,
-    FigureRef: lambda b, taken: _html_figure(b),
-}
-
-
-def _html_files(s):
-    if not s.files:
-        return ""
-
-    def item(path, words):
-        name = path.rsplit("/", 1)[-1]
-        kind = name.rsplit(".", 1)[-1].upper()
-        text = f"{words} ({kind})" if words else name
-        return f'<li><a href="{html_text(path)}" title="{html_text(path)}">{html_text(text)}</a></li>'
-    items = "".join(item(p, d) for p, d in s.files)
-    return (f'<details class="files"><summary>Data files of this section ({len(s.files)})</summary>'
-            f"<ul>{items}</ul></details>")
+def _html_section(s) -> dict:
+    """What templates/document.html.j2 reads of one section: its anchor, title, files, and (macro, block) views."""
+    return {"key": s.key, "title": s.title, "files": s.files,
+            "views": [(_HTML_KINDS.get(type(b), "rendered"), b) for b in s.blocks]}
 
 
 def _render(registry, block, method, *args):
@@ -189,20 +164,7 @@ class Document:
         return "\n".join(out).rstrip() + "\n"
 
     def to_html(self) -> str:
-        nav = "".join(f'<li><a href="#{html_text(s.key)}">{html_text(s.title)}</a></li>' for s in self.sections)
-        taken = {s.key for s in self.sections}
-        body = []
-        for s in self.sections:
-            body.append(f'<section id="{html_text(s.key)}"><h2>{html_text(s.title)}</h2>')
-            body += [_render(_HTML, b, "to_html", taken) for b in s.blocks]
-            body.append(_html_files(s))
-            body.append("</section>")
-        title = html_text(self.title)
-        return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-                f'<meta name="viewport" content="width=device-width, initial-scale=1">'
-                f"<title>{title}</title><style>{CSS}</style></head><body>\n"
-                f'<a class="skip" href="#main">Skip to the report</a>\n<div class="layout">\n'
-                f'<nav class="toc" aria-label="Contents"><p class="toc-title">Contents</p><ol>{nav}</ol>'
-                f'<p class="toc-files">Also: <a href="report.md">report.md</a> · <a href="config.toml">config.toml'
-                f"</a></p></nav>\n"
-                f'<main id="main">\n<h1>{title}</h1>\n' + "\n".join(body) + "\n</main>\n</div>\n</body></html>\n")
+        """The report as one HTML file: templates/document.html.j2 (Jinja2, autoescaping on; :mod:`.templating`)."""
+        from .templating import markup, render
+        return render("document.html.j2", title=self.title, css=markup(CSS), table_links=_table_links,
+                      sections=[_html_section(s) for s in self.sections], taken={s.key for s in self.sections})

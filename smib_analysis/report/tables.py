@@ -138,32 +138,25 @@ class Table:
 
         ``anchor`` is its ``id`` (default: its key).
         """
+        from .templating import markup, render
         fams = dict(self.badges)
         extra = self.html_cells or {}
 
-        def cell(i, c, v):
+        def cell(i, c, v):  # (kind, value, flag) of templates/table.html.j2
             t = fmt(v)
-            num = isinstance(v, (int, float, complex, np.number)) and not isinstance(v, (bool, np.bool_))
             if (i, c) in extra:
-                return f'<td><div class="math-cell">{extra[(i, c)]}</div></td>'
+                return "math", markup(extra[(i, c)]), False
             if c in fams and t != "–":
-                mark = ' class="mark"' if fams[c] == "cell" else ""
-                return f"<td{mark}>{B.badge_html(fams[c], t)}</td>"
-            cls = ' class="num"' if num else ""
+                return "badge", markup(B.badge_html(fams[c], t)), fams[c] == "cell"
+            num = isinstance(v, (int, float, complex, np.number)) and not isinstance(v, (bool, np.bool_))
             if c in self.code_columns:
-                return f"<td{cls}><code>{html_text(t)}</code></td>"
-            text = "_<wbr>".join(map(html_text, t.split("_"))) if _SNAKE.match(t) else html_text(t)
-            return f"<td{cls}>{text}</td>"   # a long snake_case name may break after an underscore
+                return "code", t, num
+            return ("snake", t.split("_"), num) if _SNAKE.match(t) else ("text", t, num)
 
-        head = "".join(f"<th>{html_text(c)}</th>" for c in self.columns)
-        body = "\n".join("<tr>" + "".join(cell(i, c, v) for c, v in zip(self.columns, r)) + "</tr>"
-                         for i, r in enumerate(self.rows))
-        note = f'<p class="note">{html_text(self.note)}</p>' if self.note else ""
-        legends = "".join(B.legend_html(f) for f in dict.fromkeys(fams.values()))
-        wide = " wide" if len(self.columns) > WIDE_COLUMNS or extra else ""   # printed on a landscape page
-        return (f'{legends}<div class="table-wrap{wide}"><table id="{html_text(anchor or self.key)}">'
-                f"<caption>{html_text(self.title)}</caption>\n"
-                f"<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody></table></div>\n{note}\n")
+        rows = [[cell(i, c, v) for c, v in zip(self.columns, r)] for i, r in enumerate(self.rows)]
+        legends = markup("".join(B.legend_html(f) for f in dict.fromkeys(fams.values())))
+        return render("table.html.j2", legends=legends, wide=len(self.columns) > WIDE_COLUMNS or bool(extra),
+                      anchor=anchor or self.key, title=self.title, columns=self.columns, rows=rows, note=self.note)
 
     def to_csv(self) -> str:
         """CSV with a header row (full precision; complex as ``re+imj``)."""
