@@ -77,6 +77,10 @@ Limits (units in the names' comments) and why:
 :data:`MAX_INPUT_BYTES` = 1 MiB
     Input files (scenario, report configuration): a scenario of :data:`MAX_EVENTS` events
     takes about 40 kB.
+:data:`MAX_SIMULATE_CONTROLLERS` = 8
+    Controllers of one ``simulate`` call (``--controller`` repeated): the paper's seven laws and
+    the open loop fit; more lines than that make the overlaid figure unreadable, and every run
+    holds its samples in memory until the outputs are written.
 """
 
 from __future__ import annotations
@@ -92,7 +96,7 @@ __all__ = [
     "MAX_CCT_POINTS", "MAX_STREAMED_DRAWS", "MAX_STREAMED_REGION_POINTS", "MAX_STREAMED_CCT_POINTS",
     "MAX_CHUNK_SIZE", "MAX_TASKS", "MIN_CCT_TOL", "MAX_CCT_T_MAX", "MIN_TIME_BUDGET", "MAX_TIME_BUDGET", "MIN_MAX_STEP",
     "NFEV_BUDGET_FLOOR", "NFEV_PER_SECOND", "MAX_PARAMETER", "MIN_POSITIVE_PARAMETER", "MAX_WORKERS",
-    "MAX_INPUT_BYTES", "LIMITS", "check_count", "check_study_size", "check_horizon", "check_samples", "check_events", "check_time_budget",
+    "MAX_INPUT_BYTES", "MAX_SIMULATE_CONTROLLERS", "LIMITS", "check_count", "check_study_size", "check_horizon", "check_samples", "check_events", "check_time_budget",
     "check_max_step", "check_parameter", "nfev_budget",
 ]
 
@@ -119,6 +123,7 @@ MAX_PARAMETER = 1e6
 MIN_POSITIVE_PARAMETER = 1e-6
 MAX_WORKERS = 64
 MAX_INPUT_BYTES = 1 << 20
+MAX_SIMULATE_CONTROLLERS = 8
 
 #: name -> (value, unit): every limit, for the documentation and the README's table
 LIMITS = {name: (globals()[name], unit) for name, unit in (
@@ -129,7 +134,7 @@ LIMITS = {name: (globals()[name], unit) for name, unit in (
     ("MIN_CCT_TOL", "s"), ("MAX_CCT_T_MAX", "s"), ("MIN_TIME_BUDGET", "s"), ("MAX_TIME_BUDGET", "s"),
     ("MIN_MAX_STEP", "s"), ("NFEV_BUDGET_FLOOR", "evaluations"), ("NFEV_PER_SECOND", "evaluations/s"),
     ("MAX_PARAMETER", "(pu, s, Hz)"), ("MIN_POSITIVE_PARAMETER", "(pu, s, Hz)"), ("MAX_WORKERS", "processes"),
-    ("MAX_INPUT_BYTES", "bytes"))}
+    ("MAX_INPUT_BYTES", "bytes"), ("MAX_SIMULATE_CONTROLLERS", "controllers"))}
 
 
 def _limit(name: str) -> str:

@@ -1,4 +1,4 @@
-"""``smib-analysis simulate``: run a paper case (or a TOML scenario) under one controller.
+"""``smib-analysis simulate``: run a paper case (or a TOML scenario) under one controller, or several.
 
 Prints a short summary, or with ``--json`` a JSON object ``{"case", "controller", "label",
 "measurement", "tr_reading", "limits", "params", "gains", "integrator": {"method", "rtol", "atol",
@@ -8,6 +8,13 @@ Prints a short summary, or with ``--json`` a JSON object ``{"case", "controller"
 in one of the study's findings, :mod:`smib_analysis.commands.findings`).  ``--csv FILE``
 writes the sampled signals, ``--plot FILE.png|svg`` the figure of
 :meth:`SimulationResult.plot`; ``-`` is standard output for ``--csv`` and ``--json``.
+
+``--controller`` is repeatable (at most :data:`~smib_analysis.bounds.MAX_SIMULATE_CONTROLLERS`, each once;
+registry names and user controllers mixed): each controller runs on the same scenario, plant, readings and
+integrator.  One controller gives the outputs above, byte for byte; with several, the summary has one block
+per controller, ``--plot`` overlays them in one figure (a legend entry per controller), ``--csv`` is one
+table with a ``controller`` column first (each controller's rows as its own run writes them) and ``--json``
+a list of the objects above, in the order given.  ``--gain`` needs a single controller.
 
 ``--system two-area`` runs the two-area open loop (:mod:`smib_analysis.systems.two_area_tds`) through
 ``--event`` (``line-trip``: the case's trip of ``Line_8`` at 2 s, the default; ``tie-fault``: a
@@ -24,12 +31,16 @@ import json
 import math
 
 from .. import choices as C
+from ..bounds import MAX_SIMULATE_CONTROLLERS
 from . import options as O
 
 __all__ = ["register", "run", "DESCRIPTION"]
 
-DESCRIPTION = """\
+DESCRIPTION = f"""\
 Simulate paper Case 1 or 2 (or a scenario file) under one controller and print a summary.
+--controller is repeatable (at most {MAX_SIMULATE_CONTROLLERS}): every controller runs on the same case and
+readings, --plot overlays them (a legend per controller), --csv and --json hold every run with
+its controller.
 
 The controller is designed at the same parameters as the simulated plant: the paper's
 Section 4 values at the chosen T_r reading, with the --set changes.  Units: angles in rad,
@@ -43,6 +54,7 @@ examples:
   smib-analysis simulate --case 1 --tr-reading first --json
   smib-analysis simulate --case 2 --controller lqr --set H=3.5 --plot case2.svg
   smib-analysis simulate --controller backstepping_like --gain c1=5 --csv - | head
+  smib-analysis simulate --case 2 --controller backstepping_like --controller lqr --plot both.svg --csv both.csv
   smib-analysis simulate --system two-area --event tie-fault --plot two_area.png
 
 With --system two-area the open loop is simulated (constant field voltages, mechanical powers and
@@ -50,20 +62,25 @@ SVC input; --controller, --case, --scenario, --set, --gain, --measurement, --lim
 --wall-budget are the SMIB's and are refused, except the default --controller, which is unused).
 """
 
+#: the controller simulated when --controller is not given
+DEFAULT_CONTROLLER = "backstepping_like"
+
 #: --event values of the two-area system
 _EVENTS = ("line-trip", "tie-fault")
 
 
 def register(subparsers) -> None:
     """Add the ``simulate`` sub-command."""
-    p = subparsers.add_parser("simulate", help="simulate Case 1/2 or a TOML scenario under a controller",
+    p = subparsers.add_parser("simulate", help="simulate Case 1/2 or a TOML scenario under a controller (or several)",
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
     src = p.add_mutually_exclusive_group()
     src.add_argument("--case", default=None, choices=O.CASE_NAMES,
                      help="paper case: " + O.described(C.CASES, C.DEFAULT_CASE))
     src.add_argument("--scenario", metavar="FILE.toml", help="a scenario file (format: examples/scenarios/)")
-    p.add_argument("--controller", default="backstepping_like", metavar="NAME|SPEC",
-                   help=O.controller_help("backstepping_like"))
+    p.add_argument("--controller", action="append", default=None, metavar="NAME|SPEC",
+                   help=O.controller_help(DEFAULT_CONTROLLER) + f"; repeatable (at most {MAX_SIMULATE_CONTROLLERS}, "
+                        "each once): every controller on the same case, overlaid in --plot, a controller column in "
+                        "--csv, a list in --json")
     O.add_readings(p)
     O.add_overrides(p)
     O.add_integrator(p)
@@ -119,7 +136,7 @@ def _run_two_area(args) -> int:
         figure_format(args.plot)
         check_output(args.plot, "figure file")
     ns = argparse.Namespace(**vars(args))
-    if ns.controller in ("backstepping_like", "open_loop"):  # the default (unused) or the open loop itself
+    if ns.controller is None or ns.controller == ["open_loop"]:  # the default (unused) or the open loop itself
         ns.controller = None
     system = O.two_area_from(ns, "simulate")
     t_end = 10.0 if args.t_end is None else args.t_end
@@ -190,8 +207,19 @@ def run(args) -> int:
         return _run(args)
 
 
+def _controllers(args) -> list:
+    """The controller names of ``--controller`` (default :data:`DEFAULT_CONTROLLER`), checked before any run."""
+    from ..errors import SmibInputError
+    given = args.controller or [DEFAULT_CONTROLLER]
+    if len(given) > MAX_SIMULATE_CONTROLLERS:
+        raise SmibInputError("--controller", f"{len(given)} controllers", f"at most {MAX_SIMULATE_CONTROLLERS} "
+                                                                          "(bounds.MAX_SIMULATE_CONTROLLERS)")
+    if len(given) > 1 and args.gains:
+        raise SmibInputError("--gain", args.gains[0], f"only with one --controller ({len(given)} given: whose gain?)")
+    return O.controller_names(given)  # resolved once: a spec is imported here, then named; each once
+
+
 def _run(args) -> int:
-    from ..metrics import result_metrics
     from ..scenarios import get_case, load_scenario
     from ..systems import DEFAULT_SYSTEM, check_system
 
@@ -210,28 +238,50 @@ def _run(args) -> int:
         from ..plotting import figure_format
         figure_format(args.plot)
         check_output(args.plot, "figure file")
+    controllers = _controllers(args)
     scenario = load_scenario(args.scenario) if args.scenario else get_case("1" if args.case is None else args.case)
-    controller = O.controller_name(args.controller)  # resolved once: a spec is imported here, then named
-    res = _simulate(args, scenario, controller)
-    found = _finding(args, scenario, res, controller)
+    runs = [_one_run(args, scenario, c) for c in controllers]
     if args.plot is not None:
         from ..plotting import save_figure
-        save_figure(res.plot(), args.plot)
+        save_figure(runs[0]["result"].plot() if len(runs) == 1 else _overlay(scenario, runs), args.plot)
     if args.csv is not None:
-        O.emit(args.csv, res.to_csv())
-    m = result_metrics(res)
-    o = res.options
+        O.emit(args.csv, runs[0]["result"].to_csv() if len(runs) == 1 else _stacked_csv(runs))
     if args.json is not None:
         from ..jsonsafe import clean
-        out = {"case": scenario.name, "controller": o["controller"], "label": o["label"],
-               "measurement": o["measurement"], "tr_reading": _reading(o),
-               "limits": o["limits"], "params": o["params"], "gains": o["gains"],
-               "integrator": {k: o.get(k) for k in ("method", "rtol", "atol", "dt_out")},
-               "status": res.status, "message": res.message, "metrics": m, "finding": found}
+        out = runs[0]["json"] if len(runs) == 1 else [r["json"] for r in runs]
         O.emit(args.json, json.dumps(clean(out), allow_nan=False))
     if not O.wants_text(args.csv, args.json):
         return 0
+    for i, r in enumerate(runs):
+        if i:
+            print()
+        _summary(scenario, r)
+    for path, what in ((args.plot, "figure"), (args.csv, "signals (CSV)"), (args.json, "metrics (JSON)")):
+        if path is not None and path != O.STDOUT:
+            print(f"{what} written to {path}")
+    return 0
+
+
+def _one_run(args, scenario, controller) -> dict:
+    """One controller's run: ``{"controller", "result", "metrics", "finding", "json"}``."""
+    from ..metrics import result_metrics
+    res = _simulate(args, scenario, controller)
+    found = _finding(args, scenario, res, controller)
+    m = result_metrics(res)
+    o = res.options
+    out = {"case": scenario.name, "controller": o["controller"], "label": o["label"],
+           "measurement": o["measurement"], "tr_reading": _reading(o),
+           "limits": o["limits"], "params": o["params"], "gains": o["gains"],
+           "integrator": {k: o.get(k) for k in ("method", "rtol", "atol", "dt_out")},
+           "status": res.status, "message": res.message, "metrics": m, "finding": found}
+    return {"controller": controller, "result": res, "metrics": m, "finding": found, "json": out}
+
+
+def _summary(scenario, run) -> None:
+    """The human-readable summary of one run."""
     from .findings import explain
+    res, m, found = run["result"], run["metrics"], run["finding"]
+    o = res.options
     print(f"case {scenario.name} | {o['label']} | measurement {o['measurement']} | T_r = {o['params']['T_r']:g} s"
           f"{' | limits' if o['limits'] else ''}")
     stopped = f"the run stopped at {res.t_stop:.4g} s ({res.status})"
@@ -246,10 +296,32 @@ def _run(args) -> int:
         print(f"limit {k} active {v:.3f} s")
     if found is not None:
         print(explain(found))
-    for path, what in ((args.plot, "figure"), (args.csv, "signals (CSV)"), (args.json, "metrics (JSON)")):
-        if path is not None and path != O.STDOUT:
-            print(f"{what} written to {path}")
-    return 0
+
+
+def _overlay(scenario, runs):
+    """One figure of every run (:func:`smib_analysis.plotting.signals_figure`): a line and a legend entry each."""
+    from .. import plotting
+    first = runs[0]["result"]
+    o = first.options
+    signals = plotting.DEFAULT_SIGNALS if all("P_E" in r["result"].columns_names for r in runs) \
+        else plotting.STATE_SIGNALS
+    title = (f"case {scenario.name} | {len(runs)} controllers | measurement {o.get('measurement')} | "
+             f"limits {'on' if o.get('limits') else 'off'} | T_r = {o['params']['T_r']:g} s")
+    return plotting.signals_figure({r["controller"]: r["result"] for r in runs}, signals, title=title)
+
+
+def _stacked_csv(runs) -> str:
+    """The runs' CSV tables as one: a ``controller`` column first, each run's rows as its own CSV writes them."""
+    header = None
+    lines = []
+    for r in runs:
+        head, *rows = r["result"].to_csv().splitlines()
+        if header is None:
+            header = head
+        elif head != header:  # the same scenario and options give the same columns
+            raise RuntimeError(f"the CSV columns of {r['controller']} differ from the first run's")
+        lines += [f"{r['controller']},{row}" for row in rows]
+    return "\n".join([f"controller,{header}", *lines]) + "\n"
 
 
 def _seconds(x, why: str) -> str:
