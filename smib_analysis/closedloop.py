@@ -69,7 +69,7 @@ from . import network
 from . import symbols as S
 from .choices import DEFAULT_MEASUREMENT, MEASUREMENTS, MeasurementModel  # the registry, re-exported here
 from .controllers import OPEN_LOOP
-from .errors import SmibInputError, check_choice
+from .errors import SmibInputError, check_choice, renamed
 from .kernel import ModelOptions, kernel_for
 from .parameters import PlantParameters
 from .saturation import Limits
@@ -145,12 +145,14 @@ def _newton(f, jac, y0, steps: int = 12):
     return y if nr < EQ_TOL else None
 
 
-def resolve_controller(controller, gains=None, design_parameters=None):
+def resolve_controller(controller, gains=None, design_params=None, *, design_parameters=None):
     """A controller instance, or ``None`` for the open loop, from a name, an instance or ``None``.
 
     A name of a numerically designed controller (:attr:`Controller.numeric_design`) is designed at
-    ``design_parameters``; an instance keeps its own design.
+    ``design_params``; an instance keeps its own design.  (``design_parameters``: the deprecated old name.)
     """
+    design_params = renamed("design_parameters", "design_params", design_parameters, design_params,
+                            where="resolve_controller")
     if controller is None or controller == OPEN_LOOP:
         if gains is not None:
             raise SmibInputError("gains", gains, "none for the open loop")
@@ -158,7 +160,7 @@ def resolve_controller(controller, gains=None, design_parameters=None):
     from .controllers import Controller, get_controller, known_controllers
     if isinstance(controller, str):  # a registry name or a user controller registered in this process
         check_choice("controller", controller, (OPEN_LOOP, *known_controllers()))
-        return get_controller(controller, gains, design_parameters)
+        return get_controller(controller, gains, design_params)
     if not isinstance(controller, Controller):
         raise SmibInputError("controller", controller, "a registered name, 'open_loop', None or a Controller")
     if gains is not None:
@@ -173,13 +175,14 @@ class ClosedLoop:
     ----------
     controller : str, Controller or None
         A registry name, an instance, or ``None`` / ``"open_loop"`` (constant inputs ``u0``).  A name of
-        a numerically designed controller (LQR, ...) is designed at ``ctrl_params``.
+        a numerically designed controller (LQR, ...) is designed at ``design_params``.
     measurement : {"measured", "nominal", "oracle"}
         :data:`MEASUREMENTS`.
-    ctrl_params : PlantParameters, optional
-        The controller's nominal (design) parameters; default the paper's.
+    design_params : PlantParameters, optional
+        The controller's nominal (design) parameters; default the paper's.  (``ctrl_params``, the old
+        name, is deprecated: a :class:`DeprecationWarning`, the same value.)
     plant_params : PlantParameters, optional
-        The plant; default ``ctrl_params``.
+        The plant; default ``design_params``.
     limits : None, bool or Limits
         Actuator limits; ``True`` = :meth:`Limits.default` of the plant, ``None``/``False`` = off.
     lag, convention, e_dynamics : str
@@ -188,24 +191,25 @@ class ClosedLoop:
         Gains when ``controller`` is a name.
     u0 : (float, float), optional
         Open loop only: the constant ``(u_f, u_r)`` (pu); default the equilibrium inputs of
-        ``ctrl_params`` (the exciter and SVC set points are design quantities).
+        ``design_params`` (the exciter and SVC set points are design quantities).
     """
 
-    def __init__(self, controller=None, measurement: str = DEFAULT_MEASUREMENT, ctrl_params=None,
+    def __init__(self, controller=None, measurement: str = DEFAULT_MEASUREMENT, design_params=None,
                  plant_params=None, limits=None, *, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
-                 e_dynamics=DEFAULT_E_DYNAMICS, gains=None, u0=None):
+                 e_dynamics=DEFAULT_E_DYNAMICS, gains=None, u0=None, ctrl_params=None):
+        design_params = renamed("ctrl_params", "design_params", ctrl_params, design_params, where="ClosedLoop")
         check_choice("measurement", measurement, MEASUREMENTS)
         self.measurement = MEASUREMENTS[measurement]
-        self.ctrl_params = PlantParameters() if ctrl_params is None else ctrl_params
-        self.plant_params = self.ctrl_params if plant_params is None else plant_params
-        for name, p in (("ctrl_params", self.ctrl_params), ("plant_params", self.plant_params)):
+        self.design_params = PlantParameters() if design_params is None else design_params
+        self.plant_params = self.design_params if plant_params is None else plant_params
+        for name, p in (("design_params", self.design_params), ("plant_params", self.plant_params)):
             if not isinstance(p, PlantParameters):
                 raise SmibInputError(name, p, "a PlantParameters")
-        self.controller = resolve_controller(controller, gains, self.ctrl_params)
+        self.controller = resolve_controller(controller, gains, self.design_params)
         self.options = ModelOptions(lag, convention, e_dynamics)
         self.limits = self._limits(limits)
         if self.controller is None:
-            eq = self.ctrl_params.equilibrium()
+            eq = self.design_params.equilibrium()
             self.k = (eq.u_f, eq.u_r) if u0 is None else tuple(float(v) for v in u0)
             if len(self.k) != 2 or not all(map(math.isfinite, self.k)):
                 raise SmibInputError("u0", u0, "two finite numbers (u_f, u_r) in pu")
@@ -228,6 +232,14 @@ class ClosedLoop:
         return "Open loop" if self.controller is None else (self.controller.label or self.controller.name)
 
     @property
+    def ctrl_params(self) -> PlantParameters:
+        """Deprecated name of :attr:`design_params` (a :class:`DeprecationWarning`)."""
+        import warnings
+        warnings.warn("ClosedLoop.ctrl_params is deprecated, use ClosedLoop.design_params (the same value)",
+                      DeprecationWarning, stacklevel=2)
+        return self.design_params
+
+    @property
     def closed(self) -> bool:
         """``True`` with a controller (the singular-set tests apply)."""
         return self.controller is not None
@@ -242,6 +254,9 @@ class ClosedLoop:
         return d
 
     def __setstate__(self, d):
+        if "ctrl_params" in d:  # pickled under the old name
+            d = dict(d, design_params=d["ctrl_params"])
+            del d["ctrl_params"]
         self.__dict__.update(d)
         self.kernel = kernel_for(self.controller, self.measurement.x_from, self.options)
 
@@ -263,7 +278,7 @@ class ClosedLoop:
                 "measurement": self.measurement.name, "limits": None if self.limits is None else asdict(self.limits),
                 "lag": self.options.lag, "convention": self.options.convention,
                 "e_dynamics": self.options.e_dynamics, "omega_s": self.plant_params.omega_s,
-                "params": self.ctrl_params.as_dict(), "plant_params": self.plant_params.as_dict()}
+                "params": self.design_params.as_dict(), "plant_params": self.plant_params.as_dict()}
 
     def _limits(self, limits):
         if limits is None or limits is False:
@@ -287,7 +302,7 @@ class ClosedLoop:
 
     def law_vector(self, stage=None, P_m=None, plant=None) -> tuple:
         """``pc``: the law's parameter vector (the measurement model decides whether it follows the stage)."""
-        c = self.ctrl_params
+        c = self.design_params
         if self.measurement.law_sees_stage:
             p = self.plant_params if plant is None else plant
             st = network.prefault(p) if stage is None else stage
@@ -377,7 +392,7 @@ class ClosedLoop:
         With the plant equal to the design and the pre-fault network the equilibrium is the
         analytic one of :meth:`PlantParameters.equilibrium` (no root finding).
         """
-        if stage is None and P_m is None and guess is None and self.plant_params == self.ctrl_params:
+        if stage is None and P_m is None and guess is None and self.plant_params == self.design_params:
             eq = self.plant_params.equilibrium()
             y = np.array([eq.delta, 0.0, eq.E, eq.B_L])
             if np.max(np.abs(self.rhs(y))) < EQ_TOL:
@@ -400,9 +415,9 @@ class ClosedLoop:
             if self.controller is None or not self.kernel.n_law_divisors:
                 self._scale = ()
             else:
-                eq = self.ctrl_params.equilibrium()
+                eq = self.design_params.equilibrium()
                 y = (eq.delta, 0.0, eq.E, eq.B_L)
-                c = self.ctrl_params
+                c = self.design_params
                 diag = self.functions().diag(y, self.plant_vector(plant=c), network.stage_parameter_vector(
                     c, network.prefault(c)), self.k)
                 self._scale = tuple(abs(float(v)) for v in diag[3:])

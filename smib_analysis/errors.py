@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from numbers import Real
 
-__all__ = ["SmibInputError", "check_real", "check_choice"]
+__all__ = ["SmibInputError", "check_real", "check_choice", "renamed"]
 
 
 class SmibInputError(ValueError):
@@ -80,4 +80,20 @@ def check_choice(field: str, value: object, choices) -> object:
     choices = tuple(choices)
     if not isinstance(value, str) or value not in choices:
         raise SmibInputError(field, value, "one of " + ", ".join(repr(c) for c in choices))
+    return value
+
+
+def renamed(old: str, new: str, value: object, current: object = None, *, where: str = "", stacklevel: int = 3):
+    """The value of a deprecated argument ``old`` (renamed ``new``): a :class:`DeprecationWarning` naming the new
+    name; given together with ``new`` (``current`` not ``None``) it is a :class:`SmibInputError`.
+
+    Returns ``value`` when ``old`` was given (``value`` not ``None``), else ``current``.
+    """
+    if value is None:
+        return current
+    import warnings
+    what = f"{where}: " if where else ""
+    if current is not None:
+        raise SmibInputError(f"{what}{old}", value, f"left out: it is the deprecated name of {new}, which is given")
+    warnings.warn(f"{what}{old} is deprecated, use {new} (the same value)", DeprecationWarning, stacklevel=stacklevel)
     return value

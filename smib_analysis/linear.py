@@ -134,14 +134,14 @@ def iosystem(loop: ClosedLoop, name=None):
 
 def _loop(controller, params, design_params, measurement, lag, convention, e_dynamics):
     return LoopSpec(controller, measurement=measurement, options=ModelOptions(lag, convention, e_dynamics),
-                    params=design_params if design_params is not None else params, plant=params).build()
+                    params=design_params if design_params is not None else params, plant_params=params).build()
 
 
 def _equilibrium(loop, guess=None):
     """Physical equilibrium (rad, rad/s, pu, pu) of ``loop`` from ``guess`` (physical; default the design's)."""
     ws = loop.plant_params.omega_s
     if guess is None:
-        eq = loop.ctrl_params.equilibrium()
+        eq = loop.design_params.equilibrium()
         guess = (eq.delta, ws, eq.E, eq.B_L)
     y = loop.equilibrium(guess=np.asarray(guess, float) - [0.0, ws, 0.0, 0.0])
     return y + [0.0, ws, 0.0, 0.0]

@@ -134,7 +134,7 @@ def linear_analysis(params, controllers, *, measurement: str = DEFAULT_MEASUREME
     from . import linear
     from .controllers import get_controller
     from .modal import modal_analysis
-    ctrls = [get_controller(c, design_parameters=params) if isinstance(c, str) else c for c in controllers]
+    ctrls = [get_controller(c, design_params=params) if isinstance(c, str) else c for c in controllers]
     systems = linear.linear_systems(params, ctrls, measurement=measurement)
     return {n: modal_analysis(s) for n, s in systems.items()}, systems
 

@@ -106,6 +106,6 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
         loop = controller
     else:
         loop = LoopSpec(controller, gains, measurement=measurement, limits=limits, params=params,
-                        plant=plant_params).build()
+                        plant_params=plant_params).build()
     return integrate(loop, scenario, engine="events", t_end=t_end, dt_out=dt_out, rtol=rtol, atol=atol, tol=tol,
                      method=method, max_step=max_step, wall_budget=wall_budget, y0=y0)

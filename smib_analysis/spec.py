@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 from .choices import DEFAULT_LIMITS, LIMITS_READINGS
 from .closedloop import DEFAULT_MEASUREMENT, MEASUREMENTS, OPEN_LOOP, ClosedLoop, resolve_controller
-from .errors import SmibInputError, check_choice
+from .errors import SmibInputError, check_choice, renamed
 from .kernel import ModelOptions
 from .parameters import DEFAULT_TR_READING, TR_READINGS, PlantParameters
 from .saturation import Limits
@@ -48,6 +48,23 @@ def _limits_value(limits):
                          + " or a table of its fields)")
 
 
+def _old_names(cls):
+    """Class decorator: ``LoopSpec(..., plant=P)``, the deprecated name of ``plant_params`` (a DeprecationWarning,
+    the same value), is accepted by the dataclass's ``__init__``."""
+    import functools
+    init = cls.__init__
+
+    @functools.wraps(init)
+    def __init__(self, *args, plant=None, **kwargs):
+        if plant is not None:
+            kwargs["plant_params"] = renamed("plant", "plant_params", plant, kwargs.get("plant_params"),
+                                             where="LoopSpec")
+        init(self, *args, **kwargs)
+    cls.__init__ = __init__
+    return cls
+
+
+@_old_names
 @dataclass(frozen=True)
 class LoopSpec:
     """Everything that defines one closed loop (see the module docstring); :meth:`build` makes it.
@@ -71,8 +88,9 @@ class LoopSpec:
         ``lag``, ``convention``, ``e_dynamics`` of :mod:`smib_analysis.model`.
     params : PlantParameters, optional
         The controller's design parameters; default ``PlantParameters.paper(tr_reading)``.
-    plant : PlantParameters, optional
-        The simulated plant; default the design parameters.
+    plant_params : PlantParameters, optional
+        The simulated plant; default the design parameters.  (``plant``, its old name, is deprecated:
+        a :class:`DeprecationWarning`, the same value; so is the attribute ``spec.plant``.)
     u0 : (float, float), optional
         Open loop only: the constant ``(u_f, u_r)`` (pu); default the design's equilibrium inputs.
     system : str
@@ -86,7 +104,7 @@ class LoopSpec:
     limits: object = DEFAULT_LIMITS
     options: ModelOptions = field(default_factory=ModelOptions)
     params: PlantParameters | None = None
-    plant: PlantParameters | None = None
+    plant_params: PlantParameters | None = None
     u0: tuple | None = None
     system: str = DEFAULT_SYSTEM
 
@@ -94,7 +112,7 @@ class LoopSpec:
         check_choice("system", self.system, SYSTEMS)
         check_choice("tr_reading", self.tr_reading, TR_READINGS)
         check_choice("measurement", self.measurement, MEASUREMENTS)
-        for name in ("params", "plant"):
+        for name in ("params", "plant_params"):
             if getattr(self, name) is not None and not isinstance(getattr(self, name), PlantParameters):
                 raise SmibInputError(name, getattr(self, name), "a PlantParameters")
         if not isinstance(self.options, ModelOptions):
@@ -111,8 +129,16 @@ class LoopSpec:
         return PlantParameters.paper(self.tr_reading) if self.params is None else self.params
 
     def plant_parameters(self) -> PlantParameters:
-        """The simulated plant: ``plant``, else the design parameters."""
-        return self.design_parameters() if self.plant is None else self.plant
+        """The simulated plant: ``plant_params``, else the design parameters."""
+        return self.design_parameters() if self.plant_params is None else self.plant_params
+
+    @property
+    def plant(self) -> PlantParameters | None:
+        """Deprecated name of :attr:`plant_params` (a :class:`DeprecationWarning`)."""
+        import warnings
+        warnings.warn("LoopSpec.plant is deprecated, use LoopSpec.plant_params (the same value)", DeprecationWarning,
+                      stacklevel=2)
+        return self.plant_params
 
     def limits_for(self, plant: PlantParameters):
         """The :class:`Limits` of ``plant`` under this spec, or ``None`` for ``"off"``."""
@@ -142,8 +168,9 @@ class LoopSpec:
         (unknown controller, gains for the open loop, limits not containing the equilibrium, ...).
         """
         design = self.design_parameters()
-        plant = design if self.plant is None else self.plant
+        plant = design if self.plant_params is None else self.plant_params
         controller = resolve_controller(self.controller, self.gains, design)
         o = self.options
         return ClosedLoop(controller, self.measurement, design, plant, self.limits_for(plant), lag=o.lag,
                           convention=o.convention, e_dynamics=o.e_dynamics, u0=self.u0)
+

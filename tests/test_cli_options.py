@@ -108,7 +108,7 @@ def test_set_and_gain_reach_the_closed_loop():
     args = argparse.Namespace(sets=["H=3.5"], gains=["c1=5"], tr_reading="first", measurement="oracle",
                               limits="default")
     loop = O.loop_from(args, "backstepping_like")
-    assert loop.ctrl_params.H == 3.5 and loop.plant_params.H == 3.5 and loop.ctrl_params.T_r == 0.2
+    assert loop.design_params.H == 3.5 and loop.plant_params.H == 3.5 and loop.design_params.T_r == 0.2
     assert loop.controller.gains == BacksteppingLikeGains(c1=5.0, c2=10.0, c3=10.0)
     assert loop.measurement.name == "oracle" and loop.limits is not None
 

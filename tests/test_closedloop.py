@@ -23,7 +23,7 @@ def _independent_rhs(loop, y, stage, pm):
     from smib_analysis import model
     from smib_analysis.codegen import compile_expressions
     plant = compile_expressions(model.physical_rhs(), [S.PHYS, (S.u_f, S.u_r), S.PARAM_ORDER])
-    c, p = loop.ctrl_params, loop.plant_params
+    c, p = loop.design_params, loop.plant_params
     d, dw, E, BL = y
     x_net = p if loop.measurement.x_from == "plant" else c
     st = stage if loop.measurement.x_from == "plant" else network.prefault(c)
@@ -69,7 +69,7 @@ def test_equilibrium_is_the_analytic_one_at_the_design_point(name):
 
 
 def test_no_equilibrium_is_none_or_a_clear_error():
-    loop = ClosedLoop(None, ctrl_params=P, plant_params=P.replace(P_m=5.0))  # P_m beyond the transfer limit
+    loop = ClosedLoop(None, design_params=P, plant_params=P.replace(P_m=5.0))  # P_m beyond the transfer limit
     assert loop.find_equilibrium() is None
     with pytest.raises(SmibInputError, match="equilibrium"):
         loop.equilibrium()

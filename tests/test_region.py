@@ -20,7 +20,7 @@ def test_small_grid_open_loop():
     assert c[0, 0]            # the equilibrium itself
     assert not c[2, 2]        # delta0 = 3 rad and +30 rad/s: pole slip
     # each verdict agrees with an independent scalar (LSODA, event-located) run
-    loop = ClosedLoop(None, ctrl_params=p)
+    loop = ClosedLoop(None, design_params=p)
     for i, w in enumerate(res.omega0):
         for j, d in enumerate(res.delta0):
             r = integrate(loop, Scenario("r", (), 10.0), y0=[d, w, eq.E, eq.B_L], dt_out=None,

@@ -154,7 +154,7 @@ def test_plant_differs_from_controller_parameters():
     r = simulate("2", "backstepping_like", plant_params=plant)
     # the run starts at rest: the closed loop's equilibrium, not the plant's own operating point
     # (the law regulates delta to its nominal delta_e)
-    loop = ClosedLoop("backstepping_like", ctrl_params=P, plant_params=plant)
+    loop = ClosedLoop("backstepping_like", design_params=P, plant_params=plant)
     y0 = r.states[0] - [0.0, plant.omega_s, 0.0, 0.0]
     assert np.max(np.abs(loop.rhs(y0))) < 1e-9
     assert abs(r.states[0][0] - plant.delta_e) > 0.01

@@ -47,7 +47,7 @@ def test_build_reads_the_tr_reading_limits_and_options_as_the_loop_constructor_d
     loop = spec.build()
     p = PlantParameters(T_r=0.2)  # the first printed reading, written out independently of TR_READINGS
     ref = ClosedLoop("backstepping_like", "nominal", p, limits=True, lag="printed", convention="tcr_magnitudes")
-    assert loop.plant_params == p and loop.ctrl_params == p
+    assert loop.plant_params == p and loop.design_params == p
     assert loop.limits == ref.limits == Limits.default(p)
     assert loop.options == ref.options and loop.measurement is ref.measurement
     y = ref.equilibrium() + [1e-2, 0.1, 0.0, 0.0]
@@ -56,8 +56,8 @@ def test_build_reads_the_tr_reading_limits_and_options_as_the_loop_constructor_d
 
 def test_build_keeps_a_separate_plant_and_designs_numeric_laws_at_the_design():
     design, plant = PlantParameters.paper(), PlantParameters.paper().replace(P_m=0.9)
-    loop = LoopSpec("lqr", params=design, plant=plant).build()
-    assert loop.plant_params == plant and loop.ctrl_params == design
+    loop = LoopSpec("lqr", params=design, plant_params=plant).build()
+    assert loop.plant_params == plant and loop.design_params == design
     assert loop.controller.design_parameters == design  # the LQR is designed at the design point
     assert LoopSpec("lqr", params=plant).build().controller.design_parameters == plant
 

@@ -107,20 +107,24 @@ def lookup(ref, *, load: bool = True):
     return lookup(plugins.resolve(ref), load=False)
 
 
-def get_controller(name: str, gains=None, design_parameters=None) -> Controller:
+def get_controller(name: str, gains=None, design_params=None, *, design_parameters=None) -> Controller:
     """Instantiate the controller ``name`` (with its paper gains unless ``gains`` is given).
 
     ``name`` is a registry name or the name of a user controller registered in this process
     (:func:`load_controller`, ``--controller SPEC``), found by :func:`lookup`.
 
-    ``design_parameters`` (a :class:`~smib_analysis.parameters.PlantParameters`) is the plant a
+    ``design_params`` (a :class:`~smib_analysis.parameters.PlantParameters`) is the plant a
     design that is computed numerically at fixed parameters (:attr:`Controller.numeric_design`: LQR,
     the linearised law, the conventional regulators) is designed at; the symbolic laws take their
-    parameters when they are evaluated and ignore it.
+    parameters when they are evaluated and ignore it.  ``design_parameters``, its old name, is
+    deprecated (a :class:`DeprecationWarning`, the same value).
     """
+    from ..errors import renamed
+    design_params = renamed("design_parameters", "design_params", design_parameters, design_params,
+                            where="get_controller")
     cls = lookup(name, load=False) if isinstance(name, str) else None
     if cls is None:
         check_choice("controller", name, REGISTRY)
-    if cls.numeric_design and design_parameters is not None:
-        return cls(gains, design_parameters=design_parameters)
+    if cls.numeric_design and design_params is not None:
+        return cls(gains, design_parameters=design_params)
     return cls(gains)

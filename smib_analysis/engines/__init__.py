@@ -162,7 +162,7 @@ def integrate(loop: ClosedLoop, scenarios, *, engine: str = "events", plants=Non
     engine : {"events", "batch"}
         :data:`ENGINES` (see the module docstring).
     plants : PlantParameters or sequence, optional
-        One plant per lane (default: ``loop.plant_params``); the law keeps ``loop.ctrl_params``.
+        One plant per lane (default: ``loop.plant_params``); the law keeps ``loop.design_params``.
     y0 : array (4,) or (L, 4), optional
         Initial ``(delta (rad), omega - omega_s (rad/s), E (pu), B_L (pu))``; default each
         lane's closed-loop equilibrium (:meth:`ClosedLoop.equilibrium`).
