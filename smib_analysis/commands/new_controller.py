@@ -2,7 +2,8 @@
 
 The template (:data:`TEMPLATE`) declares a :class:`~smib_analysis.controllers.declare.UserController`
 that reproduces the paper's law (16) with other gains, its Lyapunov function V3 of (11) and the
-claimed rate (17); it loads with ``--controller FILE:ClassName`` and ``python FILE`` simulates Case 1.
+claimed rate (17); it loads with ``--controller FILE:ClassName``, and ``python FILE`` makes the runs its
+docstring names (:data:`RUNS`: Case 2 at the second printed ``T_r``, Case 1 at the first).
 
 The file is new: an existing path (a file, a folder, a symlink, anything) is never overwritten, the
 folder must exist and the name must end in ``.py``.  The text is written into a temporary file beside
@@ -19,7 +20,7 @@ import tempfile
 
 from . import options as O
 
-__all__ = ["register", "run", "DESCRIPTION", "TEMPLATE", "render", "class_name", "snake_name", "parse_name",
+__all__ = ["register", "run", "DESCRIPTION", "RUNS", "TEMPLATE", "render", "class_name", "snake_name", "parse_name",
            "write_new_file"]
 
 DESCRIPTION = """\
@@ -43,21 +44,34 @@ examples:
 """
 _CLASS_RE = re.compile(r"[A-Z][A-Za-z0-9]{0,39}\Z")
 
-#: the template: ``{name}``, ``{cls}`` are filled in by :func:`render`
+#: the runs of the template's ``python FILE``: (paper case, T_r reading), listed in its docstring
+RUNS = (("2", "second"), ("1", "first"))
+
+#: the template: ``{name}``, ``{cls}``, ``{file}``, ``{runs}`` (the words of :data:`RUNS`) and ``{runs_tuple}``
+#: are filled in by :func:`render`
 TEMPLATE = '''"""{cls}: the paper's law (16) with other gains -- a template of smib-analysis new-controller.
 
-Use it on any command (the class is imported from this file and checked first):
+Use it on any command that takes --controller (the class is imported from this file and checked first):
 
-    smib-analysis simulate --case 1 --controller {file}:{cls}
+    smib-analysis simulate --case 2 --controller {file}:{cls}
+    smib-analysis simulate --case 1 --tr-reading first --controller {file}:{cls}
     smib-analysis report --controller {file}:{cls} --out /tmp/report-{name}
 
-or run this file (python {file}) to simulate Case 1.  Everything below is plain SymPy: the law,
-V and the claimed rate are expressions of the states d.x, the gains d.k.<name> and the plant
-parameters d.p.<name> (PlantParameters field names: M, D, P_m, T_d0, T_r, V_inf, X_d, ...).
-The package checks the declaration when the class is used (the law's shape and symbols, that
-u(x_e) holds the plant at x_e, that V is positive definite near x_e) and studies it beside the
-paper's laws: symbolic checks of V and dV/dt, linearisation, both cases under every reading,
-CCT, robustness, regions of attraction and the claims "your controller vs the paper's".
+Run this file (python {file}) and it makes these runs, each of which completes:
+
+{runs}
+
+In Case 1 at the default T_r = 0.02 s under the "measured" model this law stops in network
+resonance, as the paper's law (16) does (one of the package's findings: smib-analysis simulate
+--case 1 --controller {file}:{cls} says so and which reading completes the run).
+
+Everything below is plain SymPy: the law, V and the claimed rate are expressions of the states d.x,
+the gains d.k.<name> and the plant parameters d.p.<name> (PlantParameters field names: M, D, P_m,
+T_d0, T_r, V_inf, X_d, ...).  The package checks the declaration when the class is loaded (the law's
+shape and symbols, that u(x_e) holds the plant at x_e, that V is positive definite near x_e); the
+report (smib-analysis report --controller) studies it beside the paper's laws: symbolic checks of V
+and dV/dt, linearisation, both cases under every reading, CCT, robustness, regions of attraction and
+the claims "your controller vs the paper's".
 """
 
 from smib_analysis.controllers.declare import UserController
@@ -117,9 +131,9 @@ if __name__ == "__main__":
 
     ctrl = {cls}()
     print(ctrl)
-    # law (16) stops in network resonance in Case 1 at the default T_r = 0.02 s under the "measured" model
-    # (one of the package's findings: smib-analysis simulate --case 1 explains it); at T_r = 0.2 s it completes
-    for case, reading in (("2", "second"), ("1", "first")):
+    # the runs the docstring names: (case, T_r reading); Case 1 at the default reading "second" (T_r = 0.02 s)
+    # stops in network resonance, at "first" (T_r = 0.2 s) it completes
+    for case, reading in {runs_tuple}:
         loop = LoopSpec(ctrl, tr_reading=reading).build()
         result = simulate(get_case(case), loop)
         print(f"Case {{case}} (T_r reading {{reading}}): {{result.status}} ({{result.message}}); "
@@ -166,7 +180,9 @@ def render(name: str, file: str, cls: str | None = None) -> str:
                                            "(at most 40 characters)")
     if name in REGISTRY or name == "open_loop":
         raise SmibInputError("NAME", name, "a name that is not a registry controller or 'open_loop'")
-    return TEMPLATE.format(name=name, cls=cls or class_name(name), file=file)
+    from ..parameters import TR_READINGS
+    runs = "\n".join(f"    Case {c} at T_r = {TR_READINGS[r]:g} s (the {r} printed reading)" for c, r in RUNS)
+    return TEMPLATE.format(name=name, cls=cls or class_name(name), file=file, runs=runs, runs_tuple=repr(RUNS))
 
 
 def write_new_file(path, text: str, what: str = "--out") -> str:
