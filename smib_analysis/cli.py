@@ -77,6 +77,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for name in COMMAND_MODULES:
         importlib.import_module(f"{__package__}.commands.{name}").register(sub)
+    parser.commands = dict(sub.choices)  # name (and alias) -> the command's parser: its options name the errors
     no_cache = {"action": "store_true", "help": "do not read or write the persistent cache of derivations"}
     parser.add_argument("--no-cache", **no_cache)
     for command in {id(c): c for c in sub.choices.values()}.values():  # also after the command (aliases once)
@@ -185,16 +186,17 @@ def main(argv=None) -> int:
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else EXIT_INPUT)
     _check_mplbackend()
     off = importlib.import_module(f"{__package__}.cache").turned_off() if args.no_cache else contextlib.nullcontext()
+    command = getattr(parser, "commands", {}).get(args.command)
     with off, _signals(), warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            return _run(args)
+            return _run(args, getattr(command, "_actions", ()))
         except Interrupted as exc:  # also when it arrives while another error is being reported
             _stderr(f"interrupted by {_SIGNAL_NAMES.get(exc.signum, exc.signum)}")
             return 128 + exc.signum
 
 
-def _run(args) -> int:
+def _run(args, actions=()) -> int:
     try:
         from .commands.options import check_paths
         check_paths(args)  # inputs are never outputs: judged for every command before it runs
@@ -202,7 +204,8 @@ def _run(args) -> int:
         sys.stdout.flush()
         return code
     except SmibInputError as exc:
-        _stderr(f"error: {exc}")
+        from .commands.options import option_error
+        _stderr(f"error: {option_error(exc, args, actions)}")  # named by the option given (or its default)
         return EXIT_INPUT
     except Interrupted:
         raise

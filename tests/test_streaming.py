@@ -177,7 +177,7 @@ def test_study_folder_guard(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert cli_main(run + ["."]) == 2
     errs = capsys.readouterr().err.strip().splitlines()
-    assert len(errs) == 5 and all(e.startswith("smib-analysis: error: out = ") for e in errs)
+    assert len(errs) == 5 and all(e.startswith("smib-analysis: error: --out = ") for e in errs)
     assert "--force" not in " ".join(errs)
     assert cli_main(run + [str(tmp_path / "empty")]) == 0  # a new folder is created and marked
     assert (tmp_path / "empty" / STUDY_MARKER).is_file()

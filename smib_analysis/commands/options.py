@@ -30,7 +30,7 @@ __all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_
            "add_integrator", "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
            "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
            "limits_from", "refuse_limits", "STUDY_LIMITS_HELP", "spec_from", "loop_from", "check_outputs", "check_paths", "emit", "wants_text",
-           "integrator_kwargs", "PlainFormatter", "SYSTEM_NAMES", "CASE_SOURCE_NAMES", "add_system", "two_area_from"]
+           "integrator_kwargs", "PlainFormatter", "option_error", "parse_names", "SYSTEM_NAMES", "CASE_SOURCE_NAMES", "add_system", "two_area_from"]
 
 #: the T_r readings (:data:`smib_analysis.choices.TR_READINGS`)
 TR_READING_NAMES = tuple(C.TR_READINGS)
@@ -279,8 +279,9 @@ def refuse_limits(args, study: str) -> None:
     """A study whose tasks integrate without actuator limits: ``--limits`` on is one line, exit 2 (before any work)."""
     from ..errors import SmibInputError
     if limits_from(args):
-        raise SmibInputError("limits", args.limits, f"{C.DEFAULT_LIMITS!r}: the {study} study integrates its closed "
-                                                    "loops without actuator limits (limits: simulate, linear, report)")
+        raise SmibInputError("--limits", args.limits, f"{C.DEFAULT_LIMITS!r}: the {study} study integrates its "
+                                                      "closed loops without actuator limits (limits: simulate, linear, "
+                                                      "report)")
 
 
 def spec_from(args, controller: str, params=None):
@@ -324,7 +325,7 @@ def executor_from(args):
     from ..errors import SmibInputError
     from ..executor import Executor
     if args.resume and not args.out:
-        raise SmibInputError("resume", True, "only with --out DIR (the folder of the study to continue)")
+        raise SmibInputError("--resume", True, "only with --out DIR (the folder of the study to continue)")
     if args.out:
         from ..fileio import StudyFolder
         StudyFolder(args.out, resume=args.resume)  # the path itself is judged when the study opens it
@@ -360,7 +361,7 @@ def check_outputs(*paths) -> None:
     from ..fileio import check_output
     given = [p for p in paths if p is not None]
     if sum(p == STDOUT for p in given) > 1:
-        raise SmibInputError("output", STDOUT, "standard output for one of --json, --csv only")
+        raise SmibInputError("--json, --csv", STDOUT, "standard output for one of them only")
     for p in given:
         if p != STDOUT:
             check_output(p)
@@ -392,6 +393,45 @@ def check_paths(args) -> None:
                 inputs.append((f"--{name}", m.group(1) if m else v))
     outputs = [(f"--{name}", v) for name in OUTPUT_OPTIONS for v in values(name)]
     check_distinct(outputs, inputs)
+
+
+def option_error(exc, args, actions):
+    """``exc`` (a :class:`~smib_analysis.errors.SmibInputError` of a command) naming the option the user gave.
+
+    The package's functions name their own arguments (``wall_budget``, ``t_end``, ``H``, "output file"); on the
+    command line the error names the option instead: the option whose destination is the field
+    (``--wall-budget``, ``--t-end``), ``--set H`` / ``--gain c1`` for an assignment, ``--csv: output file`` for
+    a file the user named; an option the user did not give whose own default is the bad value is named as that
+    default (``--workers (default)``); a value from elsewhere (a config file) keeps its field.  A field that is
+    already an option, or matches none, is kept.  ``actions`` are the command parser's argparse actions.
+    """
+    from ..errors import SmibInputError
+    field = str(exc.field)
+    if field.startswith("-") or field == "NAME":
+        return exc
+    options = [(a.dest, a.option_strings[-1], a.default) for a in actions if a.option_strings and a.dest != "help"]
+    for dest, opt, default in options:
+        if field.replace("-", "_").lower() == dest:
+            if getattr(args, dest, default) != default:
+                return SmibInputError(opt, exc.value, exc.allowed)
+            if exc.value == default:  # the option's own default (not a value from a config file)
+                return SmibInputError(f"{opt} (default)", exc.value, exc.allowed)
+            return exc
+    for dest, opt in (("sets", "--set"), ("gains", "--gain")):
+        name = field.rsplit(".", 1)[-1]  # a gain's field is Gains.name
+        if name in parse_names(getattr(args, dest, None)) and (name == field or dest == "gains"):
+            return SmibInputError(f"{opt} {name}", exc.value, exc.allowed)
+    if isinstance(exc.value, str):
+        for dest, opt, default in options:
+            v = getattr(args, dest, None)
+            if v != default and (v == exc.value or (isinstance(v, list) and exc.value in v)):
+                return SmibInputError(f"{opt}: {field}", exc.value, exc.allowed)
+    return exc
+
+
+def parse_names(items) -> list:
+    """The NAMEs of ``NAME=VALUE`` items (``--set``, ``--gain``), unchecked."""
+    return [str(i).partition("=")[0].strip() for i in items or ()]
 
 
 def emit(path, text: str) -> None:

@@ -67,7 +67,7 @@ def _csv_fits(args) -> None:
     from ..errors import SmibInputError
     size, limit = (args.n, "MAX_DRAWS") if args.study == "robustness" else (args.n * args.n, "MAX_REGION_POINTS")
     if size > bounds.LIMITS[limit][0]:
-        raise SmibInputError("csv", args.csv, f"a table of at most {limit} = {bounds.LIMITS[limit][0]} rows per "
+        raise SmibInputError("--csv", args.csv, f"a table of at most {limit} = {bounds.LIMITS[limit][0]} rows per "
                                               "controller (with --out the parts in DIR are the table)")
 
 
@@ -83,7 +83,7 @@ def run(args) -> int:
     measurement = args.measurement or C.DEFAULT_MEASUREMENT
     if args.study == "region" and measurement != C.DEFAULT_MEASUREMENT:
         from ..errors import SmibInputError
-        raise SmibInputError("measurement", measurement, f"{C.DEFAULT_MEASUREMENT!r}: the region study integrates "
+        raise SmibInputError("--measurement", measurement, f"{C.DEFAULT_MEASUREMENT!r}: the region study integrates "
                                                          "its closed loops with the default measurement model only")
     O.check_outputs(args.csv, args.json)  # judged before the sweep (smib_analysis.fileio)
     if args.csv is not None and args.out:
