@@ -198,10 +198,10 @@ def test_missing_toml_file(tmp_path):
 
 
 CLI_CASES = [
-    ("t-end negative", ["simulate", "--t-end", "-1"], "t_end", POS),
-    ("t-end zero", ["simulate", "--t-end", "0"], "t_end", POS),
-    ("t-end nan", ["simulate", "--t-end", "nan"], "t_end", POS),
-    ("t-end inf", ["simulate", "--t-end", "inf"], "t_end", POS),
+    ("t-end negative", ["simulate", "--t-end", "-1"], "--t-end", POS),
+    ("t-end zero", ["simulate", "--t-end", "0"], "--t-end", POS),
+    ("t-end nan", ["simulate", "--t-end", "nan"], "--t-end", POS),
+    ("t-end inf", ["simulate", "--t-end", "inf"], "--t-end", POS),
     ("t-end not a number", ["simulate", "--t-end", "ten"], "--t-end", "invalid float value"),
     ("t-end before the events", ["simulate", "--t-end", "0.7"], "event[1].t", "before t_end"),
     ("case 3", ["simulate", "--case", "3"], "case", "'1', '2'"),
@@ -267,4 +267,4 @@ def test_cli_subprocess_bad_value_has_no_traceback():
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2
     assert r.stderr.strip().splitlines() == [
-        "smib-analysis: error: t_end = -1.0 is invalid: allowed a finite real in (0.0, inf)"]
+        "smib-analysis: error: --t-end = -1.0 is invalid: allowed a finite real in (0.0, inf)"]

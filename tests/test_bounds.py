@@ -172,7 +172,7 @@ def test_cct_search_range_and_study_size_are_bounded():
 @pytest.mark.parametrize("argv, names", [
     (["sweep", "--n", "100000"], ("n = 100000", "MAX_DRAWS")),
     (["sweep", "--study", "region", "--n", "1000"], ("n_delta * n_omega", "MAX_REGION_POINTS")),
-    (["simulate", "--t-end", "1e9"], ("t_end", "MAX_T_END")),
+    (["simulate", "--t-end", "1e9"], ("--t-end", "MAX_T_END")),
     (["sweep", "--n", "1" + "0" * 400], ("n = ", "(0.0, inf)")),
 ], ids=["sweep draws", "region grid", "simulate horizon", "n beyond float"])
 def test_cli_absurd_sizes_exit_2_one_line_at_once(argv, names, capsys):

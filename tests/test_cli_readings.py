@@ -107,7 +107,7 @@ def test_what_a_study_cannot_run_is_one_line_and_exit_2_before_the_study(argv, s
     code, out, err = run_cli(argv + ["--quiet"], capsys)
     assert code == 2 and seen == {} and out == ""
     line = err.strip()
-    assert "\n" not in line and line.startswith(f"smib-analysis: error: {field} = ") and study[0] in line.lower(), line
+    assert "\n" not in line and line.startswith(f"smib-analysis: error: --{field} = ") and study[0] in line.lower(), line
     # the default is accepted: the study is called
     ok = [a for a in argv if a not in ("--limits", "default", "--measurement", "oracle")]
     with pytest.raises(_Stop):

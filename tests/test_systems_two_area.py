@@ -267,7 +267,7 @@ def test_list_shows_the_systems(capsys):
 
 @pytest.mark.parametrize("argv,needle", [
     (["linear", "--system", "nine-bus"], "--system"),
-    (["powerflow", "--system", "two-area", "--svc-bus", "11"], "svc_bus = 11"),
+    (["powerflow", "--system", "two-area", "--svc-bus", "11"], "--svc-bus = 11"),
     (["powerflow", "--system", "two-area", "--svc-bus", "1"], "other than the slack bus"),
     (["linear", "--system", "two-area", "--set", "H=3"], "--set"),
     (["linear", "--svc-bus", "7"], "only with --system two-area"),

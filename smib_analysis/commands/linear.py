@@ -20,6 +20,7 @@ and rightmost eigenvalue (:func:`~smib_analysis.systems.two_area_study.linear_st
 
 from __future__ import annotations
 
+from .. import choices as C
 from . import options as O
 
 __all__ = ["register", "run", "DESCRIPTION"]
@@ -31,9 +32,12 @@ frequencies (rad/s) and participation factors of the open loop and of every clos
 Every system is linearised exactly in the physical states (delta, omega, E, B_L); the
 numerically designed controllers (LQR, linearised law, conventional) are designed at the
 analysed plant: the paper's parameters at the chosen T_r reading with the --set changes,
-as in the report's small-signal section.  Actuator limits are inactive at x_e, and the
-three measurement models give the same linearisation there (at x_e of the pre-fault network
-the controller's rebuilt or oracle x equals the measured one), so neither option applies.
+as in the report's small-signal section.  --tr-reading, --measurement and --limits mean what
+they mean on simulate, cct, sweep and report and build the same loops: the loops are linearised
+under the chosen measurement model (at x_e of the pre-fault network the controller's rebuilt or
+oracle x equals the measured one, so the three give the same linearisation) and, with --limits,
+built with the actuator limits as simulate builds them (their default bounds contain x_e and are
+inactive there, so the linearisation is the same; the table's header says so).
 
 examples:
   smib-analysis linear
@@ -48,7 +52,11 @@ def register(subparsers):
     """Add the ``linear`` sub-command."""
     p = subparsers.add_parser("linear", help="linear analysis at x_e: eigenvalues, damping, participation factors",
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
-    O.add_readings(p, measurement=False, limits=False)
+    O.add_readings(p, measurement_help="what the controller measures (the same at x_e for the three, see above): "
+                   + O.described(C.MEASUREMENTS, C.DEFAULT_MEASUREMENT),
+                   limits_help="actuator limits (a bare --limits: default): the loops are built with them, as "
+                               "simulate builds them; inactive at x_e, they leave the linearisation unchanged: "
+                               + O.described(C.LIMITS_READINGS, C.DEFAULT_LIMITS))
     O.add_overrides(p, gains=False)
     O.add_user_controllers(p, "a closed loop to analyse besides the open loop (default: every registry "
                               "controller)", names=True)
@@ -64,8 +72,9 @@ def _same(a: complex, b: complex, rel: float = 1e-6) -> bool:
     return abs(a - b) <= tol or (a.imag != 0 and abs(a - b.conjugate()) <= tol)
 
 
-def _table(params, measurement, results, labels):
-    lines = [f"Linearisation at x_e (T_r = {params.T_r:g} s, measurement {measurement}), physical states "
+def _table(params, measurement, results, labels, limits=False):
+    lim = ", actuator limits on (inactive at x_e)" if limits else ""
+    lines = [f"Linearisation at x_e (T_r = {params.T_r:g} s, measurement {measurement}{lim}), physical states "
              f"(delta, omega, E, B_L)"]
     for name, r in results.items():
         lines.append(f"\n{labels.get(name, name)} [{name}]")
@@ -123,11 +132,14 @@ def _two_area_closed_loops(system, names, json_out) -> int:
 def _run_two_area(args) -> int:
     import json
 
+    from ..errors import SmibInputError
     from ..systems.two_area_linear import two_area_modes
+    for opt, value in (("--measurement", args.measurement), ("--limits", args.limits)):
+        if value is not None:
+            raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
     O.check_outputs(args.json)
     names, args.controller = args.controller, None
     if names:
-        from ..errors import SmibInputError
         from ..systems.two_area_study import CONTROLLERS
         for n in names:
             if n not in CONTROLLERS:
@@ -161,12 +173,16 @@ def run(args) -> int:
 
     O.check_outputs(args.json)
     params = O.plant_from(args)
+    measurement, limits = args.measurement or C.DEFAULT_MEASUREMENT, bool(O.limits_from(args))
     if args.controller is None:  # the registry's controllers: the answer is cached (a warm run imports no SymPy)
         from .. import cache
-        out = json.loads(cache.get_or_compute("commands", {"what": "linear command", "params": params.as_dict()},
-                                              lambda: json.dumps(_compute(params, None)), codec="text"))
+        key = {"what": "linear command", "params": params.as_dict()}
+        if measurement != C.DEFAULT_MEASUREMENT or limits:  # the default's key is the one it always had
+            key.update(measurement=measurement, limits=limits)
+        out = json.loads(cache.get_or_compute("commands", key, lambda: json.dumps(
+            _compute(params, None, measurement, args if limits else None)), codec="text"))
     else:
-        out = _compute(params, args.controller)
+        out = _compute(params, args.controller, measurement, args if limits else None)
     if args.json is not None:
         O.emit(args.json, json.dumps(out["payload"], indent=1))
     if O.wants_text(args.json):
@@ -174,14 +190,20 @@ def run(args) -> int:
     return 0
 
 
-def _compute(params, controllers) -> dict:
-    """``{"payload": the JSON of every system, "table": the text table}`` for ``--controller`` values (or all)."""
-    from ..closedloop import DEFAULT_MEASUREMENT as measurement
+def _compute(params, controllers, measurement=C.DEFAULT_MEASUREMENT, limits_args=None) -> dict:
+    """``{"payload": the JSON of every system, "table": the text table}`` for ``--controller`` values (or all).
+
+    ``limits_args``: the options of ``--limits`` (on): each loop is first built with the limits (its spec, as
+    simulate builds it: a bad combination is refused the same way).
+    """
     from ..controllers import available_controllers
     from ..pipeline import linear_analysis
     from ..plotting import controller_label
 
     names = O.controller_names(controllers, open_loop=False) or available_controllers()
+    if limits_args is not None:
+        for n in ("open_loop", *names):
+            O.loop_from(limits_args, n, params)
     results, _ = linear_analysis(params, names, measurement=measurement)
     payload = {}
     for name, r in results.items():
@@ -189,4 +211,4 @@ def _compute(params, controllers) -> dict:
         payload[name] = {k: d[k] for k in ("eigenvalues", "damping", "wn", "participation", "modes")}
         payload[name]["states"] = d["states"]
     return {"payload": payload, "table": _table(params, measurement, results,
-                                                {n: controller_label(n) for n in results})}
+                                                {n: controller_label(n) for n in results}, limits_args is not None)}
