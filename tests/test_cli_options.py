@@ -53,7 +53,7 @@ def test_help_lists_allowed_values(capsys):
 
 
 @pytest.mark.parametrize("command, measurement, limits", [("simulate", True, True), ("cct", True, True),
-                                                          ("sweep", True, True), ("linear", False, False),
+                                                          ("sweep", True, True), ("linear", True, True),
                                                           ("report", True, True)])
 def test_every_command_takes_the_readings(command, measurement, limits, capsys):
     _, out, _ = run_cli([command, "--help"], capsys)

@@ -23,7 +23,7 @@ def test_linear_open_loop_svc_pole_follows_the_reading(reading, t_r, capsys):
 
 
 def test_linear_is_the_pipelines_and_the_measurement_model_does_not_apply(capsys):
-    """`linear` has no --measurement: the three models give the same linearisation at x_e."""
+    """The three measurement models give the same linearisation at x_e (`linear --measurement` builds each)."""
     from smib_analysis.controllers import available_controllers
     from smib_analysis.parameters import PlantParameters
     from smib_analysis.pipeline import linear_analysis
@@ -37,7 +37,7 @@ def test_linear_is_the_pipelines_and_the_measurement_model_does_not_apply(capsys
         assert np.allclose(got[name]["eigenvalues"], ev, rtol=1e-12, atol=1e-12)
         for m in ("nominal", "oracle"):
             assert np.allclose(ref[m][name].as_dict()["eigenvalues"], ev, rtol=1e-9, atol=1e-9), (name, m)
-    assert run_cli(["linear", "--measurement", "nominal"], capsys)[0] == 2
+    assert run_cli(["linear", "--measurement", "nominal"], capsys)[0] == 0
 
 
 @pytest.mark.parametrize("reading, cct, censored", [("first", 2.0, True), ("second", 0.0, False)])
