@@ -59,7 +59,7 @@ examples:
 
 With --system two-area the open loop is simulated (constant field voltages, mechanical powers and
 SVC input; --controller, --case, --scenario, --set, --gain, --measurement, --limits, --csv and
---wall-budget are the SMIB's and are refused, except the default --controller, which is unused).
+--wall-budget are the SMIB's and are refused, except --controller open_loop, which is that open loop).
 """
 
 #: the controller simulated when --controller is not given
