@@ -32,10 +32,11 @@ def markup(html: str):
     return Markup(html)
 
 
-def _finalize(value):
-    """Every printed value: markup as it is, anything else escaped by :func:`.escape.html_text`."""
-    from markupsafe import Markup
-    return value if isinstance(value, Markup) else Markup(html_text(value))
+def _finalizer(Markup):
+    """The environment's ``finalize``: markup as it is, any other value escaped by :func:`.escape.html_text`."""
+    def finalize(value):
+        return value if isinstance(value, Markup) else Markup(html_text(value))
+    return finalize
 
 
 def _inline(text):
@@ -52,8 +53,9 @@ def _rendered(block, *args):
 def environment():
     """The Jinja2 environment of the report: autoescaping on, templates from this package, strict undefined."""
     import jinja2
+    from markupsafe import Markup
     env = jinja2.Environment(loader=jinja2.PackageLoader(__package__, TEMPLATE_DIR), autoescape=True,
-                             finalize=_finalize, undefined=jinja2.StrictUndefined, trim_blocks=True,
+                             finalize=_finalizer(Markup), undefined=jinja2.StrictUndefined, trim_blocks=True,
                              lstrip_blocks=True, keep_trailing_newline=True, auto_reload=False)
     env.filters.update(inline=_inline, rendered=_rendered)
     return env
