@@ -59,7 +59,7 @@ def test_help_lists_allowed_values(capsys):
 
 
 @pytest.mark.parametrize("command, measurement, limits", [("simulate", True, True), ("cct", True, True),
-                                                          ("sweep", True, True), ("linear", False, False),
+                                                          ("sweep", True, True), ("linear", True, True),
                                                           ("report", True, True)])
 def test_every_command_takes_the_readings(command, measurement, limits, capsys):
     _, out, _ = run_cli([command, "--help"], capsys)
@@ -114,7 +114,7 @@ def test_set_and_gain_reach_the_closed_loop():
     args = argparse.Namespace(sets=["H=3.5"], gains=["c1=5"], tr_reading="first", measurement="oracle",
                               limits="default")
     loop = O.loop_from(args, "backstepping_like")
-    assert loop.ctrl_params.H == 3.5 and loop.plant_params.H == 3.5 and loop.ctrl_params.T_r == 0.2
+    assert loop.design_params.H == 3.5 and loop.plant_params.H == 3.5 and loop.design_params.T_r == 0.2
     assert loop.controller.gains == BacksteppingLikeGains(c1=5.0, c2=10.0, c3=10.0)
     assert loop.measurement.name == "oracle" and loop.limits is not None
 
@@ -153,7 +153,7 @@ def test_gain_changes_the_run_like_the_api(capsys):
 
 @pytest.mark.parametrize("argv,needle", [
     (["linear", "--system", "nine-bus"], "--system"),
-    (["powerflow", "--system", "two-area", "--svc-bus", "11"], "svc_bus = 11"),
+    (["powerflow", "--system", "two-area", "--svc-bus", "11"], "--svc-bus = 11"),
     (["powerflow", "--system", "two-area", "--svc-bus", "1"], "other than the slack bus"),
     (["linear", "--system", "two-area", "--set", "H=3"], "--set"),
     (["linear", "--svc-bus", "7"], "only with --system two-area"),
@@ -176,7 +176,7 @@ def test_what_a_study_cannot_run_is_one_line_and_exit_2_before_the_study(argv, s
     code, out, err = run_cli(argv + ["--quiet"], capsys)
     assert code == 2 and seen == {} and out == ""
     line = err.strip()
-    assert "\n" not in line and line.startswith(f"smib-analysis: error: {field} = ") and study[0] in line.lower(), line
+    assert "\n" not in line and line.startswith(f"smib-analysis: error: --{field} = ") and study[0] in line.lower(), line
     # the default is accepted: the study is called
     ok = [a for a in argv if a not in ("--limits", "default", "--measurement", "oracle")]
     with pytest.raises(StopCommand):

@@ -105,8 +105,13 @@ def stale(pkg: pathlib.Path = PKG, tests: pathlib.Path = TESTS, exempt=EXEMPT) -
 def orphans(pkg: pathlib.Path = PKG, tests: pathlib.Path = TESTS) -> list[str]:
     """Test modules outside ``tests/concerns/`` that mirror no package module."""
     mirrored = {mirror_of(p, pkg, tests) for p in pkg.rglob("*.py")}
+
+    def topic_of_a_module(t: pathlib.Path) -> bool:
+        # ``test_<module>_<topic>.py`` beside ``test_<module>.py``'s place: more tests of that module
+        return any(m.parent == t.parent and t.stem.startswith(m.stem + "_") for m in mirrored)
+
     return sorted(str(t.relative_to(tests)) for t in tests.rglob("test_*.py")
-                  if t.relative_to(tests).parts[0] != CONCERNS and t not in mirrored)
+                  if t.relative_to(tests).parts[0] != CONCERNS and t not in mirrored and not topic_of_a_module(t))
 
 
 def test_every_module_has_its_test_module_or_an_exemption():
@@ -137,14 +142,16 @@ def test_the_layout_checks_can_fail(tmp_path):
     for f in ("__init__.py", "a.py", "b.py", "sub/__init__.py", "sub/c.py"):
         (pkg / f).parent.mkdir(parents=True, exist_ok=True)
         (pkg / f).write_text("")
-    for f in ("test_pkg.py", "test_a.py", "sub/test_sub.py", "sub/test_zzz.py", "concerns/test_x.py"):
+    for f in ("test_pkg.py", "test_a.py", "test_a_more.py", "test_ab.py", "sub/test_sub.py", "sub/test_zzz.py",
+              "sub/test_a_x.py", "concerns/test_x.py"):
         (tests / f).parent.mkdir(parents=True, exist_ok=True)
         (tests / f).write_text("")
     assert untested(pkg, tests, {}) == ["pkg.b", "pkg.sub.c"]
     assert untested(pkg, tests, {"pkg.b": "why", "pkg.sub.c": "why"}) == []
     assert stale(pkg, tests, {"pkg.a": "has tests/test_a.py", "pkg.gone": "no such module", "pkg.b": "why"}) \
         == ["pkg.a", "pkg.gone"]
-    assert orphans(pkg, tests) == ["sub/test_zzz.py"]
+    # test_a_more.py is more of a's tests; test_ab.py and sub/test_a_x.py mirror no module of their folder
+    assert orphans(pkg, tests) == ["sub/test_a_x.py", "sub/test_zzz.py", "test_ab.py"]
 
 
 # ------------------------------------------------------------------ references to test files
