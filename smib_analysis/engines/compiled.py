@@ -68,6 +68,20 @@ def _lane_impl():
     return _IMPL["lane"]
 
 
+def _stop_tests(loop) -> tuple:
+    """``(kind, ng, nd)`` of the compiled lane's stop tests (:func:`.dopri_numba.margins`) for ``loop``.
+
+    A :class:`~smib_analysis.closedloop.ClosedLoop` (the SMIB): kind 0, the guards of
+    :meth:`ClosedLoop.guards` from its diagnostics (``ng = -1``: counted in the lane), ``nd = 3 +`` the
+    law's divisors.  A loop whose kernel writes its stop-test margins as its diagnostics (a
+    multi-machine loop, ``loop.margin_diagnostics`` of them, one per :meth:`guards` entry): kind 1.
+    """
+    m = getattr(loop, "margin_diagnostics", None)
+    if m is not None:
+        return 1, int(m), int(m)
+    return 0, -1, 3 + loop.kernel.n_law_divisors
+
+
 def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, max_step=math.inf, band=None, target=None,
              delta_low=None, freeze=(), max_nfev=200_000) -> dict:
     """One lane in compiled code; returns the raw lane for :func:`smib_analysis.engines.sampling.assemble_lane`.
@@ -85,19 +99,22 @@ def run_lane(loop, scenario, plant, y0, *, grid, rtol, atol, max_step=math.inf, 
     th = np.array([CL.DELTA_MARGIN if delta_low is None else delta_low, math.pi - CL.DELTA_MARGIN,
                    CL.XEQ_RATIO, CL.POWER_EPS, CL.LAW_SINGULAR_RATIO])
     scales = np.array(loop.law_scales(), float)
-    frozen = np.ones(4)
+    y0 = np.array(y0, float)
+    nx = y0.size
+    kind, ng, nd = _stop_tests(loop)
+    frozen = np.ones(nx)
     for i in freeze or ():
         frozen[i] = 0.0
     g = np.empty(0) if grid is None else np.ascontiguousarray(grid[grid < scenario.t_end], dtype=float)
     n = g.size + 2 * nseg + 2
-    ts, segi, ys, yend = np.empty(n), np.empty(n, np.int64), np.empty((n, 4)), np.empty(4)
+    ts, segi, ys, yend = np.empty(n), np.empty(n, np.int64), np.empty((n, nx)), np.empty(nx)
     use_band = band is not None
-    b = np.ones(4) if band is None else np.array(band, float)  # copies: numba wants writable arrays
-    tg = np.zeros(4) if target is None else np.array(target, float)
+    b = np.ones(nx) if band is None else np.array(band, float)  # copies: numba wants writable arrays
+    tg = np.zeros(nx) if target is None else np.array(target, float)
     status, guard, t_stop, nfev, ns = _lane_impl()(
-        kern, np.array(y0, float), tseg, pp, pc, np.asarray(loop.k, float), th, scales, loop.closed, frozen,
+        kern, y0, tseg, pp, pc, np.asarray(loop.k, float), th, scales, loop.closed, frozen,
         float(rtol), float(atol), float(min(max_step, 1e300)), int(max_nfev // 7), b, tg, use_band, g, ts, segi,
-        ys, yend, 3 + loop.kernel.n_law_divisors)
+        ys, yend, nd, kind, ng)
     name = STATUS[status]
     iseg = int(segi[ns - 1]) if ns else 0
     if name == "ok":

@@ -54,10 +54,18 @@ def flux_decay_system(models=("Bus", "Line", "PV", "Slack", "PQ", "GENROU", "Tog
     toggle : bool
         Include the case's line trip (``Toggle``, irrelevant to ``EIG``).
     """
+    ss = _flux_decay_devices(tuple(m for m in models if toggle or m != "Toggle"))
+    ss.setup()
+    return ss
+
+
+def _flux_decay_devices(models):
+    """An ANDES ``System`` holding the transcribed devices of ``models``, every GENROU reduced to flux decay
+    (:data:`FLUX_DECAY_FIELDS`); not set up (events may still be added)."""
     andes = _andes()
     ss = andes.System(default_config=True, no_output=True)
     for model, rows in kundur_data.table_dicts().items():
-        if model not in models or (model == "Toggle" and not toggle):
+        if model not in models:
             continue
         for row in rows:
             row = dict(row)
@@ -65,7 +73,6 @@ def flux_decay_system(models=("Bus", "Line", "PV", "Slack", "PQ", "GENROU", "Tog
                 for f in FLUX_DECAY_FIELDS:
                     row[f] = row["xd1"]
             ss.add(model, row)
-    ss.setup()
     return ss
 
 
@@ -102,18 +109,7 @@ def andes_tds(scenario, tstep: float, tol: float = 1e-10):
         Wall time of ``TDS.run()`` (s).
     """
     import time
-    ss_models = ("Bus", "Line", "PV", "Slack", "PQ", "GENROU")
-    andes = _andes()  # events are devices, added before setup
-    ss = andes.System(default_config=True, no_output=True)
-    for model, rows in kundur_data.table_dicts().items():
-        if model not in ss_models:
-            continue
-        for row in rows:
-            row = dict(row)
-            if model == "GENROU":
-                for f in FLUX_DECAY_FIELDS:
-                    row[f] = row["xd1"]
-            ss.add(model, row)
+    ss = _flux_decay_devices(("Bus", "Line", "PV", "Slack", "PQ", "GENROU"))  # events are devices, added before setup
     n_toggle = 0
     stages, times = scenario.stages, scenario.times
     for i in range(1, len(stages)):

@@ -155,14 +155,14 @@ class TwoAreaSystem:
         b_sh = smib_model.SVC_CONVENTIONS[self.convention]  # linear in B_L: B_sh = b0 + slope B_L
         b0 = float(b_sh.subs({S.B_L: 0.0, S.B_C: self.B_C}))
         slope = float(b_sh.subs({S.B_L: 1.0, S.B_C: self.B_C})) - b0
-        k = n + c.bus_index(self.svc_bus)
-        out = np.empty((x.shape[0], len(c.bus_ids)), complex)
-        for r, row in enumerate(x):
-            Yb = Y[n:, n:].copy()
-            Yb[k - n, k - n] += 1j * (b0 + slope * row[-1])
-            e = row[2 * n:3 * n] * np.exp(1j * row[:n])
-            out[r] = np.linalg.solve(Yb, -Y[n:, :n] @ e)
-        return out
+        k = n + c.bus_index(self.svc_bus) - n
+        nb = len(c.bus_ids)
+        # every sample's network at once (a stack of matrices; one LAPACK solve each)
+        Yb = np.broadcast_to(Y[n:, n:], (x.shape[0], nb, nb)).copy()
+        Yb[:, k, k] += 1j * (b0 + slope * x[:, -1])
+        e = x[:, 2 * n:3 * n] * np.exp(1j * x[:, :n])
+        rhs = -np.einsum("bj,rj->rb", Y[n:, :n], e)
+        return np.linalg.solve(Yb, rhs[:, :, None])[:, :, 0]
 
     def parameter_vector(self, out_of_service=(), shunts=None) -> np.ndarray:
         """Numeric values of :attr:`TwoAreaSymbols.params` (units there) for a network stage

@@ -8,12 +8,13 @@ fault shunts; every stage has its own Kron-reduced network (:meth:`TwoAreaSystem
   impedance ``r_f + j x_f = j 1e-4`` pu, cleared by tripping one circuit at that bus (default ``Line_4``,
   one of the three 7-8 tie circuits), optionally reclosed.
 
-:func:`simulate_open_loop` integrates with :func:`smib_analysis.engines.events.run_lane` (the package's
-scalar engine: SciPy ``solve_ivp``, piecewise between events, restarted at each stage change) through
-an adapter with the lane protocol (``functions``, ``segments``, ``guards``; no stop tests, no limits).
-The compiled DOPRI5 lane and the batch engine are written for the SMIB's four states and are not used.
-States are integrated as deviations ``omega_i - omega_s`` (rad/s) so that the tolerances mean the same
-for every state; the result holds physical states.  Inputs stay at the equilibrium's (open loop).
+:func:`simulate_open_loop` (and :func:`run_loop` for any :class:`~.two_area_loop.TwoAreaLoop`) integrates
+with the package's lanes: :func:`smib_analysis.engines.events.run_lane` (SciPy ``solve_ivp``, piecewise
+between events, restarted at each stage change) or, for ``method="DOPRI5"``, the compiled Dormand-Prince
+lane :func:`smib_analysis.engines.compiled.run_lane` (numba); both stop on loss of synchronism
+(:meth:`TwoAreaLoop.guards`).  States are integrated as deviations ``omega_i - omega_s`` (rad/s) so that
+the tolerances mean the same for every state; the result holds physical states.  Inputs stay at the
+equilibrium's (open loop).
 """
 
 from __future__ import annotations
@@ -25,8 +26,8 @@ import numpy as np
 from .. import choices as C
 from ..errors import SmibInputError, check_real
 
-__all__ = ["ANDES_FAULT_IMPEDANCE", "TwoAreaScenario", "TwoAreaRun", "run_from_pieces", "line_trip_scenario", "tie_fault_scenario",
-           "simulate_open_loop"]
+__all__ = ["ANDES_FAULT_IMPEDANCE", "TwoAreaScenario", "TwoAreaRun", "run_from_pieces", "run_from_samples", "run_loop",
+           "line_trip_scenario", "tie_fault_scenario", "simulate_open_loop"]
 
 #: ANDES ``Fault`` defaults ``rf = 0``, ``xf = 1e-4`` (pu): the fault impedance used here
 ANDES_FAULT_IMPEDANCE = 1e-4j
@@ -37,13 +38,6 @@ class _Stage:
     name: str
     out_of_service: tuple
     faults: tuple  # ((bus, impedance), ...)
-
-
-@dataclass(frozen=True)
-class _Segment:
-    t0: float
-    t1: float
-    stage: _Stage
 
 
 @dataclass(frozen=True)
@@ -159,46 +153,9 @@ class TwoAreaRun:
         return np.column_stack([np.interp(times, self.t, self.x[:, i]) for i in range(len(self.states) // 3)])
 
 
-class _Functions:
-    def __init__(self, system):
-        self._rhs = system.kernel.rhs
-        self._shift = np.zeros(len(system.symbols.states))
-        self._shift[system.n:2 * system.n] = system.omega_s
-
-    def rhs(self, y, pp, pc, k):
-        return self._rhs(y + self._shift, pc, pp)
-
-
-class _Lane:
-    """The lane protocol of :func:`smib_analysis.engines.events.run_lane` for a two-area open loop."""
-
-    limits = None
-    closed = False
-    k = None
-
-    def __init__(self, system):
-        self.system = system
-        self._f = _Functions(system)
-        self._u = system.equilibrium["u"]
-
-    def functions(self, flavour):
-        return self._f
-
-    def guards(self, delta_low=None):
-        return []
-
-    def segments(self, scenario, plant):
-        out = []
-        ends = scenario.times[1:] + (scenario.t_end,)
-        for t0, t1, st in zip(scenario.times, ends, scenario.stages):
-            if t1 > t0:
-                pp = self.system.parameter_vector(st.out_of_service, {b: 1.0 / z for b, z in st.faults})
-                out.append((_Segment(t0, t1, st), pp, self._u))
-        return out
-
-
 def simulate_open_loop(system, scenario: TwoAreaScenario, *, rtol: float = 1e-10, atol: float = 1e-12,
-                       dt_out: float = 0.01, method: str = C.DEFAULT_METHOD, t_out=None) -> TwoAreaRun:
+                       dt_out: float = 0.01, method: str = C.DEFAULT_METHOD, t_out=None, tol: float | None = None,
+                       loop=None, voltages: bool = True) -> TwoAreaRun:
     """Integrate the open loop of ``system`` from its equilibrium through ``scenario``.
 
     Parameters
@@ -206,41 +163,87 @@ def simulate_open_loop(system, scenario: TwoAreaScenario, *, rtol: float = 1e-10
     system : TwoAreaSystem
     scenario : TwoAreaScenario
     rtol, atol : float
-        ``solve_ivp`` tolerances (atol in rad, rad/s, pu).
+        Local error tolerances (atol in rad, rad/s, pu).
     dt_out : float
         Output grid step (s).
     method : str
-        A SciPy method of :data:`smib_analysis.engines.events.SCIPY_METHODS`.
+        A SciPy method of :data:`smib_analysis.engines.events.SCIPY_METHODS` (the event-located lane), or
+        ``"DOPRI5"``: the compiled Dormand-Prince 5(4) lane (:func:`smib_analysis.engines.compiled.run_lane`,
+        numba; SciPy's RK45 when numba is not available).
     t_out : array, optional
         Output times (s) instead of the grid of ``dt_out`` (the dense output of the engine at them).
+    tol : float, optional
+        The accuracy wanted for ``delta`` (rad) instead of ``rtol``/``atol``
+        (:func:`smib_analysis.engines.tolerances`: ``rtol = tol/10``, ``atol = tol/1000``).
+    loop : TwoAreaLoop, optional
+        The loop to run (default the open loop of ``system``; pass one to reuse its compiled kernel).
+    voltages : bool
+        Compute the bus voltages of every sample (:attr:`TwoAreaRun.v_bus`; ``False``: an empty array).
+    """
+    from .two_area_loop import TwoAreaLoop
+    loop = TwoAreaLoop(system) if loop is None else loop
+    return run_loop(loop, scenario, rtol=rtol, atol=atol, dt_out=dt_out, method=method, t_out=t_out, tol=tol,
+                    voltages=voltages)
+
+
+def run_loop(loop, scenario: TwoAreaScenario, *, rtol: float = 1e-10, atol: float = 1e-12, dt_out: float = 0.01,
+             method: str = C.DEFAULT_METHOD, t_out=None, tol: float | None = None, nfev_factor: int = 1,
+             voltages: bool = True) -> TwoAreaRun:
+    """Integrate a :class:`~.two_area_loop.TwoAreaLoop` from its equilibrium through ``scenario`` with one of the
+    package's lanes (options as :func:`simulate_open_loop`); a :class:`TwoAreaRun` (physical states).
+
+    ``nfev_factor`` multiplies the evaluation budget (:func:`smib_analysis.bounds.nfev_budget` of ``t_end``).
     """
     from ..bounds import nfev_budget
+    from ..engines import compiled, tolerances
     from ..engines.events import SCIPY_METHODS, run_lane
     from ..errors import check_choice
-    check_choice("method", method, SCIPY_METHODS)
-    lane = _Lane(system)
-    y0 = system.equilibrium["x"].copy()
-    y0[system.n:2 * system.n] -= system.omega_s
+    check_choice("method", method, SCIPY_METHODS + C.COMPILED_METHODS)
+    if tol is not None:
+        rtol, atol = tolerances(tol)
+    system = loop.system
+    y0 = loop.equilibrium()
     grid = (np.arange(0.0, scenario.t_end + 0.5 * dt_out, dt_out) if t_out is None
             else np.unique(np.asarray(t_out, float)))
-    raw = run_lane(lane, scenario, None, y0, grid=grid, rtol=rtol, atol=atol, method=method,
-                   max_nfev=nfev_budget(scenario.t_end))
-    return run_from_pieces(system, scenario, raw, grid)
+    budget = nfev_budget(scenario.t_end) * nfev_factor
+    if method in C.COMPILED_METHODS and compiled.available():
+        raw = compiled.run_lane(loop, scenario, None, y0, grid=grid, rtol=rtol, atol=atol, max_nfev=budget)
+        return run_from_samples(system, scenario, raw, voltages)
+    stand_in = "RK45" if method in C.COMPILED_METHODS else method
+    raw = run_lane(loop, scenario, None, y0, grid=grid, rtol=rtol, atol=atol, method=stand_in, max_nfev=budget)
+    return run_from_pieces(system, scenario, raw, grid, voltages)
 
 
-def run_from_pieces(system, scenario, raw, grid) -> TwoAreaRun:
+def run_from_pieces(system, scenario, raw, grid, voltages: bool = True) -> TwoAreaRun:
     """The :class:`TwoAreaRun` of an events-engine lane ``raw`` of ``system`` (its pieces sampled on ``grid``
     (s) and at each stage's ends; speeds shifted back to absolute rad/s; bus voltages per stage, pu)."""
-    ts, xs, vs = [], [], []
+    ts, xs, segs = [], [], []
     for iseg, ta, tb, sol, yb, _ in raw["pieces"]:
         inner = grid[(grid > ta) & (grid < tb)]
         tt = np.concatenate(([ta], inner, [tb]))
         yy = sol(tt).T if sol is not None else np.tile(yb, (tt.size, 1))
         yy[-1] = yb
-        yy[:, system.n:2 * system.n] += system.omega_s
-        st = raw["segments"][iseg][0].stage
-        vs.append(np.abs(system.bus_voltages(yy, st.out_of_service, {b: 1.0 / z for b, z in st.faults})))
         ts.append(tt)
         xs.append(yy)
-    return TwoAreaRun(np.concatenate(ts), np.concatenate(xs), system.symbols.state_names, raw["status"],
-                      raw["message"], raw["nfev"], np.concatenate(vs), system.case.bus_ids, scenario.name)
+        segs.append(np.full(tt.size, iseg))
+    return _run(system, scenario, raw, np.concatenate(ts), np.concatenate(segs), np.concatenate(xs), voltages)
+
+
+def run_from_samples(system, scenario, raw, voltages: bool = True) -> TwoAreaRun:
+    """The :class:`TwoAreaRun` of a compiled lane ``raw`` (:func:`smib_analysis.engines.compiled.run_lane`: its
+    samples on the grid and at each stage's ends)."""
+    return _run(system, scenario, raw, raw["ts"], raw["segidx"], np.array(raw["ys"], float), voltages)
+
+
+def _run(system, scenario, raw, t, segidx, y, voltages) -> TwoAreaRun:
+    """Physical states (speeds back to absolute rad/s) and, per stage, the bus voltages (pu) of the samples."""
+    y[:, system.n:2 * system.n] += system.omega_s
+    nb = len(system.case.bus_ids)
+    v = np.empty((t.size, nb if voltages else 0))
+    if voltages:
+        for iseg in np.unique(segidx):
+            rows = segidx == iseg
+            st = raw["segments"][int(iseg)][0].stage
+            v[rows] = np.abs(system.bus_voltages(y[rows], st.out_of_service, {b: 1.0 / z for b, z in st.faults}))
+    return TwoAreaRun(t, y, system.symbols.state_names, raw["status"], raw["message"], raw["nfev"], v,
+                      system.case.bus_ids, scenario.name)
