@@ -14,7 +14,10 @@ imported modules and the package's persistent code-generation cache):
 4. time domain, 10 s of the open loop with a three-phase fault at bus 8 from 1 s to 1.1 s cleared by
    tripping ``Line_4``: :func:`smib_analysis.systems.two_area_tds.simulate_open_loop` (the events engine,
    LSODA, ``rtol = 1e-8``, ``atol = 1e-10``; its error in ``delta`` against ``rtol = 1e-12`` DOP853 printed)
-   against ANDES's ``TDS.run()`` at its default step 1/30 s (system built and power flow run beforehand).
+   against ANDES's ``TDS.run()`` at its default step 1/30 s (system built and power flow run beforehand);
+5. the same run on the compiled Dormand-Prince lane (``method="DOPRI5"``, ``tol`` 1e-8 rad: ``rtol = 1e-9``,
+   ``atol = 1e-11``; its error in ``delta`` against the DOP853 reference printed, target <= 1e-6 rad), with
+   and without the bus voltages of every sample, its CPU time, and the load average (the machine is shared).
 """
 
 import argparse
@@ -36,6 +39,7 @@ def _median(fn, reps):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--tol", type=float, default=1e-8, help="accuracy of the compiled lane in delta (rad)")
     args = ap.parse_args(argv)
     from smib_analysis.systems import andes_reference as R
     from smib_analysis.systems import kundur_data as K
@@ -81,14 +85,32 @@ def main(argv=None):
     print(f"small signal   package {1e3 * t_eig:8.2f} ms   ANDES PFlow+EIG  {1e3 * t_aeig:8.2f} ms   "
           f"max |dlambda| {d_eig:.1e} 1/s over the {moving.size - 1} non-zero machine eigenvalues")
     from smib_analysis.systems import two_area_tds as TD
+    from smib_analysis.systems.two_area_loop import TwoAreaLoop
     s = TwoAreaSystem()
     sc = TD.tie_fault_scenario(s.case, t_end=10.0)
     ref = TD.simulate_open_loop(s, sc, rtol=1e-12, atol=1e-13, method="DOP853")
     t_tds, run = _median(lambda: TD.simulate_open_loop(s, sc, rtol=1e-8, atol=1e-10), args.reps)
     err = float(np.max(np.abs(run.x[:, :4] - ref.x[:, :4])))
+    loop = TwoAreaLoop(s)
+    TD.simulate_open_loop(s, sc, method="DOPRI5", tol=args.tol, loop=loop)  # numba's cached machine code, loaded
+    c0 = time.process_time()
+    t_cmp, crun = _median(lambda: TD.simulate_open_loop(s, sc, method="DOPRI5", tol=args.tol, loop=loop), args.reps)
+    cpu_cmp = (time.process_time() - c0) / args.reps
+    t_int, _ = _median(lambda: TD.simulate_open_loop(s, sc, method="DOPRI5", tol=args.tol, loop=loop,
+                                                     voltages=False), args.reps)
+    err_c = float(np.max(np.abs(crun.x[:, :4] - ref.x[:, :4])))
+    c0 = time.process_time()
     t_atds = statistics.median(R.andes_tds(sc, 1 / 30)[2] for _ in range(args.reps))
+    cpu_andes = (time.process_time() - c0) / args.reps  # includes ANDES's set-up and power flow of each run
     print(f"time domain    package {1e3 * t_tds:8.2f} ms   ANDES TDS 1/30 s {1e3 * t_atds:8.2f} ms   "
-          f"package delta error {err:.1e} rad ({run.nfev} evaluations, 10 s fault run)")
+          f"events engine (LSODA) delta error {err:.1e} rad ({run.nfev} evaluations, 10 s fault run)")
+    print(f"compiled lane  package {1e3 * t_cmp:8.2f} ms   ANDES TDS 1/30 s {1e3 * t_atds:8.2f} ms   "
+          f"DOPRI5 tol {args.tol:g}: delta error {err_c:.1e} rad against DOP853 rtol 1e-12 ({crun.nfev} evaluations; "
+          f"{1e3 * t_int:.2f} ms without the bus voltages; CPU {1e3 * cpu_cmp:.2f} ms per run, ANDES's run "
+          f"with its set-up {1e3 * cpu_andes:.0f} ms)")
+    import os
+    print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())} on {os.cpu_count()} cores (wall times "
+          "above are inflated by the load)")
     print(f"(median of {args.reps}; the package's small-signal time includes its power flow, Kron reduction, "
           "equilibrium and compiled Jacobian)")
 

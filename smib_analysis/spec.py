@@ -26,12 +26,15 @@ from .errors import SmibInputError, check_choice
 from .kernel import ModelOptions
 from .parameters import DEFAULT_TR_READING, TR_READINGS, PlantParameters
 from .saturation import Limits
+from .systems import SYSTEMS as _SYSTEM_INFO
 
 __all__ = ["LoopSpec", "SYSTEMS", "DEFAULT_SYSTEM", "LIMITS_READINGS", "DEFAULT_LIMITS"]
 
-#: system -> description (the SMIB is today's only system and the default)
-SYSTEMS: dict[str, str] = {"smib": "single machine, infinite bus with an SVC at mid-line (the paper's plant (1))"}
-DEFAULT_SYSTEM = "smib"
+#: system -> description (:data:`smib_analysis.systems.SYSTEMS`, whose first entry, the SMIB, is the default)
+SYSTEMS: dict[str, str] = {k: v.description for k, v in _SYSTEM_INFO.items()}
+DEFAULT_SYSTEM = next(iter(SYSTEMS))
+#: the options of a system's network a spec may carry (``system_options``), per non-default system
+SYSTEM_OPTIONS: dict[str, tuple] = {name: ("svc_bus", "case_source", "B_C") for name in SYSTEMS if name != DEFAULT_SYSTEM}
 
 
 def _limits_value(limits):
@@ -76,7 +79,14 @@ class LoopSpec:
     u0 : (float, float), optional
         Open loop only: the constant ``(u_f, u_r)`` (pu); default the design's equilibrium inputs.
     system : str
-        :data:`SYSTEMS` (today only ``"smib"``).
+        :data:`SYSTEMS`: ``"smib"`` (the default) or ``"two-area"`` (Kundur's network; :meth:`build` makes a
+        :class:`~smib_analysis.systems.two_area_loop.TwoAreaLoop`: ``controller`` one of its
+        :data:`~smib_analysis.systems.two_area_loop.CONTROLLERS` or ``None`` for the open loop, ``gains``
+        a ``BacksteppingLikeGains`` or one per machine, ``tr_reading`` the SVC's ``T_r``; the default
+        measurement, no limits, default model options, no ``params``/``plant``/``u0``).
+    system_options : tuple or dict
+        The network of a non-default system, :data:`SYSTEM_OPTIONS` (``svc_bus``, ``case_source``,
+        ``B_C`` of :class:`~smib_analysis.systems.two_area.TwoAreaSystem`); normalised to sorted pairs.
     """
 
     controller: object = None
@@ -89,9 +99,18 @@ class LoopSpec:
     plant: PlantParameters | None = None
     u0: tuple | None = None
     system: str = DEFAULT_SYSTEM
+    system_options: tuple = ()
 
     def __post_init__(self):
         check_choice("system", self.system, SYSTEMS)
+        opts = self.system_options
+        opts = tuple(sorted((dict(opts) if not isinstance(opts, dict) else opts).items()))
+        allowed = SYSTEM_OPTIONS.get(self.system, ())
+        for key, _ in opts:
+            if key not in allowed:
+                raise SmibInputError("system_options", key, (f"one of {', '.join(allowed)} for system {self.system!r}"
+                                                             if allowed else f"none for system {self.system!r}"))
+        object.__setattr__(self, "system_options", opts)
         check_choice("tr_reading", self.tr_reading, TR_READINGS)
         check_choice("measurement", self.measurement, MEASUREMENTS)
         for name in ("params", "plant"):
@@ -141,9 +160,38 @@ class LoopSpec:
         parameters.  Raises :class:`~smib_analysis.errors.SmibInputError` for a bad choice
         (unknown controller, gains for the open loop, limits not containing the equilibrium, ...).
         """
+        if self.system != DEFAULT_SYSTEM:
+            return self._build_network_loop()
         design = self.design_parameters()
         plant = design if self.plant is None else self.plant
         controller = resolve_controller(self.controller, self.gains, design)
         o = self.options
         return ClosedLoop(controller, self.measurement, design, plant, self.limits_for(plant), lag=o.lag,
                           convention=o.convention, e_dynamics=o.e_dynamics, u0=self.u0)
+
+    def _build_network_loop(self):
+        """The :class:`~smib_analysis.systems.two_area_loop.TwoAreaLoop` of a two-area spec (see ``system``)."""
+        from .choices import DEFAULT_MEASUREMENT as _MEAS
+        from .controllers.backstepping_like import BacksteppingLikeGains
+        from .systems.two_area import TwoAreaSystem
+        from .systems.two_area_loop import CONTROLLERS, TwoAreaLoop
+        name = "open-loop" if self.controller is None else self.controller
+        if not isinstance(name, str) or name not in CONTROLLERS:
+            raise SmibInputError("controller", name, f"with system {self.system!r} one of " + ", ".join(CONTROLLERS))
+        for field_name, ok in (("measurement", self.measurement == _MEAS), ("limits", self.limits == "off"),
+                               ("options", self.options == ModelOptions()), ("params", self.params is None),
+                               ("plant", self.plant is None), ("u0", self.u0 is None)):
+            if not ok:
+                raise SmibInputError(field_name, getattr(self, field_name),
+                                     f"the default with system {self.system!r} (an SMIB choice)")
+        system = TwoAreaSystem(T_r=TR_READINGS[self.tr_reading], **dict(self.system_options))
+        law = None
+        if CONTROLLERS[name] is not None:
+            from .systems.two_area_control import DecentralisedLaw16
+            gains = self.gains
+            if gains is not None and not isinstance(gains, (BacksteppingLikeGains, tuple, list)):
+                raise SmibInputError("gains", gains, "a BacksteppingLikeGains or one per machine")
+            law = DecentralisedLaw16(system, gains=gains, **CONTROLLERS[name])
+        elif self.gains is not None:
+            raise SmibInputError("gains", self.gains, "none for the open loop")
+        return TwoAreaLoop(system, law, name)

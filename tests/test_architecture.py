@@ -131,10 +131,10 @@ FLOORS = (
     # the laws and the verification engine that checks them
     ("controllers", "zdynamics"),
     ("checks",),
-    # the closed loop, its spec, and the figure style (labels of the controllers)
-    ("kernel", "closedloop", "spec", "plotting"),
-    # numeric work on a ClosedLoop
-    ("engines", "simulate", "linear", "modal", "metrics", "systems"),
+    # the closed loop and the figure style (labels of the controllers)
+    ("kernel", "closedloop", "plotting"),
+    # numeric work on a ClosedLoop; the systems, and the loop spec that builds any system's loop
+    ("engines", "simulate", "linear", "modal", "metrics", "systems", "spec"),
     # results of jobs and study tasks kept by what they compute (it identifies a controller by its law)
     ("jobcache",),
     ("studies",),

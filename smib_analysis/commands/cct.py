@@ -5,6 +5,11 @@
 bool, "reason": str}}``; for several, ``{"cct": {controller: points, censored, min and max CCT (s)},
 "meta": {...}}`` plus, held in memory, ``"points"`` (one row per controller and configuration).
 The executor and streaming options (``--executor dask``, ``--out DIR``, ``--resume``) are those of ``sweep``.
+
+``--system two-area``: the CCT of the tie fault (bus 8, cleared by tripping ``Line_4``, not reclosed) for each
+two-area controller with a time domain (:data:`smib_analysis.systems.two_area_loop.CONTROLLERS`, or those of
+``--controller``), by bisection (:func:`smib_analysis.systems.tie_fault_cct.tie_fault_cct`); ``--json`` prints
+``{controller: {"cct", "censored", "reason", "runs"}}``.
 """
 
 from __future__ import annotations
@@ -24,9 +29,17 @@ singular or resonance stop, and the state enters a small band about the post-fau
 equilibrium.  Plant and controller design: the paper's parameters at the chosen T_r
 reading with the --set changes; the controller sees the chosen measurement model.
 
+With --system two-area: a three-phase fault at bus 8 (the receiving end of the 7-8 tie) at 1 s,
+cleared by tripping one tie circuit (Line_4), 10 s horizon; stable: every machine's angle from
+the centre of inertia stays below pi rad.  --controller takes the two-area controllers
+(open-loop, decentralised-16, decentralised-16-ref1; default all); --svc-bus, --case-source and
+--tr-reading (the SVC's T_r) apply; the SMIB's options (--lambda, --pm, --no-reclose, --set,
+--measurement, --limits, --out) are refused.
+
 examples:
   smib-analysis cct --controller backstepping_like --controller lqr
   smib-analysis cct --tr-reading first --measurement oracle --json
+  smib-analysis cct --system two-area --controller open-loop --controller decentralised-16
 """
 
 
@@ -48,7 +61,53 @@ def register(subparsers) -> None:
     O.add_quiet(p)
     O.add_outputs(p, csv=True)
     O.add_executor(p, "configurations")
+    O.add_system(p)
     p.set_defaults(func=run)
+
+
+def _two_area(args) -> int:
+    """The two-area tie-fault CCT of each controller (see the module docstring)."""
+    from ..errors import SmibInputError
+    from ..jsonsafe import clean
+    from ..spec import LoopSpec
+    from ..systems import check_system
+    from ..systems.tie_fault_cct import tie_fault_cct
+    from ..systems.two_area_loop import CONTROLLERS
+    check_system(args.system, "cct")
+    smib_only = (("--lambda", args.location != [0.5], args.location), ("--pm", args.pm != [None], args.pm),
+                 ("--no-reclose", not args.reclose, False), ("--set", bool(args.sets), args.sets),
+                 ("--measurement", args.measurement is not None, args.measurement),
+                 ("--limits", args.limits is not None, args.limits), ("--out", args.out is not None, args.out))
+    for opt, given, value in smib_only:
+        if given:
+            raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
+    names = args.controller or list(CONTROLLERS)
+    for n in names:
+        if n not in CONTROLLERS:
+            raise SmibInputError("--controller", n, f"with --system {args.system} one of " + ", ".join(CONTROLLERS))
+    O.check_outputs(args.csv, args.json)
+    opts = {k: v for k, v in (("svc_bus", args.svc_bus), ("case_source", args.case_source)) if v is not None}
+    reading = {} if args.tr_reading is None else {"tr_reading": args.tr_reading}
+    res = [tie_fault_cct(LoopSpec(None if n == "open-loop" else n, system=args.system, system_options=opts,
+                                  **reading).build()) for n in dict.fromkeys(names)]
+    if args.csv is not None:
+        from ..export import render_rows
+        O.emit(args.csv, render_rows([r.rows()[0] for r in res], res[0].csv_columns()))
+    if args.json is not None:
+        O.emit(args.json, json.dumps(clean({r.controller: {"cct": r.cct, "censored": r.censored, "reason": r.reason,
+                                                           "runs": r.runs} for r in res}), allow_nan=False))
+    if not O.wants_text(args.csv, args.json):
+        return 0
+    r0 = res[0]
+    print(f"two-area tie fault at bus {r0.bus} from {r0.t_fault:g} s, cleared by tripping {r0.circuit}, "
+          f"t_end = {r0.t_end:g} s")
+    for r in res:
+        if r.cct == 0.0 and not r.censored:
+            what = "unstable at every clearing time tried"
+        else:
+            what = f"CCT {'>= ' if r.censored else ''}{r.cct:.3f} s"
+        print(f"{r.controller:24s} {what}  [{r.runs} runs; beyond: {r.reason}]")
+    return 0
 
 
 def run(args) -> int:
@@ -58,6 +117,13 @@ def run(args) -> int:
     from ..executor import TaskError
     from ..jsonsafe import clean
     from ..studies import cct as C
+    from ..systems import DEFAULT_SYSTEM
+    if args.system != DEFAULT_SYSTEM:
+        return _two_area(args)
+    for opt, value in (("--svc-bus", args.svc_bus), ("--case-source", args.case_source)):
+        if value is not None:
+            from ..errors import SmibInputError
+            raise SmibInputError(opt, value, "only with --system two-area")
     names = O.controller_names(args.controller)
     O.refuse_limits(args, "CCT")
     for lam in args.location:

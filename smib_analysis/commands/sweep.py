@@ -18,8 +18,10 @@ from . import options as O
 
 __all__ = ["register", "run", "DESCRIPTION", "STUDIES"]
 
-#: --study values
+#: --study values (the SMIB's)
 STUDIES = ("robustness", "region")
+#: --study values with --system two-area: the tie fault's clearing time
+TWO_AREA_STUDIES = ("clearing",)
 
 DESCRIPTION = """\
 Robustness or region-of-attraction study of every controller (or those given).
@@ -33,9 +35,16 @@ The nominal plant is the paper's at the chosen T_r reading with the --set change
 robustness study's controllers see the chosen measurement model; the region study uses the
 default one (its tasks have no other); neither runs actuator limits.
 
+--system two-area --study clearing: the tie fault of 'cct --system two-area' (bus 8 at 1 s,
+Line_4 tripped to clear it, 10 s) at --n clearing times from 0.05 s to 0.5 s after the fault;
+per controller (open-loop, decentralised-16, decentralised-16-ref1; default all) and clearing
+time the run's status and the largest machine angle from the centre of inertia (rad).
+robustness and region have no two-area form (one line, exit 2).
+
 examples:
   smib-analysis sweep --study robustness --n 40 --controller backstepping_like
   smib-analysis sweep --study region --n 11 --tr-reading first --csv region.csv
+  smib-analysis sweep --system two-area --study clearing --n 10
 """
 
 
@@ -43,7 +52,8 @@ def register(subparsers) -> None:
     """Add the ``sweep`` sub-command."""
     p = subparsers.add_parser("sweep", help="robustness or region-of-attraction sweep",
                               description=DESCRIPTION, formatter_class=O.PlainFormatter)
-    p.add_argument("--study", default="robustness", choices=STUDIES, help="robustness (default) or region")
+    p.add_argument("--study", default="robustness", choices=STUDIES + TWO_AREA_STUDIES,
+                   help="robustness (default) or region; clearing with --system two-area")
     p.add_argument("--n", type=int, default=100, help="draws (robustness) or grid points per axis (region); "
                                                       "default 100")
     p.add_argument("--seed", type=int, default=0, help="generator seed (robustness; default 0)")
@@ -58,7 +68,60 @@ def register(subparsers) -> None:
     O.add_quiet(p)
     O.add_outputs(p, csv=True)
     O.add_executor(p, "draws (robustness) or grid points (region)")
+    O.add_system(p)
     p.set_defaults(func=run)
+
+
+#: the clearing times of the two-area sweep: from, to (s after the fault); most points allowed
+_CLEARING_RANGE = (0.05, 0.5)
+_MAX_CLEARING_POINTS = 200
+
+
+def _two_area(args) -> int:
+    """The two-area clearing-time sweep (see the module docstring)."""
+    import numpy as np
+
+    from ..errors import SmibInputError
+    from ..jsonsafe import clean
+    from ..spec import LoopSpec
+    from ..systems import check_system
+    from ..systems.tie_fault_cct import clearing_sweep
+    from ..systems.two_area_loop import CONTROLLERS
+    check_system(args.system, "sweep")
+    if args.study not in TWO_AREA_STUDIES:
+        raise SmibInputError("--study", args.study, f"with --system {args.system} one of "
+                             + ", ".join(TWO_AREA_STUDIES) + " (robustness and region are the SMIB's studies)")
+    for opt, given, value in (("--set", bool(args.sets), args.sets),
+                              ("--measurement", args.measurement is not None, args.measurement),
+                              ("--limits", args.limits is not None, args.limits), ("--out", args.out is not None,
+                                                                                     args.out)):
+        if given:
+            raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
+    if isinstance(args.n, bool) or not 2 <= args.n <= _MAX_CLEARING_POINTS:
+        raise SmibInputError("n", args.n, f"an integer from 2 to {_MAX_CLEARING_POINTS} (clearing times)")
+    names = args.controller or list(CONTROLLERS)
+    for n in names:
+        if n not in CONTROLLERS:
+            raise SmibInputError("--controller", n, f"with --system {args.system} one of " + ", ".join(CONTROLLERS))
+    O.check_outputs(args.csv, args.json)
+    opts = {k: v for k, v in (("svc_bus", args.svc_bus), ("case_source", args.case_source)) if v is not None}
+    reading = {} if args.tr_reading is None else {"tr_reading": args.tr_reading}
+    loops = [LoopSpec(None if n == "open-loop" else n, system=args.system, system_options=opts, **reading).build()
+             for n in dict.fromkeys(names)]
+    res = clearing_sweep(loops, np.linspace(*_CLEARING_RANGE, args.n))
+    summary = {"last_stable": res.summary(), "meta": {"system": args.system, "study": args.study, "n": args.n,
+                                                      "t_clear_s": list(_CLEARING_RANGE)}}
+    if args.csv is not None:
+        O.emit(args.csv, res.to_csv())
+    if args.json is not None:
+        O.emit(args.json, json.dumps(clean(summary), allow_nan=False))
+    if not O.wants_text(args.csv, args.json):
+        return 0
+    print(f"clearing | two-area tie fault | {args.n} clearing times {_CLEARING_RANGE[0]:g}-{_CLEARING_RANGE[1]:g} s")
+    for c, v in summary["last_stable"].items():
+        last = "none" if v["last_stable_s"] is None else f"{v['last_stable_s']:.3f} s"
+        print(f"{c:24s} stable {v['stable']}/{v['runs']}; longest stable clearing time {last}")
+    return 0
 
 
 def _csv_fits(args) -> None:
@@ -76,6 +139,13 @@ def run(args) -> int:
     from ..errors import check_choice, check_real
     from ..executor import TaskError
     from ..jsonsafe import clean
+    from ..systems import DEFAULT_SYSTEM
+    if args.system != DEFAULT_SYSTEM:
+        return _two_area(args)
+    for opt, value in (("--svc-bus", args.svc_bus), ("--case-source", args.case_source)):
+        if value is not None:
+            from ..errors import SmibInputError
+            raise SmibInputError(opt, value, "only with --system two-area")
     check_choice("study", args.study, STUDIES)
     check_real("n", args.n, lo=0.0)
     names = O.controller_names(args.controller)
