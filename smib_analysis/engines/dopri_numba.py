@@ -123,6 +123,7 @@ def lane(f, y0, tseg, pp, pc, k, th, scales, closed, frozen, rtol, atol, max_ste
     yn = np.empty(nx)
     ytmp = np.empty(nx)
     yi = np.empty(nx)
+    yg = np.empty(nx)
     m = np.empty(ng)
     mi = np.empty(ng)
     nfev = 0
@@ -262,10 +263,10 @@ def lane(f, y0, tseg, pp, pc, k, th, scales, closed, frozen, rtol, atol, max_ste
             # grid samples inside the step (before a stop)
             while g < grid.size and grid[g] < min(t_cut, t1) and grid[g] < tseg[nseg]:
                 if grid[g] > t:
-                    dense(y, h, K, (grid[g] - t) / h, yi)
+                    dense(y, h, K, (grid[g] - t) / h, yg)  # not yi: it holds the stop's state
                     ts_out[ns] = grid[g]
                     seg_out[ns] = iseg
-                    ys_out[ns, :] = yi
+                    ys_out[ns, :] = yg
                     ns += 1
                 g += 1
             if nonfin:
