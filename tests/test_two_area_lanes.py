@@ -125,3 +125,14 @@ def test_compiled_lane_ends_at_the_stop_state_with_grid_samples_in_the_step():
     r = integrate(loop, "1", y0=y0, method="DOPRI5", backend="compiled", dt_out=1e-3, outputs=False)
     assert r.status == "lost_synchronism"
     assert r.column("delta")[-1] == pytest.approx(np.pi - CL.DELTA_MARGIN, abs=1e-9)
+
+
+def test_batch_engine_runs_two_area_lanes_at_once(system, loop):
+    """NumPy lanes at n states: each lane as the compiled lane (the same method), stops at their step's end."""
+    scs = [TD.tie_fault_scenario(system.case, t_clear=1.0 + tc, t_end=4.0) for tc in (0.1, 1.5)]
+    runs = TD.run_batch(loop, scs, tol=1e-9, voltages=False)
+    ok = TD.run_loop(loop, scs[0], method="DOPRI5", tol=1e-9, voltages=False)
+    assert [r.status for r in runs] == ["ok", "lost_synchronism"]
+    assert np.max(np.abs(runs[0].x[-1, :4] - ok.x[-1, :4])) < 1e-6
+    lost = TD.run_loop(loop, scs[1], method="DOPRI5", tol=1e-9, voltages=False)
+    assert abs(runs[1].t[-1] - lost.t[-1]) < 0.05

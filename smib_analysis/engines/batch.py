@@ -1,5 +1,8 @@
 """The batched engine: many lanes of one closed loop in one vectorised Dormand-Prince integration (NumPy).
 
+Any state dimension (read off the lanes' initial states): the SMIB's four, or a multi-machine
+loop's (:class:`smib_analysis.systems.two_area_loop.TwoAreaLoop`), whose stop tests are its guards too.
+
 Explicit Dormand-Prince 5(4) (the tableau of :class:`scipy.integrate.RK45`, with
 its error norm and step-size rule), vectorised over *lanes*: every lane has its
 own time, step size, event schedule, plant and law parameter vectors and
@@ -36,7 +39,7 @@ _RUN = -1
 
 
 def _eval(fn, y, pp, pc, k, n4):
-    """``(derivatives (n, 4), diagnostics (nd, n))`` of the compiled ``rhs_diag`` on lanes."""
+    """``(derivatives (n, n4), diagnostics (nd, n))`` of the compiled ``rhs_diag`` on lanes (``n4`` states)."""
     out = np.array(np.broadcast_arrays(*fn(y.T, pp.T, pc.T, k.T)), float)
     return out[:n4].T, out[n4:]
 
@@ -53,7 +56,7 @@ def run_batch(loop, lanes, *, grid=None, rtol=1e-8, atol=1e-10, max_step=math.in
         Local error tolerances (atol in the states' units), largest and initial step (s).
     max_steps : int
         Step attempts per lane before it stops with status ``failed`` (crawling).
-    band, target : arrays (4,) and (n, 4), optional
+    band, target : arrays (nx,) and (n, nx), optional
         Stop as ``settled`` once, after a lane's last event, ``|y - target| <= band`` componentwise.
     delta_low : float, optional
         Lower synchronism bound (rad) instead of ``DELTA_MARGIN``.
@@ -65,8 +68,8 @@ def run_batch(loop, lanes, *, grid=None, rtol=1e-8, atol=1e-10, max_step=math.in
     n = len(lanes)
     segs = [loop.segments(sc, pl) for sc, pl, _ in lanes]
     m = max(len(s) for s in segs) - 1
-    P = len(segs[0][0][1])
-    events, pp, pc = np.full((n, m), np.inf), np.empty((n, m + 1, P)), np.empty((n, m + 1, P))
+    P, Q = len(segs[0][0][1]), len(segs[0][0][2])  # the plant's and the controller's (or inputs') vector lengths
+    events, pp, pc = np.full((n, m), np.inf), np.empty((n, m + 1, P)), np.empty((n, m + 1, Q))
     for i, ss in enumerate(segs):
         for j in range(m + 1):
             sg, p1, p2 = ss[min(j, len(ss) - 1)]
@@ -76,16 +79,17 @@ def run_batch(loop, lanes, *, grid=None, rtol=1e-8, atol=1e-10, max_step=math.in
     t_end = np.array([sc.t_end for sc, _, _ in lanes], float)
     tn_all = np.minimum(np.concatenate([events, t_end[:, None]], axis=1), t_end[:, None])
     last_seg = (np.isfinite(events) & (events < t_end[:, None])).sum(axis=1)
-    y = np.array([y0 for _, _, y0 in lanes], float).reshape(n, 4)
+    nx = len(lanes[0][2])  # the state dimension (4 for the SMIB)
+    y = np.array([y0 for _, _, y0 in lanes], float).reshape(n, nx)
     k = np.tile(np.asarray(loop.k, float), (n, 1))
-    tgt = None if band is None else np.broadcast_to(np.asarray(target, float), (n, 4))
+    tgt = None if band is None else np.broadcast_to(np.asarray(target, float), (n, nx))
     bnd = None if band is None else np.asarray(band, float)
     t, h = np.zeros(n), np.full(n, min(h0, max_step))
     seg, status = np.zeros(n, int), np.full(n, _RUN)
     why = [None] * n
     steps, nfev = np.zeros(n, int), np.zeros(n, int)
     G = None if grid is None else np.asarray(grid, float)
-    samples = None if G is None else np.full((n, G.size, 4), np.nan)
+    samples = None if G is None else np.full((n, G.size, nx), np.nan)
     gnext = np.zeros(n, int)
     if G is not None:
         at0 = G <= 0.0
@@ -94,13 +98,13 @@ def run_batch(loop, lanes, *, grid=None, rtol=1e-8, atol=1e-10, max_step=math.in
     ar = np.arange(n)
     deadline = None if wall_budget is None else time.perf_counter() + wall_budget
     with np.errstate(all="ignore"):
-        F, D = _eval(fn, y, pp[ar, seg], pc[ar, seg], k, 4)
+        F, D = _eval(fn, y, pp[ar, seg], pc[ar, seg], k, nx)
         nfev += 1
         margins = _margins(guards, y.T, D)
         for i in np.flatnonzero(np.any(margins <= 0.0, axis=0) | ~np.all(np.isfinite(y), axis=1)):
             status[i], why[i] = _start_stop(guards, margins[:, i], y[i])
         act = ar[status == _RUN]
-        K = np.empty((7, n, 4))
+        K = np.empty((7, n, nx))
         it = 0
         while act.size:
             it += 1
@@ -119,9 +123,9 @@ def run_batch(loop, lanes, *, grid=None, rtol=1e-8, atol=1e-10, max_step=math.in
             Ka[0] = F[act]
             hc = ha[:, None]
             for s in range(1, 6):
-                Ka[s] = _eval(fn, ya + hc * np.tensordot(_A[s, :s], Ka[:s], axes=(0, 0)), ppa, pca, ka, 4)[0]
+                Ka[s] = _eval(fn, ya + hc * np.tensordot(_A[s, :s], Ka[:s], axes=(0, 0)), ppa, pca, ka, nx)[0]
             yn = ya + hc * np.tensordot(_B, Ka[:6], axes=(0, 0))
-            Ka[6], dg = _eval(fn, yn, ppa, pca, ka, 4)
+            Ka[6], dg = _eval(fn, yn, ppa, pca, ka, nx)
             nfev[act] += 6
             err = hc * np.tensordot(_E, Ka, axes=(0, 0))
             scale = atol + rtol * np.maximum(np.abs(ya), np.abs(yn))
@@ -161,7 +165,7 @@ def run_batch(loop, lanes, *, grid=None, rtol=1e-8, atol=1e-10, max_step=math.in
                 if sw.size:  # segment switch: new parameters, the stop tests of the new stage
                     seg[sw] += 1
                     h[sw] = min(h0, max_step)  # a discontinuity: restart the step-size control
-                    F[sw], Ds = _eval(fn, y[sw], pp[sw, seg[sw]], pc[sw, seg[sw]], k[sw], 4)
+                    F[sw], Ds = _eval(fn, y[sw], pp[sw, seg[sw]], pc[sw, seg[sw]], k[sw], nx)
                     nfev[sw] += 1
                     ms = _margins(guards, y[sw].T, Ds)
                     margins[:, sw] = ms
@@ -205,7 +209,7 @@ def _raw(i, lanes, segs, seg, G, samples, t, y, why, nfev):
     status, message = why[i]
     got = np.empty(0, bool) if G is None else np.isfinite(samples[i, :, 0]) & (G < t[i])
     ts = np.empty(0) if G is None else G[got]
-    ys = np.empty((0, 4)) if G is None else samples[i][got]
+    ys = np.empty((0, len(y0))) if G is None else samples[i][got]
     ts, ys = np.append(ts, t[i]), np.vstack([ys, y[i]])
     segidx = np.searchsorted(ev, ts, side="right")
     segidx[-1] = seg[i]
@@ -220,7 +224,7 @@ def _raw(i, lanes, segs, seg, G, samples, t, y, why, nfev):
 
 def _dense(samples, G, gnext, acc, t0, h, y0, K, t1):
     """Fill grid samples in ``(t0, t1]`` of the accepted lanes from the RK45 dense output."""
-    Q = np.einsum("sni,sj->nij", K, _P)  # (na, 4, 4)
+    Q = np.einsum("sni,sj->nij", K, _P)  # (na, states, 4)
     g = gnext[acc]
     while True:
         gi = np.minimum(g, G.size - 1)

@@ -79,6 +79,11 @@ class _MathFunctions:
         return SYNC_LIMIT - np.abs(d - np.dot(self._m, d) / self._m.sum())
 
 
+@dataclass(frozen=True)
+class _NumpyFunctions:
+    rhs_diag: object
+
+
 class _Kernel:
     """The compiled kernel of a :class:`TwoAreaLoop` (the attributes the compiled lane reads)."""
 
@@ -108,23 +113,30 @@ class _Kernel:
         coi = sp.Add(*[m * d for m, d in zip(y.M, y.delta)]) / sp.Add(*y.M)
         margins = [SYNC_LIMIT - sp.Abs(d - coi) for d in y.delta]
         states = y.delta + dev + y.E + (S.B_L,)
-        return {"rhs_diag_into": (list(f) + margins, (states, y.params, y.inputs, k_syms))}, {}
+        return list(f) + margins, (states, y.params, y.inputs, k_syms)
 
-    @cached_property
-    def _module(self):
+    def _module(self, flavour: str):
         from ..codegen import compiled_module
-        loop, s = self._loop, self._loop.system
-        law = loop.law
-        key = {"system": "two-area", "what": "numba-lane", "n": s.n, "lag": s.lag, "convention": s.convention,
-               "law": None if law is None else {"svc": law.svc_machine, "reference": law.reference,
-                                                "ref": law.ref_machine, "measurement": law.measurement,
-                                                "speed": law.speed},
-               "format": _CODEGEN_FORMAT}
-        return compiled_module(key, self._functions, "numba", _KERNEL_SIGNATURE)
+        if flavour not in self.__dict__:
+            loop, s = self._loop, self._loop.system
+            law = loop.law
+            key = {"system": "two-area", "what": "lane", "n": s.n, "lag": s.lag, "convention": s.convention,
+                   "law": None if law is None else {"svc": law.svc_machine, "reference": law.reference,
+                                                    "ref": law.ref_machine, "measurement": law.measurement,
+                                                    "speed": law.speed},
+                   "format": _CODEGEN_FORMAT}
+            name = "rhs_diag_into" if flavour == "numba" else "rhs_diag"
+            self.__dict__[flavour] = compiled_module(key, lambda: ({name: self._functions()}, {}), flavour,
+                                                     _KERNEL_SIGNATURE if flavour == "numba" else None)
+        return self.__dict__[flavour]
 
     def numba_function(self):
         """``rhs_diag_into(y, pp, pc, k, out)``: ``out[:3n+1]`` = dy/dt, ``out[3n+1:]`` = the n margins (rad)."""
-        return self._module.rhs_diag_into
+        return self._module("numba").rhs_diag_into
+
+    def numpy_function(self):
+        """``rhs_diag(y, pp, pc, k)`` on lanes (one per column): dy/dt then the margins (the batch engine's)."""
+        return self._module("numpy").rhs_diag
 
 
 class TwoAreaLoop:
@@ -165,7 +177,11 @@ class TwoAreaLoop:
                 "lag": s.lag, "convention": s.convention}
 
     def functions(self, flavour: str = "math"):
-        """The SciPy lane's functions (any ``flavour``: one state at a time)."""
+        """The lanes' functions: ``"math"`` the SciPy lane's (``rhs``, ``diag``: one state at a time),
+        ``"numpy"`` the batch engine's (``rhs_diag`` on lanes, generated from the same expressions as the
+        compiled kernel)."""
+        if flavour == "numpy":
+            return _NumpyFunctions(self.kernel.numpy_function())
         if "_f" not in self.__dict__:
             self.__dict__["_f"] = _MathFunctions(self)
         return self.__dict__["_f"]

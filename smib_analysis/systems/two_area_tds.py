@@ -26,7 +26,7 @@ import numpy as np
 from .. import choices as C
 from ..errors import SmibInputError, check_real
 
-__all__ = ["ANDES_FAULT_IMPEDANCE", "TwoAreaScenario", "TwoAreaRun", "run_from_pieces", "run_from_samples", "run_loop",
+__all__ = ["ANDES_FAULT_IMPEDANCE", "TwoAreaScenario", "TwoAreaRun", "run_from_pieces", "run_from_samples", "run_loop", "run_batch",
            "line_trip_scenario", "tie_fault_scenario", "simulate_open_loop"]
 
 #: ANDES ``Fault`` defaults ``rf = 0``, ``xf = 1e-4`` (pu): the fault impedance used here
@@ -212,6 +212,26 @@ def run_loop(loop, scenario: TwoAreaScenario, *, rtol: float = 1e-10, atol: floa
     stand_in = "RK45" if method in C.COMPILED_METHODS else method
     raw = run_lane(loop, scenario, None, y0, grid=grid, rtol=rtol, atol=atol, method=stand_in, max_nfev=budget)
     return run_from_pieces(system, scenario, raw, grid, voltages)
+
+
+def run_batch(loop, scenarios, *, rtol: float = 1e-8, atol: float = 1e-10, dt_out: float = 0.01,
+              tol: float | None = None, nfev_factor: int = 1, voltages: bool = True) -> list:
+    """Every scenario of ``scenarios`` on ``loop`` (a :class:`~.two_area_loop.TwoAreaLoop`) in one vectorised
+    Dormand-Prince integration (the batch engine, NumPy lanes: :func:`smib_analysis.engines.batch.run_batch`);
+    one :class:`TwoAreaRun` per scenario.  A stop ends at the end of the step that crossed it (not located).
+    Options as :func:`run_loop`."""
+    from ..bounds import nfev_budget
+    from ..engines import tolerances
+    from ..engines.batch import run_batch as batch
+    if tol is not None:
+        rtol, atol = tolerances(tol)
+    scenarios = list(scenarios)
+    horizon = max(sc.t_end for sc in scenarios)
+    grid = np.arange(0.0, horizon + 0.5 * dt_out, dt_out)
+    y0 = loop.equilibrium()
+    raws = batch(loop, [(sc, None, y0) for sc in scenarios], grid=grid, rtol=rtol, atol=atol,
+                 max_steps=nfev_budget(horizon) * nfev_factor // 7)
+    return [run_from_samples(loop.system, sc, raw, voltages) for sc, raw in zip(scenarios, raws)]
 
 
 def run_from_pieces(system, scenario, raw, grid, voltages: bool = True) -> TwoAreaRun:
