@@ -67,29 +67,15 @@ def register(subparsers) -> None:
 
 def _two_area(args) -> int:
     """The two-area tie-fault CCT of each controller (see the module docstring)."""
-    from ..errors import SmibInputError
     from ..jsonsafe import clean
-    from ..spec import LoopSpec
-    from ..systems import check_system
     from ..systems.tie_fault_cct import tie_fault_cct
-    from ..systems.two_area_loop import CONTROLLERS
-    check_system(args.system, "cct")
     smib_only = (("--lambda", args.location != [0.5], args.location), ("--pm", args.pm != [None], args.pm),
                  ("--no-reclose", not args.reclose, False), ("--set", bool(args.sets), args.sets),
                  ("--measurement", args.measurement is not None, args.measurement),
                  ("--limits", args.limits is not None, args.limits), ("--out", args.out is not None, args.out))
-    for opt, given, value in smib_only:
-        if given:
-            raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
-    names = args.controller or list(CONTROLLERS)
-    for n in names:
-        if n not in CONTROLLERS:
-            raise SmibInputError("--controller", n, f"with --system {args.system} one of " + ", ".join(CONTROLLERS))
+    loops = O.two_area_loops(args, "cct", smib_only)
     O.check_outputs(args.csv, args.json)
-    opts = {k: v for k, v in (("svc_bus", args.svc_bus), ("case_source", args.case_source)) if v is not None}
-    reading = {} if args.tr_reading is None else {"tr_reading": args.tr_reading}
-    res = [tie_fault_cct(LoopSpec(None if n == "open-loop" else n, system=args.system, system_options=opts,
-                                  **reading).build()) for n in dict.fromkeys(names)]
+    res = [tie_fault_cct(loop) for loop in loops]
     if args.csv is not None:
         from ..export import render_rows
         O.emit(args.csv, render_rows([r.rows()[0] for r in res], res[0].csv_columns()))
@@ -120,10 +106,7 @@ def run(args) -> int:
     from ..systems import DEFAULT_SYSTEM
     if args.system != DEFAULT_SYSTEM:
         return _two_area(args)
-    for opt, value in (("--svc-bus", args.svc_bus), ("--case-source", args.case_source)):
-        if value is not None:
-            from ..errors import SmibInputError
-            raise SmibInputError(opt, value, "only with --system two-area")
+    O.refuse_two_area_options(args)
     names = O.controller_names(args.controller)
     O.refuse_limits(args, "CCT")
     for lam in args.location:

@@ -30,7 +30,8 @@ __all__ = ["TR_READING_NAMES", "MEASUREMENT_NAMES", "METHOD_NAMES", "CONTROLLER_
            "add_integrator", "add_outputs", "add_quiet", "controller_help", "add_user_controllers", "controller_name",
            "controller_names", "user_controllers_from", "SPEC_WORDS", "parse_assignments", "plant_from", "gains_from",
            "limits_from", "refuse_limits", "STUDY_LIMITS_HELP", "spec_from", "loop_from", "check_outputs", "check_paths", "emit", "wants_text",
-           "integrator_kwargs", "PlainFormatter", "SYSTEM_NAMES", "CASE_SOURCE_NAMES", "add_system", "two_area_from"]
+           "integrator_kwargs", "PlainFormatter", "SYSTEM_NAMES", "CASE_SOURCE_NAMES", "add_system", "two_area_from",
+           "two_area_loops", "refuse_two_area_options"]
 
 #: the T_r readings (:data:`smib_analysis.choices.TR_READINGS`)
 TR_READING_NAMES = tuple(C.TR_READINGS)
@@ -248,6 +249,37 @@ def two_area_from(args, command: str):
         require("andes", "--case-source andes")
     return TwoAreaSystem(svc_bus=DEFAULT_SVC_BUS if args.svc_bus is None else args.svc_bus,
                          T_r=None if reading is None else TR_READINGS[reading], case_source=source)
+
+
+def two_area_loops(args, command: str, smib_only) -> list:
+    """The two-area loops of ``--controller`` (default every :data:`~smib_analysis.systems.two_area_loop.CONTROLLERS`
+    entry), each built from its :class:`~smib_analysis.spec.LoopSpec` with ``--svc-bus``, ``--case-source`` and
+    ``--tr-reading``.  ``smib_only``: ``(option, given, value)`` of the SMIB's options, refused when given (one line).
+    """
+    from ..errors import SmibInputError
+    from ..spec import LoopSpec
+    from ..systems import check_system
+    from ..systems.two_area_loop import CONTROLLERS
+    check_system(args.system, command)
+    for opt, given, value in smib_only:
+        if given:
+            raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
+    names = args.controller or list(CONTROLLERS)
+    for n in names:
+        if n not in CONTROLLERS:
+            raise SmibInputError("--controller", n, f"with --system {args.system} one of " + ", ".join(CONTROLLERS))
+    opts = {k: v for k, v in (("svc_bus", args.svc_bus), ("case_source", args.case_source)) if v is not None}
+    reading = {} if args.tr_reading is None else {"tr_reading": args.tr_reading}
+    return [LoopSpec(None if n == next(iter(CONTROLLERS)) else n, system=args.system, system_options=opts,
+                     **reading).build() for n in dict.fromkeys(names)]
+
+
+def refuse_two_area_options(args) -> None:
+    """``--svc-bus`` and ``--case-source`` are the two-area system's: refused (one line) with the SMIB."""
+    from ..errors import SmibInputError
+    for opt, value in (("--svc-bus", args.svc_bus), ("--case-source", args.case_source)):
+        if value is not None:
+            raise SmibInputError(opt, value, "only with --system two-area")
 
 
 def gains_from(args, controller: str):

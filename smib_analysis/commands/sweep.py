@@ -83,31 +83,18 @@ def _two_area(args) -> int:
 
     from ..errors import SmibInputError
     from ..jsonsafe import clean
-    from ..spec import LoopSpec
-    from ..systems import check_system
     from ..systems.tie_fault_cct import clearing_sweep
-    from ..systems.two_area_loop import CONTROLLERS
-    check_system(args.system, "sweep")
     if args.study not in TWO_AREA_STUDIES:
         raise SmibInputError("--study", args.study, f"with --system {args.system} one of "
                              + ", ".join(TWO_AREA_STUDIES) + " (robustness and region are the SMIB's studies)")
-    for opt, given, value in (("--set", bool(args.sets), args.sets),
-                              ("--measurement", args.measurement is not None, args.measurement),
-                              ("--limits", args.limits is not None, args.limits), ("--out", args.out is not None,
-                                                                                     args.out)):
-        if given:
-            raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
     if isinstance(args.n, bool) or not 2 <= args.n <= _MAX_CLEARING_POINTS:
         raise SmibInputError("n", args.n, f"an integer from 2 to {_MAX_CLEARING_POINTS} (clearing times)")
-    names = args.controller or list(CONTROLLERS)
-    for n in names:
-        if n not in CONTROLLERS:
-            raise SmibInputError("--controller", n, f"with --system {args.system} one of " + ", ".join(CONTROLLERS))
+    smib_only = (("--seed", args.seed != 0, args.seed), ("--spread", args.spread != 0.3, args.spread),
+                 ("--set", bool(args.sets), args.sets), ("--measurement", args.measurement is not None,
+                                                         args.measurement),
+                 ("--limits", args.limits is not None, args.limits), ("--out", args.out is not None, args.out))
+    loops = O.two_area_loops(args, "sweep", smib_only)
     O.check_outputs(args.csv, args.json)
-    opts = {k: v for k, v in (("svc_bus", args.svc_bus), ("case_source", args.case_source)) if v is not None}
-    reading = {} if args.tr_reading is None else {"tr_reading": args.tr_reading}
-    loops = [LoopSpec(None if n == "open-loop" else n, system=args.system, system_options=opts, **reading).build()
-             for n in dict.fromkeys(names)]
     res = clearing_sweep(loops, np.linspace(*_CLEARING_RANGE, args.n))
     summary = {"last_stable": res.summary(), "meta": {"system": args.system, "study": args.study, "n": args.n,
                                                       "t_clear_s": list(_CLEARING_RANGE)}}
@@ -142,10 +129,7 @@ def run(args) -> int:
     from ..systems import DEFAULT_SYSTEM
     if args.system != DEFAULT_SYSTEM:
         return _two_area(args)
-    for opt, value in (("--svc-bus", args.svc_bus), ("--case-source", args.case_source)):
-        if value is not None:
-            from ..errors import SmibInputError
-            raise SmibInputError(opt, value, "only with --system two-area")
+    O.refuse_two_area_options(args)
     check_choice("study", args.study, STUDIES)
     check_real("n", args.n, lo=0.0)
     names = O.controller_names(args.controller)
