@@ -380,7 +380,6 @@ def test_simulate_two_area_json_and_plot(capsys, tmp_path, system):
 
 @pytest.mark.parametrize("argv,needle", [
     (["simulate", "--system", "two-area", "--case", "1"], "--case"),
-    (["simulate", "--system", "two-area", "--method", "DOPRI5"], "DOPRI5"),
     (["simulate", "--event", "tie-fault"], "only with --system two-area"),
     (["simulate", "--system", "two-area", "--controller", "lqr"], "--controller"),
     (["simulate", "--system", "two-area", "--event", "tie-fault", "--fault-bus", "1", "--line", "Line_11"],

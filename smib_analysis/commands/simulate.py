@@ -9,11 +9,13 @@ in one of the study's findings, :mod:`smib_analysis.commands.findings`).  ``--cs
 writes the sampled signals, ``--plot FILE.png|svg`` the figure of
 :meth:`SimulationResult.plot`; ``-`` is standard output for ``--csv`` and ``--json``.
 
-``--system two-area`` runs the two-area open loop (:mod:`smib_analysis.systems.two_area_tds`) through
+``--system two-area`` runs a two-area loop (the open loop, or ``--controller decentralised-16`` /
+``decentralised-16-ref1``: :class:`~smib_analysis.systems.two_area_loop.TwoAreaLoop` of its
+:class:`~smib_analysis.spec.LoopSpec`; ``--method DOPRI5`` the compiled lane) through
 ``--event`` (``line-trip``: the case's trip of ``Line_8`` at 2 s, the default; ``tie-fault``: a
 three-phase fault at bus 8 from 1 s to 1.1 s cleared by tripping ``Line_4``; ``--fault-bus``, ``--line``
 choose others); ``--json`` prints
-``{"system", "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
+``{"system", "controller", "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
 "omega_dev_max", "omega_dev_final", "delta_final" (per machine), "v_min" (per bus)}}``; ``--plot`` draws
 every machine's delta - delta_COI, omega - omega_s, E'_q, the SVC's B_L and the bus voltages.
 """
@@ -44,10 +46,12 @@ examples:
   smib-analysis simulate --case 2 --controller lqr --set H=3.5 --plot case2.svg
   smib-analysis simulate --controller backstepping_like --gain c1=5 --csv - | head
   smib-analysis simulate --system two-area --event tie-fault --plot two_area.png
+  smib-analysis simulate --system two-area --event tie-fault --controller decentralised-16 --method DOPRI5
 
 With --system two-area the open loop is simulated (constant field voltages, mechanical powers and
-SVC input; --controller, --case, --scenario, --set, --gain, --measurement, --limits, --csv and
---wall-budget are the SMIB's and are refused, except the default --controller, which is unused).
+SVC input), or with --controller decentralised-16 (or decentralised-16-ref1) the decentralised
+law (16) on every machine; --method DOPRI5 is the compiled lane.  --case, --scenario, --set,
+--gain, --measurement, --limits, --csv, --wall-budget and the SMIB's controllers are refused.
 """
 
 #: --event values of the two-area system
@@ -109,9 +113,6 @@ def _run_two_area(args) -> int:
     for opt, value in refused:
         if value:
             raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
-    if args.method in C.COMPILED_METHODS:
-        raise SmibInputError("--method", args.method, "a SciPy method with --system two-area (the compiled "
-                                                      "DOPRI5 lane integrates the SMIB only)")
     O.check_outputs(args.json)
     if args.plot is not None:
         from ..fileio import check_output
@@ -121,7 +122,14 @@ def _run_two_area(args) -> int:
     ns = argparse.Namespace(**vars(args))
     if ns.controller in ("backstepping_like", "open_loop"):  # the default (unused) or the open loop itself
         ns.controller = None
+    from ..systems.two_area_loop import CONTROLLERS
+    name = ns.controller
+    if name in CONTROLLERS:  # a two-area controller: its loop from the spec (the system checked as before)
+        ns.controller = None
     system = O.two_area_from(ns, "simulate")
+    ns.controller = None if name is None else [name]
+    loop = O.two_area_loops(ns, "simulate", ())[0]
+    system = loop.system
     t_end = 10.0 if args.t_end is None else args.t_end
     if args.event == "tie-fault":
         scenario = TD.tie_fault_scenario(system.case, bus=8 if args.fault_bus is None else args.fault_bus,
@@ -132,7 +140,7 @@ def _run_two_area(args) -> int:
         scenario = TD.line_trip_scenario(system.case, line=args.line or "Line_8", t_end=t_end)
     kw = {k: v for k, v in (("rtol", args.rtol), ("atol", args.atol), ("dt_out", args.dt_out),
                             ("method", args.method)) if v is not None}
-    run = TD.simulate_open_loop(system, scenario, **kw)
+    run = TD.run_loop(loop, scenario, **kw)
     m = _two_area_metrics(run, system)
     if args.plot is not None:
         from ..plotting import save_figure
@@ -140,13 +148,15 @@ def _run_two_area(args) -> int:
         save_figure(two_area_figure(run, system.case.gen["M"], system.omega_s), args.plot)
     if args.json is not None:
         from ..jsonsafe import clean
-        out = {"system": args.system, "scenario": scenario.name, "status": run.status, "message": run.message,
+        out = {"system": args.system, "controller": loop.name, "scenario": scenario.name, "status": run.status,
+               "message": run.message,
                "nfev": run.nfev, "integrator": {"method": kw.get("method", "LSODA"), "rtol": kw.get("rtol", 1e-10),
                                                 "atol": kw.get("atol", 1e-12), "dt_out": kw.get("dt_out", 0.01)},
                "svc": {"bus": system.svc_bus, "B_C": system.B_C, "T_r": system.T_r}, "metrics": m}
         O.emit(args.json, json.dumps(clean(out), allow_nan=False))
     if O.wants_text(args.json):
-        print(f"two-area open loop | {scenario.name} | SVC at bus {system.svc_bus} | t_end = {t_end:g} s")
+        print(f"two-area {'open loop' if loop.law is None else loop.name} | {scenario.name} | SVC at bus "
+              f"{system.svc_bus} | t_end = {t_end:g} s")
         print(f"status: {run.status} ({run.message}); {run.nfev} evaluations")
         print("max |delta - delta_COI| (rad): " + ", ".join(f"G{i + 1} {v:.4f}" for i, v in
                                                            enumerate(m["delta_coi_max"])))
