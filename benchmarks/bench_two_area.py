@@ -17,7 +17,8 @@ imported modules and the package's persistent code-generation cache):
    against ANDES's ``TDS.run()`` at its default step 1/30 s (system built and power flow run beforehand);
 5. the same run on the compiled Dormand-Prince lane (``method="DOPRI5"``, ``tol`` 1e-8 rad: ``rtol = 1e-9``,
    ``atol = 1e-11``; its error in ``delta`` against the DOP853 reference printed, target <= 1e-6 rad), with
-   and without the bus voltages of every sample, its CPU time, and the load average (the machine is shared).
+   and without the bus voltages of every sample; wall and CPU times of both (ANDES's ``TDS.run()`` alone), and
+   the load average (the machine is shared: wall times are inflated by the load, CPU times much less).
 """
 
 import argparse
@@ -34,6 +35,17 @@ def _median(fn, reps):
         out = fn()
         times.append(time.perf_counter() - t0)
     return statistics.median(times), out
+
+
+def _timed(fn, reps):
+    """``(median wall s, median CPU s, last result)`` of ``reps`` calls."""
+    walls, cpus, out = [], [], None
+    for _ in range(reps):
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = fn()
+        walls.append(time.perf_counter() - t0)
+        cpus.append(time.process_time() - c0)
+    return statistics.median(walls), statistics.median(cpus), out
 
 
 def main(argv=None):
@@ -93,21 +105,19 @@ def main(argv=None):
     err = float(np.max(np.abs(run.x[:, :4] - ref.x[:, :4])))
     loop = TwoAreaLoop(s)
     TD.simulate_open_loop(s, sc, method="DOPRI5", tol=args.tol, loop=loop)  # numba's cached machine code, loaded
-    c0 = time.process_time()
-    t_cmp, crun = _median(lambda: TD.simulate_open_loop(s, sc, method="DOPRI5", tol=args.tol, loop=loop), args.reps)
-    cpu_cmp = (time.process_time() - c0) / args.reps
-    t_int, _ = _median(lambda: TD.simulate_open_loop(s, sc, method="DOPRI5", tol=args.tol, loop=loop,
-                                                     voltages=False), args.reps)
+    t_cmp, cpu_cmp, crun = _timed(lambda: TD.simulate_open_loop(s, sc, method="DOPRI5", tol=args.tol, loop=loop),
+                                  args.reps)
+    t_int, cpu_int, _ = _timed(lambda: TD.simulate_open_loop(s, sc, method="DOPRI5", tol=args.tol, loop=loop,
+                                                             voltages=False), args.reps)
     err_c = float(np.max(np.abs(crun.x[:, :4] - ref.x[:, :4])))
-    c0 = time.process_time()
     t_atds = statistics.median(R.andes_tds(sc, 1 / 30)[2] for _ in range(args.reps))
-    cpu_andes = (time.process_time() - c0) / args.reps  # includes ANDES's set-up and power flow of each run
+    cpu_atds = statistics.median(R.andes_tds(sc, 1 / 30, clock=time.process_time)[2] for _ in range(args.reps))
     print(f"time domain    package {1e3 * t_tds:8.2f} ms   ANDES TDS 1/30 s {1e3 * t_atds:8.2f} ms   "
           f"events engine (LSODA) delta error {err:.1e} rad ({run.nfev} evaluations, 10 s fault run)")
-    print(f"compiled lane  package {1e3 * t_cmp:8.2f} ms   ANDES TDS 1/30 s {1e3 * t_atds:8.2f} ms   "
-          f"DOPRI5 tol {args.tol:g}: delta error {err_c:.1e} rad against DOP853 rtol 1e-12 ({crun.nfev} evaluations; "
-          f"{1e3 * t_int:.2f} ms without the bus voltages; CPU {1e3 * cpu_cmp:.2f} ms per run, ANDES's run "
-          f"with its set-up {1e3 * cpu_andes:.0f} ms)")
+    print(f"compiled lane  package {1e3 * t_cmp:8.2f} ms   ANDES TDS 1/30 s {1e3 * t_atds:8.2f} ms   (wall)")
+    print(f"compiled lane  package {1e3 * cpu_cmp:8.2f} ms   ANDES TDS 1/30 s {1e3 * cpu_atds:8.2f} ms   (CPU)   "
+          f"DOPRI5 tol {args.tol:g}: delta error {err_c:.1e} rad against DOP853 rtol 1e-12 ({crun.nfev} evaluations); "
+          f"without the bus voltages {1e3 * t_int:.2f} ms wall, {1e3 * cpu_int:.2f} ms CPU")
     import os
     print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())} on {os.cpu_count()} cores (wall times "
           "above are inflated by the load)")

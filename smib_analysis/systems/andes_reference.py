@@ -94,7 +94,7 @@ def decoupled_eigenvalues(case=None) -> np.ndarray:
     return np.array([-1.0 / r[k] for r in rows for k in ("Tq10", "Td20", "Tq20")])
 
 
-def andes_tds(scenario, tstep: float, tol: float = 1e-10):
+def andes_tds(scenario, tstep: float, tol: float = 1e-10, clock=None):
     """ANDES's ``TDS`` of a :class:`~smib_analysis.systems.two_area_tds.TwoAreaScenario` on :func:`flux_decay_system`.
 
     Each stage change becomes ANDES devices: a line leaving or re-entering service a ``Toggle``, a fault a
@@ -106,9 +106,11 @@ def andes_tds(scenario, tstep: float, tol: float = 1e-10):
     t : ndarray (m,) (s)
     delta : ndarray (m, 4) (rad)
     seconds : float
-        Wall time of ``TDS.run()`` (s).
+        Time of ``TDS.run()`` (s) on ``clock`` (default ``time.perf_counter``, the wall clock;
+        ``time.process_time`` for CPU time).
     """
     import time
+    clock = time.perf_counter if clock is None else clock
     ss = _flux_decay_devices(("Bus", "Line", "PV", "Slack", "PQ", "GENROU"))  # events are devices, added before setup
     n_toggle = 0
     stages, times = scenario.stages, scenario.times
@@ -127,8 +129,8 @@ def andes_tds(scenario, tstep: float, tol: float = 1e-10):
     cfg = ss.TDS.config
     cfg.tf, cfg.tstep, cfg.fixt, cfg.shrinkt, cfg.tol = scenario.t_end, tstep, 1, 0, tol
     cfg.no_tqdm = 1
-    t0 = time.perf_counter()
+    t0 = clock()
     ss.TDS.run()
-    seconds = time.perf_counter() - t0
+    seconds = clock() - t0
     ts = ss.dae.ts
     return np.asarray(ts.t, float), np.asarray(ts.x[:, ss.GENROU.delta.a], float), seconds
