@@ -136,3 +136,21 @@ def test_batch_engine_runs_two_area_lanes_at_once(system, loop):
     assert np.max(np.abs(runs[0].x[-1, :4] - ok.x[-1, :4])) < 1e-6
     lost = TD.run_loop(loop, scs[1], method="DOPRI5", tol=1e-9, voltages=False)
     assert abs(runs[1].t[-1] - lost.t[-1]) < 0.05
+
+
+@pytest.mark.slow
+def test_compiled_lane_runs_the_decentralised_law(system):
+    """Law (16) composed into the generated kernel: the compiled lane agrees with the SciPy lane (law and plant
+    evaluated separately), and the spec's loop is the same loop."""
+    from smib_analysis.systems import two_area_closed_tds as CT
+    from smib_analysis.systems.two_area_control import DecentralisedLaw16
+    law = DecentralisedLaw16(system)
+    sc = TD.tie_fault_scenario(system.case, t_end=3.0)
+    a = CT.simulate_closed_loop(law, sc, rtol=1e-10, atol=1e-12, method="RK45")
+    b = CT.simulate_closed_loop(law, sc, method="DOPRI5", tol=1e-9)
+    assert a.status == b.status == "ok"
+    assert np.max(np.abs(a.x[:, :4] - b.x[:, :4])) < 1e-5
+    loop = LoopSpec("decentralised-16", system="two-area").build()
+    assert loop.law is not None and loop.name == "decentralised-16"
+    c = TD.run_loop(loop, sc, method="DOPRI5", tol=1e-9)
+    np.testing.assert_array_equal(c.x, b.x)

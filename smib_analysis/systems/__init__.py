@@ -4,7 +4,9 @@
 :mod:`smib_analysis.model`, unchanged).  ``"two-area"`` is Kundur's two-area, four-machine network of
 ANDES's ``kundur_full`` case with flux-decay machines (the paper's (1) per machine) and the paper's
 TCR-FC SVC at a tie-corridor bus: data :mod:`.kundur_data`, power flow :mod:`.powerflow`, model
-:mod:`.two_area`, linear analysis :mod:`.two_area_linear`, open-loop time domain :mod:`.two_area_tds`,
+:mod:`.two_area`, linear analysis :mod:`.two_area_linear`, its loops for the engines :mod:`.two_area_loop`
+(built by :meth:`smib_analysis.spec.LoopSpec.build` with ``system="two-area"``), open-loop time domain
+:mod:`.two_area_tds`, the tie fault's CCT and clearing sweep :mod:`.tie_fault_cct`,
 ANDES references :mod:`.andes_reference`; Remark 1 (the decentralised law (16) :mod:`.two_area_control`, the AVR+PSS
 baseline :mod:`.two_area_baseline`, the composite Lyapunov argument :mod:`.two_area_proof`, the study and
 verdict :mod:`.two_area_study`, the closed-loop time domain :mod:`.two_area_closed_tds`).
