@@ -12,6 +12,11 @@ step), so a stop's time and state are interpolated, not the end of the step.  Sa
 are taken on the output grid from the dense output, plus each segment's ends (event
 times appear twice, as in the event-located engine).
 
+The lane takes any state dimension (read off ``y0``): a :class:`~smib_analysis.closedloop.ClosedLoop`
+(the SMIB's four states, its guards from the kernel's diagnostics) or a loop whose kernel writes
+its stop-test margins itself (``loop.margin_diagnostics``: the two-area loop of
+:class:`smib_analysis.systems.two_area_loop.TwoAreaLoop`, one synchronism margin per machine).
+
 Pure NumPy/SciPy remains the fall-back (:func:`available` is ``False`` without numba,
 or with ``SMIB_ANALYSIS_NO_NUMBA=1``); actuator limits always use SciPy (their switches
 are located by :mod:`.events`).  Numba compiles the integrator once per machine (its
