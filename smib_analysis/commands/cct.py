@@ -88,7 +88,9 @@ def _two_area(args) -> int:
     print(f"two-area tie fault at bus {r0.bus} from {r0.t_fault:g} s, cleared by tripping {r0.circuit}, "
           f"t_end = {r0.t_end:g} s")
     for r in res:
-        if r.cct == 0.0 and not r.censored:
+        if r.cct != r.cct:  # NaN: not judged
+            what = "CCT not judged"
+        elif r.cct == 0.0 and not r.censored:
             what = "unstable at every clearing time tried"
         else:
             what = f"CCT {'>= ' if r.censored else ''}{r.cct:.3f} s"

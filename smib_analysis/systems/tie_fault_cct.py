@@ -13,6 +13,7 @@ accuracy ``tol`` in rad; SciPy's RK45 without numba), so a CCT of ~12 runs takes
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,6 +31,12 @@ T_MAX = 1.0
 #: bisection resolution (s)
 RESOLUTION = 1e-3
 _TOL = 1e-8
+#: the stop status of a loss of synchronism (:meth:`TwoAreaLoop.guards`)
+_LOST = "lost_synchronism"
+
+
+class _NotJudged(Exception):
+    pass
 
 
 def _run(loop, t_clear, bus, circuit, t_fault, t_end, tol):
@@ -46,7 +53,8 @@ def _coi_max(run, loop) -> float:
 
 @dataclass(frozen=True)
 class TieCCT(Exported):
-    """The CCT of one controller: ``cct`` (s after the fault; ``0`` unstable at :data:`T_MIN`), ``censored``
+    """The CCT of one controller: ``cct`` (s after the fault; ``0`` unstable at :data:`T_MIN`; NaN not judged: a run
+    failed for another reason than a loss of synchronism, said in ``reason``), ``censored``
     (stable at :data:`T_MAX`: the CCT is at least that), ``reason`` (the first unstable run's stop),
     ``runs`` (integrations), the fault (``bus``, ``circuit``, ``t_fault`` s, ``t_end`` s)."""
 
@@ -96,24 +104,29 @@ def tie_fault_cct(loop, *, bus: int = 8, circuit: str = "Line_4", t_fault: float
         nonlocal runs
         runs += 1
         r = _run(loop, tc, bus, circuit, t_fault, t_end, tol)
+        if r.status not in ("ok", _LOST):
+            raise _NotJudged(f"not judged: the run clearing at {tc:g} s failed ({r.message})")
         return r.status == "ok", r.message
 
     def result(cct, censored, reason):
         return TieCCT(loop.name, float(cct), censored, reason, runs, int(bus), circuit, float(t_fault), float(t_end))
-    ok, why = stable(T_MIN)
-    if not ok:
-        return result(0.0, False, why)
-    ok, why_hi = stable(t_max)
-    if ok:
-        return result(t_max, True, f"stable at the longest clearing time tried ({t_max:g} s)")
-    lo, hi, reason = T_MIN, t_max, why_hi
-    while hi - lo > resolution:
-        mid = 0.5 * (lo + hi)
-        ok, why = stable(mid)
+    try:
+        ok, why = stable(T_MIN)
+        if not ok:
+            return result(0.0, False, why)
+        ok, why_hi = stable(t_max)
         if ok:
-            lo = mid
-        else:
-            hi, reason = mid, why
+            return result(t_max, True, f"stable at the longest clearing time tried ({t_max:g} s)")
+        lo, hi, reason = T_MIN, t_max, why_hi
+        while hi - lo > resolution:
+            mid = 0.5 * (lo + hi)
+            ok, why = stable(mid)
+            if ok:
+                lo = mid
+            else:
+                hi, reason = mid, why
+    except _NotJudged as exc:  # an integration failure (stiffness, a singular law) is not a loss of synchronism
+        return result(math.nan, False, str(exc))
     return result(lo, False, reason)
 
 
