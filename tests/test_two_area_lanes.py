@@ -145,11 +145,11 @@ def test_compiled_lane_runs_the_decentralised_law(system):
     from smib_analysis.systems import two_area_closed_tds as CT
     from smib_analysis.systems.two_area_control import DecentralisedLaw16
     law = DecentralisedLaw16(system)
-    sc = TD.tie_fault_scenario(system.case, t_end=3.0)
-    a = CT.simulate_closed_loop(law, sc, rtol=1e-10, atol=1e-12, method="RK45")
+    sc = TD.line_trip_scenario(system.case, t_trip=0.5, t_end=3.0)
+    a = CT.simulate_closed_loop(law, sc, rtol=1e-10, atol=1e-12, method="Radau")
     b = CT.simulate_closed_loop(law, sc, method="DOPRI5", tol=1e-9)
     assert a.status == b.status == "ok"
-    assert np.max(np.abs(a.x[:, :4] - b.x[:, :4])) < 1e-5
+    assert np.max(np.abs(a.x[:, :4] - b.x[:, :4])) < 1e-8  # measured 7.8e-12 rad
     loop = LoopSpec("decentralised-16", system="two-area").build()
     assert loop.law is not None and loop.name == "decentralised-16"
     c = TD.run_loop(loop, sc, method="DOPRI5", tol=1e-9)
