@@ -36,7 +36,7 @@ robustness study's controllers see the chosen measurement model; the region stud
 default one (its tasks have no other); neither runs actuator limits.
 
 --system two-area --study clearing: the tie fault of 'cct --system two-area' (bus 8 at 1 s,
-Line_4 tripped to clear it, 10 s) at --n clearing times from 0.05 s to 0.5 s after the fault;
+Line_4 tripped to clear it, 10 s) at --n clearing times from 0.05 s to 1 s after the fault;
 per controller (open-loop, decentralised-16, decentralised-16-ref1; default all) and clearing
 time the run's status and the largest machine angle from the centre of inertia (rad).
 robustness and region have no two-area form (one line, exit 2).
@@ -73,7 +73,7 @@ def register(subparsers) -> None:
 
 
 #: the clearing times of the two-area sweep: from, to (s after the fault); most points allowed
-_CLEARING_RANGE = (0.05, 0.5)
+_CLEARING_RANGE = (0.05, 1.0)
 _MAX_CLEARING_POINTS = 200
 
 
