@@ -65,6 +65,7 @@ EXEMPT = {
     "smib_analysis.symbols": "the paper's symbols: tests/test_model.py, tests/test_network.py",
     "smib_analysis.systems.andes_reference": "ANDES's runs (extra validate): tests/systems/, marked andes",
     "smib_analysis.systems.two_area": "the two-area system: tests/systems/test_two_area_model.py and the others there",
+    "smib_analysis.systems.tie_fault_cct": "the two-area tie-fault CCT: tests/systems/test_two_area_loop.py (bracketing, CLI)",
     "smib_analysis.systems.two_area_plot": "rendering only: tests/commands/test_simulate.py (two-area --plot)",
     "smib_analysis.transcription": "the printed equations: tests/checks/errata/ (every entry is checked)",
     "smib_analysis.transcription.appendix": "the Appendix as printed: tests/checks/errata/test_appendix_checks.py",
