@@ -12,9 +12,10 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Callable, Sequence
 
-import sympy as sp
+from . import symbols as S
+from .optional import LazyModule
 
-from .symbols import DEFINITIONS
+sp = LazyModule("sympy")  # imported by the first generation: a cached module needs no SymPy
 
 __all__ = ["compile_expressions", "MODULES", "FLAVOURS", "function_source", "module_source", "load_module", "compiled_module", "stats"]
 
@@ -24,7 +25,7 @@ MODULES = ("math", "numpy")
 
 @lru_cache(maxsize=None)
 def _compile(exprs: sp.ImmutableMatrix, arg_groups: tuple, modules: str) -> Callable:
-    exprs = exprs.xreplace(DEFINITIONS)
+    exprs = exprs.xreplace(S.DEFINITIONS)
     free = exprs.free_symbols - {s for g in arg_groups for s in g}
     if free:
         names = ", ".join(sorted(str(s) for s in free))
@@ -92,7 +93,7 @@ def function_source(name: str, exprs, arg_groups: Sequence[Sequence[sp.Symbol]],
     if flavour not in FLAVOURS:
         raise ValueError(f"flavour = {flavour!r} is invalid: allowed one of {FLAVOURS}")
     mat = sp.ImmutableMatrix(list(exprs) if isinstance(exprs, (list, tuple)) else exprs)
-    flat = [e.xreplace(DEFINITIONS) for e in mat]
+    flat = [e.xreplace(S.DEFINITIONS) for e in mat]
     names = {}
     for g, group in enumerate(arg_groups):
         for i, s in enumerate(group):

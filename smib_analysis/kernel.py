@@ -34,13 +34,16 @@ from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
-import sympy as sp
 
 from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG
 from . import model
 from . import symbols as S
 from .codegen import compiled_module
 from .errors import check_choice
+from .optional import LazyModule
+from .parameters import PARAMETER_FIELDS
+
+sp = LazyModule("sympy")  # the symbolic closed loop is built only when its code is not cached
 
 __all__ = ["ModelOptions", "Kernel", "Compiled", "kernel_for", "controller_key", "OUTPUT_NAMES", "Y", "PC",
            "BACKENDS", "KERNEL_SIGNATURE"]
@@ -54,16 +57,37 @@ BACKENDS = ("math", "numpy")
 #: defined here, not there, so that making the kernel never imports the compiled lane)
 KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
 
-_DW = sp.Symbol("omega_dev", real=True)
-#: the integrated state symbols: delta, omega - omega_s, E, B_L
-Y = (S.delta, _DW, S.E, S.B_L)
-#: the controller's copy of every parameter symbol (its nominal values, or the stage under oracle)
-PC = tuple(sp.Symbol("ctrl_" + "".join(ch if ch.isalnum() else "_" for ch in s.name), real=True)
-           for s in S.PARAM_ORDER)
-_TO_PC = dict(zip(S.PARAM_ORDER, PC))
-_K_OPEN = (sp.Symbol("u_f0", real=True), sp.Symbol("u_r0", real=True))
-_U = (S.u_f, S.u_r)
-_I_T0, _I_TR = S.PARAM_ORDER.index(S.T0), S.PARAM_ORDER.index(S.T_r)
+_I_T0, _I_TR = PARAMETER_FIELDS.index("T_d0"), PARAMETER_FIELDS.index("T_r")
+
+
+@dataclass(frozen=True)
+class _Symbols:
+    """The kernel's own symbols (created on first use, with SymPy)."""
+
+    DW: object     # omega - omega_s
+    Y: tuple       # the integrated states: delta, omega - omega_s, E, B_L
+    PC: tuple      # the controller's copy of every parameter symbol
+    TO_PC: dict
+    K_OPEN: tuple  # the open loop's constant inputs u_f0, u_r0
+    U: tuple       # the plant's inputs u_f, u_r
+
+
+@lru_cache(maxsize=None)
+def _sym() -> _Symbols:
+    dw = sp.Symbol("omega_dev", real=True)
+    pc = tuple(sp.Symbol("ctrl_" + "".join(ch if ch.isalnum() else "_" for ch in s.name), real=True)
+               for s in S.PARAM_ORDER)
+    return _Symbols(DW=dw, Y=(S.delta, dw, S.E, S.B_L), PC=pc, TO_PC=dict(zip(S.PARAM_ORDER, pc)),
+                    K_OPEN=(sp.Symbol("u_f0", real=True), sp.Symbol("u_r0", real=True)), U=(S.u_f, S.u_r))
+
+
+def __getattr__(name):
+    """``Y`` (the integrated state symbols: delta, omega - omega_s, E, B_L) and ``PC`` (the controller's
+    copy of every parameter symbol: its nominal values, or the stage under oracle), made on first use."""
+    if name in ("Y", "PC"):
+        return getattr(_sym(), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 @dataclass(frozen=True)
 class ModelOptions:
@@ -107,15 +131,15 @@ class Kernel:
     def _x(self):
         """The controller's ``x`` (2) as functions of ``y``, ``pp`` (plant) or ``pc`` (controller)."""
         xm = S.expand_definitions(model.state_map(self.options.convention))
-        src = dict(zip(S.PARAM_ORDER, S.PARAM_ORDER)) if self.x_from == "plant" else dict(_TO_PC)
-        src[S.delta_e], src[S.omega_s] = _TO_PC[S.delta_e], _TO_PC[S.omega_s]
-        xm = xm.xreplace(src).xreplace({S.omega: _DW + S.omega_s})
+        src = dict(zip(S.PARAM_ORDER, S.PARAM_ORDER)) if self.x_from == "plant" else dict(_sym().TO_PC)
+        src[S.delta_e], src[S.omega_s] = _sym().TO_PC[S.delta_e], _sym().TO_PC[S.omega_s]
+        xm = xm.xreplace(src).xreplace({S.omega: _sym().DW + S.omega_s})
         return tuple(xm)
 
     @cached_property
     def ksyms(self) -> tuple:
         """Symbols of ``k``: the gains, or ``(u_f0, u_r0)`` for the open loop."""
-        return _K_OPEN if self.ctrl is None else tuple(self.ctrl.gain_symbols)
+        return _sym().K_OPEN if self.ctrl is None else tuple(self.ctrl.gain_symbols)
 
     @cached_property
     def _law(self):
@@ -123,21 +147,21 @@ class Kernel:
         if self.ctrl is None:
             return None
         law = sp.ImmutableMatrix(self.ctrl.law(self.options.lag, self.options.convention))
-        return S.expand_definitions(law).xreplace(_TO_PC)
+        return S.expand_definitions(law).xreplace(_sym().TO_PC)
 
     @cached_property
     def _control(self):
         if self.ctrl is None:
-            return _K_OPEN
+            return _sym().K_OPEN
         law = self._law.xreplace(dict(zip(S.X, self._x)))
-        return (_TO_PC[S.T0] * law[0], _TO_PC[S.T_r] * law[1])
+        return (_sym().TO_PC[S.T0] * law[0], _sym().TO_PC[S.T_r] * law[1])
 
     @cached_property
     def _plant(self):
         """Model (1) in ``Y``, the inputs ``u_f, u_r`` and ``pp``."""
         o = self.options
         rhs = S.expand_definitions(model.physical_rhs(o.lag, o.convention, o.e_dynamics))
-        return sp.ImmutableMatrix(rhs.xreplace({S.omega: _DW + S.omega_s}))
+        return sp.ImmutableMatrix(rhs.xreplace({S.omega: _sym().DW + S.omega_s}))
 
     @cached_property
     def _divisors(self):
@@ -145,7 +169,7 @@ class Kernel:
             return ()
         out = []
         for name, expr in self.ctrl.singular_denominators():
-            e = S.expand_definitions(expr).xreplace(_TO_PC).xreplace(dict(zip(S.X, self._x)))
+            e = S.expand_definitions(expr).xreplace(_sym().TO_PC).xreplace(dict(zip(S.X, self._x)))
             out.append((name, e))
         return tuple(out)
 
@@ -177,11 +201,11 @@ class Kernel:
         return list(self._x) + list(self._control) + [p_E, p_e, p_E - p_e, v_t]
 
     def _closed_rhs(self):
-        return list(self._plant.xreplace(dict(zip(_U, self._control))))
+        return list(self._plant.xreplace(dict(zip(_sym().U, self._control))))
 
     # ------------------------------------------------------------------ compiled
     def _args(self):
-        return [Y, S.PARAM_ORDER, PC, self.ksyms]
+        return [_sym().Y, S.PARAM_ORDER, _sym().PC, self.ksyms]
 
     def key(self) -> dict:
         """What identifies the generated code: the law (class and repr), the measurement source, the options."""
@@ -193,7 +217,8 @@ class Kernel:
         args = self._args()
         rhs = self._closed_rhs()
         fns = {"rhs": (rhs, args), "diag": (self._diag, args), "rhs_diag": (rhs + self._diag, args),
-               "control": (list(self._control), args), "plant": (list(self._plant), [Y, _U, S.PARAM_ORDER]),
+               "control": (list(self._control), args),
+               "plant": (list(self._plant), [_sym().Y, _sym().U, S.PARAM_ORDER]),
                "outputs": (self._outputs, args)}
         return fns, {"LAW_DIVISOR_NAMES": self.law_divisor_names_symbolic}
 
@@ -225,16 +250,17 @@ class Kernel:
 
     def _jacobian_functions(self):
         ydot = sp.Matrix(self._plant)
-        yv, uv = sp.Matrix(Y), sp.Matrix(_U)
-        pu = [Y, _U, S.PARAM_ORDER]
+        yv, uv = sp.Matrix(_sym().Y), sp.Matrix(_sym().U)
+        pu = [_sym().Y, _sym().U, S.PARAM_ORDER]
         fns = {"F_y": (ydot.jacobian(yv), pu), "F_u": (ydot.jacobian(uv), pu),
                "F_pm": (ydot.jacobian(sp.Matrix([S.P_m])), pu)}
         if self.ctrl is not None:
             law = sp.Matrix(self._law)
-            lx = [S.X, PC, self.ksyms]
-            fns.update(x=(list(self._x), [Y, S.PARAM_ORDER, PC]),
-                       x_y=(sp.Matrix(self._x).jacobian(yv), [Y, S.PARAM_ORDER, PC]),
-                       v_x=(law.jacobian(sp.Matrix(S.X)), lx), v_pm=(law.jacobian(sp.Matrix([_TO_PC[S.P_m]])), lx))
+            lx = [S.X, _sym().PC, self.ksyms]
+            fns.update(x=(list(self._x), [_sym().Y, S.PARAM_ORDER, _sym().PC]),
+                       x_y=(sp.Matrix(self._x).jacobian(yv), [_sym().Y, S.PARAM_ORDER, _sym().PC]),
+                       v_x=(law.jacobian(sp.Matrix(S.X)), lx),
+                       v_pm=(law.jacobian(sp.Matrix([_sym().TO_PC[S.P_m]])), lx))
         return fns, {}
 
     @cached_property

@@ -31,12 +31,13 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-import sympy as sp
-
 from .choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG
 from . import symbols as S
 from .cache import persistent
 from .errors import check_choice
+from .optional import LazyMapping, LazyModule
+
+sp = LazyModule("sympy")  # no SymPy at import: the expressions are built on first use
 
 __all__ = [
     "LAG_VARIANTS", "SVC_CONVENTIONS", "E_DYNAMICS",
@@ -46,28 +47,33 @@ __all__ = [
 
 #: sign of (B_L - B_L0) in dB_L/dt
 LAG_VARIANTS = {"corrected": -1, "printed": +1}
+
+
 #: net capacitive SVC susceptance B_sh as a function of B_L, B_C
-SVC_CONVENTIONS = {"printed": S.B_L - S.B_C, "tcr_magnitudes": S.B_C - S.B_L}
+SVC_CONVENTIONS = LazyMapping(("printed", "tcr_magnitudes"), lambda: (S.B_L - S.B_C, S.B_C - S.B_L))
 E_DYNAMICS = ("paper", "network")
 
-_X1 = S.X_dp + S.X_T          # X_1
-_XdSp = S.X_dp + S.X_T + S.X_L  # X'_dSigma
-_XdS = S.X_d + S.X_T + S.X_L    # X_dSigma
+
+def _X1():
+    return S.X_dp + S.X_T  # X_1
 
 
-@lru_cache(maxsize=None)
-@persistent("model")
-def network_solution(B_sh=S.B_L - S.B_C, X_1=_X1, X_2=S.X_L, V_inf=S.V):
+def _XdSp():
+    return S.X_dp + S.X_T + S.X_L  # X'_dSigma
+
+
+def network_solution(B_sh=None, X_1=None, X_2=None, V_inf=None):
     """Solve the network by nodal analysis at the SVC bus.
 
     Parameters
     ----------
     B_sh : sympy expression
-        Net capacitive susceptance of the SVC (pu); shunt admittance ``j B_sh``.
+        Net capacitive susceptance of the SVC (pu); shunt admittance ``j B_sh``; default
+        ``B_L - B_C``.
     X_1, X_2 : sympy expressions
-        Reactances (pu) EMF -> SVC bus and SVC bus -> infinite bus.
+        Reactances (pu) EMF -> SVC bus and SVC bus -> infinite bus; default ``X'_d + X_T``, ``X_L``.
     V_inf : sympy expression
-        Infinite-bus voltage (pu) at angle 0.
+        Infinite-bus voltage (pu) at angle 0; default ``V_inf``.
 
     Returns
     -------
@@ -76,6 +82,17 @@ def network_solution(B_sh=S.B_L - S.B_C, X_1=_X1, X_2=S.X_L, V_inf=S.V):
         magnitude (pu^2), ``"I_d"`` d-axis generator current (pu), functions of
         ``delta`` (rad) and ``E`` (pu).
     """
+    B_sh = S.B_L - S.B_C if B_sh is None else B_sh
+    X_1 = _X1() if X_1 is None else X_1
+    X_2 = S.X_L if X_2 is None else X_2
+    V_inf = S.V if V_inf is None else V_inf
+    return _network_solution(B_sh, X_1, X_2, V_inf)
+
+
+@lru_cache(maxsize=None)
+@persistent("model")
+def _network_solution(B_sh, X_1, X_2, V_inf):
+    """:func:`network_solution` with every argument given (one entry per network, in memory and on disk)."""
     j = sp.I
     # work with real symbols c = cos(delta), s = sin(delta) so that every step is rational
     c, s = sp.symbols("_c _s", real=True)
@@ -101,7 +118,8 @@ def network_solution(B_sh=S.B_L - S.B_C, X_1=_X1, X_2=S.X_L, V_inf=S.V):
 def transfer_reactance(convention: str = DEFAULT_CONVENTION):
     """Transfer reactance EMF -> infinite bus (pu): ``X_1 + X_2 - X_1 X_2 B_sh``."""
     check_choice("convention", convention, SVC_CONVENTIONS)
-    return _X1 + S.X_L - _X1 * S.X_L * SVC_CONVENTIONS[convention]
+    x1 = _X1()
+    return x1 + S.X_L - x1 * S.X_L * SVC_CONVENTIONS[convention]
 
 
 def electrical_power(convention: str = DEFAULT_CONVENTION):
@@ -132,7 +150,7 @@ def physical_rhs(lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION, e
     check_choice("e_dynamics", e_dynamics, E_DYNAMICS)
     p_e = electrical_power(convention)
     if e_dynamics == "paper":
-        i_d = (S.E - S.V * sp.cos(S.delta)) / _XdSp
+        i_d = (S.E - S.V * sp.cos(S.delta)) / _XdSp()
     else:
         i_d = network_solution(SVC_CONVENTIONS[convention])["I_d"]
     rhs = [
@@ -152,7 +170,7 @@ def state_map(convention: str = DEFAULT_CONVENTION):
     ``x1 = delta - delta_e`` (rad), ``x2 = omega - omega_s`` (rad/s),
     ``x3 = P_e = E V sin(delta)/X'_dSigma`` (pu), ``x4 = P_svc = P_E - P_e`` (pu).
     """
-    p_e = S.E * S.V * sp.sin(S.delta) / _XdSp
+    p_e = S.E * S.V * sp.sin(S.delta) / _XdSp()
     return sp.ImmutableMatrix([S.delta - S.delta_e, S.omega - S.omega_s, p_e,
                                electrical_power(convention) - p_e])
 

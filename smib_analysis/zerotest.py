@@ -13,9 +13,10 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-import sympy as sp
-
 from . import symbols as S
+from .optional import LazyModule
+
+sp = LazyModule("sympy")
 
 __all__ = ["TOLERANCE", "as_basic", "reduce_trig", "exact_difference", "exact_test", "symbolic_zero"]
 
@@ -23,15 +24,20 @@ __all__ = ["TOLERANCE", "as_basic", "reduce_trig", "exact_difference", "exact_te
 #: the policy is in :mod:`smib_analysis.checks.engine`)
 TOLERANCE = 1e-9
 
-_S1, _C1 = sp.symbols("s_th c_th", real=True)        # sin, cos of x1 + delta_e
-_S0, _C0 = sp.symbols("s_delta c_delta", real=True)   # sin, cos of delta
-_ANGLES = ((S.x1 + S.delta_e, _S1, _C1), (S.delta, _S0, _C0))
+
+
+@lru_cache(maxsize=None)
+def _angles() -> tuple:
+    """``((theta, s, c), ...)``: the angles the exact test reduces, with their sine and cosine symbols."""
+    s1, c1 = sp.symbols("s_th c_th", real=True)        # sin, cos of x1 + delta_e
+    s0, c0 = sp.symbols("s_delta c_delta", real=True)   # sin, cos of delta
+    return ((S.x1 + S.delta_e, s1, c1), (S.delta, s0, c0))
 
 
 # ------------------------------------------------------------ exact test
 def _trig_rule(func):
     def rule(arg):
-        for theta, s, c in _ANGLES:
+        for theta, s, c in _angles():
             for k in (1, 2):
                 if sp.expand(arg - k * theta) == 0:
                     sv, cv = (s, c) if k == 1 else (2 * s * c, c**2 - s**2)
@@ -111,7 +117,7 @@ def _exact_test(diff, algebraic: tuple) -> tuple[bool | None, sp.Expr]:
         return True, r
     num = sp.expand(sp.numer(r))
     num = sp.expand(_reduce_algebraic(num, dict(algebraic)))
-    for _theta, s, c in _ANGLES:
+    for _theta, s, c in _angles():
         if num.has(c) or num.has(s):
             num = sp.expand(sp.rem(num, c**2 + s**2 - 1, c))
     if num == 0:

@@ -46,8 +46,12 @@ def test_top_level_help_does_not_load_the_plant_parameters():
 
 
 def test_the_probe_sees_heavy_imports():
-    """The probe can fail: a command that runs imports SymPy, NumPy and the plant parameters."""
-    got = _imports(["simulate", "--case", "1", "--controller", "open_loop", "--t-end", "1", "--json"])
+    """The probe can fail: a command that runs imports SymPy, NumPy and the plant parameters.
+
+    (Without the cache the closed loop's code is generated, with SymPy; a warm run needs none:
+    tests/test_startup_simulate.py.)
+    """
+    got = _imports(["simulate", "--no-cache", "--case", "1", "--controller", "open_loop", "--t-end", "2", "--json"])
     assert "sympy" in got["heavy"] and "numpy" in got["heavy"] and got["parameters"]
 
 

@@ -41,10 +41,11 @@ from __future__ import annotations
 
 import dataclasses
 
-import sympy as sp
-
 from .. import symbols as S
+from ..optional import LazyModule
 from .base import Controller, Gains, x2_dot
+
+sp = LazyModule("sympy")
 
 __all__ = ["BacksteppingGains", "Backstepping", "BacksteppingConsistent",
            "VIRTUAL_CONTROLS", "errors", "derive_law", "law_19", "actual_rate", "actual_error_dynamics"]
@@ -60,10 +61,12 @@ class BacksteppingGains(Gains):
     c4: float = 20.0
 
 
-_c1, _c2, _c3, _c4 = BacksteppingGains.symbols()
+def _gain_symbols():
+    return BacksteppingGains.symbols()
 
 
 def _virtual(scale):
+    _c1, _c2, _c3, _c4 = _gain_symbols()
     e1, e2 = S.x1, S.x2 + _c1 * S.x1
     return (S.M * e1 + scale * _c2 * e2 / 2 + S.P_m - S.D * S.x2,
             _c1 * S.M * S.x2 + scale * _c2 * e2 / 2)
@@ -75,6 +78,7 @@ VIRTUAL_CONTROLS = {"printed": lambda: _virtual(1), "consistent": lambda: _virtu
 
 def errors(variant: str = "printed") -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]:
     """``(e1, e2, e3, e4)`` as functions of ``x`` (rad, rad/s, pu, pu)."""
+    _c1, _c2, _c3, _c4 = _gain_symbols()
     x3s, x4s = VIRTUAL_CONTROLS[variant]()
     return S.x1, S.x2 + _c1 * S.x1, S.x3 - x3s, S.x4 - x4s
 
@@ -86,6 +90,7 @@ def derive_law(variant, f, g) -> sp.ImmutableMatrix:
     depends on ``x3`` only through ``x3`` itself, so ``v1`` comes first and
     ``v2`` second, exactly as in (19).  Returns ``[u_f/T'_0, u_r/T_r]`` (pu/s).
     """
+    _c1, _c2, _c3, _c4 = _gain_symbols()
     e1, e2, e3, e4 = errors(variant)
     v = sp.Matrix([S.v1, S.v2])
     xdot = sp.Matrix(f) + sp.Matrix(g) * v
@@ -106,6 +111,7 @@ def _solve_affine(lhs, rhs, v):
 
 def law_19(f, g) -> sp.ImmutableMatrix:
     """Law (19) exactly as printed, on the model functions ``f, g`` (pu/s)."""
+    _c1, _c2, _c3, _c4 = _gain_symbols()
     e1, e2, e3, e4 = errors("printed")
     x2d = x2_dot()
     v1 = (e2 / S.M - f[2] + (S.M + _c1 * _c2 / 2) * S.x2 + (_c2 / 2 - S.D) * x2d - _c3 * e3) / g[2, 0]
@@ -120,6 +126,7 @@ def actual_rate(variant: str = "printed") -> sp.Expr:
     ``printed``: ``-c1 e1^2 - (c2/M) e2^2 - c3 e3^2 - c4 e4^2``;
     ``consistent``: ``-c1 e1^2 - c2 e2^2 - c3 e3^2 - c4 e4^2``.
     """
+    _c1, _c2, _c3, _c4 = _gain_symbols()
     e1, e2, e3, e4 = errors(variant)
     k2 = _c2 / S.M if variant == "printed" else _c2
     return -_c1 * e1 ** 2 - k2 * e2 ** 2 - _c3 * e3 ** 2 - _c4 * e4 ** 2
@@ -131,6 +138,7 @@ def actual_error_dynamics(variant: str = "printed") -> tuple[sp.Expr, ...]:
     ``de1 = e2 - c1 e1``, ``de2 = -e1 - k e2 - (e3 + e4)/M`` (``k = c2/M`` printed,
     ``c2`` consistent), ``de3 = e2/M - c3 e3``, ``de4 = e2/M - c4 e4``.
     """
+    _c1, _c2, _c3, _c4 = _gain_symbols()
     e1, e2, e3, e4 = errors(variant)
     k2 = _c2 / S.M if variant == "printed" else _c2
     return (e2 - _c1 * e1, -e1 - k2 * e2 - (e3 + e4) / S.M, e2 / S.M - _c3 * e3, e2 / S.M - _c4 * e4)
@@ -145,6 +153,7 @@ class _BacksteppingBase(Controller):
 
     def lyapunov_rate_claim(self):
         """The rate printed after (26): ``-sum_i c_i e_i^2``."""
+        _c1, _c2, _c3, _c4 = _gain_symbols()
         e = errors(self.variant)
         return -sum(c * ei ** 2 for c, ei in zip((_c1, _c2, _c3, _c4), e))
 

@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import dataclasses
 
-import sympy as sp
-
 from .. import symbols as S
+from ..optional import LazyModule
 from .base import Controller, Gains, x2_dot
+
+sp = LazyModule("sympy")
 
 __all__ = ["BacksteppingLikeGains", "BacksteppingLike", "pq", "pq_tilde"]
 
@@ -27,17 +28,20 @@ class BacksteppingLikeGains(Gains):
     c3: float = 10.0
 
 
-_c1, _c2, _c3 = BacksteppingLikeGains.symbols()
+def _gain_symbols():
+    return BacksteppingLikeGains.symbols()
 
 
 def pq():
     """``(P, Q)`` of (12) (rad/s^2)."""
+    _c1, _c2, _c3 = _gain_symbols()
     common = (_c1 + 1) * S.x1 / 2 + (_c1 + 1 - S.D / S.M) * S.x2 / 2
     return common + (S.P_m - S.x3) / S.M, common - S.x4 / S.M
 
 
 def pq_tilde():
     """``(P~, Q~)`` of (14) (rad/s^3)."""
+    _c1, _c2, _c3 = _gain_symbols()
     P, Q = pq()
     common = _c1 * S.x1 + (_c1 + 3) * S.x2 / 2 + (_c1 + 1 - S.D / S.M) * x2_dot() / 2
     return _c2 * P + common, _c3 * Q + common
@@ -58,9 +62,11 @@ class BacksteppingLike(Controller):
         return sp.ImmutableMatrix([v1, v2])
 
     def lyapunov(self):
+        _c1, _c2, _c3 = _gain_symbols()
         P, Q = pq()
         return (S.x1 ** 2 + (_c1 * S.x1 + S.x2) ** 2 + P ** 2 + Q ** 2) / 2
 
     def lyapunov_rate_claim(self):
+        _c1, _c2, _c3 = _gain_symbols()
         P, Q = pq()
         return -_c1 * S.x1 ** 2 - (_c1 * S.x1 + S.x2) ** 2 - _c2 * P ** 2 - _c3 * Q ** 2

@@ -13,13 +13,14 @@ import dataclasses
 from abc import ABC, abstractmethod
 from functools import cached_property
 
-import sympy as sp
-
 from ..choices import DEFAULT_CONVENTION, DEFAULT_LAG
 from .. import model
 from .. import symbols as S
 from ..codegen import compile_expressions
 from ..errors import SmibInputError, check_real
+from ..optional import LazyModule
+
+sp = LazyModule("sympy")  # a law is derived on first use; a cached closed loop needs no SymPy
 
 __all__ = ["Gains", "Controller", "design_model", "generic_model", "GENERIC_SYMBOLS", "closed_loop_rate",
            "x2_dot"]
@@ -53,8 +54,15 @@ def design_model(lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION):
     return model.derived_fg(lag, convention)
 
 
-#: opaque symbols ``F3, F4, G31, G41, G42`` of :func:`generic_model`
-GENERIC_SYMBOLS: tuple[sp.Symbol, ...] = sp.symbols("F3 F4 G31 G41 G42", real=True)
+def _generic_symbols() -> tuple:
+    return sp.symbols("F3 F4 G31 G41 G42", real=True)
+
+
+def __getattr__(name):
+    """``GENERIC_SYMBOLS``: the opaque symbols ``F3, F4, G31, G41, G42`` of :func:`generic_model` (made on use)."""
+    if name == "GENERIC_SYMBOLS":
+        return _generic_symbols()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def x2_dot() -> sp.Expr:
@@ -71,7 +79,7 @@ def generic_model():
     ``G31 != 0`` and ``G42 != 0``.  Exact zero tests on it are fast because the
     large derived ``f4`` never has to be simplified.
     """
-    F3, F4, G31, G41, G42 = GENERIC_SYMBOLS
+    F3, F4, G31, G41, G42 = _generic_symbols()
     f = sp.ImmutableMatrix([S.x2, x2_dot(), F3, F4])
     g = sp.ImmutableMatrix([[0, 0], [0, 0], [G31, 0], [G41, G42]])
     return f, g

@@ -56,33 +56,51 @@ reused (:func:`smib_analysis.kernel.controller_key`).
 from __future__ import annotations
 
 import dataclasses
+from functools import lru_cache
 import hashlib
 import math
 import re
-
-import sympy as sp
 
 from ..choices import DEFAULT_CONVENTION, DEFAULT_LAG
 from .. import model
 from .. import symbols as S
 from ..errors import SmibInputError
+from ..optional import LazyMapping, LazyModule
 from .base import Controller, Gains, design_model
 from .declcheck import check_equilibrium, check_expressions, definiteness
 
 __all__ = ["UserController", "Design", "Names", "STATE_SETS", "NAME_RE", "X_E", "paper_equilibrium_values",
            "check_style", "STYLE_KEYS", "register_loaded", "loaded_spec"]
 
+sp = LazyModule("sympy")
+
 #: the state sets a law may be written in: name -> the four state symbols
-STATE_SETS = {"paper": S.X, "physical": S.PHYS}
+STATE_SETS = LazyMapping(("paper", "physical"), lambda: (S.X, S.PHYS))
 #: what a user controller's name may be (it names files of the report: lower case, digits, underscores)
 NAME_RE = re.compile(r"[a-z][a-z0-9_]{0,39}\Z")
 #: the keys a declared ``style`` may set (matplotlib line properties)
 STYLE_KEYS = ("linestyle", "color", "linewidth")
 _HEX = re.compile(r"#[0-9a-fA-F]{6}\Z")
-#: the equilibrium in the paper states: x1 = x2 = x4 = 0, x3 = P_m
-X_E = {S.x1: sp.Integer(0), S.x2: sp.Integer(0), S.x3: S.P_m, S.x4: sp.Integer(0)}
-_RESERVED = ({str(s) for s in (*S.X, *S.PHYS, *S.PARAM_ORDER, *S.DEFINITIONS, S.M, S.omega_s, S.t, S.u_f, S.u_r,
-                               S.v1, S.v2)} | set(S.PARAMETER_SYMBOLS) | {"F3", "F4", "G31", "G41", "G42"})
+
+
+def _x_e() -> dict:
+    """The equilibrium in the paper states: x1 = x2 = x4 = 0, x3 = P_m (a new dict)."""
+    return {S.x1: sp.Integer(0), S.x2: sp.Integer(0), S.x3: S.P_m, S.x4: sp.Integer(0)}
+
+
+def __getattr__(name):
+    """``X_E``: the equilibrium in the paper states, ``{x1: 0, x2: 0, x3: P_m, x4: 0}`` (made on use)."""
+    if name == "X_E":
+        return _x_e()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+@lru_cache(maxsize=None)
+def _reserved() -> frozenset:
+    """The names a declaration may not use: every symbol of the package's model."""
+    return frozenset({str(s) for s in (*S.X, *S.PHYS, *S.PARAM_ORDER, *S.DEFINITIONS, S.M, S.omega_s, S.t, S.u_f,
+                                       S.u_r, S.v1, S.v2)} | set(S.PARAMETER_SYMBOLS) | {"F3", "F4", "G31", "G41", "G42"})
+
 _CHECKED: dict = {}
 _LOADED: dict = {}
 
@@ -159,7 +177,7 @@ class Design:
 def paper_equilibrium_values(convention: str = DEFAULT_CONVENTION) -> dict:
     """``{delta, omega, E, B_L: value at x_e}`` in the parameters (the inverse of (2) at ``x_e``)."""
     inv = model.inverse_map(convention)
-    return {s: sp.cancel(inv[s].xreplace(X_E)) for s in S.PHYS}
+    return {s: sp.cancel(inv[s].xreplace(_x_e())) for s in S.PHYS}
 
 
 def _gains_type(cls) -> type:
@@ -172,7 +190,7 @@ def _gains_type(cls) -> type:
     for name, value in table.items():
         if not isinstance(name, str) or not name.isidentifier() or name.startswith("_") or name.startswith("ctrl_"):
             raise SmibInputError(where, name, "gain names that are Python identifiers (not starting with _ or ctrl_)")
-        if name in _RESERVED:
+        if name in _reserved():
             raise SmibInputError(where, name, "a name that is not a state, input or parameter symbol")
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
             raise SmibInputError(f"{where}[{name!r}]", value, "a positive finite number")
@@ -249,15 +267,15 @@ class UserController(Controller):
             f, g = design_model("corrected", convention)
         f, g = sp.ImmutableMatrix(f), sp.ImmutableMatrix(g)
         phys = self.states == "physical"
-        ve1 = (-f[2] / g[2, 0]).xreplace(X_E)
-        ve2 = ((-f[3] - g[3, 0] * ve1) / g[3, 1]).xreplace(X_E)
+        ve1 = (-f[2] / g[2, 0]).xreplace(_x_e())
+        ve2 = ((-f[3] - g[3, 0] * ve1) / g[3, 1]).xreplace(_x_e())
         v_e = sp.ImmutableMatrix([sp.cancel(ve1), sp.cancel(ve2)])
         if phys:
             x_e = paper_equilibrium_values(convention)
             vt, pe = model.svc_bus_voltage(convention), model.electrical_power(convention)
         else:
             from .linear import terminal_voltage_x
-            x_e, vt, pe = dict(X_E), terminal_voltage_x(), S.x3 + S.x4
+            x_e, vt, pe = dict(_x_e()), terminal_voltage_x(), S.x3 + S.x4
         params = dict(S.PARAMETER_SYMBOLS)
         return Design(self.states, STATE_SETS[self.states],
                       Names(f"controller {self.name}: gain d.k", zip(self._gain_names(), self.gain_symbols)),

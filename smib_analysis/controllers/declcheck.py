@@ -21,12 +21,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import sympy as sp
-from sympy.core.function import AppliedUndef
 
 from .. import model
 from .. import symbols as S
 from ..errors import SmibInputError
+from ..optional import LazyModule
 from ..zerotest import TOLERANCE, exact_test
 
 __all__ = ["check_expressions", "check_equilibrium", "definiteness", "Definiteness", "SCALES", "EQUILIBRIUM_TOL",
@@ -36,8 +35,19 @@ __all__ = ["check_expressions", "check_equilibrium", "definiteness", "Definitene
 SCALES = (0.1, 1.0, 0.1, 0.1)
 #: relative residual of ``f(x_e) + g(x_e) u(x_e)`` accepted when the exact test does not decide (-)
 EQUILIBRIUM_TOL = 1e-9
-_XE = {S.x1: sp.Integer(0), S.x2: sp.Integer(0), S.x3: S.P_m, S.x4: sp.Integer(0)}
-_BAD_ATOMS = (AppliedUndef, sp.Derivative, sp.Integral, sp.Subs)
+
+sp = LazyModule("sympy")
+
+
+def _xe() -> dict:
+    """The equilibrium in the paper states: x1 = x2 = x4 = 0, x3 = P_m."""
+    return {S.x1: sp.Integer(0), S.x2: sp.Integer(0), S.x3: S.P_m, S.x4: sp.Integer(0)}
+
+
+def _bad_atoms() -> tuple:
+    """What a declared expression may not hold: undefined functions, derivatives, integrals, substitutions."""
+    from sympy.core.function import AppliedUndef
+    return (AppliedUndef, sp.Derivative, sp.Integral, sp.Subs)
 
 
 @dataclass(frozen=True)
@@ -82,7 +92,7 @@ def check_expressions(ctrl, what: str, value, n: int) -> list:
         if isinstance(e, bool) or not isinstance(e, (int, float, sp.Expr)):
             raise SmibInputError(at, type(e).__name__, "a SymPy expression or a number")
         e = sp.Integer(e) if isinstance(e, int) else (sp.Float(e) if isinstance(e, float) else e)
-        bad = e.atoms(*_BAD_ATOMS)
+        bad = e.atoms(*_bad_atoms())
         if bad:
             raise SmibInputError(at, ", ".join(sorted(map(str, bad)))[:120],
                                  "expressions without undefined functions, derivatives or integrals")
@@ -130,10 +140,10 @@ def check_equilibrium(ctrl, law) -> dict:
     """
     f, g = model.derived_fg()
     gains = exact_values(ctrl.gains.substitution())
-    fe = [S.expand_definitions(f[i]).xreplace(_XE) for i in (2, 3)]
-    gu = [S.expand_definitions(sum(g[i, j] * law[j] for j in range(2))).xreplace(_XE).xreplace(gains) for i in (2, 3)]
+    fe = [S.expand_definitions(f[i]).xreplace(_xe()) for i in (2, 3)]
+    gu = [S.expand_definitions(sum(g[i, j] * law[j] for j in range(2))).xreplace(_xe()).xreplace(gains) for i in (2, 3)]
     for i in (0, 1):  # the law itself must be finite at x_e with the paper's parameters
-        at = S.expand_definitions(law[i]).xreplace(_XE).xreplace(gains)
+        at = S.expand_definitions(law[i]).xreplace(_xe()).xreplace(gains)
         val = complex(sp.N(at.xreplace(paper_values("second"))))
         if not (np.isfinite(val.real) and abs(val.imag) < 1e-12 * max(1.0, abs(val.real))):
             raise SmibInputError(f"controller {ctrl.name}: law[{i}] at x_e", str(val),
@@ -179,9 +189,9 @@ def _scaled_numeric(E, vals) -> tuple:
     """``(value, |grad|, eigenvalues)`` of ``E`` at ``x_e`` in the scaled states, floats at ``vals``."""
     En = S.expand_definitions(E).xreplace(vals)
     sc = np.array(SCALES)
-    v0 = float(sp.N(En.xreplace(_XE).xreplace(vals)))
-    grad = np.array([float(sp.N(sp.diff(En, x).xreplace(_XE).xreplace(vals))) for x in S.X]) * sc
-    H = np.array(sp.hessian(En, S.X).xreplace(_XE).xreplace(vals).evalf(), dtype=float) * np.outer(sc, sc)
+    v0 = float(sp.N(En.xreplace(_xe()).xreplace(vals)))
+    grad = np.array([float(sp.N(sp.diff(En, x).xreplace(_xe()).xreplace(vals))) for x in S.X]) * sc
+    H = np.array(sp.hessian(En, S.X).xreplace(_xe()).xreplace(vals).evalf(), dtype=float) * np.outer(sc, sc)
     return v0, float(np.linalg.norm(grad)), np.linalg.eigvalsh((H + H.T) / 2)
 
 
@@ -202,11 +212,11 @@ def definiteness(expr, gains: dict, sign: int = 1, exact: bool = True) -> Defini
     E = sign * S.expand_definitions(expr).xreplace(exact_values(gains))
     word = "positive" if sign > 0 else "negative"
     if exact:
-        v0 = E.xreplace(_XE)
-        grad = [sp.diff(E, x).xreplace(_XE) for x in S.X]
+        v0 = E.xreplace(_xe())
+        grad = [sp.diff(E, x).xreplace(_xe()) for x in S.X]
         zero = [exact_test(e.xreplace({S.delta_e: S.delta}))[0] for e in (v0, *grad)]
         if all(z is True for z in zero):
-            H = sp.hessian(E, S.X).xreplace(_XE)
+            H = sp.hessian(E, S.X).xreplace(_xe())
             sym = exact_minors(H)
             if sym is True:
                 return Definiteness(True, "exact for every parameter value",

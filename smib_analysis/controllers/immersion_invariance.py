@@ -62,10 +62,11 @@ from __future__ import annotations
 import dataclasses
 from functools import lru_cache
 
-import sympy as sp
-
 from .. import symbols as S
+from ..optional import LazyModule
 from .base import Controller, Gains, design_model
+
+sp = LazyModule("sympy")
 
 __all__ = ["IIGains", "ImmersionInvariance", "LABEL", "terminal_voltage", "terminal_voltage_eq",
            "off_manifold", "cascade_matrix", "lyapunov_matrix", "law_parts", "ROOT"]
@@ -73,8 +74,15 @@ __all__ = ["IIGains", "ImmersionInvariance", "LABEL", "terminal_voltage", "termi
 #: the label used everywhere for this design
 LABEL = "I&I reconstruction (the law of [15] is not given in the paper)"
 
-#: placeholder for ``Delta(x1, x3)`` (pu^2) in the exact-arithmetic form of the law
-ROOT = sp.Symbol("R_Delta", positive=True)
+def _root():
+    return sp.Symbol("R_Delta", positive=True)
+
+
+def __getattr__(name):
+    """``ROOT``: the placeholder for ``Delta(x1, x3)`` (pu^2) in the exact-arithmetic form of the law."""
+    if name == "ROOT":
+        return _root()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -90,7 +98,8 @@ class IIGains(Gains):
     lambda2: float = 10.0
 
 
-_k1, _k2, _l1, _l2 = IIGains.symbols()
+def _gain_symbols():
+    return IIGains.symbols()
 
 
 def _delta_sq():
@@ -102,12 +111,12 @@ def _delta_sq():
 
 def _vt_root():
     """``V_t`` with ``Delta`` kept as the symbol :data:`ROOT` (pu)."""
-    return (1 + S.x4 / S.x3) * ROOT / S.X_dSp
+    return (1 + S.x4 / S.x3) * _root() / S.X_dSp
 
 
 def terminal_voltage() -> sp.Expr:
     """``V_t(x) = (1 + x4/x3) Delta(x1, x3)/X'_dSigma`` (pu), Section 2."""
-    return _vt_root().xreplace({ROOT: sp.sqrt(_delta_sq())})
+    return _vt_root().xreplace({_root(): sp.sqrt(_delta_sq())})
 
 
 def terminal_voltage_eq() -> sp.Expr:
@@ -117,11 +126,12 @@ def terminal_voltage_eq() -> sp.Expr:
 
 def _d(expr, xi):
     """Total partial derivative in ``xi`` of an expression in ``x`` and :data:`ROOT`."""
-    return sp.diff(expr, xi) + sp.diff(expr, ROOT) * sp.diff(_delta_sq(), xi) / (2 * ROOT)
+    return sp.diff(expr, xi) + sp.diff(expr, _root()) * sp.diff(_delta_sq(), xi) / (2 * _root())
 
 
 def _pi():
     """``pi(x1, x2) = P_m - D x2 + M (k1 x1 + k2 x2)`` (pu)."""
+    _k1, _k2, _l1, _l2 = _gain_symbols()
     return S.P_m - S.D * S.x2 + S.M * (_k1 * S.x1 + _k2 * S.x2)
 
 
@@ -142,6 +152,7 @@ def law_parts(f, g) -> dict:
         ``"dvt_x3_at_s"`` (``dV_t/dx3`` at fixed ``x3 + x4``), all in ``x``, :data:`ROOT`,
         parameters, gains.
     """
+    _k1, _k2, _l1, _l2 = _gain_symbols()
     z1, z2 = off_manifold(root=True)
     vt = _vt_root()
     dvt = tuple(_d(vt, xi) for xi in (S.x1, S.x3, S.x4))
@@ -156,6 +167,7 @@ def law_parts(f, g) -> dict:
 
 def cascade_matrix() -> sp.ImmutableMatrix:
     """``A`` of the closed loop ``dzeta/dt = A zeta``, ``zeta = (x1, x2, z1, z2)``."""
+    _k1, _k2, _l1, _l2 = _gain_symbols()
     return sp.ImmutableMatrix([[0, 1, 0, 0], [-_k1, -_k2, -1 / S.M, 0],
                                [0, 0, -_l1, 0], [0, 0, 0, -_l2]])
 
@@ -187,7 +199,7 @@ class ImmersionInvariance(Controller):
 
     def law_from(self, f, g):
         parts = law_parts(f, g)
-        back = {ROOT: sp.sqrt(_delta_sq())}
+        back = {_root(): sp.sqrt(_delta_sq())}
         return sp.ImmutableMatrix([S.expand_definitions(parts[k].xreplace(back)) for k in ("v1", "v2")])
 
     def singular_denominators(self):
@@ -196,7 +208,7 @@ class ImmersionInvariance(Controller):
         It tends to zero as ``x3 -> inf`` at fixed ``x3 + x4`` (a finite escape of ``x``
         while ``zeta`` stays bounded), which is where this law breaks down.
         """
-        d = law_parts(*design_model())["dvt_x3_at_s"].xreplace({ROOT: sp.sqrt(_delta_sq())})
+        d = law_parts(*design_model())["dvt_x3_at_s"].xreplace({_root(): sp.sqrt(_delta_sq())})
         return (("dV_t/dx3 at fixed x3 + x4", S.expand_definitions(d)),)
 
     def lyapunov(self):

@@ -30,19 +30,25 @@ import dataclasses
 from functools import lru_cache
 
 import numpy as np
-import sympy as sp
 
 from ..choices import DEFAULT_CONVENTION, DEFAULT_LAG
 from .. import model
 from .. import symbols as S
 from .backstepping_like import BacksteppingLike, BacksteppingLikeGains
+from ..optional import LazyModule
 from .base import Controller, Gains, design_model
+
+sp = LazyModule("sympy")
 
 __all__ = ["LinearisedBacksteppingLike", "LqrGains", "Lqr", "ConventionalGains", "Conventional",
            "equilibrium_input", "terminal_voltage_x", "plant_x_linearisation"]
 
 _PROVENANCE = "linear comparison design (not in the paper)"
-_XE = {S.x1: 0, S.x2: 0, S.x3: S.P_m, S.x4: 0}
+
+
+def _xe() -> dict:
+    """The equilibrium in the paper states: x1 = x2 = x4 = 0, x3 = P_m."""
+    return {S.x1: 0, S.x2: 0, S.x3: S.P_m, S.x4: 0}
 
 
 def _dx():
@@ -52,8 +58,8 @@ def _dx():
 @lru_cache(maxsize=None)
 def equilibrium_input(f, g) -> sp.ImmutableMatrix:
     """``v_e = [u_f0/T'_0, u_r0/T_r]`` (pu/s) solving ``f(x_e) + g(x_e) v_e = 0`` (rows 3, 4 of (3))."""
-    ve1 = (-f[2] / g[2, 0]).xreplace(_XE)
-    ve2 = ((-f[3] - g[3, 0] * ve1) / g[3, 1]).xreplace(_XE)
+    ve1 = (-f[2] / g[2, 0]).xreplace(_xe())
+    ve2 = ((-f[3] - g[3, 0] * ve1) / g[3, 1]).xreplace(_xe())
     return sp.ImmutableMatrix([sp.simplify(ve1), sp.simplify(ve2)])
 
 
@@ -124,7 +130,7 @@ class _LinearDesign(Controller):
         law = self.law(lag, convention)
         vals = S.parameter_values(self.design_parameters)
         vals.update(self.gains.substitution())
-        K = np.array(law.jacobian(sp.Matrix(S.X)).xreplace(_XE).xreplace(S.DEFINITIONS).xreplace(vals),
+        K = np.array(law.jacobian(sp.Matrix(S.X)).xreplace(_xe()).xreplace(S.DEFINITIONS).xreplace(vals),
                      dtype=float)
         return A + B @ K
 
@@ -147,8 +153,8 @@ class LinearisedBacksteppingLike(_LinearDesign):
 
     def law_from(self, f, g):
         v = sp.Matrix(BacksteppingLike(self.gains).law_from(f, g))
-        ve = v.xreplace(_XE)
-        K = v.jacobian(sp.Matrix(S.X)).xreplace(_XE)
+        ve = v.xreplace(_xe())
+        K = v.jacobian(sp.Matrix(S.X)).xreplace(_xe())
         return sp.ImmutableMatrix(ve + K * _dx())
 
 
@@ -235,7 +241,7 @@ class Conventional(_LinearDesign):
         KA, KS, KV = self.gain_symbols
         ve = equilibrium_input(f, g)
         vt = terminal_voltage_x()
-        dv = vt.xreplace(_XE) - vt
+        dv = vt.xreplace(_xe()) - vt
         v1 = ve[0] + (KA * dv + KS * S.x2) / S.T0
         v2 = ve[1] + KV * dv / S.T_r
         return sp.ImmutableMatrix([v1, v2])
