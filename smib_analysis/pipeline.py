@@ -147,7 +147,7 @@ def _errata_records(quiet: bool, label: str) -> list:
     def compute():
         with Progress(len(registered_checks()), label, quiet=quiet) as prog:
             return run_errata(progress=prog.step)
-    return cache.get_or_compute("verify", {"what": "errata"}, compute)
+    return cache.get_or_compute("verify", _ERRATA_KEY, compute)
 
 
 def _lyapunov_records(quiet: bool, label: str) -> list:
@@ -158,7 +158,52 @@ def _lyapunov_records(quiet: bool, label: str) -> list:
     def compute():
         with Progress(0, label, quiet):
             return lyapunov_checks()
-    return cache.get_or_compute("verify", {"what": "lyapunov"}, compute)
+    return cache.get_or_compute("verify", _LYAPUNOV_KEY, compute)
+
+
+_ERRATA_KEY, _LYAPUNOV_KEY = {"what": "errata"}, {"what": "lyapunov"}
+
+
+def _verification_task(task):
+    """One task of :func:`_verification_on`: ``("lyapunov", None)`` or ``("errata", i)``, the i-th check's records."""
+    kind, i = task
+    if kind == "lyapunov":
+        from .checks.lyapunov import lyapunov_checks
+        return lyapunov_checks()
+    from .checks.errata import registered_checks
+    res = registered_checks()[i]()
+    return list(res) if isinstance(res, (list, tuple)) else [res]
+
+
+def _verification_on(workers: int, quiet: bool) -> dict:
+    """``{"errata": records, "lyapunov": records}`` of what the persistent cache lacks, computed on ``workers``
+    processes and kept in the cache (``{}`` when at most one of them is missing: the steps compute it).
+
+    The symbolic checks are independent of each other (the errata checks one by one, the Lyapunov checks
+    as one task, the longest, first): a cold build runs them on both cores instead of one, and each
+    process derives the model it needs itself (through the ``model`` cache when another kept it first).
+    The records are those of :func:`run_errata` (in the checks' order) and :func:`lyapunov_checks`.
+    """
+    from . import cache
+    from .checks.errata import registered_checks
+    todo = []
+    if cache.load("verify", _LYAPUNOV_KEY) is cache.MISS:
+        todo.append(("lyapunov", None))
+    if cache.load("verify", _ERRATA_KEY) is cache.MISS:
+        todo += [("errata", i) for i in range(len(registered_checks()))]
+    if len(todo) <= 1 or workers <= 1 or not cache.enabled():
+        return {}  # nothing to share out: the steps compute what is missing themselves
+    with Progress(len(todo), "errata and Lyapunov checks (symbolic)", quiet) as prog:
+        parts = parallel_map(_verification_task, todo, workers=workers, progress=prog)
+    out = {}
+    if todo[0][0] == "lyapunov":
+        out["lyapunov"] = parts.pop(0)
+        cache.store("verify", _LYAPUNOV_KEY, out["lyapunov"])
+        todo.pop(0)
+    if todo:
+        out["errata"] = [r for part in parts for r in part]
+        cache.store("verify", _ERRATA_KEY, out["errata"])
+    return out
 
 
 def verification(quiet: bool = True) -> tuple[list, list]:
@@ -246,11 +291,15 @@ class Pipeline:
         return self.data.params[self.config.tr_reading]
 
     def errata(self):
-        self.data.errata = _errata_records(self.quiet, "errata")
+        # a cold cache: the errata and the Lyapunov checks on every core at once
+        self._verified = _verification_on(self.config.workers, self.quiet)
+        self.data.errata = self._verified.get("errata") or _errata_records(self.quiet, "errata")
 
     def lyapunov(self):
         from .checks.lyapunov import lyapunov_evidence
-        self.data.lyapunov = _lyapunov_records(self.quiet, "Lyapunov checks")
+        done = getattr(self, "_verified", {})
+        self.data.lyapunov = (done["lyapunov"] if "lyapunov" in done
+                              else _lyapunov_records(self.quiet, "Lyapunov checks"))
         if self.data.user_controllers:
             from .checks.user import user_checks
             with Progress(len(self.data.user_controllers), "checks of the user's controllers", self.quiet) as prog:
@@ -452,6 +501,28 @@ class Pipeline:
         return out
 
     def claims(self):
+        """The verdicts, their criterion sensitivity and the user's claims, kept in the persistent cache.
+
+        Everything this step reads is in the key: the config, every result it judges (runs, small-signal
+        summaries, CCTs, studies, the Lyapunov and complexity evidence, the two-area evidence) and the
+        identity of every controller (a user's law by its file: its checks and label); the errata and the
+        symbolic structure follow from the source tree, which every key holds.  A rebuild with the same
+        results re-reads nothing (the sensitivity sweep re-reads the runs some 1300 times).
+        """
+        d = self.data
+        parts = {"step": "claims", "config": self.config, "variants": d.variants, "sims": d.sims,
+                 "long_sims": d.long_sims, "variant_linear": d.variant_linear, "claim_cct": d.claim_cct,
+                 "studies": d.studies, "lyapunov_evidence": d.lyapunov_evidence, "complexity": d.complexity,
+                 "two_area": d.two_area, "labels": d.labels}
+        names = tuple(dict.fromkeys((*self.names, *d.user_controllers)))
+
+        def compute():
+            self._claims()
+            return (d.evidence, d.claims, d.flips, d.claims_at_t_end, d.closest, d.user_evidence, d.user_claims)
+        (d.evidence, d.claims, d.flips, d.claims_at_t_end, d.closest, d.user_evidence,
+         d.user_claims) = cached_step("steps", parts, names, compute)
+
+    def _claims(self):
         d, cfg = self.data, self.config
         from .claims.structural import STRUCTURAL_CLAIMS
         from .pipeline_claims import add_structure, criterion_sensitivity

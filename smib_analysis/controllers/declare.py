@@ -98,8 +98,9 @@ def __getattr__(name):
 @lru_cache(maxsize=None)
 def _reserved() -> frozenset:
     """The names a declaration may not use: every symbol of the package's model."""
-    return frozenset({str(s) for s in (*S.X, *S.PHYS, *S.PARAM_ORDER, *S.DEFINITIONS, S.M, S.omega_s, S.t, S.u_f,
-                                       S.u_r, S.v1, S.v2)} | set(S.PARAMETER_SYMBOLS) | {"F3", "F4", "G31", "G41", "G42"})
+    names = {str(s) for s in (*S.X, *S.PHYS, *S.PARAM_ORDER, *S.DEFINITIONS, S.M, S.omega_s, S.t, S.u_f, S.u_r,
+                              S.v1, S.v2)}
+    return frozenset(names | set(S.PARAMETER_SYMBOLS) | {"F3", "F4", "G31", "G41", "G42"})
 
 _CHECKED: dict = {}
 _LOADED: dict = {}

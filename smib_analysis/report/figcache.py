@@ -17,6 +17,11 @@ with the bytes and filled the same way on a hit.  An argument of a type the dige
 is never guessed at: the figure is then drawn and rendered without the cache.  A hit gives the very
 bytes a drawing gives (:func:`smib_analysis.plotting.figure_bytes`: no date, no software stamp, SVG
 ids salted with a constant), so a warm build writes the files a cold one writes.
+
+:func:`table` does the same for a table whose cells are printed from symbolic records (the errata:
+SymPy's printers and the MathML of every expression), keyed by the pickled bytes of the records
+(a SymPy expression has no content digest; equal pickles are equal records, and unequal pickles of
+equal records only miss).
 """
 
 from __future__ import annotations
@@ -26,7 +31,7 @@ from dataclasses import dataclass
 
 from ..cache.content import VOLATILE, Unknown, content_digest
 
-__all__ = ["RenderedFigure", "render", "content_digest", "DPI", "VOLATILE"]
+__all__ = ["RenderedFigure", "render", "table", "content_digest", "DPI", "VOLATILE"]
 
 #: resolution of the report's PNG files (dots per inch)
 DPI = 110
@@ -88,3 +93,20 @@ def render(fn, *args, **kwargs) -> RenderedFigure:
     out = _draw(fn, args, kwargs)
     cache.store(_NAMESPACE, key, (out.png, out.svg, [list(a) for _, a in lists]), versions=("matplotlib", "numpy"))
     return out
+
+
+def table(fn, *args):
+    """``fn(*args)`` (a picklable table, e.g. :func:`.tables.errata_table`), cached under its arguments' pickle.
+
+    Computed (and not kept) when an argument does not pickle.
+    """
+    import pickle
+
+    from .. import cache
+
+    try:
+        digest = hashlib.sha256(pickle.dumps(args, protocol=4)).hexdigest()
+    except (pickle.PicklingError, TypeError, AttributeError):
+        return fn(*args)
+    key = {"table": f"{fn.__module__}.{fn.__qualname__}", "args": digest}
+    return cache.get_or_compute("tables", key, lambda: fn(*args))

@@ -69,7 +69,8 @@ def _trace_csv(r) -> str:
             ("B_L_pu", r.B_L), ("P_E_pu", r.P_E), ("V_t_pu", r.V_t), ("u_f_pu", r.u_f), ("u_r_pu", r.u_r)]
     lines = [",".join(c for c, _ in cols)]
     arr = np.column_stack([np.asarray(v, float) for _, v in cols])
-    lines += [",".join(f"{v:.9g}" for v in row) for row in arr]
+    fmt = "{:.9g}".format  # the same text as f"{v:.9g}" of each float64, without a generator per row
+    lines += [",".join(map(fmt, row)) for row in arr.tolist()]
     return "\n".join(lines) + "\n"
 
 
@@ -131,7 +132,7 @@ def _sec_errata(doc, ctx):
     for r in d.errata:
         counts[r.verdict] = counts.get(r.verdict, 0) + 1
     s.p(f"{len(d.errata)} printed items checked: " + ", ".join(f"{k} {v}" for k, v in counts.items()) + ".")
-    s.add(T.errata_table(d.errata))
+    s.add(figcache.table(T.errata_table, d.errata))  # SymPy printing and MathML: cached by the records
 
 
 def _sec_lyapunov(doc, ctx):
