@@ -2,29 +2,31 @@
 
 Run: ``python benchmarks/bench_report.py [--reps 5] [--skip-report] [--controller SPEC]``.
 
-Each figure is the wall time of a fresh ``smib-analysis`` process (interpreter start-up included),
-printed beside the baseline measured before the figure and job caches (issue 26, a quiet 2-core
-machine) and the target:
+Each figure is the wall time of a fresh ``smib-analysis`` process (interpreter start-up included)
+beside its CPU time (user + sys of the process and its workers) and the 1-minute load average at its
+start, printed beside the baseline (the last figure measured before the work of issue 26, items 2
+and 3, on this 2-core machine) and the target of issue 26:
 
 1. ``report`` of the default configuration into a temporary folder with an empty cache (*cold*);
-2. the same command again (*warm*: every figure, simulation, linear summary and study task is read
-   back from the cache);
+2. the same command again (*warm*: every figure, simulation, linear summary, study task and the
+   claims step are read back from the cache);
 3. ``report --controller COPY:Class`` after changing one gain in ``COPY`` (a copy of
    ``examples/controllers/pole_placement.py`` in a temporary folder, ``--controller`` changes which);
    the first such build (the law's symbolic checks and all its runs) is timed too;
 4. the median over ``--reps`` of ``python -c "import scipy.integrate"`` and of the warm commands
    ``--help``, ``list``, ``verify``, ``linear`` and ``simulate --case 1``, and whether each imported
-   SymPy.
+   SymPy (the target of ``simulate``: at most twice the bare import, without SymPy).
 
 Only temporary folders are used (``SMIB_ANALYSIS_CACHE_DIR`` is set for every child process; the
-user's cache is never read or written); they are deleted at the end.  The load average is printed
-first: on a shared machine the numbers are upper bounds.
+user's cache is never read or written); they are deleted at the end.  On a shared machine the wall
+times are upper bounds: compare the CPU times.
 """
 
 import argparse
 import json
 import os
 import re
+import resource
 import shutil
 import statistics
 import subprocess
@@ -34,10 +36,13 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-#: (what, baseline in s before this version, target in s) of issue 26
-BASELINES = {"cold report": (52.0, 30.0), "warm report": (22.0, 5.0), "controller iteration": (67.0, 15.0),
-             "import scipy.integrate": (0.42, None), "--help": (None, None), "list": (1.8, 0.3),
-             "verify": (1.0, 0.3), "linear": (None, None), "simulate --case 1": (1.5, None)}
+#: what -> (baseline wall time in s, target in s) of issue 26: the baselines are the last figures measured before
+#: its items 2 and 3 (2026-12-22: cold and warm at a load average below 1, the others at about 4)
+BASELINES = {"cold report": (92.7, 30.0), "warm report": (11.1, 5.0), "controller iteration": (83.0, 15.0),
+             "import scipy.integrate": (1.35, None), "--help": (None, None), "list": (0.34, 0.3),
+             "verify": (0.36, 0.3), "linear": (0.33, None), "simulate --case 1": (3.6, None)}
+#: ``simulate --case 1``: at most this many times a bare ``import scipy.integrate`` (and no SymPy)
+SIMULATE_FACTOR = 2.0
 
 _PROBE = ("import sys\nsys.argv = ['smib-analysis', *sys.argv[1:]]\n"
           "try:\n    from smib_analysis.cli import main\n    code = main(sys.argv[1:])\n"
@@ -52,22 +57,43 @@ def _env(cache: Path) -> dict:
     return env
 
 
-def _run(argv, env, probe=False) -> tuple[float, bool]:
-    """``(wall time in s, SymPy imported)`` of ``smib-analysis ARGV`` in a new process (its output discarded)."""
-    cmd = [sys.executable, "-c", _PROBE, *argv] if probe else [sys.executable, "-m", "smib_analysis.cli", *argv]
-    t0 = time.perf_counter()
+def _cpu() -> float:
+    """CPU time (user + sys, s) of every child process waited for so far."""
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
+def _load() -> float:
+    return os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+
+
+def _timed(cmd, env) -> tuple[float, float, subprocess.CompletedProcess]:
+    """``(wall s, CPU s, completed process)`` of ``cmd`` (the CPU of its workers included)."""
+    c0, t0 = _cpu(), time.perf_counter()
     r = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=ROOT)
-    wall = time.perf_counter() - t0
+    return time.perf_counter() - t0, _cpu() - c0, r
+
+
+def _run(argv, env, probe=False) -> tuple[float, float, bool]:
+    """``(wall s, CPU s, SymPy imported)`` of ``smib-analysis ARGV`` in a new process (its output discarded)."""
+    cmd = [sys.executable, "-c", _PROBE, *argv] if probe else [sys.executable, "-m", "smib_analysis.cli", *argv]
+    wall, cpu, r = _timed(cmd, env)
     if r.returncode != 0:
         raise SystemExit(f"smib-analysis {' '.join(argv)} failed ({r.returncode}): {r.stderr.strip()[-400:]}")
-    return wall, bool(re.search(r"SYMPY=1", r.stderr))
+    return wall, cpu, bool(re.search(r"SYMPY=1", r.stderr))
 
 
-def _line(what, seconds, extra=""):
-    base, target = BASELINES.get(what, (None, None))
+def _line(what, seconds, cpu=None, load=None, extra="", target=None):
+    base, tgt = BASELINES.get(what, (None, None))
+    tgt = target if target is not None else tgt
     b = f"{base:6.2f} s" if base is not None else "     - "
-    t = f"<= {target:g} s" if target is not None else ""
-    print(f"{what:<28} {seconds:8.2f} s   baseline {b}   target {t:<9} {extra}")
+    c = f"cpu {cpu:7.2f} s" if cpu is not None else " " * 14
+    ld = f"load {load:5.2f}" if load is not None else " " * 10
+    if tgt is None:
+        t = "          "
+    else:
+        t = f"<= {tgt:.3g} s " + ("met" if seconds <= tgt else "NOT met")
+    print(f"{what:<28} {seconds:8.2f} s  {c}  {ld}   baseline {b}   target {t:<16} {extra}")
 
 
 def main(argv=None):
@@ -78,44 +104,54 @@ def main(argv=None):
     args = ap.parse_args(argv)
     load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
     print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} cores; "
-          f"python {sys.version.split()[0]}")
+          f"python {sys.version.split()[0]}; PYTHONDONTWRITEBYTECODE={os.environ.get('PYTHONDONTWRITEBYTECODE', '')}")
     tmp = Path(tempfile.mkdtemp(prefix="smib-bench-report-"))
+    out_json = {"load_average": load, "figures": {}}
+
+    def line(what, wall, cpu=None, ld=None, extra="", target=None):
+        _line(what, wall, cpu, ld, extra, target)
+        out_json["figures"][what] = {"wall_s": wall, "cpu_s": cpu, "load": ld}
     try:
         cache = tmp / "cache"
         env = _env(cache)
         if not args.skip_report:
             out = tmp / "report"
-            _line("cold report", _run(["report", "--out", str(out), "--quiet"], env)[0])
-            _line("warm report", _run(["report", "--out", str(out), "--quiet"], env)[0])
+            report = ["report", "--out", str(out), "--quiet"]
+            ld = _load()
+            line("cold report", *_run(report, env)[:2], ld)
+            ld = _load()
+            line("warm report", *_run(report, env)[:2], ld)
             path, cls = args.controller.rsplit(":", 1)
             copy = tmp / "law" / Path(path).name
             copy.parent.mkdir()
             shutil.copy(ROOT / path, copy)
             spec = f"{copy}:{cls}"
-            first = _run(["report", "--controller", spec, "--out", str(out), "--quiet"], env)[0]
-            _line("first build with the law", first, "(its symbolic checks and every run of it)")
+            ld = _load()
+            wall, cpu, _ = _run(["report", "--controller", spec, "--out", str(out), "--quiet"], env)
+            line("first build with the law", wall, cpu, ld, "(its symbolic checks and every run of it)")
             text = copy.read_text(encoding="utf-8")
             gain = re.search(r'"(\w+)": (\d+\.\d+)', text)  # the first gain of the class's gains dict
             copy.write_text(text.replace(gain.group(0), f'"{gain.group(1)}": {float(gain.group(2)) * 1.1:.6g}', 1),
                             encoding="utf-8")
-            _line("controller iteration", _run(["report", "--controller", spec, "--out", str(out), "--quiet"],
-                                               env)[0], f"(gain {gain.group(1)} x 1.1)")
-        t = [time.perf_counter()]
-        for _ in range(args.reps):
-            t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-c", "import scipy.integrate"], check=True, env=env)
-            t.append(time.perf_counter() - t0)
-        _line("import scipy.integrate", statistics.median(t[1:]))
+            ld = _load()
+            wall, cpu, _ = _run(["report", "--controller", spec, "--out", str(out), "--quiet"], env)
+            line("controller iteration", wall, cpu, ld, f"(gain {gain.group(1)} x 1.1)")
+        runs = [_timed([sys.executable, "-c", "import scipy.integrate"], env)[:2] for _ in range(args.reps)]
+        bare = statistics.median(w for w, _ in runs)
+        line("import scipy.integrate", bare, statistics.median(c for _, c in runs), _load())
         commands = {"--help": ["--help"], "list": ["list"], "verify": ["verify"], "linear": ["linear"],
                     "simulate --case 1": ["simulate", "--case", "1", "--json", os.devnull]}
         for what, cmd in commands.items():
             _run(cmd, env)  # fills the cache (cold)
+            ld = _load()
             runs = [_run(cmd, env, probe=True) for _ in range(args.reps)]
-            _line(what, statistics.median(w for w, _ in runs),
-                  "(imports SymPy)" if any(s for _, s in runs) else "(no SymPy)")
+            sympy = any(s for _, _, s in runs)
+            line(what, statistics.median(w for w, _, _ in runs), statistics.median(c for _, c, _ in runs), ld,
+                 "(imports SymPy)" if sympy else "(no SymPy)",
+                 target=SIMULATE_FACTOR * bare if what == "simulate --case 1" else None)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    print(json.dumps({"load_average": load}))
+    print(json.dumps(out_json))
 
 
 if __name__ == "__main__":
