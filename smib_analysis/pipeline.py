@@ -230,6 +230,20 @@ def _from_cache(result) -> None:
         opts["wall_time_s"] = None
 
 
+def _statespace_state(sys_) -> dict:
+    """What defines a ``control.StateSpace`` (its matrices, labels, name and time base): picklable, unlike the
+    system itself (it holds two lambdas), so that the linearisations are kept in the persistent cache."""
+    return {"A": sys_.A, "B": sys_.B, "C": sys_.C, "D": sys_.D, "name": sys_.name, "inputs": sys_.input_labels,
+            "outputs": sys_.output_labels, "states": sys_.state_labels, "dt": sys_.dt}
+
+
+def _statespace_from(state: dict):
+    """The ``control.StateSpace`` of :func:`_statespace_state`."""
+    import control
+    st = dict(state)
+    return control.StateSpace(st.pop("A"), st.pop("B"), st.pop("C"), st.pop("D"), **st)
+
+
 class _Timer:
     def __init__(self, data, step):
         self.data, self.step = data, step
@@ -322,10 +336,11 @@ class Pipeline:
                 for r, s in linear.open_loop_by_tr_reading().items():
                     by_reading[r] = modal_analysis(s)
                     prog.step()
-            return modal, systems, by_reading
+            return modal, {n: _statespace_state(sys_) for n, sys_ in systems.items()}, by_reading
         parts = {"step": "linear", "plant": self.plant, "measurement": self.config.measurement,
                  "design": self.config.tr_reading, "names": list(self.names)}
-        d.modal, d.linear, d.modal_by_reading = cached_step("steps", parts, self.names, compute)
+        d.modal, states, d.modal_by_reading = cached_step("steps", parts, self.names, compute)
+        d.linear = {n: _statespace_from(st) for n, st in states.items()}
         d.complexity = {n: cached_step("steps", {"step": "complexity", "name": n}, [n],
                                        lambda c=c: C.complexity_proxies(c))
                         for n, c in self.controllers.items()}
