@@ -244,6 +244,31 @@ def _statespace_from(state: dict):
     return control.StateSpace(st.pop("A"), st.pop("B"), st.pop("C"), st.pop("D"), **st)
 
 
+class _Systems(dict):
+    """``{name: control.StateSpace}`` whose systems are made from their kept state on first access.
+
+    A warm build reads the linearisations from the cache and renders only their modal results: it
+    then never imports python-control (about 1 s of CPU).  A copy made by ``dict(...)`` holds the
+    states of the systems not accessed yet.
+    """
+
+    def __getitem__(self, name):
+        value = super().__getitem__(name)
+        if isinstance(value, dict):
+            value = _statespace_from(value)
+            super().__setitem__(name, value)
+        return value
+
+    def get(self, name, default=None):
+        return self[name] if name in self else default
+
+    def values(self):
+        return [self[n] for n in self]
+
+    def items(self):
+        return [(n, self[n]) for n in self]
+
+
 class _Timer:
     def __init__(self, data, step):
         self.data, self.step = data, step
@@ -340,7 +365,7 @@ class Pipeline:
         parts = {"step": "linear", "plant": self.plant, "measurement": self.config.measurement,
                  "design": self.config.tr_reading, "names": list(self.names)}
         d.modal, states, d.modal_by_reading = cached_step("steps", parts, self.names, compute)
-        d.linear = {n: _statespace_from(st) for n, st in states.items()}
+        d.linear = _Systems(states)
         d.complexity = {n: cached_step("steps", {"step": "complexity", "name": n}, [n],
                                        lambda c=c: C.complexity_proxies(c))
                         for n, c in self.controllers.items()}
