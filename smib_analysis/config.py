@@ -358,18 +358,29 @@ def load_config(path) -> ReportConfig:
 
 # ------------------------------------------------------------------ writing TOML (smib_analysis.tomlio)
 def library_versions() -> dict[str, str]:
-    """Versions of python, the package and the numerical libraries used."""
-    import control
-    import matplotlib
-    import numpy
-    import scipy
-    import sympy
+    """Versions of python, the package and the numerical libraries used.
+
+    A library this process has imported gives its ``__version__``; one it has not (a warm report
+    imports neither python-control nor, often, SymPy: about 1.5 s of CPU) its distribution's
+    version, read without importing it.
+    """
+    import importlib
+    import importlib.metadata
 
     from . import __version__
 
-    return {"python": sys.version.split()[0], "smib_analysis": __version__, "numpy": numpy.__version__,
-            "scipy": scipy.__version__, "sympy": sympy.__version__, "control": control.__version__,
-            "matplotlib": matplotlib.__version__}
+    def version(name: str) -> str:
+        module = sys.modules.get(name)
+        if module is not None and hasattr(module, "__version__"):
+            return module.__version__
+        try:
+            return importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            return importlib.import_module(name).__version__
+
+    return {"python": sys.version.split()[0], "smib_analysis": __version__, "numpy": version("numpy"),
+            "scipy": version("scipy"), "sympy": version("sympy"), "control": version("control"),
+            "matplotlib": version("matplotlib")}
 
 
 def to_toml(config: ReportConfig, versions: dict | None = None) -> str:

@@ -248,7 +248,7 @@ class _Systems(dict):
     """``{name: control.StateSpace}`` whose systems are made from their kept state on first access.
 
     A warm build reads the linearisations from the cache and renders only their modal results: it
-    then never imports python-control (about 1 s of CPU).  A copy made by ``dict(...)`` holds the
+    then does not import python-control for them (about 1 s of CPU).  A copy made by ``dict(...)`` holds the
     states of the systems not accessed yet.
     """
 
