@@ -147,7 +147,7 @@ def _errata_records(quiet: bool, label: str) -> list:
     def compute():
         with Progress(len(registered_checks()), label, quiet=quiet) as prog:
             return run_errata(progress=prog.step)
-    return cache.get_or_compute("verify", {"what": "errata"}, compute)
+    return cache.get_or_compute("verify", _ERRATA_KEY, compute)
 
 
 def _lyapunov_records(quiet: bool, label: str) -> list:
@@ -158,7 +158,52 @@ def _lyapunov_records(quiet: bool, label: str) -> list:
     def compute():
         with Progress(0, label, quiet):
             return lyapunov_checks()
-    return cache.get_or_compute("verify", {"what": "lyapunov"}, compute)
+    return cache.get_or_compute("verify", _LYAPUNOV_KEY, compute)
+
+
+_ERRATA_KEY, _LYAPUNOV_KEY = {"what": "errata"}, {"what": "lyapunov"}
+
+
+def _verification_task(task):
+    """One task of :func:`_verification_on`: ``("lyapunov", None)`` or ``("errata", i)``, the i-th check's records."""
+    kind, i = task
+    if kind == "lyapunov":
+        from .checks.lyapunov import lyapunov_checks
+        return lyapunov_checks()
+    from .checks.errata import registered_checks
+    res = registered_checks()[i]()
+    return list(res) if isinstance(res, (list, tuple)) else [res]
+
+
+def _verification_on(workers: int, quiet: bool) -> dict:
+    """``{"errata": records, "lyapunov": records}`` of what the persistent cache lacks, computed on ``workers``
+    processes and kept in the cache (``{}`` when at most one of them is missing: the steps compute it).
+
+    The symbolic checks are independent of each other (the errata checks one by one, the Lyapunov checks
+    as one task, the longest, first): a cold build runs them on both cores instead of one, and each
+    process derives the model it needs itself (through the ``model`` cache when another kept it first).
+    The records are those of :func:`run_errata` (in the checks' order) and :func:`lyapunov_checks`.
+    """
+    from . import cache
+    from .checks.errata import registered_checks
+    todo = []
+    if cache.load("verify", _LYAPUNOV_KEY) is cache.MISS:
+        todo.append(("lyapunov", None))
+    if cache.load("verify", _ERRATA_KEY) is cache.MISS:
+        todo += [("errata", i) for i in range(len(registered_checks()))]
+    if len(todo) <= 1 or workers <= 1 or not cache.enabled():
+        return {}  # nothing to share out: the steps compute what is missing themselves
+    with Progress(len(todo), "errata and Lyapunov checks (symbolic)", quiet) as prog:
+        parts = parallel_map(_verification_task, todo, workers=workers, progress=prog)
+    out = {}
+    if todo[0][0] == "lyapunov":
+        out["lyapunov"] = parts.pop(0)
+        cache.store("verify", _LYAPUNOV_KEY, out["lyapunov"])
+        todo.pop(0)
+    if todo:
+        out["errata"] = [r for part in parts for r in part]
+        cache.store("verify", _ERRATA_KEY, out["errata"])
+    return out
 
 
 def verification(quiet: bool = True) -> tuple[list, list]:
@@ -183,6 +228,45 @@ def _from_cache(result) -> None:
     opts = getattr(result, "options", None)
     if isinstance(opts, dict) and "wall_time_s" in opts:
         opts["wall_time_s"] = None
+
+
+def _statespace_state(sys_) -> dict:
+    """What defines a ``control.StateSpace`` (its matrices, labels, name and time base): picklable, unlike the
+    system itself (it holds two lambdas), so that the linearisations are kept in the persistent cache."""
+    return {"A": sys_.A, "B": sys_.B, "C": sys_.C, "D": sys_.D, "name": sys_.name, "inputs": sys_.input_labels,
+            "outputs": sys_.output_labels, "states": sys_.state_labels, "dt": sys_.dt}
+
+
+def _statespace_from(state: dict):
+    """The ``control.StateSpace`` of :func:`_statespace_state`."""
+    import control
+    st = dict(state)
+    return control.StateSpace(st.pop("A"), st.pop("B"), st.pop("C"), st.pop("D"), **st)
+
+
+class _Systems(dict):
+    """``{name: control.StateSpace}`` whose systems are made from their kept state on first access.
+
+    A warm build reads the linearisations from the cache and renders only their modal results: it
+    then does not import python-control for them (about 1 s of CPU).  A copy made by ``dict(...)`` holds the
+    states of the systems not accessed yet.
+    """
+
+    def __getitem__(self, name):
+        value = super().__getitem__(name)
+        if isinstance(value, dict):
+            value = _statespace_from(value)
+            super().__setitem__(name, value)
+        return value
+
+    def get(self, name, default=None):
+        return self[name] if name in self else default
+
+    def values(self):
+        return [self[n] for n in self]
+
+    def items(self):
+        return [(n, self[n]) for n in self]
 
 
 class _Timer:
@@ -246,11 +330,15 @@ class Pipeline:
         return self.data.params[self.config.tr_reading]
 
     def errata(self):
-        self.data.errata = _errata_records(self.quiet, "errata")
+        # a cold cache: the errata and the Lyapunov checks on every core at once
+        self._verified = _verification_on(self.config.workers, self.quiet)
+        self.data.errata = self._verified.get("errata") or _errata_records(self.quiet, "errata")
 
     def lyapunov(self):
         from .checks.lyapunov import lyapunov_evidence
-        self.data.lyapunov = _lyapunov_records(self.quiet, "Lyapunov checks")
+        done = getattr(self, "_verified", {})
+        self.data.lyapunov = (done["lyapunov"] if "lyapunov" in done
+                              else _lyapunov_records(self.quiet, "Lyapunov checks"))
         if self.data.user_controllers:
             from .checks.user import user_checks
             with Progress(len(self.data.user_controllers), "checks of the user's controllers", self.quiet) as prog:
@@ -273,10 +361,11 @@ class Pipeline:
                 for r, s in linear.open_loop_by_tr_reading().items():
                     by_reading[r] = modal_analysis(s)
                     prog.step()
-            return modal, systems, by_reading
+            return modal, {n: _statespace_state(sys_) for n, sys_ in systems.items()}, by_reading
         parts = {"step": "linear", "plant": self.plant, "measurement": self.config.measurement,
                  "design": self.config.tr_reading, "names": list(self.names)}
-        d.modal, d.linear, d.modal_by_reading = cached_step("steps", parts, self.names, compute)
+        d.modal, states, d.modal_by_reading = cached_step("steps", parts, self.names, compute)
+        d.linear = _Systems(states)
         d.complexity = {n: cached_step("steps", {"step": "complexity", "name": n}, [n],
                                        lambda c=c: C.complexity_proxies(c))
                         for n, c in self.controllers.items()}
@@ -452,6 +541,28 @@ class Pipeline:
         return out
 
     def claims(self):
+        """The verdicts, their criterion sensitivity and the user's claims, kept in the persistent cache.
+
+        Everything this step reads is in the key: the config, every result it judges (runs, small-signal
+        summaries, CCTs, studies, the Lyapunov and complexity evidence, the two-area evidence) and the
+        identity of every controller (a user's law by its file: its checks and label); the errata and the
+        symbolic structure follow from the source tree, which every key holds.  A rebuild with the same
+        results re-reads nothing (the sensitivity sweep re-reads the runs some 1300 times).
+        """
+        d = self.data
+        parts = {"step": "claims", "config": self.config, "variants": d.variants, "sims": d.sims,
+                 "long_sims": d.long_sims, "variant_linear": d.variant_linear, "claim_cct": d.claim_cct,
+                 "studies": d.studies, "lyapunov_evidence": d.lyapunov_evidence, "complexity": d.complexity,
+                 "two_area": d.two_area, "labels": d.labels}
+        names = tuple(dict.fromkeys((*self.names, *d.user_controllers)))
+
+        def compute():
+            self._claims()
+            return (d.evidence, d.claims, d.flips, d.claims_at_t_end, d.closest, d.user_evidence, d.user_claims)
+        (d.evidence, d.claims, d.flips, d.claims_at_t_end, d.closest, d.user_evidence,
+         d.user_claims) = cached_step("steps", parts, names, compute)
+
+    def _claims(self):
         d, cfg = self.data, self.config
         from .claims.structural import STRUCTURAL_CLAIMS
         from .pipeline_claims import add_structure, criterion_sensitivity
