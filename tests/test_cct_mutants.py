@@ -1,0 +1,87 @@
+"""Tests written for the surviving mutants of ``smib_analysis.studies.cct`` (tools/mutation.py, issue 27).
+
+Each expectation is typed in (the figure's documented labels and styles, hand-built points) or comes from a
+second path (one ``critical_clearing_time`` call against the study's task).  benchmarks/mutation_scores.md
+names the mutants.
+"""
+
+import pytest
+from matplotlib.figure import Figure
+
+from smib_analysis.errors import SmibInputError
+from smib_analysis.parameters import PlantParameters
+from smib_analysis.studies import cct
+from smib_analysis.studies.cct import CCTPoint, CCTResult, plot_cct
+
+
+def _pt(name, lam, cct_s, reclose, pm=1.0):
+    return CCTPoint(name, lam, pm, reclose, cct_s, False, "lost_synchronism", 13)
+
+
+def test_bars_for_one_location_with_the_documented_labels():
+    res = CCTResult([_pt("alpha", 0.5, 0.25, True), _pt("beta", 0.5, 0.125, False)])
+    for fig in (plot_cct(res), res.plot()):  # CCTResult.plot: x defaults to "location"
+        assert isinstance(fig, Figure) and len(fig.axes) == 1
+        ax = fig.axes[0]
+        assert [b.get_height() for b in ax.patches] == [0.25, 0.125]
+        assert [t.get_text() for t in ax.get_xticklabels()] == ["alpha\nR", "beta\nNR"]
+        assert ax.get_xlabel() == "controller (R: reclosing, NR: no reclosing)"
+        assert ax.get_ylabel() == "critical clearing time (s)"
+
+
+def test_lines_per_controller_and_reclosing_against_location_and_p_m():
+    pts = [_pt("backstepping_like", 0.2, 0.30, True), _pt("backstepping_like", 0.5, 0.40, True),
+           _pt("backstepping_like", 0.2, 0.10, False), _pt("backstepping_like", 0.5, 0.20, False),
+           _pt("alpha", 0.5, 0.35, True), _pt("alpha", 0.2, 0.15, True)]
+    res = CCTResult(pts)
+    ax = plot_cct(res).axes[0]
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    label = [k for k in lines if k.endswith(" (reclose)") and k != "alpha (reclose)"]
+    assert sorted(lines) == sorted(["alpha (reclose)", label[0], label[0].replace("(reclose)", "(no reclose)")])
+    bl_r, bl_nr, a_r = lines[label[0]], lines[label[0].replace("(reclose)", "(no reclose)")], lines["alpha (reclose)"]
+    assert list(bl_r.get_xdata()) == [0.2, 0.5] and list(bl_r.get_ydata()) == [0.30, 0.40]
+    assert list(bl_nr.get_xdata()) == [0.2, 0.5] and list(bl_nr.get_ydata()) == [0.10, 0.20]
+    assert list(a_r.get_xdata()) == [0.2, 0.5] and list(a_r.get_ydata()) == [0.15, 0.35]  # sorted by location
+    assert bl_r.get_linestyle() == "-" and a_r.get_linestyle() == "-."  # the styles: "-" for it, "-." otherwise
+    assert ax.get_xlabel() == "fault location λ (fraction of line)"
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [label[0], "alpha (reclose)",
+                                                                   label[0].replace("(reclose)", "(no reclose)")]
+    # against P_m: two operating points at one location
+    res = CCTResult([_pt("alpha", 0.5, 0.2, True, pm=0.8), _pt("alpha", 0.5, 0.1, True, pm=1.0)])
+    ax = res.plot(x="P_m").axes[0]
+    (ln,) = ax.get_lines()
+    assert list(ln.get_xdata()) == [0.8, 1.0] and list(ln.get_ydata()) == [0.2, 0.1]
+    assert ax.get_xlabel() == "P_m (pu)"
+
+
+def test_study_refuses_a_location_beyond_the_line_before_any_task(monkeypatch):
+    def no_task(task):
+        raise AssertionError("a task ran")
+    monkeypatch.setattr(cct, "_job", no_task)
+    with pytest.raises(SmibInputError, match="lambda"):
+        cct.cct_study(["open_loop"], locations=(1.5,), reclose=(False,), workers=1)
+    with pytest.raises(SmibInputError, match="lambda"):
+        cct.cct_study(["open_loop"], locations=(-0.1,), reclose=(False,), workers=1)
+
+
+def test_study_tasks_use_the_study_parameters():
+    """A plant of twice the inertia (H = 10 s): the study's point is the direct call's on that plant (a second
+    path), not the default plant's."""
+    heavy = PlantParameters().replace(H=10.0)
+    res = cct.cct_study(["open_loop"], reclose=(False,), params=heavy, workers=1)
+    (p,) = res.points
+    direct = cct.critical_clearing_time(None, reclose=False, params=heavy)
+    default = cct.critical_clearing_time(None, reclose=False)
+    assert p.cct == direct.cct and p.runs == direct.runs
+    assert abs(p.cct - default.cct) > 2e-3  # two tolerances apart: the plant reached the task
+
+
+def test_load_cct_reads_the_streamed_parts_back(tmp_path):
+    st = cct.cct_study(["open_loop"], locations=(0.5,), reclose=(False,), workers=1, out=tmp_path / "c")
+    back = cct.load_cct(st)
+    (p,) = back.points
+    direct = cct.critical_clearing_time(None, reclose=False)
+    assert (p.controller, p.location, p.P_m, p.reclose, p.censored) == ("open_loop", 0.5, 1.0, False, False)
+    assert p.cct == direct.cct and p.runs == 2 + 11
+    assert back.meta["band"] == (0.01, 0.01, 0.01, 0.01) and back.meta["tol_s"] == 1e-3
+    assert "controllers" not in back.meta and "points" not in back.meta and "params" not in back.meta
