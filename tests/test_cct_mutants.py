@@ -85,3 +85,14 @@ def test_load_cct_reads_the_streamed_parts_back(tmp_path):
     assert p.cct == direct.cct and p.runs == 2 + 11
     assert back.meta["band"] == (0.01, 0.01, 0.01, 0.01) and back.meta["tol_s"] == 1e-3
     assert "controllers" not in back.meta and "points" not in back.meta and "params" not in back.meta
+
+
+def test_classical_refused_for_a_closed_loop_names_the_option():
+    with pytest.raises(SmibInputError) as exc:
+        cct.critical_clearing_time("lqr", classical=True)
+    assert exc.value.field == "classical" and str(exc.value).startswith("classical = True is invalid")
+
+
+def test_a_run_that_ends_before_settling_says_so():
+    """A horizon of 0.3 s after clearing: the open loop's swing (lightly damped) cannot enter the 0.01 band."""
+    assert cct.is_stable(None, 0.1, reclose=False, settle=0.3) == (False, "not settled by the horizon")

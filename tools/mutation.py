@@ -72,7 +72,7 @@ MODULES = {
     "kernel": Target("smib_analysis/kernel.py", ("tests/test_kernel.py", "tests/test_closedloop.py"), cache="off"),
     "closedloop": Target("smib_analysis/closedloop.py", ("tests/test_closedloop.py", "tests/test_kernel.py")),
     "modal": Target("smib_analysis/modal.py", ("tests/test_modal.py",)),
-    "cct": Target("smib_analysis/studies/cct.py", ("tests/test_cct.py",)),
+    "cct": Target("smib_analysis/studies/cct.py", ("tests/test_cct.py", "tests/test_cct_mutants.py")),
     "fileio": Target("smib_analysis/fileio/provenance.py",
                      ("tests/test_fileio.py", "tests/test_provenance.py", "tests/test_atomic_writes.py")),
     "report_folder": Target("smib_analysis/fileio/report_folder.py",
