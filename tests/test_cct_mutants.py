@@ -96,3 +96,16 @@ def test_classical_refused_for_a_closed_loop_names_the_option():
 def test_a_run_that_ends_before_settling_says_so():
     """A horizon of 0.3 s after clearing: the open loop's swing (lightly damped) cannot enter the 0.01 band."""
     assert cct.is_stable(None, 0.1, reclose=False, settle=0.3) == (False, "not settled by the horizon")
+
+
+def test_search_limits_at_their_documented_values():
+    """The README's limits: tol at least 1e-6 s (1e-6 itself accepted), t_max at most 60 s."""
+    # t_max = 0.1 s is far below the open loop's CCT (about 0.66 s): one run, censored at t_max
+    p = cct.critical_clearing_time(None, reclose=False, tol=1e-6, t_max=0.1)
+    assert p == CCTPoint("open_loop", 0.5, 1.0, False, 0.1, True, "stable at t_max", 1, False)
+    with pytest.raises(SmibInputError) as exc:
+        cct.critical_clearing_time(None, reclose=False, tol=0.9e-6)
+    assert exc.value.field == "tol"
+    with pytest.raises(SmibInputError) as exc:
+        cct.critical_clearing_time(None, reclose=False, t_max=60.5)
+    assert exc.value.field == "t_max" and exc.value.value == 60.5 and "60" in exc.value.allowed
