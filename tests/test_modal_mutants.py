@@ -1,0 +1,71 @@
+"""Tests written for the surviving mutants of ``smib_analysis.modal`` (tools/mutation.py, issue 27).
+
+Every expected number is derived by hand from a 2x2 or 3x3 example (characteristic polynomial, eigenvectors
+written out), never printed by the code.  benchmarks/mutation_scores.md names the mutants.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from smib_analysis.modal import modal_analysis
+
+# x'' + 2 x' + 9 x = 0: lambda = -1 +- j sqrt(8), |lambda| = 3, zeta = 1/3, damped frequency sqrt(8)/(2 pi) Hz;
+# right eigenvector (1, lambda), left (lambda + 2, 1)/(2 lambda + 2): phi_k psi_k = (lambda + 2, lambda)/(2 lambda + 2),
+# |lambda + 2| = |lambda| = 3, so each state participates 1/2
+OSC = [[0.0, 1.0], [-9.0, -2.0]]
+
+
+def test_an_oscillatory_pair_is_one_mode_with_hand_derived_numbers():
+    r = modal_analysis(OSC, states=["delta", "omega"])
+    assert r.eigenvalues[0] == pytest.approx(complex(-1, math.sqrt(8)), abs=1e-12)
+    assert r.eigenvalues[1] == pytest.approx(complex(-1, -math.sqrt(8)), abs=1e-12)  # Im > 0 first
+    assert np.allclose(r.wn, [3.0, 3.0], atol=1e-12) and np.allclose(r.zeta, [1 / 3, 1 / 3], atol=1e-12)
+    (m,) = r.modes
+    assert m.eigenvalue == pytest.approx(complex(-1, math.sqrt(8)), abs=1e-12) and m.eigenvalue.imag > 0
+    assert m.wn == pytest.approx(3.0, abs=1e-12) and m.zeta == pytest.approx(1 / 3, abs=1e-12)
+    assert m.frequency_hz == pytest.approx(math.sqrt(8) / (2 * math.pi), abs=1e-12)
+    assert m.indices == (0, 1) and m.multiplicity == 1 and m.oscillatory and not m.repeated
+    assert m.label == "electromechanical" and m.dominant_state == "delta = omega"
+    assert r.labels == ("electromechanical", "electromechanical")
+    pc = r.participation_complex[:, 0]
+    lam = complex(-1, math.sqrt(8))
+    assert np.allclose(pc, [(lam + 2) / (2 * lam + 2), lam / (2 * lam + 2)], atol=1e-12)
+    d = m.as_dict()
+    assert d == {"label": "electromechanical", "eigenvalue": [pytest.approx(-1.0), pytest.approx(math.sqrt(8))],
+                 "wn": pytest.approx(3.0), "zeta": pytest.approx(1 / 3), "frequency_hz": pytest.approx(m.frequency_hz),
+                 "dominant_state": "delta = omega", "indices": [0, 1], "multiplicity": 1}
+
+
+def test_labels_of_real_modes_unknown_states_and_ties():
+    # diagonal: each mode is one state's own; "E" is a field state, "q" is not in STATE_LABELS
+    r = modal_analysis([[-2.0, 0.0], [0.0, -5.0]], states=["E", "q"])
+    assert [m.eigenvalue for m in r.modes] == [-2.0, -5.0]
+    assert [m.label for m in r.modes] == ["field", "unlabelled"]
+    assert [m.dominant_state for m in r.modes] == ["E", "q"]
+    assert all(not m.oscillatory and m.zeta == 1.0 and m.frequency_hz == 0.0 for m in r.modes)
+    # the oscillator with a field and an SVC state: 1/2 each, a tie of two labels
+    r = modal_analysis(OSC, states=["E", "B_L"])
+    assert r.modes[0].label == "mixed (field, SVC)" and r.modes[0].dominant_state == "E = B_L"
+
+
+def test_default_state_names_and_the_result_as_dict():
+    r = modal_analysis([[-1.0, 5.0], [0.0, -3.0]])
+    assert r.states == ("x0", "x1")
+    d = r.as_dict()
+    assert d["states"] == ["x0", "x1"]
+    assert d["eigenvalues"] == [[-1.0, 0.0], [-3.0, 0.0]]
+    assert d["damping"] == [1.0, 1.0] and d["wn"] == [1.0, 3.0]
+    assert np.allclose(d["participation"], np.eye(2), atol=1e-12)
+    assert d["labels"] == ["unlabelled", "electromechanical"]  # x0 is no state name; x1 is the paper's
+    assert [m["eigenvalue"] for m in d["modes"]] == [[-1.0, 0.0], [-3.0, 0.0]]
+
+
+def test_bad_shapes_and_names_are_refused():
+    with pytest.raises(ValueError, match="square"):
+        modal_analysis([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]])
+    with pytest.raises(ValueError, match="square"):
+        modal_analysis([1.0, 2.0])
+    with pytest.raises(ValueError, match="2 state names for 3 states"):
+        modal_analysis(np.eye(3), states=["a", "b"])
