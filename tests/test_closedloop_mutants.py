@@ -1,0 +1,162 @@
+"""Tests written for the surviving mutants of ``smib_analysis.closedloop`` (tools/mutation.py, issue 27).
+
+Expectations come from a second method (central differences in ``P_m`` and in the state, NumPy's eigenvalues
+of those differences), from the network stages written out by hand (as in tests/test_kernel.py), or are the
+documented words and values typed in.  benchmarks/mutation_scores.md names the mutants.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from smib_analysis import network
+from smib_analysis.closedloop import ClosedLoop, resolve_controller
+from smib_analysis.errors import SmibInputError
+from smib_analysis.parameters import PlantParameters
+from smib_analysis.saturation import Limits
+from smib_analysis.scenarios import Event, Scenario
+
+P = PlantParameters()  # X_L = 0.2 pu, V_inf = 1, P_m = 1 pu
+Y = np.array([0.7, 0.3, 1.08, 0.33])
+
+
+@pytest.mark.parametrize("name, measurement", [("lqr", "measured"), ("backstepping_like", "oracle"),
+                                               ("immersion_invariance", "oracle"), (None, "measured")])
+def test_pm_derivative_equals_central_differences_in_p_m(name, measurement):
+    loop = ClosedLoop(name, measurement, P, P.replace(X_L=0.22))
+    st = network.fault(loop.plant_params, 0.4)
+    pm, h = 0.9, 1e-6
+    num = (loop.rhs(Y, loop.plant_vector(st, pm + h), loop.law_vector(st, pm + h))
+           - loop.rhs(Y, loop.plant_vector(st, pm - h), loop.law_vector(st, pm - h))) / (2 * h)
+    got = loop.pm_derivative(Y, loop.plant_vector(st, pm), loop.law_vector(st, pm))
+    np.testing.assert_allclose(got, num, rtol=1e-6, atol=1e-6)
+    # the plant's own term: d(d omega/dt)/dP_m = 1/M = omega_s / (2 H), H = 5 s
+    if name is None or measurement != "oracle":
+        np.testing.assert_allclose(got, [0.0, 2 * math.pi * 60 / 10.0, 0.0, 0.0], rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", [None, "conventional"])
+def test_max_real_eigenvalue_of_central_differences(name):
+    loop = ClosedLoop(name)
+    st = network.line_open(P)
+    y = loop.equilibrium(st) if name else loop.find_equilibrium(st)
+    pp, pc = loop.plant_vector(st), loop.law_vector(st)
+    J = np.empty((4, 4))
+    for j in range(4):
+        e = np.zeros(4)
+        e[j] = 1e-6
+        J[:, j] = (loop.rhs(y + e, pp, pc) - loop.rhs(y - e, pp, pc)) / 2e-6
+    ref = float(np.max(np.linalg.eigvals(J).real))
+    assert loop.max_real_eigenvalue(y, st) == pytest.approx(ref, rel=1e-4, abs=1e-5)
+    assert loop.max_real_eigenvalue(y) != pytest.approx(ref, rel=1e-3)  # the pre-fault network differs
+
+
+def test_outputs_and_jacobian_default_to_the_prefault_vectors():
+    loop = ClosedLoop("lqr", "measured", P, P.replace(X_L=0.25))
+    pp, pc = loop.plant_vector(network.prefault(loop.plant_params)), loop.law_vector(network.prefault(P))
+    assert loop.outputs(Y) == loop.outputs(Y, pp, pc)
+    np.testing.assert_array_equal(loop.jacobian(Y), loop.jacobian(Y, pp, pc))
+    np.testing.assert_array_equal(loop.pm_derivative(Y), loop.pm_derivative(Y, pp, pc))
+    # pre-fault: X_th = X_L (two lines of 2 X_L), P_e = E V sin(delta) / (X'_d + X_T + X_L)
+    assert loop.outputs(Y)["P_e"] == pytest.approx(1.08 * math.sin(0.7) / (0.2 + 0.1 + 0.25), rel=1e-12)
+
+
+def test_segments_follow_the_scenario_with_hand_stages():
+    plant = P.replace(X_L=0.3)
+    loop = ClosedLoop("lqr", "oracle", P, plant)
+    sc = Scenario("s", (Event(0.5, "fault", (("location", 0.25), ("reactance", 0.0))), Event(0.6, "open_line"),
+                        Event(1.0, "set_pm", (("factor", 0.8),))), 3.0, "")
+    segs = loop.segments(sc)
+    assert [(s.t0, s.t1) for s, _, _ in segs] == [(0.0, 0.5), (0.5, 0.6), (0.6, 1.0), (1.0, 3.0)]
+    # X_th by hand: 0.3; 0.6 * 0.25 / 1.25 = 0.12; 0.6 (one line); 0.6
+    x_th = [0.3, 0.12, 0.6, 0.6]
+    pms = [1.0, 1.0, 1.0, 0.8]
+    for (seg, pp, pc), x, pm in zip(segs, x_th, pms):
+        assert seg.stage.X_th == pytest.approx(x, rel=1e-12)
+        assert tuple(pp) == network.stage_parameter_vector(plant, seg.stage, P_m=pm)
+        assert tuple(pc) == network.stage_parameter_vector(P, seg.stage, P_m=pm)  # oracle: the actual stage
+
+
+def test_identity_words_and_description():
+    loop = ClosedLoop("lqr")
+    assert (loop.name, loop.label, loop.closed) == ("lqr", "LQR", True)
+    assert repr(loop).startswith("ClosedLoop('lqr', measurement='measured', limits=off, ")
+    d = loop.describe()
+    assert (d["controller"], d["label"], d["u0"], d["measurement"], d["limits"]) == ("lqr", "LQR", None,
+                                                                                      "measured", None)
+    assert (d["lag"], d["convention"], d["e_dynamics"]) == ("corrected", "printed", "paper")
+    assert d["gains"]["x1_max"] == 0.2 and d["omega_s"] == pytest.approx(2 * math.pi * 60)
+    assert d["params"]["H"] == 5.0 and d["plant_params"]["X_L"] == 0.2
+    ol = ClosedLoop(None, limits=True)
+    assert (ol.name, ol.label, ol.closed) == ("open_loop", "Open loop", False)
+    assert repr(ol).startswith("ClosedLoop('open_loop', measurement='measured', limits=on, ")
+    d = ol.describe()
+    eq = P.equilibrium()
+    assert d["gains"] == {} and d["u0"] == [eq.u_f, eq.u_r]
+    assert d["limits"] == {"uf_min": 0.0, "uf_max": pytest.approx(5 * eq.u_f), "bl_min": 0.0,
+                           "bl_max": pytest.approx(d["limits"]["bl_max"])}
+    assert ClosedLoop(None, u0=(1.5, 0.1)).k == (1.5, 0.1)
+
+
+def test_limits_are_checked_against_the_equilibrium():
+    eq = P.equilibrium()  # u_f0 = 1.357 pu, B_L0 = 0.3 pu
+    ok = Limits(0.0, 2.0, 0.0, 1.0)
+    assert ClosedLoop("lqr", limits=ok).limits is ok
+    assert ClosedLoop("lqr", limits=False).limits is None
+    for bad in (Limits(0.0, 1.3, 0.0, 1.0), Limits(1.4, 2.0, 0.0, 1.0), Limits(0.0, 2.0, 0.31, 1.0),
+                Limits(0.0, 2.0, 0.0, 0.29)):
+        with pytest.raises(SmibInputError) as exc:
+            ClosedLoop("lqr", limits=bad)
+        assert exc.value.field == "limits" and repr(eq.u_f) in exc.value.allowed
+    # the bounds themselves are inside
+    assert ClosedLoop("lqr", limits=Limits(eq.u_f, 2.0, eq.B_L, 1.0)).limits is not None
+    assert ClosedLoop("lqr", limits=Limits(0.0, eq.u_f, 0.0, eq.B_L)).limits is not None
+
+
+def test_wrong_types_are_refused_by_name():
+    for kw in ({"ctrl_params": "paper"}, {"plant_params": {"H": 5.0}}):
+        with pytest.raises(SmibInputError) as exc:
+            ClosedLoop("lqr", **kw)
+        assert exc.value.field == next(iter(kw))
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop("lqr").with_plant({"H": 6.0})
+    assert exc.value.field == "plant_params"
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller(42)
+    assert exc.value.field == "controller"
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller("open_loop", gains=(1.0,))
+    assert exc.value.field == "gains"
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop(None, u0=(1.0,))
+    assert exc.value.field == "u0"
+    assert resolve_controller(None) is None and resolve_controller("open_loop") is None
+
+
+def test_guard_descriptions_name_the_state_and_the_thresholds():
+    loop = ClosedLoop("immersion_invariance")
+    lo, hi, res, sing, law = loop.guards()
+    y = [0.5, 0.0, 1.0, 0.3]
+    assert lo.describe(y) == "loss of synchronism: delta = 0.5 rad left (0.001, pi - 0.001)"
+    assert hi.describe(y) == lo.describe(y)
+    assert res.describe(y) == ("network resonance: X_1 + X_th - X_1 X_th (B_L - B_C) < 0.01 (X_1 + X_th) "
+                               "at B_L = 0.3 pu")
+    assert sing.describe(y) == "controller singular set reached: |x3| or |x3 + x4| < 1e-06 pu"
+    assert law.describe(y).startswith("controller singular set reached: ")
+    assert law.describe(y).endswith(" fell below 0.01 of its value at x_e")
+    assert ClosedLoop(None).law_scales() == () and ClosedLoop("lqr").law_scales() == ()
+
+
+def test_equilibrium_of_another_stage_by_root_finding():
+    """Line open: the open loop's equilibrium has P_m = E V sin(delta) / (X_1 + 2 X_L) with E, B_L unchanged."""
+    loop = ClosedLoop(None)
+    y = loop.equilibrium(network.line_open(P))
+    eq = P.equilibrium()
+    assert y[1] == pytest.approx(0.0, abs=1e-12) and y[3] == pytest.approx(eq.B_L, abs=1e-12)
+    # dE/dt = 0: E = u_f0 - (X_d - X'_d) (E - V cos delta) / X'_dSigma, with X'_dSigma = X'_d + X_T + X_th
+    # (the stage's X_th replaces X_L in the plant's vector)
+    E, d = y[2], y[0]
+    assert E == pytest.approx(eq.u_f - (1.1 - 0.2) * (E - math.cos(d)) / (0.2 + 0.1 + 0.4), rel=1e-9)
+    # B_L = B_C: no SVC term, P_E = E V sin(delta) / (X_1 + X_th) with X_th = 2 X_L = 0.4
+    assert 1.0 == pytest.approx(E * math.sin(d) / (0.3 + 0.4), rel=1e-9)
