@@ -69,3 +69,22 @@ def test_bad_shapes_and_names_are_refused():
         modal_analysis([1.0, 2.0])
     with pytest.raises(ValueError, match="2 state names for 3 states"):
         modal_analysis(np.eye(3), states=["a", "b"])
+
+
+def test_ties_are_within_one_millionth():
+    """The documented tie: participations within 1e-6 of the largest are named together (typed-in columns)."""
+    from smib_analysis.modal import _dominant, _label
+    assert _label(["E", "B_L"], [0.5, 0.5 - 1e-6]) == "mixed (field, SVC)"
+    assert _label(["E", "B_L"], [0.5, 0.5 - 2e-6]) == "field"
+    assert _dominant(["a", "b"], [0.5, 0.5 - 1e-6]) == "a = b"
+    assert _dominant(["a", "b"], [0.5 - 2e-6, 0.5]) == "b"
+
+
+def test_repeated_tolerance_is_relative_to_the_larger_modulus():
+    """|lambda_i - lambda_j| <= 1e-6 max(1, |lambda_i|, |lambda_j|): 1e4 and 1e4 - 0.009999995 are one eigenvalue
+    (0.009999995 <= 0.01), although the gap exceeds 1e-6 times the smaller modulus (0.00999999...)."""
+    from smib_analysis.modal import _clusters
+    assert _clusters(np.array([1e4, 1e4 - 0.009999995])) == [[0, 1]]
+    assert _clusters(np.array([1e4, 1e4 - 0.0100001])) == [[0], [1]]
+    assert _clusters(np.array([-0.5, -0.5 - 0.9e-6])) == [[0, 1]]      # below 1: the absolute 1e-6
+    assert _clusters(np.array([0.1, 0.1 + 1.1e-6])) == [[0], [1]]
