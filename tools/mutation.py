@@ -77,7 +77,8 @@ MODULES = {
     "modal": Target("smib_analysis/modal.py", ("tests/test_modal.py", "tests/test_modal_mutants.py")),
     "cct": Target("smib_analysis/studies/cct.py", ("tests/test_cct.py", "tests/test_cct_mutants.py")),
     "fileio": Target("smib_analysis/fileio/provenance.py",
-                     ("tests/test_fileio.py", "tests/test_provenance.py", "tests/test_atomic_writes.py")),
+                     ("tests/test_fileio.py", "tests/test_provenance.py", "tests/test_atomic_writes.py",
+                      "tests/test_fileio_mutants.py")),
     "report_folder": Target("smib_analysis/fileio/report_folder.py",
                             ("tests/test_fileio.py", "tests/test_provenance.py")),
 }
