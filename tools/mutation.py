@@ -7,6 +7,7 @@ Usage (from the repository root of a fresh clone, after ``pip install -e .[mutat
     python tools/mutation.py --module network --sample 40 --seed 1
     python tools/mutation.py --module criteria --mutant 'smib_analysis.claims.criteria.x_tie__mutmut_7'
     python tools/mutation.py --list                    # the modules and their test selections
+    python tools/mutation.py --module criteria --sample 8 --seed 1 --min-score 0.75   # CI: fails below 75 %
 
 What it does, per module:
 
@@ -17,7 +18,9 @@ What it does, per module:
 3. runs ``mutmut run`` (all mutants of the module, or a seeded random ``--sample``);
 4. prints the counts (killed / survived / timeout / no tests / other), the score
    ``killed + timeout`` over the mutants checked, and the diff of every survivor, and with ``--record
-   FILE`` appends one Markdown table row (date, module, command, sample, counts, score) to ``FILE``.
+   FILE`` appends one Markdown table row (date, module, command, sample, counts, score) to ``FILE``;
+5. with ``--sample``, also the exact (Clopper-Pearson) 95 % interval of the module's score estimated from
+   the sample; with ``--min-score S`` it exits with status 1 when a module's score is below ``S``.
 
 Caches.  The package's persistent cache is keyed by the source tree, which is the same for every
 mutant (mutmut switches mutants at run time), so for modules whose code feeds the symbolic model or the
@@ -201,7 +204,8 @@ def run_module(name: str, sample: int | None, seed: int, children: int, keep: bo
         out = {"module": name, "path": target.path, "tests": list(target.tests), "sample": sample,
                "seed": seed if sample else None, "mutants": len(status), "counts": counts, "score": score,
                "seconds": round(seconds, 1), "date": started.strftime("%Y-%m-%d %H:%M UTC"),
-               "survivors": survivors, "diffs": diffs, "command": command}
+               "survivors": survivors, "diffs": diffs, "command": command, "checked": checked,
+               "hits": counts.get("killed", 0) + counts.get("timeout", 0)}
         _report(out)
         if record is not None:
             _record(record, out)
@@ -211,12 +215,25 @@ def run_module(name: str, sample: int | None, seed: int, children: int, keep: bo
             shutil.rmtree(work, ignore_errors=True)
 
 
+def score_interval(hits: int, n: int, level: float = 0.95) -> tuple:
+    """Exact (Clopper-Pearson) two-sided interval of a binomial proportion ``hits / n``."""
+    from scipy.stats import beta
+    a = (1 - level) / 2
+    lo = 0.0 if hits == 0 else float(beta.ppf(a, hits, n - hits + 1))
+    hi = 1.0 if hits == n else float(beta.ppf(1 - a, hits + 1, n - hits))
+    return lo, hi
+
+
 def _report(out: dict) -> None:
     c = out["counts"]
     print(f"{out['module']} ({out['path']}): {out['mutants']} mutants, killed {c.get('killed', 0)}, survived "
           f"{c.get('survived', 0)}, timeout {c.get('timeout', 0)}, no tests {c.get('no tests', 0)}, other "
           f"{sum(n for s, n in c.items() if s not in ('killed', 'survived', 'timeout', 'no tests'))}; "
           f"score {out['score']:.1%} in {out['seconds']:.0f} s")
+    if out["sample"] and out["checked"]:
+        lo, hi = score_interval(out["hits"], out["checked"])
+        print(f"  a sample of {out['checked']} mutants (seed {out['seed']}): 95 % interval of the module's score "
+              f"{lo:.1%} - {hi:.1%} (Clopper-Pearson)")
     for k in out["survivors"]:
         print(f"\n--- survivor {k}\n{out['diffs'][k]}")
 
@@ -245,6 +262,8 @@ def main(argv=None) -> int:
     ap.add_argument("--record", type=Path, default=None, help="append one Markdown row per module to this file")
     ap.add_argument("--keep", action="store_true", help="keep the scratch folder (its path goes to stderr)")
     ap.add_argument("--list", action="store_true", help="print the modules and their test selections")
+    ap.add_argument("--min-score", type=float, default=None,
+                    help="exit with status 1 when a module's score is below this fraction (e.g. 0.9; for CI)")
     args = ap.parse_args(argv)
     if args.list:
         for k, t in MODULES.items():
@@ -255,9 +274,15 @@ def main(argv=None) -> int:
     if args.max_children < 1:
         ap.error("--max-children must be at least 1")
     command = "python tools/mutation.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    low = []
     for m in args.module or list(MODULES):
-        run_module(m, args.sample, args.seed, args.max_children, args.keep, args.record, command.strip(),
-                   tuple(args.mutant))
+        out = run_module(m, args.sample, args.seed, args.max_children, args.keep, args.record, command.strip(),
+                         tuple(args.mutant))
+        if args.min_score is not None and not out["score"] >= args.min_score:
+            low.append(f"{m} {out['score']:.1%}")
+    if low:
+        print(f"mutation.py: score below the minimum {args.min_score:.1%}: {', '.join(low)}", file=sys.stderr)
+        return 1
     return 0
 
 
