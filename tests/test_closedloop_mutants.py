@@ -160,3 +160,39 @@ def test_equilibrium_of_another_stage_by_root_finding():
     assert E == pytest.approx(eq.u_f - (1.1 - 0.2) * (E - math.cos(d)) / (0.2 + 0.1 + 0.4), rel=1e-9)
     # B_L = B_C: no SVC term, P_E = E V sin(delta) / (X_1 + X_th) with X_th = 2 X_L = 0.4
     assert 1.0 == pytest.approx(E * math.sin(d) / (0.3 + 0.4), rel=1e-9)
+
+
+def test_newton_finds_hand_known_roots_with_and_without_backtracking():
+    from smib_analysis.closedloop import _newton
+    # sqrt(2), sqrt(3): pure Newton from 1 converges quadratically
+    y = _newton(lambda y: y ** 2 - np.array([2.0, 3.0]), lambda y: np.diag(2 * y), [1.0, 1.0])
+    np.testing.assert_allclose(y, [math.sqrt(2), math.sqrt(3)], rtol=1e-12)
+    # arctan from 2: the full Newton step overshoots to -3.5 (|arctan| grows), so it must be halved; root 0
+    y = _newton(lambda y: np.arctan(y), lambda y: np.diag(1 / (1 + y ** 2)), [2.0])
+    assert y is not None and abs(y[0]) < 1e-11
+    # no root: None
+    assert _newton(lambda y: y ** 2 + 1.0, lambda y: np.diag(2 * y), [0.5]) is None
+
+
+def test_equilibrium_at_another_p_m_by_hand():
+    """Open loop, pre-fault, P_m = 0.8: B_L = B_L0 = B_C, so P_m = E V sin(delta) / (X_1 + X_L) = E sin(delta) / 0.5."""
+    loop = ClosedLoop(None)
+    y = loop.find_equilibrium(P_m=0.8)
+    eq = P.equilibrium()
+    assert y[3] == pytest.approx(eq.B_L, abs=1e-12)
+    E, d = y[2], y[0]
+    assert E * math.sin(d) / 0.5 == pytest.approx(0.8, rel=1e-9)
+    assert E == pytest.approx(eq.u_f - 0.9 * (E - math.cos(d)) / 0.5, rel=1e-9)
+    assert d < eq.delta  # less power, a smaller angle
+
+
+def test_error_fields_are_the_documented_names():
+    from smib_analysis.controllers import get_controller
+    c = get_controller("lqr")
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller(c, gains=c.gains)
+    assert exc.value.field == "gains"
+    loop = ClosedLoop(None, ctrl_params=P, plant_params=P.replace(P_m=5.0))  # beyond the transfer limit
+    with pytest.raises(SmibInputError) as exc:
+        loop.equilibrium()
+    assert exc.value.field == "operating point" and exc.value.value == {"controller": "open_loop", "P_m": 5.0}
