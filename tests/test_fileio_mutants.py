@@ -97,7 +97,10 @@ def test_first_unproven_names_each_kind_of_entry(tmp_path):
     (tmp_path / "new.txt").write_bytes(b"")
     assert P.first_unproven(str(tmp_path), rec) == "'new.txt' (added: not a file the package wrote)"
     assert P.first_unproven(str(tmp_path), rec, skip=("new.txt",)) is None
-    assert P.first_unproven(str(tmp_path), rec, allowed=lambda rel, kind: rel == "new.txt") is None
+    seen = []
+    assert P.first_unproven(str(tmp_path), rec, allowed=lambda rel, kind: seen.append((rel, kind)) or (
+        rel, kind) == ("new.txt", "regular file")) is None
+    assert seen == [("new.txt", "regular file"), ("sub", "folder"), ("sub/f.txt", "regular file")]
     os.unlink(tmp_path / "new.txt")
     os.symlink(tmp_path / "sub", tmp_path / "ln")
     assert P.first_unproven(str(tmp_path), rec) == "'ln' (a symlink, which the package never writes)"
