@@ -171,3 +171,12 @@ def test_unlink_quietly(tmp_path):
     P.unlink_quietly(str(tmp_path / "f"))
     assert not (tmp_path / "f").exists()
     P.unlink_quietly(str(tmp_path / "f"))  # no error when it is gone
+
+
+def test_file_digest_where_os_lacks_the_posix_flags(tmp_path, monkeypatch):
+    """Windows' os has neither O_NOFOLLOW nor O_NONBLOCK: both fall back to 0 and the digest is the same."""
+    (tmp_path / "abc").write_bytes(b"abc")
+    monkeypatch.delattr(os, "O_NONBLOCK")
+    assert P.file_digest(str(tmp_path / "abc")) == (3, ABC_SHA256)
+    monkeypatch.delattr(os, "O_NOFOLLOW")
+    assert P.file_digest(str(tmp_path / "abc")) == (3, ABC_SHA256)
