@@ -106,3 +106,17 @@ def test_kernel_for_shares_one_kernel_per_key_and_checks_x_from():
     with pytest.raises(SmibInputError) as exc:
         kernel_for(None, "plant", o)._module("fortran")
     assert exc.value.field == "backend"
+
+
+def test_numba_kernel_equals_the_compiled_rhs_and_diagnostics():
+    """The compiled lane's ``rhs_diag_into(y, pp, pc, k, out)``: the same numbers as the generated Python."""
+    pytest.importorskip("numba")
+    loop = ClosedLoop("immersion_invariance")
+    st = network.fault(P, 0.25)
+    pp, pc = loop.plant_vector(st, 0.9), loop.law_vector(st, 0.9)
+    want = np.array(loop.functions().rhs_diag(Y, pp, pc, loop.k), float)
+    assert want.size == 4 + 3 + loop.kernel.n_law_divisors
+    out = np.full(want.size, np.nan)
+    f = loop.kernel.numba_function()
+    f(np.array(Y, float), np.array(pp, float), np.array(pc, float), np.array(loop.k, float), out)
+    np.testing.assert_allclose(out, want, rtol=1e-12, atol=1e-12)
