@@ -67,7 +67,8 @@ class Target:
 MODULES = {
     "metrics": Target("smib_analysis/metrics.py", ("tests/test_metrics.py", "tests/test_verdicts.py")),
     "criteria": Target("smib_analysis/claims/criteria.py",
-                       ("tests/test_criteria.py", "tests/test_claims.py", "tests/test_verdicts.py")),
+                       ("tests/test_criteria.py", "tests/test_criteria_mutants.py", "tests/test_claims.py",
+                        "tests/test_verdicts.py")),
     "verdicts": Target("smib_analysis/claims/verdicts.py",
                        ("tests/test_verdicts.py", "tests/test_claims.py", "tests/test_criteria.py")),
     "network": Target("smib_analysis/network.py", ("tests/test_network.py", "tests/test_kernel.py")),
