@@ -88,3 +88,12 @@ def test_repeated_tolerance_is_relative_to_the_larger_modulus():
     assert _clusters(np.array([1e4, 1e4 - 0.0100001])) == [[0], [1]]
     assert _clusters(np.array([-0.5, -0.5 - 0.9e-6])) == [[0, 1]]      # below 1: the absolute 1e-6
     assert _clusters(np.array([0.1, 0.1 + 1.1e-6])) == [[0], [1]]
+
+
+def test_projector_of_a_group_with_a_neighbour_between_two_and_three_spreads():
+    """A = diag(-1, -1.2, -1.35): the group {-1, -1.2} has centre -1.1 and spread 0.1; -1.35 lies 0.25 from the
+    centre, outside a circle of twice the spread.  Its projector is diag(1, 1, 0) (by hand, A is diagonal)."""
+    from smib_analysis.modal import spectral_projector
+    A = np.diag([-1.0, -1.2, -1.35])
+    P = spectral_projector(A, [-1.0, -1.2, -1.35], [0, 1])
+    np.testing.assert_allclose(P, np.diag([1.0, 1.0, 0.0]), atol=1e-12)
