@@ -196,3 +196,18 @@ def test_error_fields_are_the_documented_names():
     with pytest.raises(SmibInputError) as exc:
         loop.equilibrium()
     assert exc.value.field == "operating point" and exc.value.value == {"controller": "open_loop", "P_m": 5.0}
+
+
+def test_a_controller_of_the_wrong_type_is_told_what_is_allowed():
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller(42)
+    assert exc.value.allowed == "a registered name, 'open_loop', None or a Controller"
+
+
+def test_a_divisor_that_is_zero_at_the_equilibrium_has_no_guard():
+    """Scale 0 (the divisor vanishes at x_e): the ratio to it is undefined, so its guard never stops (margin inf)."""
+    loop = ClosedLoop("immersion_invariance")
+    loop._scale = (0.0,)
+    law = loop.guards()[4]
+    assert law.margin([0.5, 0, 1, 0.3], [1, 1, 1, 0.0]) == math.inf
+    assert law.margin([0.5, 0, 1, 0.3], [1, 1, 1, 0.2]) == math.inf
