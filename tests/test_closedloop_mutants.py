@@ -192,7 +192,7 @@ def test_error_fields_are_the_documented_names():
     with pytest.raises(SmibInputError) as exc:
         resolve_controller(c, gains=c.gains)
     assert exc.value.field == "gains"
-    loop = ClosedLoop(None, ctrl_params=P, plant_params=P.replace(P_m=5.0))  # beyond the transfer limit
+    loop = ClosedLoop(None, design_params=P, plant_params=P.replace(P_m=5.0))  # beyond the transfer limit
     with pytest.raises(SmibInputError) as exc:
         loop.equilibrium()
     assert exc.value.field == "operating point" and exc.value.value == {"controller": "open_loop", "P_m": 5.0}
