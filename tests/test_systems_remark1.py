@@ -37,13 +37,13 @@ SMIB_VALUES = {S.X_dp: 0.3, S.X_T: 0.1, S.X_L: 0.5, S.V: 1.05, S.M: 0.04, S.D: 0
                S.B_C: 0.3, S.B_L0: 0.3, S.T_r: 0.02, S.P_m: 0.9, S.delta_e: 0.8, S.omega_s: 376.99}
 
 
-@pytest.mark.parametrize("measurement,speed", [(m, "absolute") for m in TC.MEASUREMENTS] + [("measured", "reference")])
-def test_law_reduces_to_the_smib_law_16_against_an_infinite_bus(measurement, speed):
+@pytest.mark.parametrize("signals,speed", [(m, "absolute") for m in TC.SIGNALS] + [(TC.NETWORK, "reference")])
+def test_law_reduces_to_the_smib_law_16_against_an_infinite_bus(signals, speed):
     """Machine 1 against 'machine 2' = an infinite bus V/0 at omega_s (reference machine 2), SVC between
     X'_d + X_T and X_L: the decentralised law is the SMIB's law (16) (on the model with the network's I_d)."""
     v = SMIB_VALUES
     y, ls = TM.symbols_for(2), TC.law_symbols(2)
-    law = TC.decentralised_law(2, 0, "machine", 1, measurement, speed=speed)
+    law = TC.decentralised_law(2, 0, "machine", 1, speed=speed, signals=signals)
     x1, xl = v[S.X_dp] + v[S.X_T], v[S.X_L]
     B = {(0, 0): -1 / x1, (0, 2): 1 / x1, (2, 0): 1 / x1, (1, 1): -1 / xl, (1, 2): 1 / xl, (2, 1): 1 / xl,
          (2, 2): -1 / x1 - 1 / xl}
@@ -57,6 +57,7 @@ def test_law_reduces_to_the_smib_law_16_against_an_infinite_bus(measurement, spe
     c = BacksteppingLikeGains(c1=7.0, c2=3.0, c3=5.0)
     params.update(dict(zip(ls.gains[:3], c.values())))
     params.update(dict(zip(ls.gains[3:], (1.0, 1.0, 1.0))))
+    params.update({c: params[q] for q, c in zip(y.params, TC.controller_parameters(2)) if q in params})
     f, g = smib_model.derived_fg(e_dynamics="network")
     smib = BacksteppingLike(c).law_from(f, g)
     smib_u = sp.Matrix([S.T0 * smib[0], S.T_r * smib[1]]).xreplace(
@@ -185,7 +186,7 @@ def test_cli_linear_two_area_unknown_controller_is_one_line_exit_2(capsys):
 def test_closed_loop_line_trip_settles_at_a_post_trip_equilibrium(system):
     from smib_analysis.systems import two_area_closed_tds as CT
     from smib_analysis.systems import two_area_tds as TD
-    law = TC.DecentralisedLaw16(system, reference="machine", ref_machine=1)
+    law = TC.DecentralisedLaw16(system, reference="machine", ref_machine=1, measurement="oracle")  # told of the trip
     run = CT.simulate_closed_loop(law, TD.line_trip_scenario(system.case, t_trip=0.5, t_end=8.0))
     assert run.status == "ok"
     pre = run.x[run.t <= 0.5]

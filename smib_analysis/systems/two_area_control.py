@@ -23,9 +23,24 @@ machine against the rest of the network frozen at the equilibrium, seen from an 
   the local model of the **SVC's machine** ``k`` (default: the machine with the largest reduced-network
   admittance ``|Y_ks|`` to the SVC bus), using the SVC bus's ``B_L`` and machine ``k``'s signals.
   (On the SMIB too the SVC's row of (16) uses the machine's ``x1, x2``: the law is coordinated.)
-* **measurements** (:data:`MEASUREMENTS`): ``"measured"`` (default): ``P_Ei`` (hence ``x4``, ``dx2/dt``)
-  and ``I_di`` are machine ``i``'s measured values (the true network's); ``"local"``: every quantity
-  from the local model (only ``theta_i, omega_i, E_i, B_L`` measured).  Both agree at the equilibrium.
+* **signals** (:data:`SIGNALS`): ``"network"`` (default): ``P_Ei`` (hence ``x4``, ``dx2/dt``) and ``I_di``
+  are machine ``i``'s values from the network's equations (every machine's angle and EMF); ``"local"``:
+  every quantity from the local model (only ``theta_i, omega_i, E_i, B_L`` measured).  Both agree at the
+  equilibrium.
+* **measurement models** (:data:`MEASUREMENTS`, the package's :data:`smib_analysis.choices.MEASUREMENTS`),
+  read as on the SMIB (:mod:`smib_analysis.kernel`: who computes ``x``, whether the law sees the stage).
+  The law has its own copy of every plant parameter (:func:`controller_parameters`, values in
+  :attr:`DecentralisedLaw16.extra`: the nominal, pre-fault network and machine data) besides the plant's
+  (the stage's, the argument ``p``):
+
+  - ``"measured"``: the signals ``P_Ei``, ``I_di`` come from the actual network stage (``p``); the local
+    models, the COI weights and every other parameter of the law are the nominal ones;
+  - ``"nominal"``: the signals too are rebuilt from the measured ``delta, E, B_L`` with the law's nominal
+    pre-fault network (during a fault the law does not see it);
+  - ``"oracle"``: the signals from the actual stage and the law's local models on the actual stage as well
+    (it is told of the fault and of the trip).
+
+  All three agree on the intact network (the linear study is the same for each).
 
 The laws are the **total** inputs ``u_fi`` (pu) and ``u_r`` (pu); at the open-loop equilibrium they
 equal its ``u_fe``, ``0`` (so the closed-loop equilibrium is ``x_e``: :func:`equilibrium_residual`).
@@ -47,20 +62,25 @@ from ..controllers.backstepping_like import BacksteppingLike, BacksteppingLikeGa
 from ..errors import SmibInputError, check_choice
 from . import two_area_model as TM
 
-__all__ = ["REFERENCES", "MEASUREMENTS", "SPEEDS", "LawSymbols", "law_symbols", "reference_angles", "local_speeds",
+__all__ = ["REFERENCES", "MEASUREMENTS", "SIGNALS", "SPEEDS", "LawSymbols", "law_symbols", "controller_parameters",
+           "reference_angles", "local_speeds",
            "local_model", "local_fg",
            "decentralised_law", "DecentralisedLaw16"]
 
 #: angle references of the local model (see the module docstring)
 REFERENCES = ("coi", "machine")
-#: measurement models of the decentralised law
-MEASUREMENTS = ("measured", "local")
-#: the default of :data:`MEASUREMENTS`: the machine's measured electrical power (as the SMIB's ``measured``)
-MEASURED = MEASUREMENTS[0]
+#: measurement models of the decentralised law: the package's registry (module docstring)
+MEASUREMENTS = tuple(C.MEASUREMENTS)
+#: the default measurement model (the package's)
+MEASURED = C.DEFAULT_MEASUREMENT
+#: where the law's signals ``P_Ei``, ``I_di`` come from (module docstring); the first is the default
+SIGNALS = ("network", "local")
+#: the default of :data:`SIGNALS`
+NETWORK = SIGNALS[0]
 #: the speed ``x2_i`` of the local model: ``"absolute"`` ``omega_i - omega_s`` (rad/s, the paper's x2, a local
 #: measurement); ``"reference"`` ``omega_i - omega_ref`` (the reference's speed: ``d x1/dt = x2`` exactly)
 SPEEDS = ("absolute", "reference")
-_CODEGEN_FORMAT = 1
+_CODEGEN_FORMAT = 2
 
 
 class LawSymbols:
@@ -72,8 +92,10 @@ class LawSymbols:
         Equilibrium angles relative to the reference (rad) and EMFs (pu) of the machines.
     gains : tuple
         ``c1_1, c2_1, c3_1, c1_2, ...`` (1/s).
+    ctrl : tuple
+        The law's copy of :attr:`TwoAreaSymbols.params` (:func:`controller_parameters`).
     extra : tuple
-        ``P_m`` (pu), ``theta_e``, ``E_e``, ``gains``: the law's arguments beyond the model's.
+        ``P_m`` (pu), ``theta_e``, ``E_e``, ``gains``, ``ctrl``: the law's arguments beyond the model's.
     """
 
     def __init__(self, n: int):
@@ -82,12 +104,22 @@ class LawSymbols:
         self.E_e = sp.symbols(f"E_e1:{n + 1}", real=True, positive=True)
         self.gains = tuple(sp.Symbol(f"{c}_{i}", real=True, positive=True)
                            for i in range(1, n + 1) for c in ("c1", "c2", "c3"))
-        self.extra = tuple(y.P_m) + self.theta_e + self.E_e + self.gains
+        self.ctrl = controller_parameters(n)
+        self.extra = tuple(y.P_m) + self.theta_e + self.E_e + self.gains + self.ctrl
 
 
 @lru_cache(maxsize=None)
 def law_symbols(n: int) -> LawSymbols:
     return LawSymbols(n)
+
+
+@lru_cache(maxsize=None)
+def controller_parameters(n: int) -> tuple:
+    """The law's own copy of every symbol of :attr:`TwoAreaSymbols.params` (``ctrl_<name>``, same assumptions):
+    the values the law was designed with (nominal), apart from the plant's (the actual stage)."""
+    y = TM.symbols_for(n)
+    return tuple(sp.Symbol("ctrl_" + s.name, **{k: v for k, v in s.assumptions0.items() if k in
+                                               ("real", "positive", "nonnegative")}) for s in y.params)
 
 
 def reference_angles(n: int, reference: str, ref_machine: int, what: str = "delta") -> tuple:
@@ -155,7 +187,8 @@ def local_fg(n: int, i: int, lag: str = C.DEFAULT_LAG, convention: str = C.DEFAU
 @lru_cache(maxsize=None)
 def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_machine: int = 0,
                       measurement: str = MEASURED, lag: str = C.DEFAULT_LAG,
-                      convention: str = C.DEFAULT_CONVENTION, speed: str = "absolute") -> sp.ImmutableMatrix:
+                      convention: str = C.DEFAULT_CONVENTION, speed: str = "absolute",
+                      signals: str = NETWORK) -> sp.ImmutableMatrix:
     """The decentralised law (16): ``[u_f1, ..., u_fn, u_r]`` (pu), symbolic.
 
     Parameters
@@ -166,12 +199,14 @@ def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_mach
         0-based index of the machine whose local model carries the SVC row of (16).
     reference : {"coi", "machine"}
         :data:`REFERENCES`; ``ref_machine`` (0-based) for ``"machine"``.
-    measurement : {"measured", "local"}
-        :data:`MEASUREMENTS`.
+    measurement : {"measured", "nominal", "oracle"}
+        :data:`MEASUREMENTS` (module docstring).
     speed : {"absolute", "reference"}
         :data:`SPEEDS`.
     lag, convention : str
         As :func:`.two_area_model.rhs` (the law is designed on the same reading as the plant).
+    signals : {"network", "local"}
+        :data:`SIGNALS`.
 
     Returns
     -------
@@ -181,8 +216,28 @@ def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_mach
     """
     check_choice("reference", reference, REFERENCES)
     check_choice("measurement", measurement, MEASUREMENTS)
+    check_choice("signals", signals, SIGNALS)
+    law, held = _law_with_held_signals(n, svc_machine, reference, ref_machine, lag, convention, speed, signals)
+    mm = C.MEASUREMENTS[measurement]
     y, ls = TM.symbols_for(n), law_symbols(n)
+    to_ctrl = dict(zip(y.params, ls.ctrl))
     net = TM.network_equations(n, convention)
+    signal = dict(zip(held, (*net["P_E"], *net["I_d"])))
+    if mm.law_sees_stage:  # the local models on the actual stage, the signals from it too
+        return sp.ImmutableMatrix(law.xreplace(signal))
+    law = law.xreplace(to_ctrl)  # the law's own, nominal parameters ...
+    if mm.x_from == "plant":  # ... and the signals measured on the actual stage
+        return sp.ImmutableMatrix(law.xreplace(signal))
+    return sp.ImmutableMatrix(law.xreplace({k: v.xreplace(to_ctrl) for k, v in signal.items()}))
+
+
+@lru_cache(maxsize=None)
+def _law_with_held_signals(n, svc_machine, reference, ref_machine, lag, convention, speed, signals):
+    """``(law, held)``: the decentralised law in the plant's parameters with the network signals ``P_E1..n``,
+    ``I_d1..n`` held as the symbols ``held`` (none are used with ``signals="local"``)."""
+    y, ls = TM.symbols_for(n), law_symbols(n)
+    held = tuple(sp.Symbol(f"{w}_{i + 1}", real=True) for w in ("held_P_E", "held_I_d") for i in range(n))
+    net = {"P_E": held[:n], "I_d": held[n:]}
     thetas = reference_angles(n, reference, ref_machine)
     speeds = local_speeds(n, reference, ref_machine, speed)
     ctl = BacksteppingLike()
@@ -191,7 +246,7 @@ def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_mach
     for i in range(n):
         lm = local_model(n, i, convention)
         th = lm["theta"]
-        meas = measurement == MEASURED
+        meas = signals == NETWORK
         f3, g31, f4, g41, g42 = local_fg(n, i, lag, convention, net["I_d"][i] if meas else None)
         P_E = net["P_E"][i] if meas else lm["P"].xreplace({th: thetas[i]})
         f = sp.ImmutableMatrix([S.x2, 0, f3, f4])
@@ -205,7 +260,7 @@ def decentralised_law(n: int, svc_machine: int, reference: str = "coi", ref_mach
         u_f.append((y.T0[i] * v[0]).xreplace(sub).xreplace(at))
         if i == svc_machine:
             u_r = (S.T_r * v[1]).xreplace(sub).xreplace(at)
-    return sp.ImmutableMatrix(u_f + [u_r])
+    return sp.ImmutableMatrix(u_f + [u_r]), held
 
 
 @dataclasses.dataclass(frozen=True)
@@ -222,9 +277,12 @@ class DecentralisedLaw16:
         1-based reference machine for ``reference="machine"`` (default 1).
     svc_machine : int, optional
         1-based machine whose local model carries the SVC row (default: largest ``|Y_ks|``).
-    measurement : {"measured", "local"}
+    measurement : {"measured", "nominal", "oracle"}
+        :data:`MEASUREMENTS` (default ``"measured"``; module docstring).
     speed : {"absolute", "reference"}
         :data:`SPEEDS` (default ``"absolute"``, the paper's ``x2 = omega - omega_s``).
+    signals : {"network", "local"}
+        :data:`SIGNALS` (default ``"network"``).
     """
 
     system: object
@@ -234,6 +292,7 @@ class DecentralisedLaw16:
     svc_machine: int | None = None
     measurement: str = MEASURED
     speed: str = "absolute"
+    signals: str = NETWORK
 
     name = "decentralised_16"
     label = "Decentralised (16)"
@@ -244,6 +303,7 @@ class DecentralisedLaw16:
         n = self.system.n
         check_choice("reference", self.reference, REFERENCES)
         check_choice("measurement", self.measurement, MEASUREMENTS)
+        check_choice("signals", self.signals, SIGNALS)
         check_choice("speed", self.speed, SPEEDS)
         gains = self.gains
         if gains is None:
@@ -270,11 +330,11 @@ class DecentralisedLaw16:
         n, y, ls = s.n, s.symbols, law_symbols(s.n)
         key = {"system": "two-area", "law": "decentralised_16", "n": n, "svc": self.svc_machine,
                "reference": self.reference, "ref": self.ref_machine, "measurement": self.measurement,
-               "speed": self.speed, "lag": s.lag, "convention": s.convention, "format": _CODEGEN_FORMAT}
+               "signals": self.signals, "speed": self.speed, "lag": s.lag, "convention": s.convention, "format": _CODEGEN_FORMAT}
 
         def build():
             law = decentralised_law(n, self.svc_machine - 1, self.reference, self.ref_machine - 1,
-                                    self.measurement, s.lag, s.convention, self.speed)
+                                    self.measurement, s.lag, s.convention, self.speed, self.signals)
             groups = (y.states, y.params, ls.extra)
             return {"law": (law, groups), "law_jac": (law.jacobian(sp.Matrix(y.states)), groups)}, {}
         return compiled_module(key, build, "math")
@@ -286,7 +346,8 @@ class DecentralisedLaw16:
 
     @cached_property
     def extra(self) -> np.ndarray:
-        """Values of :attr:`LawSymbols.extra`: ``P_m`` (pu), ``theta_e`` (rad), ``E_e`` (pu), gains (1/s)."""
+        """Values of :attr:`LawSymbols.extra`: ``P_m`` (pu), ``theta_e`` (rad), ``E_e`` (pu), gains (1/s), and the
+        law's own parameters (the nominal :meth:`TwoAreaSystem.parameter_vector`, intact network)."""
         s, n = self.system, self.system.n
         eq = s.equilibrium
         delta = eq["x"][:n]
@@ -296,7 +357,7 @@ class DecentralisedLaw16:
         else:
             ref = delta[self.ref_machine - 1]
         gains = [v for g in self.gains for v in g.values()]
-        return np.concatenate([eq["u"][n:2 * n], delta - ref, eq["x"][2 * n:3 * n], gains])
+        return np.concatenate([eq["u"][n:2 * n], delta - ref, eq["x"][2 * n:3 * n], gains, self.params])
 
     def inputs(self, x, p=None) -> np.ndarray:
         """The plant's input vector ``[u_f1..n, P_m1..n, u_r]`` (pu) under the law at states ``x``."""

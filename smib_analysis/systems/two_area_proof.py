@@ -43,7 +43,7 @@ __all__ = ["rate_decomposition", "LyapunovStudy", "proof_records", "SAMPLE"]
 #: the sample of :func:`LyapunovStudy.sampled_rate`: points, seed, half-widths of the uniform box around
 #: x_e (delta rad, omega rad/s, E pu, B_L pu); the common angle is removed from every point
 SAMPLE = {"points": 400, "seed": 1, "delta": 0.1, "omega": 0.5, "E": 0.05, "B_L": 0.05}
-_CODEGEN_FORMAT = 1
+_CODEGEN_FORMAT = 2
 CONTROLLER = "decentralised_16"
 
 
@@ -87,7 +87,7 @@ def _z(n: int, law: TC.DecentralisedLaw16):
     for i in range(n):
         lm = TC.local_model(n, i, law.system.convention)
         x3 = lm["P3"].xreplace({lm["theta"]: thetas[i]})
-        P_E = net["P_E"][i] if law.measurement == TC.MEASURED else lm["P"].xreplace({lm["theta"]: thetas[i]})
+        P_E = net["P_E"][i] if law.signals == TC.NETWORK else lm["P"].xreplace({lm["theta"]: thetas[i]})
         sub = {S_.x1: thetas[i] - ls.theta_e[i], S_.x2: speeds[i], S_.x3: x3, S_.x4: P_E - x3,
                S_.M: y.M[i], S_.D: y.D[i], S_.P_m: y.P_m[i], **dict(zip(c_sym, ls.gains[3 * i:3 * i + 3]))}
         c1 = ls.gains[3 * i]
@@ -108,7 +108,7 @@ class LyapunovStudy:
         s, law = self.system, self.law
         n, y, ls = s.n, s.symbols, TC.law_symbols(s.n)
         key = {"system": "two-area", "what": "V3 z", "n": n, "reference": law.reference, "ref": law.ref_machine,
-               "measurement": law.measurement, "speed": law.speed, "convention": s.convention,
+               "measurement": law.measurement, "signals": law.signals, "speed": law.speed, "convention": s.convention,
                "format": _CODEGEN_FORMAT}
 
         def build():
