@@ -28,7 +28,8 @@ from .. import choices as C
 from ..errors import check_real
 from . import two_area_model as TM
 
-__all__ = ["AvrPssGains", "KUNDUR_AVR_PSS", "terminal_voltage", "terminal_voltage_jacobian", "avr_pss_closed_loop"]
+__all__ = ["AvrPssGains", "KUNDUR_AVR_PSS", "terminal_voltage", "terminal_voltage_function", "terminal_voltage_jacobian",
+           "avr_pss_closed_loop"]
 _CODEGEN_FORMAT = 1
 
 
@@ -83,6 +84,16 @@ def _kernel(system):
         return {"vt": (m, groups), "vt_jac": (m.jacobian(sp.Matrix(y.states)), groups)}, {}
     return compiled_module({"system": "two-area", "what": "terminal voltage", "n": n,
                             "convention": system.convention, "format": _CODEGEN_FORMAT}, build, "math")
+
+
+def terminal_voltage_function(system):
+    """``vt(x, p) -> ndarray (n,)``: every machine's ``|V_ti|`` (pu) at the states ``x`` on the network of the
+    parameter vector ``p`` (:meth:`TwoAreaSystem.parameter_vector` of a stage), compiled."""
+    k, ra = _kernel(system), system.case.gen["ra"]
+
+    def vt(x, p):
+        return np.asarray(k.vt(x, p, ra), float)
+    return vt
 
 
 def terminal_voltage_jacobian(system, x=None):
