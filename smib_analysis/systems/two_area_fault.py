@@ -232,6 +232,7 @@ def simulate_fault(system, controller: str, t_clear: float, reclose: bool, *,
 
         def f(t, yy, pp=pp):
             count["nfev"] += 1
+            count["t"], count["y"] = t, yy
             if count["nfev"] > max_nfev:
                 raise _Budget()
             return m.rhs(yy, pp)
@@ -242,8 +243,11 @@ def simulate_fault(system, controller: str, t_clear: float, reclose: bool, *,
                 sol = solve_ivp(f, (t0, t1), y, method=RUN_METHOD, rtol=rtol, atol=atol, events=slip,
                                 t_eval=grid if grid is not None else [t1])
         except _Budget:
+            yl = count["y"]
             status, message, t_stop = "failed", (f"more than {max_nfev} right-hand-side evaluations in stage "
-                                                 f"{st.name!r} (the law's singular set or a stiff blow-up)"), t0
+                                                 f"{st.name!r} (the law's singular set or a stiff blow-up), stuck at "
+                                                 f"t = {count['t']:.4g} s with max E = {np.max(yl[2 * n:3 * n]):.3g} "
+                                                 f"pu, B_L = {yl[3 * n]:.3g} pu"), float(count["t"])
             break
         sy = np.asarray(sol.y, float).reshape(len(y), -1)  # SciPy leaves [] when no t_eval point was reached
         if sol.status < 0 or not np.all(np.isfinite(sy)):
