@@ -30,7 +30,7 @@ unless ``quiet``):
     under every ``T_r`` reading x measurement model (one pool; about 30 s cold), for the claim
     "enhance transient stability";
 ``two_area``
-    only with ``config.two_area``: :func:`smib_analysis.systems.two_area_study.remark1_evidence` once
+    only with ``config.two_area``: :func:`smib_analysis.studies.two_area_remark1.remark1_full_evidence` once
     (Remark 1 on Kundur's two-area system; measured 114 s cold, 78 s in a new process with the cache
     filled), for the claim ``remark1_multimachine`` and the report's section "Remark 1 on a multi-machine system";
 ``claims``
@@ -424,9 +424,10 @@ class Pipeline:
         """Remark 1 on the two-area system (:func:`~smib_analysis.systems.two_area_study.remark1_evidence`)."""
         if not self.config.two_area:
             return
-        from .systems.two_area_study import remark1_evidence
-        with Progress(0, "Remark 1 on the two-area system (decentralised law (16), AVR+PSS, proof)", self.quiet):
-            self.data.two_area = remark1_evidence()
+        from .studies.two_area_remark1 import remark1_full_evidence
+        with Progress(0, "Remark 1 on the two-area system (decentralised law (16), AVR+PSS, proof, tie fault, CCT, "
+                         "robustness)", self.quiet):
+            self.data.two_area = remark1_full_evidence(workers=self.config.workers)
 
     def _remark1(self, results: list) -> list:
         """``results`` with ``remark1_multimachine`` judged on the two-area evidence (unchanged when it is off)."""

@@ -44,9 +44,11 @@ default runs -- :func:`structure_evidence`); a variant without it is "not evalua
     cost :data:`TWO_AREA_COLD_S`), on its own readings: the decentralised law (16) with the angles relative
     to the centre of inertia (``"COI"``) or to machine 1 (``"machine 1"``), the axis
     :data:`ANGLE_REFERENCE` (:func:`remark1_result`).  A reading holds when every closed-loop eigenvalue
-    but the angle reference is in the open left half plane and every proof record of that reading holds
-    (the composite Lyapunov argument closes); the text gives the rightmost eigenvalue (1/s) and each
-    failing record's reason.  The study's ``"partly supported"`` becomes "depends on angle reference" when
+    but the angle reference is in the open left half plane, every proof record of that reading holds
+    (the composite Lyapunov argument closes) and, when the evidence has the tie-fault CCT
+    (:mod:`smib_analysis.studies.two_area_cct`), that CCT is not shorter than the open loop's with and
+    without reclosing (tie tolerance: the bisection's precision); the text gives the rightmost eigenvalue
+    (1/s), each failing record's reason and the CCTs.  The study's ``"partly supported"`` becomes "depends on angle reference" when
     one reading holds and the other fails, "not supported" when both readings fail (e.g. stable but the
     argument does not close in either).
 """
@@ -280,10 +282,12 @@ def remark1_by_reading(two_area: dict) -> dict:
             continue
         lam = two_area["study"][name]["rightmost"].eigenvalue
         recs = (two_area.get("proof") or {}).get(name, [])
+        cct_ok = (verdict.get("cct_by_reading") or {}).get(name)
+        cct_text = [t for t in verdict["reasons"] if t.startswith(f"{name}: tie-fault CCT")]
         out[label] = {"two_area": {"controller": name, "stable": bool(verdict["stable_by_reading"][name]),
                                    "rightmost": [float(lam.real), float(lam.imag)],
                                    "proof": [(str(r.item), bool(r.holds), str(r.note)) for r in recs],
-                                   "status": verdict["status"]}}
+                                   "cct_ok": cct_ok, "cct": cct_text, "status": verdict["status"]}}
     return out
 
 
@@ -300,8 +304,9 @@ def c_remark1(ev):
             + ("closes (every proof record holds)" if not bad and r["proof"] else
                "not attempted (no proof record)" if not r["proof"] else
                "fails: " + "; ".join(f"{item} ({note})" for item, note in bad))
-            + "; fault survival not judged (no closed-loop tie-fault run or CCT)")
-    return text, r["stable"] and bool(r["proof"]) and not bad
+            + ("; " + "; ".join(r["cct"]) if r.get("cct") else
+               "; fault survival not judged (no closed-loop tie-fault run or CCT)"))
+    return text, r["stable"] and bool(r["proof"]) and not bad and r.get("cct_ok") is not False
 
 
 def remark1_result(two_area: dict):
@@ -359,6 +364,7 @@ STRUCTURAL_CLAIMS: tuple = (
     Claim("remark1_multimachine", "Remark 1", "we can extend the proposed strategy to multi-machine systems",
           "on Kundur's two-area system, each reading of the decentralised law (16) (angles relative to the centre "
           "of inertia or to machine 1) holds when every closed-loop eigenvalue but the angle reference is in the "
-          "open left half plane and the composite Lyapunov argument (V = Σ V3_i) closes; the evidence gives the "
-          "reason when it fails", c_remark1, kind="structural"),
+          "open left half plane, the composite Lyapunov argument (V = Σ V3_i) closes and its critical clearing "
+          "time of the tie fault at the SVC's bus is not shorter than the open loop's (with and without "
+          "reclosing, tie tolerance the bisection's precision); the evidence gives the reason when it fails", c_remark1, kind="structural"),
 )

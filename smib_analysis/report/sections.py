@@ -301,6 +301,21 @@ def _sec_remark1(doc, ctx):
         + ".")
     s.add(T.remark1_modes_table(ev["study"]))
     s.add(T.remark1_proof_table(ev["proof"]))
+    if ev.get("cct") is not None:
+        s.add(T.remark1_cct_table(ev["cct"]))
+    if ev.get("faults"):
+        from ..systems.two_area_plot import fault_figure
+        s.add(T.remark1_fault_table(ev["faults"]))
+        for rc, tag in ((True, "reclosed"), (False, "no_reclose")):
+            runs = {c: r for (c, k), r in ev["faults"].items() if k == rc}
+            title = f"tie fault at bus {ev['svc_bus']}, cleared after 0.1 s, " + ("reclosed 0.5 s later" if rc else
+                                                                                 "not reclosed")
+            fig = ctx.draw(fault_figure, runs, {}, ev["inertia"], ev["omega_s"], title)
+            ctx.figure(s, fig, f"remark1_tie_fault_{tag}",
+                       f"Two-area system, {title}: per controller the largest angle from the centre of inertia "
+                       "(dotted: π, loss of synchronism), the speed spread and the SVC's B_L (measured).")
+    if ev.get("robustness") is not None:
+        s.add(T.remark1_robustness_table(ev["robustness"]))
     s.p("Conclusion: " + user("; ".join(v["reasons"])) + ".")
 
 

@@ -23,7 +23,8 @@ from .escape import html_text, md_code, md_text
 
 __all__ = ["WIDE_COLUMNS", "Table", "fmt", "parameters_table", "equilibrium_table", "errata_table", "lyapunov_table", "modal_table",
            "participation_table", "metrics_table", "claims_table", "verdict_matrix", "dependence_table",
-           "complexity_table", "criteria_table", "remark1_modes_table", "remark1_proof_table", "CELL_MARKS"]
+           "complexity_table", "criteria_table", "remark1_modes_table", "remark1_proof_table", "remark1_cct_table",
+           "remark1_fault_table", "remark1_robustness_table", "CELL_MARKS"]
 
 
 _SNAKE = re.compile(r"^[A-Za-z][A-Za-z0-9]*(?:_[A-Za-z0-9]+)+$")
@@ -429,3 +430,46 @@ def remark1_proof_table(proof: dict) -> Table:
                       "negative and the interconnection terms; the composite rate's definiteness near x_e "
                       "(symbolic quadratic form, then a sample around x_e with the worst point).",
                  badges=(("holds", "holds"),))
+
+
+def remark1_cct_table(cct) -> Table:
+    """The tie-fault CCT per controller (:class:`smib_analysis.studies.two_area_cct.TwoAreaCCTResult`)."""
+    rows = [(r["controller"], r["measurement"], "yes" if r["reclose"] else "no", r["cct_s"],
+             "" if r["stable_s"] is None else r["stable_s"], "" if r["unstable_s"] is None else r["unstable_s"],
+             r["runs"], r["speed_spread_end_rad_s"], r["reason"]) for r in cct.rows()]
+    m = cct.meta
+    return Table("remark1_cct", "Two-area system: critical clearing time of the tie fault at the SVC's bus",
+                 ("controller", "measurement", "reclosing", "CCT (s)", "stable at (s)", "unstable at (s)", "runs",
+                  "speed spread at the end (rad/s)", "first unstable run"), rows,
+                 note=(f"Three-phase fault at the SVC's bus (j1e-4 pu) at {m['t_fault_s']:g} s, cleared by tripping "
+                       f"one 7-8 tie circuit, reclosed {m['reclose_delay_s']:g} s later or not; stable: every "
+                       f"|δ_i − δ_COI| < {m['slip_angle_rad']:.4g} rad to {m['settle_s']:g} s after the last event "
+                       f"and no integration failure; bisection to {m['tol_s'] * 1e3:g} ms (the true CCT is in "
+                       f"[CCT, CCT + {m['tol_s'] * 1e3:g} ms)); a closed loop unstable at x_e has CCT 0. "
+                       f"{m['method']} rtol {m['rtol']:g}. The open loop and the AVR + PSS read no measurement "
+                       "model (smib_analysis.studies.two_area_cct)."))
+
+
+def remark1_fault_table(runs: dict) -> Table:
+    """One row per fault run (``{(controller, reclose): FaultRun}``)."""
+    rows = [(c, "yes" if rc else "no", r.status, r.max_coi_angle, r.speed_spread_end, r.t_stop, r.message)
+            for (c, rc), r in runs.items()]
+    return Table("remark1_faults", "Two-area system: the tie fault cleared after 0.1 s, per controller",
+                 ("controller", "reclosing", "status", "max |δ_i − δ_COI| (rad)", "speed spread at the end (rad/s)",
+                  "t_stop (s)", "message"), rows,
+                 note="smib_analysis.systems.two_area_fault.simulate_fault, measurement model measured; "
+                      "speed spread: max ω_i − min ω_i at the end (0: the machines swing together).")
+
+
+def remark1_robustness_table(result) -> Table:
+    """Per controller: the share of drawn machine parameters that keep ``x_e`` stable and the inter-area damping."""
+    m = result.meta
+    rows = [(c, v["draws"], v["stable_fraction"], v["zeta_min"], v["zeta_median"], v["rightmost_re_max"])
+            for c, v in result.summary().items()]
+    return Table("remark1_robustness", "Two-area system: robustness to the machines' inertia and field time constant",
+                 ("controller", "draws", "x_e stable (fraction)", "inter-area ζ min (-)", "inter-area ζ median (-)",
+                  "largest rightmost Re λ (1/s)"), rows,
+                 note=(f"H_i and T'_d0,i of every machine times independent factors uniform in "
+                       f"[{1 - m['spread']:g}, {1 + m['spread']:g}], seed {m['seed']} "
+                       f"({m['seeding']}); the controllers keep their nominal design "
+                       "(smib_analysis.studies.two_area_robustness)."))

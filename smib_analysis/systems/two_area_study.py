@@ -169,26 +169,50 @@ def linear_study(system=None, controllers=None) -> dict:
     return out
 
 
-def remark1_verdict(study: dict, proof=None) -> dict:
+def _cct_judgement(cct, reading) -> tuple:
+    """``(ok or None, reasons, numbers)`` of ``reading``'s tie-fault CCT against the open loop's (``cct``: rows of
+    :class:`smib_analysis.studies.two_area_cct.TwoAreaCCTResult`, the default measurement model)."""
+    from ..choices import DEFAULT_MEASUREMENT
+    rows = {(r["controller"], r["measurement"], bool(r["reclose"])): r for r in cct}
+    oks, reasons, numbers = [], [], {}
+    for rc in (True, False):
+        me = rows.get((reading, DEFAULT_MEASUREMENT, rc))
+        ol = next((r for (c, _, k), r in rows.items() if c == "open-loop" and k == rc), None)
+        if me is None or ol is None:
+            continue
+        ok = me["cct_s"] >= ol["cct_s"] - me["tol_s"]
+        oks.append(ok)
+        what = "with" if rc else "without"
+        numbers[f"{reading} cct {what} reclosing"] = me["cct_s"]
+        reasons.append(f"{reading}: tie-fault CCT {what} reclosing {me['cct_s']:.3f} s "
+                       f"{'>=' if ok else '<'} the open loop's {ol['cct_s']:.3f} s (precision {me['tol_s'] * 1e3:g} ms)"
+                       + ("" if ok else f"; first unstable run: {me['reason']}"))
+    return (all(oks) if oks else None), reasons, numbers
+
+
+def remark1_verdict(study: dict, proof=None, cct=None) -> dict:
     """Judge Remark 1 ("the strategy extends to multi-machine systems") from the evidence.
 
     Criterion: the extension (``decentralised-16``) keeps ``x_e`` asymptotically stable (every closed-loop
-    eigenvalue but the angle reference in the open left half plane), and its Lyapunov argument closes
+    eigenvalue but the angle reference in the open left half plane), its Lyapunov argument closes
     (``proof``: the :func:`.two_area_proof.proof_records` records; the composite ``dV/dt`` negative
-    definite near ``x_e``) or fails with the reason.  The fault survival is not part of this judgement
-    (the closed-loop tie fault and its CCT are not computed: :mod:`.two_area_closed_tds` has the line trip
-    only); the verdict says so.
+    definite near ``x_e``) or fails with the reason, and -- when ``cct`` is given (rows of
+    :class:`smib_analysis.studies.two_area_cct.TwoAreaCCTResult`) -- it does not shorten the critical clearing
+    time of the tie fault at the SVC's bus against the open loop, with and without reclosing (under the
+    default measurement model; the bisection's precision is the tie tolerance): the strategy's purpose on the
+    SMIB, transient stability, carried over.  Without ``cct`` the verdict says fault survival is not judged.
 
     Returns
     -------
     dict
         ``"status"``: ``"supported"`` (every reading of the extension in ``study`` keeps ``x_e``
-        asymptotically stable and the proof, if given, closes), ``"partly supported"`` (some reading is
-        stable, but not every one or the Lyapunov argument does not close), ``"not supported"`` (no reading
-        is stable); ``"holds"`` (``status == "supported"``), ``"stable_by_reading"``, ``"criterion"``,
-        ``"reasons"`` (list of str), ``"numbers"`` (dict).
+        asymptotically stable, the proof, if given, closes and the CCT, if given, is not shorter),
+        ``"partly supported"`` (some reading is stable, but not every part holds for every reading),
+        ``"not supported"`` (no reading is stable); ``"holds"`` (``status == "supported"``),
+        ``"stable_by_reading"``, ``"cct_by_reading"`` (True/False/None), ``"criterion"``, ``"reasons"`` (list of
+        str), ``"numbers"`` (dict).
     """
-    reasons, numbers, stable = [], {}, {}
+    reasons, numbers, stable, cct_ok = [], {}, {}, {}
     for reading in ("decentralised-16", "decentralised-16-ref1"):
         if reading not in study:
             continue
@@ -204,10 +228,18 @@ def remark1_verdict(study: dict, proof=None) -> dict:
             reasons.append(f"{reading}: x_e unstable, eigenvalue {lam.real:.4g}{lam.imag:+.4g}j 1/s "
                            f"(machines {list(d['rightmost'].machines)}, area shares "
                            f"{[round(s, 2) for s in d['rightmost'].area_share]})")
+        if cct is not None:
+            ok, why, num = _cct_judgement(cct, reading)
+            cct_ok[reading] = ok
+            reasons += why
+            numbers.update(num)
     for name in ("open-loop", "avr-pss", "avr-pss-tuned"):
         if name in study:
             r = study[name]["inter_area"]
             numbers[f"{name} inter_area"] = r.as_dict()
+    for r in cct or ():
+        if r["controller"] in ("open-loop", "avr-pss"):
+            numbers[f"{r['controller']} cct {'with' if r['reclose'] else 'without'} reclosing"] = r["cct_s"]
     lyap_ok = None
     if proof is not None:
         lyap_ok = all(r.holds for r in proof)
@@ -216,17 +248,21 @@ def remark1_verdict(study: dict, proof=None) -> dict:
                 reasons.append(f"Lyapunov argument fails: {r.item} ({r.note})")
         if lyap_ok:
             reasons.append("Lyapunov argument closes: composite dV/dt negative definite near x_e")
-    reasons.append("fault survival not judged: no closed-loop tie-fault run or CCT in this evidence")
-    if stable and all(stable.values()) and lyap_ok is not False:
+    if cct is None:
+        reasons.append("fault survival not judged: no closed-loop tie-fault run or CCT in this evidence")
+    if stable and all(stable.values()) and lyap_ok is not False and all(v is not False for v in cct_ok.values()):
         status = "supported"
     elif any(stable.values()):
         status = "partly supported"
     else:
         status = "not supported"
-    return {"holds": status == "supported", "status": status, "stable_by_reading": stable,
+    return {"holds": status == "supported", "status": status, "stable_by_reading": stable, "cct_by_reading": cct_ok,
             "criterion": ("the decentralised extension of (16) keeps x_e asymptotically stable (all closed-loop "
-                          "eigenvalues but the angle reference in the open left half plane) and its Lyapunov "
-                          "argument closes, or fails with the reason"),
+                          "eigenvalues but the angle reference in the open left half plane), its Lyapunov "
+                          "argument closes (or fails with the reason)"
+                          + (", and its critical clearing time of the tie fault at the SVC's bus is not shorter "
+                             "than the open loop's, with and without reclosing (tie tolerance: the bisection's "
+                             "precision)" if cct is not None else "")),
             "reasons": reasons, "numbers": numbers}
 
 
