@@ -300,6 +300,10 @@ class DecentralisedLaw16:
                   "the other machines frozen at the equilibrium); Remark 1 extension, this package's design")
 
     def __post_init__(self):
+        from .two_area import TwoAreaSystem
+        if not isinstance(self.system, TwoAreaSystem):
+            raise SmibInputError("system", type(self.system).__name__, "a TwoAreaSystem: the decentralised law (16) "
+                                 "is declared for the two-area system (the SMIB has law (16) itself)")
         n = self.system.n
         check_choice("reference", self.reference, REFERENCES)
         check_choice("measurement", self.measurement, MEASUREMENTS)
