@@ -44,6 +44,10 @@ def register(subparsers):
     p.add_argument("--out", metavar="DIR", default=None, help="output folder (default: reports/default)")
     p.add_argument("--force", action="store_true",
                    help="also replace an unmarked folder holding only a report's files (an older report)")
+    p.add_argument("--system", default=O.SYSTEM_NAMES[0], choices=O.SYSTEM_NAMES,
+                   help=f"the system: {O.SYSTEM_NAMES[0]} (default: the whole report, with the two-area section when "
+                        f"--two-area or the config's two_area = true) or {O.SYSTEM_NAMES[1]} (Remark 1 on the "
+                        "two-area system alone: linear study, proof, tie fault, CCT, robustness)")
     p.add_argument("--two-area", dest="two_area", action="store_true", default=None,
                    help="also judge Remark 1 on Kundur's two-area system (the config key two_area = true; "
                         "off by default: slow cold)")
@@ -89,7 +93,17 @@ def run(args) -> int:
                           warn=lambda line: None):  # the build itself warns
             pass
     cfg = config_of(args)
-    info = build_report(cfg, out, quiet=args.quiet, force=args.force)
+    from ..systems import DEFAULT_SYSTEM, check_system
+    check_system(args.system, "report")
+    if args.system != DEFAULT_SYSTEM:
+        if args.controller:
+            from ..errors import SmibInputError
+            raise SmibInputError("--controller", args.controller, f"not with --system {args.system} (a controller "
+                                 "declared for the SMIB; the two-area study has its own controllers)")
+        from ..report.build import build_two_area_report
+        info = build_two_area_report(cfg, out, quiet=args.quiet, force=args.force)
+    else:
+        info = build_report(cfg, out, quiet=args.quiet, force=args.force)
     print(f"report written to {info.folder} ({len(info.files)} files, {info.seconds:.1f} s): "
           f"{info.folder}/index.html, {info.folder}/report.md", file=sys.stdout)
     return 0

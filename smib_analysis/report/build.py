@@ -63,7 +63,7 @@ from .. import pipeline
 from . import sections as _sections
 from ..config import ReportConfig, library_versions, to_toml
 
-__all__ = ["build_report", "BuildInfo", "DEFAULT_OUT", "replace_folder", "REPORT_ENTRIES", "REPORT_FILES",
+__all__ = ["build_report", "build_two_area_report", "BuildInfo", "DEFAULT_OUT", "replace_folder", "REPORT_ENTRIES", "REPORT_FILES",
            "TIMINGS", "VOLATILE", "source_date_epoch"]
 
 #: default output folder, relative to the current directory
@@ -238,6 +238,44 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     with ReportFolder(out, force=force, legacy_entries=REPORT_ENTRIES, report_files=REPORT_FILES) as folder:
         data = pipeline.run_pipeline(cfg, quiet)
         files = _render(data, cfg, folder, quiet)
+    return BuildInfo(folder.target, tuple(files), time.perf_counter() - t0, data)
+
+
+def build_two_area_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: bool = False,
+                          force: bool = False) -> BuildInfo:
+    """``report --system two-area``: Remark 1 on the two-area system alone
+    (:func:`smib_analysis.studies.two_area_remark1.remark1_full_evidence`, the ledger's ``remark1_multimachine``),
+    written as :func:`build_report` writes (the same folder rules, marker, ``data/`` of every table)."""
+    from types import SimpleNamespace
+
+    from ..claims.structural import remark1_result
+    from ..studies.two_area_remark1 import remark1_full_evidence
+    t0 = time.perf_counter()
+    cfg = (config if config is not None else ReportConfig()).resolved()
+    with ReportFolder(out, force=force, legacy_entries=REPORT_ENTRIES, report_files=REPORT_FILES) as folder:
+        with Progress(0, "Remark 1 on the two-area system (linear study, proof, tie fault, CCT, robustness)", quiet):
+            ev = remark1_full_evidence(workers=cfg.workers)
+        data = SimpleNamespace(two_area=ev, claims=[remark1_result(ev)], config=cfg, variants={},
+                               default_variant=None, timings={"two_area": time.perf_counter() - t0})
+        tmp = folder.new_temp()
+        try:
+            doc, _ = _sections.two_area_document(data, tmp)
+            files = [os.path.join("figures", f) for fig in doc.figures() for f in fig.files.values()]
+            for t in doc.tables():
+                files.append(_write(tmp, f"data/{t.key}.csv", t.to_csv()))
+                files.append(_write(tmp, f"data/{t.key}.json", t.to_json()))
+            files.append(_write(tmp, "data/two_area_cct.csv", ev["cct"].to_csv()))
+            if ev.get("robustness") is not None:
+                files.append(_write(tmp, "data/two_area_robustness.csv", ev["robustness"].to_csv()))
+            files.append(_write(tmp, "config.toml", to_toml(cfg, library_versions())))
+            files.append(_write(tmp, "report.md", doc.to_markdown()))
+            files.append(_write(tmp, "index.html", doc.to_html()))
+            folder.write_marker(tmp, volatile=())
+            files += [MARKER, VOLATILE_MARKER]
+            folder.replace(tmp, mover=replace_folder)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
     return BuildInfo(folder.target, tuple(files), time.perf_counter() - t0, data)
 
 

@@ -331,6 +331,16 @@ SECTIONS = (_sec_summary, _sec_model, _sec_parameters, _sec_errata, _sec_lyapuno
             _sec_repro)
 
 
+def two_area_document(data, folder):
+    """The document of ``report --system two-area``: the Remark 1 section and the reproducibility note only
+    (``data``: ``two_area``, ``claims``, ``config``); returns ``(Document, {})``."""
+    doc = Document("Remark 1 on Kundur's two-area system")
+    ctx = _Ctx(data, folder, doc)
+    _sec_remark1(doc, ctx)
+    _sec_repro(doc, ctx)
+    return doc, ctx.traces
+
+
 def make_document(data, folder, progress=None):
     """Build the document; figures go to ``folder/figures``; returns ``(Document, {trace key: csv text})``."""
     doc = Document(data.config.title)

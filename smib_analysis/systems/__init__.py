@@ -35,7 +35,7 @@ SYSTEMS = {
                        ("simulate", "linear", "verify", "cct", "sweep", "report")),
     "two-area": SystemInfo("two-area", "Kundur's two-area, four-machine network (ANDES kundur_full: 10 buses, "
                                        "15 lines), flux-decay machines, the paper's SVC at a tie-corridor bus",
-                           ("simulate", "linear", "powerflow")),
+                           ("simulate", "linear", "powerflow", "report")),
 }
 DEFAULT_SYSTEM = next(iter(SYSTEMS))
 
