@@ -38,7 +38,7 @@ def test_fault_stage_admittance_is_the_shunt_added_at_the_kept_svc_node(system):
     st = sc.stages[1]
     assert st.name == "fault" and st.faults == ((system.svc_bus, ANDES_FAULT_IMPEDANCE),)
     pf = system.parameter_vector(st.out_of_service, {b: 1.0 / z for b, z in st.faults})
-    assert system.svc_voltage(p=pf) < 1e-3 < 0.9 < system.svc_voltage()
+    assert system.svc_voltage(p=pf) < 1e-2 < 0.9 < system.svc_voltage()  # 0.0038 pu through j1e-4 pu
 
 
 def test_fault_scenario_stages_with_and_without_reclosing(system):

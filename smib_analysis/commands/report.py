@@ -85,6 +85,12 @@ def run(args) -> int:
 
     from ..report import DEFAULT_OUT, build_report
 
+    from ..systems import DEFAULT_SYSTEM, check_system
+    check_system(args.system, "report")
+    if args.system != DEFAULT_SYSTEM and args.controller:
+        from ..errors import SmibInputError
+        raise SmibInputError("--controller", args.controller[0], f"not with --system {args.system} (a controller "
+                             "declared for the SMIB; the two-area study has its own controllers)")
     out = DEFAULT_OUT if args.out is None else args.out
     if args.controller:  # the folder is judged before the user's controllers are imported and checked
         from ..fileio import ReportFolder
@@ -93,13 +99,7 @@ def run(args) -> int:
                           warn=lambda line: None):  # the build itself warns
             pass
     cfg = config_of(args)
-    from ..systems import DEFAULT_SYSTEM, check_system
-    check_system(args.system, "report")
     if args.system != DEFAULT_SYSTEM:
-        if args.controller:
-            from ..errors import SmibInputError
-            raise SmibInputError("--controller", args.controller, f"not with --system {args.system} (a controller "
-                                 "declared for the SMIB; the two-area study has its own controllers)")
         from ..report.build import build_two_area_report
         info = build_two_area_report(cfg, out, quiet=args.quiet, force=args.force)
     else:
