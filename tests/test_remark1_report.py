@@ -164,10 +164,10 @@ def test_section_from_the_real_evidence(tmp_path):
 
 def test_pipeline_step_on_runs_the_study_once_and_replaces_only_the_claim(monkeypatch):
     from smib_analysis.pipeline import Evidence, Pipeline
-    from smib_analysis.systems import two_area_study
+    from smib_analysis.studies import two_area_remark1
     calls = []
-    monkeypatch.setattr(two_area_study, "remark1_evidence",
-                        lambda: calls.append(1) or _evidence(True, True, False, True))
+    monkeypatch.setattr(two_area_remark1, "remark1_full_evidence",
+                        lambda **kw: calls.append(1) or _evidence(True, True, False, True))
     pipe = Pipeline.__new__(Pipeline)
     pipe.config, pipe.quiet = ReportConfig(two_area=True), True
     pipe.data = Evidence(pipe.config)
