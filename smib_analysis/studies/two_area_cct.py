@@ -175,6 +175,9 @@ def two_area_cct_study(controllers=None, *, reclose=(True, False), measurements=
     names = list(F.FAULT_CONTROLLERS if controllers is None else controllers)
     for c in names:
         check_choice("controller", c, F.FAULT_CONTROLLERS)
+    tol = check_real("tol", tol, lo=bounds.MIN_CCT_TOL, lo_open=False)  # before any work
+    t_max = check_real("t_max", t_max, lo=T_MIN, hi=bounds.MAX_CCT_T_MAX, hi_open=False)
+    settle = check_real("settle", settle, lo=0.0, hi=1e3, hi_open=False)
     meas = list(measurements)
     if not meas:
         raise SmibInputError("measurements", meas, "at least one of " + ", ".join(MEASUREMENTS))
