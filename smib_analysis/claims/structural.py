@@ -64,10 +64,11 @@ from .verdicts import Claim, MissingEvidence
 __all__ = ["STRUCTURAL_CLAIMS", "structure_evidence", "symbolic_structure", "remark1_by_reading", "remark1_result",
            "ANGLE_REFERENCE", "REMARK1_READINGS", "TWO_AREA_COLD_S"]
 
-#: seconds :func:`smib_analysis.systems.two_area_study.remark1_evidence` takes cold (empty
-#: ``SMIB_ANALYSIS_CACHE_DIR``) on the project's shared 2-core machine (measured: 114 s; 78 s in a new process
-#: with the cache filled, 3.3 s repeated in one process)
-TWO_AREA_COLD_S = 114
+#: wall seconds the two-area evidence takes cold (empty ``SMIB_ANALYSIS_CACHE_DIR``) on the project's shared
+#: 2-core machine: :func:`smib_analysis.studies.two_area_remark1.remark1_full_evidence` (linear study, proof,
+#: tie fault, CCT under every measurement model, 20 robustness draws) as ``report --system two-area``:
+#: 1459 s wall, 385 s user + 17 s system CPU at load average 5-14 (the linear study and proof alone: 114 s)
+TWO_AREA_COLD_S = 1459
 #: the axis of the Remark 1 readings (the words of its "depends on" verdict)
 ANGLE_REFERENCE = "angle reference"
 #: Remark 1 reading (value of :data:`ANGLE_REFERENCE`) -> controller of the two-area study
