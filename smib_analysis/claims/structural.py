@@ -44,9 +44,11 @@ default runs -- :func:`structure_evidence`); a variant without it is "not evalua
     cost :data:`TWO_AREA_COLD_S`), on its own readings: the decentralised law (16) with the angles relative
     to the centre of inertia (``"COI"``) or to machine 1 (``"machine 1"``), the axis
     :data:`ANGLE_REFERENCE` (:func:`remark1_result`).  A reading holds when every closed-loop eigenvalue
-    but the angle reference is in the open left half plane and every proof record of that reading holds
-    (the composite Lyapunov argument closes); the text gives the rightmost eigenvalue (1/s) and each
-    failing record's reason.  The study's ``"partly supported"`` becomes "depends on angle reference" when
+    but the angle reference is in the open left half plane, every proof record of that reading holds
+    (the composite Lyapunov argument closes) and, when the evidence has the tie-fault CCT
+    (:mod:`smib_analysis.studies.two_area_cct`), that CCT is not shorter than the open loop's with and
+    without reclosing (tie tolerance: the bisection's precision); the text gives the rightmost eigenvalue
+    (1/s), each failing record's reason and the CCTs.  The study's ``"partly supported"`` becomes "depends on angle reference" when
     one reading holds and the other fails, "not supported" when both readings fail (e.g. stable but the
     argument does not close in either).
 """
@@ -62,10 +64,11 @@ from .verdicts import Claim, MissingEvidence
 __all__ = ["STRUCTURAL_CLAIMS", "structure_evidence", "symbolic_structure", "remark1_by_reading", "remark1_result",
            "ANGLE_REFERENCE", "REMARK1_READINGS", "TWO_AREA_COLD_S"]
 
-#: seconds :func:`smib_analysis.systems.two_area_study.remark1_evidence` takes cold (empty
-#: ``SMIB_ANALYSIS_CACHE_DIR``) on the project's shared 2-core machine (measured: 114 s; 78 s in a new process
-#: with the cache filled, 3.3 s repeated in one process)
-TWO_AREA_COLD_S = 114
+#: wall seconds the two-area evidence takes cold (empty ``SMIB_ANALYSIS_CACHE_DIR``) on the project's shared
+#: 2-core machine: :func:`smib_analysis.studies.two_area_remark1.remark1_full_evidence` (linear study, proof,
+#: tie fault, CCT under every measurement model, 20 robustness draws) as ``report --system two-area``:
+#: 1459 s wall, 385 s user + 17 s system CPU at load average 5-14 (the linear study and proof alone: 114 s)
+TWO_AREA_COLD_S = 1459
 #: the axis of the Remark 1 readings (the words of its "depends on" verdict)
 ANGLE_REFERENCE = "angle reference"
 #: Remark 1 reading (value of :data:`ANGLE_REFERENCE`) -> controller of the two-area study
@@ -280,10 +283,12 @@ def remark1_by_reading(two_area: dict) -> dict:
             continue
         lam = two_area["study"][name]["rightmost"].eigenvalue
         recs = (two_area.get("proof") or {}).get(name, [])
+        cct_ok = (verdict.get("cct_by_reading") or {}).get(name)
+        cct_text = [t for t in verdict["reasons"] if t.startswith(f"{name}: tie-fault CCT")]
         out[label] = {"two_area": {"controller": name, "stable": bool(verdict["stable_by_reading"][name]),
                                    "rightmost": [float(lam.real), float(lam.imag)],
                                    "proof": [(str(r.item), bool(r.holds), str(r.note)) for r in recs],
-                                   "status": verdict["status"]}}
+                                   "cct_ok": cct_ok, "cct": cct_text, "status": verdict["status"]}}
     return out
 
 
@@ -300,8 +305,9 @@ def c_remark1(ev):
             + ("closes (every proof record holds)" if not bad and r["proof"] else
                "not attempted (no proof record)" if not r["proof"] else
                "fails: " + "; ".join(f"{item} ({note})" for item, note in bad))
-            + "; fault survival not judged (no closed-loop tie-fault run or CCT)")
-    return text, r["stable"] and bool(r["proof"]) and not bad
+            + ("; " + "; ".join(r["cct"]) if r.get("cct") else
+               "; fault survival not judged (no closed-loop tie-fault run or CCT)"))
+    return text, r["stable"] and bool(r["proof"]) and not bad and r.get("cct_ok") is not False
 
 
 def remark1_result(two_area: dict):
@@ -359,6 +365,7 @@ STRUCTURAL_CLAIMS: tuple = (
     Claim("remark1_multimachine", "Remark 1", "we can extend the proposed strategy to multi-machine systems",
           "on Kundur's two-area system, each reading of the decentralised law (16) (angles relative to the centre "
           "of inertia or to machine 1) holds when every closed-loop eigenvalue but the angle reference is in the "
-          "open left half plane and the composite Lyapunov argument (V = Σ V3_i) closes; the evidence gives the "
-          "reason when it fails", c_remark1, kind="structural"),
+          "open left half plane, the composite Lyapunov argument (V = Σ V3_i) closes and its critical clearing "
+          "time of the tie fault at the SVC's bus is not shorter than the open loop's (with and without "
+          "reclosing, tie tolerance the bisection's precision); the evidence gives the reason when it fails", c_remark1, kind="structural"),
 )

@@ -40,7 +40,7 @@ SYNC_LIMIT = math.pi
 #: the controllers a two-area loop runs in the time domain: name -> the law's options (None: the open loop)
 CONTROLLERS = {"open-loop": None, "decentralised-16": {},
                "decentralised-16-ref1": {"reference": "machine", "ref_machine": 1}}
-_CODEGEN_FORMAT = 1
+_CODEGEN_FORMAT = 2  # 2: the law's signals reading (network or local) and its own nominal parameters
 _KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
 
 
@@ -105,7 +105,7 @@ class _Kernel:
             from .two_area_control import decentralised_law, law_symbols
             law = loop.law
             v = decentralised_law(n, law.svc_machine - 1, law.reference, law.ref_machine - 1, law.measurement,
-                                  s.lag, s.convention, law.speed)
+                                  s.lag, s.convention, law.speed, law.signals)
             f = f.xreplace({**dict(zip(y.u_f, v[:n])), S.u_r: v[n]})
             k_syms = law_symbols(n).extra
         dev = sp.symbols(f"omega_dev1:{n + 1}", real=True)
@@ -123,7 +123,7 @@ class _Kernel:
             key = {"system": "two-area", "what": "lane", "n": s.n, "lag": s.lag, "convention": s.convention,
                    "law": None if law is None else {"svc": law.svc_machine, "reference": law.reference,
                                                     "ref": law.ref_machine, "measurement": law.measurement,
-                                                    "speed": law.speed},
+                                                    "speed": law.speed, "signals": law.signals},
                    "format": _CODEGEN_FORMAT}
             name = "rhs_diag_into" if flavour == "numba" else "rhs_diag"
             self.__dict__[flavour] = compiled_module(key, lambda: ({name: self._functions()}, {}), flavour,

@@ -61,6 +61,10 @@ EXEMPT = {
     "smib_analysis.studies.cct_tasks": "the CCT study's tasks: tests/studies/test_cct.py",
     "smib_analysis.studies.common": "shared by the studies: tests/studies/",
     "smib_analysis.studies.robustness_tasks": "the robustness study's tasks: tests/studies/test_robustness.py",
+    "smib_analysis.studies.two_area_cct": "the two-area tie-fault CCT study: tests/systems/test_two_area_fault.py",
+    "smib_analysis.studies.two_area_remark1": "Remark 1's evidence: tests/report/test_sections_two_area.py, "
+                                              "tests/test_pipeline.py",
+    "smib_analysis.studies.two_area_robustness": "the two-area draw: tests/systems/test_two_area_fault.py",
     "smib_analysis.studies.runner": "a study on an executor: tests/studies/test_store.py, tests/test_executor_dask.py",
     "smib_analysis.symbols": "the paper's symbols: tests/test_model.py, tests/test_network.py",
     "smib_analysis.systems.andes_reference": "ANDES's runs (extra validate): tests/systems/, marked andes",

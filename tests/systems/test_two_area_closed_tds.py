@@ -11,7 +11,7 @@ pytestmark = pytest.mark.slow
 def test_closed_loop_line_trip_settles_at_a_post_trip_equilibrium(system):
     from smib_analysis.systems import two_area_closed_tds as CT
     from smib_analysis.systems import two_area_tds as TD
-    law = TC.DecentralisedLaw16(system, reference="machine", ref_machine=1)
+    law = TC.DecentralisedLaw16(system, reference="machine", ref_machine=1, measurement="oracle")  # told of the trip
     run = CT.simulate_closed_loop(law, TD.line_trip_scenario(system.case, t_trip=0.5, t_end=8.0))
     assert run.status == "ok"
     pre = run.x[run.t <= 0.5]
