@@ -20,6 +20,8 @@ LSODA 3e-8, DOP853 1e-8; Radau and BDF were 2-4 times slower.
 from __future__ import annotations
 
 import math
+import sys
+import types
 
 from .closedloop import DEFAULT_MEASUREMENT, MEASUREMENTS, OPEN_LOOP, ClosedLoop
 from .engines import (DEFAULT_ATOL, DEFAULT_DT_OUT, DEFAULT_METHOD, DEFAULT_RTOL, MAX_NFEV, METHODS, MIN_RTOL,
@@ -109,3 +111,19 @@ def simulate(scenario, controller=None, params=None, *, plant_params=None,
                         plant_params=plant_params).build()
     return integrate(loop, scenario, engine="events", t_end=t_end, dt_out=dt_out, rtol=rtol, atol=atol, tol=tol,
                      method=method, max_step=max_step, wall_budget=wall_budget, y0=y0)
+
+
+class _CallableModule(types.ModuleType):
+    """This module, callable as its function :func:`simulate`.
+
+    ``smib_analysis.simulate`` is the package's public function, and also the name of this module: once any
+    code imports the module (``from smib_analysis.simulate import ...``), Python's import system sets the
+    package's attribute ``simulate`` to the module, so ``from smib_analysis import simulate`` would give the
+    module.  Calling the module calls the function, so both spellings run the same simulation.
+    """
+
+    def __call__(self, *args, **kwargs):
+        return simulate(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule

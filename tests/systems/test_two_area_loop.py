@@ -144,13 +144,20 @@ def test_compiled_lane_runs_the_decentralised_law(system):
     evaluated separately), and the spec's loop is the same loop."""
     from smib_analysis.systems import two_area_closed_tds as CT
     from smib_analysis.systems.two_area_control import DecentralisedLaw16
-    law = DecentralisedLaw16(system)
     sc = TD.line_trip_scenario(system.case, t_trip=0.5, t_end=3.0)
+    # measured: the law's local models nominal (intact network) after the trip; COI angles leave x_e unstable
+    # and both lanes fail at the same instant (a second method agreeing on where the run breaks down)
+    law = DecentralisedLaw16(system)
     a = CT.simulate_closed_loop(law, sc, rtol=1e-10, atol=1e-12, method="Radau")
     b = CT.simulate_closed_loop(law, sc, method="DOPRI5", tol=1e-9)
-    assert a.status == b.status == "ok"
-    assert np.max(np.abs(a.x[:, :4] - b.x[:, :4])) < 1e-8  # measured 7.8e-12 rad
+    assert a.status == b.status == "failed" and abs(a.t[-1] - b.t[-1]) < 0.01  # measured: both at 2.478 s
     loop = LoopSpec("decentralised-16", system="two-area").build()
     assert loop.law is not None and loop.name == "decentralised-16"
     c = TD.run_loop(loop, sc, method="DOPRI5", tol=1e-9)
     np.testing.assert_array_equal(c.x, b.x)
+    # oracle: the law told of the trip (the behaviour before the measurement models): the run completes
+    law = DecentralisedLaw16(system, measurement="oracle")
+    a = CT.simulate_closed_loop(law, sc, rtol=1e-10, atol=1e-12, method="Radau")
+    b = CT.simulate_closed_loop(law, sc, method="DOPRI5", tol=1e-9)
+    assert a.status == b.status == "ok"
+    assert np.max(np.abs(a.x[:, :4] - b.x[:, :4])) < 1e-8  # measured 7.8e-12 rad
