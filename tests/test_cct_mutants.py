@@ -109,3 +109,20 @@ def test_search_limits_at_their_documented_values():
     with pytest.raises(SmibInputError) as exc:
         cct.critical_clearing_time(None, reclose=False, t_max=60.5)
     assert exc.value.field == "t_max" and exc.value.value == 60.5 and "60" in exc.value.allowed
+
+
+def test_streamed_summary_keeps_the_meta(tmp_path):
+    st = cct.cct_study(["open_loop"], locations=(0.5,), reclose=(False,), workers=1, out=tmp_path / "c")
+    assert st.summary["meta"]["tol_s"] == 1e-3 and st.summary["meta"]["band"] in ((0.01,) * 4, [0.01] * 4)
+
+
+def test_a_controller_without_points_of_one_reclosing_does_not_hide_the_next():
+    pts = [_pt("alpha", 0.2, 0.3, True), _pt("alpha", 0.5, 0.4, True),
+           _pt("beta", 0.2, 0.1, False), _pt("beta", 0.5, 0.2, False)]
+    ax = plot_cct(CCTResult(pts)).axes[0]
+    assert sorted(ln.get_label() for ln in ax.get_lines()) == ["alpha (reclose)", "beta (no reclose)"]
+
+
+def test_bar_labels_are_turned_60_degrees():
+    ax = plot_cct(CCTResult([_pt("alpha", 0.5, 0.25, True)])).axes[0]
+    assert [t.get_rotation() for t in ax.get_xticklabels()] == [60.0]
