@@ -91,7 +91,9 @@ def run(args) -> int:
         from ..errors import SmibInputError
         raise SmibInputError("--controller", args.controller[0], f"not with --system {args.system} (a controller "
                              "declared for the SMIB; the two-area study has its own controllers)")
-    out = DEFAULT_OUT if args.out is None else args.out
+    # the two-area study alone is another report: by default beside the default report, never over it
+    from ..report.build import DEFAULT_TWO_AREA_OUT
+    out = (DEFAULT_OUT if args.system == DEFAULT_SYSTEM else DEFAULT_TWO_AREA_OUT) if args.out is None else args.out
     if args.controller:  # the folder is judged before the user's controllers are imported and checked
         from ..fileio import ReportFolder
         from ..report.build import REPORT_ENTRIES, REPORT_FILES

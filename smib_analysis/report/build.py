@@ -68,6 +68,8 @@ __all__ = ["build_report", "build_two_area_report", "BuildInfo", "DEFAULT_OUT", 
 
 #: default output folder, relative to the current directory
 DEFAULT_OUT = os.path.join("reports", "default")
+#: where ``report --system two-area`` writes when no ``--out`` is given (never over the default report)
+DEFAULT_TWO_AREA_OUT = os.path.join("reports", "two-area")
 #: the top-level names a report writes (what ``force`` accepts in an unmarked folder)
 REPORT_ENTRIES = ("index.html", "report.md", "figures", "data", "config.toml")
 #: the relative paths of the files a report writes (what ``force`` accepts in an unmarked folder, at any depth)
@@ -241,7 +243,7 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     return BuildInfo(folder.target, tuple(files), time.perf_counter() - t0, data)
 
 
-def build_two_area_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: bool = False,
+def build_two_area_report(config: ReportConfig | None = None, out=DEFAULT_TWO_AREA_OUT, quiet: bool = False,
                           force: bool = False) -> BuildInfo:
     """``report --system two-area``: Remark 1 on the two-area system alone
     (:func:`smib_analysis.studies.two_area_remark1.remark1_full_evidence`, the ledger's ``remark1_multimachine``),

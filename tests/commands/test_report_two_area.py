@@ -22,3 +22,26 @@ def test_smib_controller_with_the_two_area_report_is_one_line_exit_2(capsys, tmp
 def test_unknown_system_is_refused_by_the_parser(capsys):
     assert main(["report", "--system", "three-area"]) == 2
     assert "three-area" in capsys.readouterr().err
+
+
+def test_the_two_area_report_never_lands_on_the_default_report(monkeypatch, tmp_path):
+    """Without --out the two-area study alone goes to reports/two-area, not over reports/default."""
+    from smib_analysis.report import build as B
+
+    seen = {}
+
+    class _Stop(Exception):
+        pass
+
+    def capture(cfg, out, **kw):
+        seen["out"] = out
+        raise _Stop
+
+    monkeypatch.setattr(B, "build_two_area_report", capture)
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(_Stop):
+        main(["report", "--system", "two-area", "--quiet"])
+    assert seen["out"] == "reports/two-area"
+    with pytest.raises(_Stop):
+        main(["report", "--system", "two-area", "--quiet", "--out", "mine"])
+    assert seen["out"] == "mine"
