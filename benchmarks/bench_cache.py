@@ -27,14 +27,14 @@ import tempfile
 import time
 from pathlib import Path
 
+from _cli import cli
+
 _MODEL = ("import time, json\nt0 = time.perf_counter()\nfrom smib_analysis import model, cache\n"
           "t1 = time.perf_counter()\nmodel.derived_fg(); model.physical_rhs()\nt2 = time.perf_counter()\n"
           "print(json.dumps({'import': t1 - t0, 'calls': t2 - t1, 'stats': cache.stats()}))\n")
 
 
-def _cli() -> list[str]:
-    script = Path(sys.executable).with_name("smib-analysis")
-    return [str(script)] if script.exists() else [sys.executable, "-m", "smib_analysis.cli"]
+_cli = cli
 
 
 def _env(folder: Path) -> dict:

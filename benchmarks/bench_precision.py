@@ -33,6 +33,7 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from _cli import cli
 from smib_analysis import ClosedLoop, integrate
 from smib_analysis.controllers import available_controllers
 from smib_analysis.engines import output_grid
@@ -217,15 +218,15 @@ def targets(reps, quick):
     lo = min(rates, key=rates.get)
     print(f"   => robustness: worst {lo} {rates[lo]:.0f} /s, best {max(rates, key=rates.get)} "
           f"{max(rates.values()):.0f} /s | >= 200 /s each; law (16) {rates['backstepping_like']:.0f} /s | >= 1000 /s")
-    exe = os.path.join(os.path.dirname(sys.executable), "smib-analysis")
+    exe = cli()
     with tempfile.TemporaryDirectory(prefix="bench-cache-") as cdir:
         env = dict(os.environ, SMIB_ANALYSIS_CACHE_DIR=cdir, MPLBACKEND="Agg")
         env.pop("SMIB_ANALYSIS_NO_CACHE", None)
-        cold, _ = _subprocess_time([exe, "verify", "--json"], env)
-        warm_v, _ = _subprocess_time([exe, "verify", "--json"], env)
+        cold, _ = _subprocess_time([*exe, "verify", "--json"], env)
+        warm_v, _ = _subprocess_time([*exe, "verify", "--json"], env)
         print(f"   => verify: cold {cold:.1f} s, warm {warm_v:.2f} s = {100 * warm_v / cold:.1f} % | <= 5 %")
-        _subprocess_time([exe, "simulate", "--case", "1", "--json"], env)
-        sims = sorted(_subprocess_time([exe, "simulate", "--case", "1", "--json"], env)[0] for _ in range(3))
+        _subprocess_time([*exe, "simulate", "--case", "1", "--json"], env)
+        sims = sorted(_subprocess_time([*exe, "simulate", "--case", "1", "--json"], env)[0] for _ in range(3))
         print(f"   => warm CLI simulate --case 1: median {sims[1]:.2f} s (min {sims[0]:.2f}) | <= 1.5 s")
     with tempfile.TemporaryDirectory(prefix="bench-cache-") as cdir:
         env = dict(os.environ, SMIB_ANALYSIS_CACHE_DIR=cdir, MPLBACKEND="Agg")

@@ -20,6 +20,7 @@ import sys
 import tempfile
 import time
 
+from _cli import cli
 from smib_analysis import ClosedLoop, integrate, simulate
 from smib_analysis.controllers import available_controllers
 from smib_analysis.scenarios import get_case
@@ -79,17 +80,17 @@ def main():
     print(f"\n3. CCT of {len(names)} loops (reclosing, 1 ms), warm: {dt:.2f} s total")
     for pt in res.points:
         print(f"   {pt.controller:30s} {pt.cct:.3f} s{' (censored)' if pt.censored else ''}  [{pt.reason}]")
-    exe = os.path.join(os.path.dirname(sys.executable), "smib-analysis")
+    exe = cli()
     out_dir = tempfile.mkdtemp(prefix="bench-report-")  # never overwrite the committed reports/default
-    for label, cmd in (("verify", [exe, "verify", "--quiet"]),
-                       ("report", [exe, "report", "--quiet", "--out", os.path.join(out_dir, "report")])):
-        help_ = subprocess.run([exe, "--help"], capture_output=True, text=True).stdout
-        if cmd[1] not in help_:
-            print(f"\n4. cold `smib-analysis {cmd[1]}`: skipped (command not registered yet)")
+    for label, cmd in (("verify", [*exe, "verify", "--quiet"]),
+                       ("report", [*exe, "report", "--quiet", "--out", os.path.join(out_dir, "report")])):
+        help_ = subprocess.run([*exe, "--help"], capture_output=True, text=True).stdout
+        if cmd[len(exe)] not in help_:
+            print(f"\n4. cold `smib-analysis {cmd[len(exe)]}`: skipped (command not registered yet)")
             continue
         t = time.perf_counter()
         out = subprocess.run(cmd, capture_output=True, text=True)
-        print(f"\n4. cold `smib-analysis {cmd[1]}`: {time.perf_counter() - t:.1f} s (exit {out.returncode})")
+        print(f"\n4. cold `smib-analysis {cmd[len(exe)]}`: {time.perf_counter() - t:.1f} s (exit {out.returncode})")
     shutil.rmtree(out_dir, ignore_errors=True)
 
 
