@@ -97,8 +97,10 @@ def _table(params, measurement, results, labels, limits=False):
 
 
 def _two_area_table(system, named) -> str:
-    lines = [f"Two-area open loop at the equilibrium (constant u_f and P_m; SVC at bus {system.svc_bus}, "
-             f"B_L0 = B_C = {system.B_C:g} pu, T_r = {system.T_r:g} s), states delta_i, omega_i, E_i, B_L",
+    svc = (f"SVC at bus {system.svc_bus}, B_L0 = B_C = {system.B_C:g} pu, T_r = {system.T_r:g} s), states delta_i, "
+           "omega_i, E_i, B_L" if system.has_svc else f"no SVC, bus {system.node_bus} a plain bus), states delta_i, "
+           "omega_i, E_i")
+    lines = [f"Two-area open loop at the equilibrium (constant u_f and P_m; {svc}",
              f"  {'mode':<30} {'eigenvalue (1/s)':>26} {'zeta':>7} {'f Hz':>6}  machines  area share 1/2"]
     for m in named:
         ev = m.eigenvalue

@@ -183,13 +183,25 @@ def add_quiet(p) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
 
 
+def _svc_bus(text: str):
+    """``--svc-bus``: an int bus idx, or ``"none"`` (no SVC)."""
+    if text.strip().lower() == "none":
+        return "none"
+    try:
+        return int(text)
+    except ValueError:
+        import argparse
+        raise argparse.ArgumentTypeError(f"invalid bus {text!r}: an ANDES bus idx (int) or 'none'") from None
+
+
 def add_system(p, names=SYSTEM_NAMES) -> None:
     """``--system NAME`` (default the first of ``names``) and ``--svc-bus BUS`` (the two-area SVC's bus)."""
     p.add_argument("--system", default=names[0], choices=names,
                    help=f"the system: {_choices(names, names[0])}; 'smib-analysis list' describes them")
-    p.add_argument("--svc-bus", type=int, default=None, metavar="BUS",
+    p.add_argument("--svc-bus", type=_svc_bus, default=None, metavar="BUS",
                    help="two-area only: the SVC's bus (ANDES bus idx, any but the slack bus 1; default 8, "
-                        "Kundur's bus 13 at the receiving end of the 7-8 tie)")
+                        "Kundur's bus 13 at the receiving end of the 7-8 tie), or 'none': no SVC (bus 8 a plain "
+                        "bus; a law with an SVC input is refused)")
     p.add_argument("--case-source", default=None, choices=CASE_SOURCE_NAMES,
                    help="two-area only: where the case's data come from: package (default: the transcription of "
                         "ANDES's kundur_full), andes (read through ANDES, extra 'validate'), auto (ANDES if installed)")

@@ -176,8 +176,8 @@ def _run_two_area(args) -> int:
                "svc": {"bus": system.svc_bus, "B_C": system.B_C, "T_r": system.T_r}, "metrics": m}
         O.emit(args.json, json.dumps(clean(out), allow_nan=False))
     if O.wants_text(args.json):
-        print(f"two-area {'open loop' if loop.law is None else loop.name} | {scenario.name} | SVC at bus "
-              f"{system.svc_bus} | t_end = {t_end:g} s")
+        svc = f"SVC at bus {system.svc_bus}" if system.has_svc else f"no SVC (bus {system.node_bus} a plain bus)"
+        print(f"two-area {'open loop' if loop.law is None else loop.name} | {scenario.name} | {svc} | t_end = {t_end:g} s")
         print(f"status: {run.status} ({run.message}); {run.nfev} evaluations")
         print("max |delta - delta_COI| (rad): " + ", ".join(f"G{i + 1} {v:.4f}" for i, v in
                                                            enumerate(m["delta_coi_max"])))

@@ -12,6 +12,11 @@ and the symbolic model (:mod:`.two_area_model`) and makes them numeric:
   area 2's 1575 MW load bus, the lowest voltage of the power flow, 0.954 pu: where shunt compensation
   supports the transfer most; bus 7, the sending end, is the other tie-corridor choice), with
   ``B_L0 = B_C`` so that its net susceptance is zero at the equilibrium and the power flow is the case's;
+* **no SVC** (``svc_bus="none"``, :data:`NO_SVC`): bus 8 is a plain bus (the node kept by the reduction,
+  :attr:`TwoAreaSystem.node_bus`, nothing connected to it), ``B_C = B_L0 = 0``, and the state ``B_L`` stays
+  identically 0 (its row ``dB_L/dt = -B_L/T_r`` with ``u_r = 0`` decouples: no shunt ``B_sh = 0`` at any time,
+  under either SVC convention), so the state vector keeps its layout; :attr:`TwoAreaSystem.has_svc` is False
+  and a law with an SVC input is refused on it (:func:`check_svc_input`);
 * **the equilibrium** from the power flow: ``I = conj(S_g/V_t)``, ``E = V_t + (r_a + j x'_d) I``,
   ``delta = arg E``, ``E'_q = |E|``, ``u_f = E'_q + (x_d - x'_d) I_d``, ``P_m = Re(E conj I)``,
   ``omega = omega_s``, ``B_L = B_L0 = B_C``, ``u_r = 0``;
@@ -33,10 +38,12 @@ from ..errors import SmibInputError, check_choice, check_real
 from . import kundur_data, powerflow
 from . import two_area_model as TM
 
-__all__ = ["DEFAULT_SVC_BUS", "TwoAreaSystem", "two_area_system"]
+__all__ = ["DEFAULT_SVC_BUS", "NO_SVC", "TwoAreaSystem", "two_area_system", "check_svc_input"]
 
 #: the SVC's bus (ANDES idx; Kundur's bus 13), see the module docstring
 DEFAULT_SVC_BUS = 8
+#: ``svc_bus`` of the variant without an SVC (bus :data:`DEFAULT_SVC_BUS` a plain bus; module docstring)
+NO_SVC = "none"
 _CODEGEN_FORMAT = 1
 
 
@@ -51,11 +58,12 @@ class TwoAreaSystem:
 
     Parameters
     ----------
-    svc_bus : int
-        ANDES bus idx of the SVC (any bus of the case but the slack bus; default 8).
+    svc_bus : int or "none"
+        ANDES bus idx of the SVC (any bus of the case but the slack bus; default 8), or :data:`NO_SVC`
+        (no SVC: the module docstring).
     B_C : float, optional
         SVC capacitor susceptance (pu on 100 MVA); default the paper's ``B_C`` (0.3 pu).
-        ``B_L0 = B_C``.
+        ``B_L0 = B_C``.  Without an SVC it is 0 (another value is refused).
     T_r : float, optional
         SVC time constant (s); default the package's reading of the paper (0.02 s).
     lag, convention : str
@@ -71,15 +79,24 @@ class TwoAreaSystem:
         from .. import model as smib_model
         check_choice("case_source", case_source, kundur_data.CASE_SOURCES)
         self.case = kundur_data.load_case(case_source) if case is None else case
-        self.case.bus_index(svc_bus, "svc_bus")
-        if int(svc_bus) == self.case.slack_bus:
+        self.has_svc = not (isinstance(svc_bus, str) and svc_bus == NO_SVC)
+        if not self.has_svc:
+            if B_C not in (None, 0, 0.0):
+                raise SmibInputError("B_C", B_C, f"none (or 0) with svc_bus={NO_SVC!r}: there is no SVC")
+            B_C = 0.0
+        node = DEFAULT_SVC_BUS if not self.has_svc else svc_bus
+        self.case.bus_index(node, "svc_bus")
+        if int(node) == self.case.slack_bus:
             raise SmibInputError("svc_bus", svc_bus, "a bus of the case other than the slack bus "
                                  f"{self.case.slack_bus}: one of "
                                  f"{[b for b in self.case.bus_ids if b != self.case.slack_bus]}")
         check_choice("lag", lag, smib_model.LAG_VARIANTS)
         check_choice("convention", convention, smib_model.SVC_CONVENTIONS)
         b_c, t_r = _svc_defaults()
-        self.svc_bus = int(svc_bus)
+        #: the SVC's bus (int), or :data:`NO_SVC`
+        self.svc_bus = int(svc_bus) if self.has_svc else NO_SVC
+        #: the bus kept by the reduction besides the internal nodes: the SVC's, or a plain bus 8 without one
+        self.node_bus = int(node)
         self.B_C = check_real("B_C", b_c if B_C is None else B_C, lo=0.0, lo_open=False)
         self.T_r = check_real("T_r", t_r if T_r is None else T_r, lo=0.0)
         self.lag, self.convention = lag, convention
@@ -116,7 +133,7 @@ class TwoAreaSystem:
         c = self.case
         n = self.n
         Y = self._extended_admittance(out_of_service, shunts)
-        keep = list(range(n)) + [n + c.bus_index(self.svc_bus)]
+        keep = list(range(n)) + [n + c.bus_index(self.node_bus)]
         elim = [k for k in range(Y.shape[0]) if k not in keep]
         Ykk, Yke = Y[np.ix_(keep, keep)], Y[np.ix_(keep, elim)]
         Yek, Yee = Y[np.ix_(elim, keep)], Y[np.ix_(elim, elim)]
@@ -155,7 +172,7 @@ class TwoAreaSystem:
         b_sh = smib_model.SVC_CONVENTIONS[self.convention]  # linear in B_L: B_sh = b0 + slope B_L
         b0 = float(b_sh.subs({S.B_L: 0.0, S.B_C: self.B_C}))
         slope = float(b_sh.subs({S.B_L: 1.0, S.B_C: self.B_C})) - b0
-        k = n + c.bus_index(self.svc_bus) - n
+        k = n + c.bus_index(self.node_bus) - n
         nb = len(c.bus_ids)
         # every sample's network at once (a stack of matrices; one LAPACK solve each)
         Yb = np.broadcast_to(Y[n:, n:], (x.shape[0], nb, nb)).copy()
@@ -247,3 +264,10 @@ class TwoAreaSystem:
 def two_area_system(**options) -> TwoAreaSystem:
     """A :class:`TwoAreaSystem` (``options``: its parameters)."""
     return TwoAreaSystem(**options)
+
+
+def check_svc_input(system, controller: str, uses_svc: bool) -> None:
+    """Refuse (one :class:`SmibInputError` line) a law with an SVC input on a system without an SVC."""
+    if uses_svc and not system.has_svc:
+        raise SmibInputError("controller", controller, f"a law without an SVC input with svc_bus={NO_SVC!r} (this "
+                             "law sets the SVC's u_r; the system has no SVC)")

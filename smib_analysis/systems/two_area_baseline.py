@@ -121,7 +121,7 @@ def _controller(gains: AvrPssGains, omega_s: float, i: int) -> list:
 def avr_pss_closed_loop(system, gains: AvrPssGains = KUNDUR_AVR_PSS):
     """The linearised two-area system with an AVR + PSS on every machine (``control.StateSpace``).
 
-    States: the open loop's, then the controllers'.  Inputs: ``P_m1..n``, ``u_r`` (pu); outputs
+    States: the open loop's, then the controllers'.  Inputs: ``P_m1..n``, ``u_r`` (pu; none without an SVC); outputs
     ``omega_dev_i`` (rad/s).
     """
     import control
@@ -129,9 +129,9 @@ def avr_pss_closed_loop(system, gains: AvrPssGains = KUNDUR_AVR_PSS):
     n = system.n
     ol = open_loop_statespace(system)
     _, dvt = terminal_voltage_jacobian(system)
-    C = np.vstack([dvt, ol.C[n:2 * n]])
-    plant = control.ss(ol.A, ol.B, C, np.zeros((2 * n, ol.B.shape[1])), states=list(system.symbols.state_names),
-                       inputs=list(system.symbols.input_names),
+    C = np.vstack([dvt[:, :ol.nstates], ol.C[n:2 * n]])  # without an SVC the open loop has no B_L state
+    plant = control.ss(ol.A, ol.B, C, np.zeros((2 * n, ol.B.shape[1])), states=list(ol.state_labels),
+                       inputs=list(ol.input_labels),
                        outputs=[f"Vt_{i}" for i in range(1, n + 1)] + [f"w_{i}" for i in range(1, n + 1)],
                        name="plant")
     ctls = [b for i in range(1, n + 1) for b in _controller(gains, system.omega_s, i)]
@@ -140,7 +140,7 @@ def avr_pss_closed_loop(system, gains: AvrPssGains = KUNDUR_AVR_PSS):
         conns += [[f"plant.u_f{i}", f"avr_{i}.du_f{i}"], [f"sum_{i}.Vt_{i}", f"plant.Vt_{i}"],
                   [f"pss_{i}.w_{i}", f"plant.w_{i}"], [f"sum_{i}.vs_{i}", f"pss_{i}.vs_{i}"],
                   [f"avr_{i}.e_{i}", f"sum_{i}.e_{i}"]]
-    inplist = [f"plant.P_m{i}" for i in range(1, n + 1)] + ["plant.u_r"]
+    inplist = [f"plant.P_m{i}" for i in range(1, n + 1)] + (["plant.u_r"] if system.has_svc else [])
     outlist = [f"plant.w_{i}" for i in range(1, n + 1)]
     return control.interconnect([plant] + ctls, connections=conns, inplist=inplist, outlist=outlist,
                                 name="two-area AVR+PSS")

@@ -304,6 +304,8 @@ class DecentralisedLaw16:
         if not isinstance(self.system, TwoAreaSystem):
             raise SmibInputError("system", type(self.system).__name__, "a TwoAreaSystem: the decentralised law (16) "
                                  "is declared for the two-area system (the SMIB has law (16) itself)")
+        from .two_area import check_svc_input
+        check_svc_input(self.system, "decentralised-16 (its SVC row of (16))", True)
         n = self.system.n
         check_choice("reference", self.reference, REFERENCES)
         check_choice("measurement", self.measurement, MEASUREMENTS)

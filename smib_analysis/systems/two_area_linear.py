@@ -4,7 +4,8 @@ The open loop: constant field voltages ``u_fi`` and mechanical powers ``P_mi``, 
 constant (``B_L`` at ``B_L0``).  :func:`open_loop_statespace` is the exact linearisation at the
 equilibrium of :class:`~smib_analysis.systems.two_area.TwoAreaSystem` (compiled symbolic Jacobians):
 states ``delta_i`` (rad), ``omega_i`` (rad/s), ``E_i`` (pu), ``B_L`` (pu); inputs ``u_fi``, ``P_mi``,
-``u_r`` (pu); outputs ``delta_i`` (rad) and ``omega_dev_i = omega_i - omega_s`` (rad/s).
+``u_r`` (pu); outputs ``delta_i`` (rad) and ``omega_dev_i = omega_i - omega_s`` (rad/s).  Without an SVC
+(``svc_bus="none"``) the state ``B_L`` (identically 0) and the input ``u_r`` are left out.
 
 Modes (:func:`two_area_modes`) come from :func:`smib_analysis.modal.modal_analysis` (eigenvalues, damping,
 participation factors, magnitude convention) and are named by participation:
@@ -80,13 +81,15 @@ def open_loop_statespace(system=None):
     from .two_area import TwoAreaSystem
     system = TwoAreaSystem() if system is None else system
     A, B = system.jacobians()
+    names, inputs = list(system.symbols.state_names), list(system.symbols.input_names)
+    if not system.has_svc:  # B_L is identically 0 and u_r absent: the state and the input are not the plant's
+        A, B, names, inputs = A[:-1, :-1], B[:-1, :-1], names[:-1], inputs[:-1]
     n = system.n
     C = np.zeros((2 * n, A.shape[0]))
     C[:, :2 * n] = np.eye(2 * n)
-    names = system.symbols.state_names
     outputs = [f"delta_{i + 1}" for i in range(n)] + [f"omega_dev_{i + 1}" for i in range(n)]
-    return control.ss(A, B, C, np.zeros((2 * n, B.shape[1])), states=list(names),
-                      inputs=list(system.symbols.input_names), outputs=outputs, name="two-area open loop")
+    return control.ss(A, B, C, np.zeros((2 * n, B.shape[1])), states=names,
+                      inputs=inputs, outputs=outputs, name="two-area open loop")
 
 
 def _kind(name: str) -> str:
@@ -99,7 +102,7 @@ def two_area_modes(system=None):
     from .two_area import TwoAreaSystem
     system = TwoAreaSystem() if system is None else system
     sys = open_loop_statespace(system)
-    res = modal_analysis(sys, states=system.symbols.state_names)
+    res = modal_analysis(sys, states=sys.state_labels)
     n = system.n
     gen_area = [int(system.case.bus_area[system.case.bus_index(b)]) for b in system.case.gen_bus]
     kinds = [_kind(s) for s in res.states]
