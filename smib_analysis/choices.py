@@ -137,6 +137,11 @@ CONTROLLERS: tuple[str, ...] = ("backstepping_like", "backstepping", "backsteppi
 PLANT_PARAMETERS: tuple[str, ...] = ("f", "D", "H", "T_d0", "T_r", "V_inf", "X_d", "X_d_prime", "X_T", "X_L",
                                      "delta_e", "P_m", "B_L0", "B_C")
 
+#: the systems a user controller may be declared for (``UserController.system``) and their machines: the order
+#: and names of :data:`smib_analysis.systems.SYSTEMS` (checked there), the two-area case's 4 machines (checked
+#: against the case in tests/systems/test_two_area_user.py)
+SYSTEM_MACHINES: dict[str, int] = {"smib": 1, "two-area": 4}
+
 
 def check_catalogue(what: str, names, catalogue) -> None:
     """Raise ``RuntimeError`` unless ``names`` (what a heavy module defines, in order) equal ``catalogue``.

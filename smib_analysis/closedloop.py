@@ -160,11 +160,20 @@ def resolve_controller(controller, gains=None, design_params=None, *, design_par
     from .controllers import Controller, get_controller, known_controllers
     if isinstance(controller, str):  # a registry name or a user controller registered in this process
         check_choice("controller", controller, (OPEN_LOOP, *known_controllers()))
-        return get_controller(controller, gains, design_params)
+        return _smib_law(get_controller(controller, gains, design_params))
     if not isinstance(controller, Controller):
         raise SmibInputError("controller", controller, "a registered name, 'open_loop', None or a Controller")
     if gains is not None:
         raise SmibInputError("gains", gains, "none when the controller is an instance (it has its gains)")
+    return _smib_law(controller)
+
+
+def _smib_law(controller):
+    """``controller``, refused (one line) when it is a user law declared for another system than the SMIB."""
+    check = getattr(controller, "check_system", None)
+    if check is not None:
+        from .controllers.declare_network import DEFAULT_SYSTEM
+        check(DEFAULT_SYSTEM)
     return controller
 
 

@@ -202,8 +202,7 @@ class LoopSpec:
         from .systems.two_area import TwoAreaSystem
         from .systems.two_area_loop import CONTROLLERS, TwoAreaLoop
         name = "open-loop" if self.controller is None else self.controller
-        if not isinstance(name, str) or name not in CONTROLLERS:
-            raise SmibInputError("controller", name, f"with system {self.system!r} one of " + ", ".join(CONTROLLERS))
+        user = None if isinstance(name, str) and name in CONTROLLERS else self._network_user_controller(CONTROLLERS)
         for field_name, ok in (("measurement", self.measurement == _MEAS), ("limits", self.limits == "off"),
                                ("options", self.options == ModelOptions()), ("params", self.params is None),
                                ("plant_params", self.plant_params is None), ("u0", self.u0 is None)):
@@ -212,6 +211,10 @@ class LoopSpec:
                                      f"the default with system {self.system!r} (an SMIB choice)")
         system = TwoAreaSystem(T_r=TR_READINGS[self.tr_reading], **dict(self.system_options))
         law = None
+        if user is not None:  # checked now, before any run: the system, the SVC, the gains, the law, x_e
+            from .systems.two_area_user import UserNetworkLaw
+            law = UserNetworkLaw(system, user, self.gains)
+            return TwoAreaLoop(system, law, law.name)
         if CONTROLLERS[name] is not None:
             from .systems.two_area_control import DecentralisedLaw16
             gains = self.gains
@@ -221,3 +224,20 @@ class LoopSpec:
         elif self.gains is not None:
             raise SmibInputError("gains", self.gains, "none for the open loop")
         return TwoAreaLoop(system, law, name)
+
+    def _network_user_controller(self, builtin):
+        """The user controller (class or instance) this spec names for a network system, or SmibInputError."""
+        from .controllers import REGISTRY, lookup
+        from .controllers.declare import UserController
+        ref = self.controller
+        allowed = f"with system {self.system!r} one of " + ", ".join(builtin) + (
+            " or a user controller declared with system = " + repr(self.system) + " (path/file.py:Class)")
+        if isinstance(ref, str) and (ref in REGISTRY or ref == OPEN_LOOP):
+            raise SmibInputError("controller", ref, allowed + f"; {ref!r} is an SMIB law")
+        cls = lookup(ref) if isinstance(ref, (str, UserController)) else None
+        if cls is None or not issubclass(cls, UserController):
+            raise SmibInputError("controller", ref, allowed)
+        if cls.system != self.system:
+            raise SmibInputError("controller", getattr(cls, "name", ref), f"{allowed}; it is declared for system "
+                                 f"{cls.system!r} (class attribute system)")
+        return ref if isinstance(ref, UserController) else cls

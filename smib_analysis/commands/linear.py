@@ -141,13 +141,14 @@ def _run_two_area(args) -> int:
             raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
     O.check_outputs(args.json)
     names, args.controller = args.controller, None
-    if names:
-        from ..systems.two_area_study import CONTROLLERS
+    system = O.two_area_from(args, "linear")
+    if names:  # the study's controllers, or user laws declared for the system (FILE.py:Class, loaded and checked now)
+        from ..controllers import resolve_controller_name
+        from ..systems.two_area_study import CONTROLLERS, user_law
+        names = [n if n in CONTROLLERS else resolve_controller_name(n) for n in names]
         for n in names:
             if n not in CONTROLLERS:
-                raise SmibInputError("--controller", n, "with --system two-area one of " + ", ".join(CONTROLLERS))
-    system = O.two_area_from(args, "linear")
-    if names:
+                user_law(system, n)
         return _two_area_closed_loops(system, names, args.json)
     res, named = two_area_modes(system)
     if args.json is not None:

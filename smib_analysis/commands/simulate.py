@@ -143,11 +143,10 @@ def _run_two_area(args) -> int:
         names = None
     elif len(names) > 1:
         raise SmibInputError("--controller", names, f"one controller with --system {args.system}")
-    from ..systems.two_area_loop import CONTROLLERS
     name = None if names is None else names[0]
-    # a two-area controller: its loop from the spec (the system checked as before); anything else is refused there
-    ns.controller = None if name is None or name in CONTROLLERS else names
-    system = O.two_area_from(ns, "simulate")
+    # the loop from the spec: a two-area controller or a user law declared for the system; the rest refused there
+    ns.controller = None
+    O.two_area_from(ns, "simulate")
     ns.controller = None if name is None else [name]
     loop = O.two_area_loops(ns, "simulate", ())[0]
     system = loop.system

@@ -60,14 +60,16 @@ from functools import lru_cache
 import hashlib
 import math
 import re
+import sys
 
-from ..choices import DEFAULT_CONVENTION, DEFAULT_LAG
+from ..choices import DEFAULT_CONVENTION, DEFAULT_LAG, SYSTEM_MACHINES as _SYSTEMS
 from .. import model
 from .. import symbols as S
 from ..errors import SmibInputError
 from ..optional import LazyMapping, LazyModule
 from .base import Controller, Gains, design_model
 from .declcheck import check_equilibrium, check_expressions, definiteness
+from . import declare_network as _net
 
 __all__ = ["UserController", "Design", "Names", "STATE_SETS", "NAME_RE", "X_E", "paper_equilibrium_values",
            "check_style", "STYLE_KEYS", "register_loaded", "loaded_spec"]
@@ -181,18 +183,24 @@ def paper_equilibrium_values(convention: str = DEFAULT_CONVENTION) -> dict:
     return {s: sp.cancel(inv[s].xreplace(_x_e())) for s in S.PHYS}
 
 
+def _check_gain_name(where, name) -> None:
+    if not isinstance(name, str) or not name.isidentifier() or name.startswith("_") or name.startswith("ctrl_"):
+        raise SmibInputError(where, name, "gain names that are Python identifiers (not starting with _ or ctrl_)")
+    if name in _reserved():
+        raise SmibInputError(where, name, "a name that is not a state, input or parameter symbol")
+
+
 def _gains_type(cls) -> type:
-    """The frozen :class:`Gains` dataclass of ``cls.gains`` ({name: default value})."""
+    """The frozen :class:`Gains` dataclass of ``cls.gains`` ({name: default value}; per machine on a network)."""
+    if getattr(cls, "system", _net.DEFAULT_SYSTEM) != _net.DEFAULT_SYSTEM and cls.system in _SYSTEMS:
+        return _net.network_gains_type(cls, Gains, _check_gain_name)
     table = getattr(cls, "gains", {}) or {}
     where = f"controller class {cls.__qualname__}: gains"
     if not isinstance(table, dict):
         raise SmibInputError(where, table, "a dict {name: positive default value}, e.g. {'k1': 2.0}")
     fields = []
     for name, value in table.items():
-        if not isinstance(name, str) or not name.isidentifier() or name.startswith("_") or name.startswith("ctrl_"):
-            raise SmibInputError(where, name, "gain names that are Python identifiers (not starting with _ or ctrl_)")
-        if name in _reserved():
-            raise SmibInputError(where, name, "a name that is not a state, input or parameter symbol")
+        _check_gain_name(where, name)
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
             raise SmibInputError(f"{where}[{name!r}]", value, "a positive finite number")
         fields.append((name, float, dataclasses.field(default=float(value))))
@@ -229,10 +237,16 @@ class UserController(Controller):
     gains: dict = {}
     #: optional line style for the figures (matplotlib properties: linestyle, color, linewidth)
     style: dict | None = None
+    #: the system the law is declared for: ``"smib"`` (default) or ``"two-area"`` (:mod:`.declare_network`)
+    system: str = _net.DEFAULT_SYSTEM
+    #: ``{gain name: unit}`` (required on a network system, e.g. ``{"K_A": "pu/pu"}``)
+    gain_units: dict | None = None
+    #: network systems: the law sets the SVC's ``u_r`` too (``[u_f1..n, u_r]``), or not (``[u_f1..n]``)
+    svc_input: bool = True
 
     def __init_subclass__(cls, **kw):
         super().__init_subclass__(**kw)
-        if "gains" in cls.__dict__ or not hasattr(cls, "gains_type") or cls.gains_type is Gains:
+        if "gains" in cls.__dict__ or "system" in cls.__dict__ or not hasattr(cls, "gains_type") or cls.gains_type is Gains:
             cls.gains_type = _gains_type(cls)
 
     def __init__(self, gains: Gains | None = None):
@@ -243,7 +257,7 @@ class UserController(Controller):
         self._laws: dict = {}
         self._digest = None
         key = (type(self).__module__, type(self).__qualname__, self.gains)
-        if key not in _CHECKED:
+        if key not in _CHECKED and self.system == _net.DEFAULT_SYSTEM:  # a network law: checked on its system
             self.validate()
             _CHECKED[key] = True
 
@@ -308,6 +322,7 @@ class UserController(Controller):
 
     def law(self, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION) -> sp.ImmutableMatrix:
         """The law ``[u_f/T'_0, u_r/T_r]`` (pu/s) in ``x`` on the derived model (cached per options)."""
+        self.check_system(_net.DEFAULT_SYSTEM)
         key = (lag, convention)
         if key not in self._laws:
             f, g = design_model(lag, convention)
@@ -316,7 +331,15 @@ class UserController(Controller):
 
     def law_from(self, f, g) -> sp.ImmutableMatrix:
         """The law on given model functions ``f, g`` (a physical-state law uses the printed SVC convention)."""
+        self.check_system(_net.DEFAULT_SYSTEM)
         return self._law_on(f, g, "printed")
+
+    def check_system(self, system: str) -> None:
+        """Refuse (one :class:`SmibInputError` line) to use the law on another system than it is declared for."""
+        if self.system != system:
+            raise SmibInputError(f"controller {self.name}", f"declared for system {self.system!r}",
+                                 f"a controller declared for system {system!r} (class attribute system = "
+                                 f"{system!r}); run it with --system {self.system}")
 
     def _scalar(self, what, fn):
         from .usercode import describe_class, user_call
@@ -327,10 +350,14 @@ class UserController(Controller):
 
     def lyapunov(self):
         """The candidate ``V(x)`` in the paper states, or ``None`` when none is declared."""
+        if self.system != _net.DEFAULT_SYSTEM:
+            return None
         return self._scalar("Lyapunov candidate", self.lyapunov_candidate)
 
     def lyapunov_rate_claim(self):
         """The claimed ``dV/dt`` in the paper states, or ``None``."""
+        if self.system != _net.DEFAULT_SYSTEM:
+            return None
         return self._scalar("claimed rate", self.rate_claim)
 
     def lyapunov_rate(self, lag: str = DEFAULT_LAG, convention: str = DEFAULT_CONVENTION):
@@ -339,7 +366,12 @@ class UserController(Controller):
 
     # ------------------------------------------------------------------ checks and identity
     def validate(self) -> None:
-        """Check the declaration (module docstring); raises :class:`SmibInputError` naming what is wrong."""
+        """Check the declaration (module docstring); raises :class:`SmibInputError` naming what is wrong.
+
+        A network law (``system = "two-area"``) is checked when it is made for its system
+        (:class:`smib_analysis.systems.two_area_user.UserNetworkLaw`); here only its class attributes are."""
+        if self.system != _net.DEFAULT_SYSTEM:
+            return
         law = self.law()
         check_equilibrium(self, law)
         V = self.lyapunov()
@@ -353,6 +385,10 @@ class UserController(Controller):
     @property
     def digest(self) -> str:
         """16 hex digits of sha256 over the declaration's SymPy trees (law, candidate, claimed rate, states, gains)."""
+        if self._digest is None and self.system != _net.DEFAULT_SYSTEM:  # the law is made on the network
+            src = getattr(sys.modules.get(type(self).__module__), "__smib_source_sha256__", type(self).__qualname__)
+            parts = [self.system, ",".join(self._gain_names()), str(self.svc_input), src]
+            self._digest = hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()[:16]
         if self._digest is None:
             parts = [self.states, ",".join(self._gain_names()), sp.srepr(self.law()),
                      sp.srepr(self.lyapunov()), sp.srepr(self.lyapunov_rate_claim())]
@@ -399,6 +435,12 @@ def _check_class(cls) -> None:
         raise SmibInputError(f"{where}: states", cls.states, "'paper' (x1..x4) or 'physical' (delta, omega, E, B_L)")
     if cls.style is not None:
         check_style(f"{where}: style", cls.style)
+    if not isinstance(cls.system, str) or cls.system not in _SYSTEMS:
+        raise SmibInputError(f"{where}: system", cls.system, "one of " + ", ".join(map(repr, _SYSTEMS)))
+    if cls.system != _net.DEFAULT_SYSTEM:
+        _net.check_network_class(cls, UserController)
+    else:
+        _net.check_gain_units(cls, required=False)
 
 
 def check_style(field: str, value) -> dict:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .. import choices as _choices
 from ..errors import SmibInputError
 
 __all__ = ["SystemInfo", "SYSTEMS", "DEFAULT_SYSTEM", "CASE_SOURCES", "check_system"]
@@ -40,6 +41,7 @@ SYSTEMS = {
                            ("simulate", "linear", "powerflow", "cct", "sweep", "report")),
 }
 DEFAULT_SYSTEM = next(iter(SYSTEMS))
+_choices.check_catalogue("systems.SYSTEMS", SYSTEMS, _choices.SYSTEM_MACHINES)
 #: where :func:`.kundur_data.load_case` reads the two-area case: the transcription, ANDES, or ANDES when
 #: installed (here, not in :mod:`.kundur_data`, so that the command line lists them without NumPy)
 CASE_SOURCES = ("package", "andes", "auto")

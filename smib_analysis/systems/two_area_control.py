@@ -328,6 +328,22 @@ class DecentralisedLaw16:
             y = self.system.reduced_admittance()
             object.__setattr__(self, "svc_machine", int(np.argmax(np.abs(y[:n, n]))) + 1)
 
+    def symbolic_law(self) -> sp.ImmutableMatrix:
+        """``[u_f1..n, u_r]`` (pu), symbolic (:func:`decentralised_law` of this law's options)."""
+        s = self.system
+        return decentralised_law(s.n, self.svc_machine - 1, self.reference, self.ref_machine - 1, self.measurement,
+                                 s.lag, s.convention, self.speed, self.signals)
+
+    @property
+    def extra_symbols(self) -> tuple:
+        """The symbols of :attr:`extra` (:attr:`LawSymbols.extra`)."""
+        return law_symbols(self.system.n).extra
+
+    def lane_key(self) -> dict:
+        """What identifies the law's generated code in a loop's kernel (:mod:`.two_area_loop`)."""
+        return {"svc": self.svc_machine, "reference": self.reference, "ref": self.ref_machine,
+                "measurement": self.measurement, "speed": self.speed, "signals": self.signals}
+
     @cached_property
     def kernel(self):
         """Generated module: ``law(x, p, e)`` (``[u_f1..n, u_r]``) and ``law_jac(x, p, e)`` (row-major)."""

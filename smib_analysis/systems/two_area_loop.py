@@ -101,13 +101,10 @@ class _Kernel:
         n, y = s.n, s.symbols
         f = TM.rhs(n, s.lag, s.convention)
         k_syms = ()
-        if loop.law is not None:
-            from .two_area_control import decentralised_law, law_symbols
-            law = loop.law
-            v = decentralised_law(n, law.svc_machine - 1, law.reference, law.ref_machine - 1, law.measurement,
-                                  s.lag, s.convention, law.speed, law.signals)
+        if loop.law is not None:  # the decentralised law (16) or a user's (systems.two_area_user)
+            v = loop.law.symbolic_law()
             f = f.xreplace({**dict(zip(y.u_f, v[:n])), S.u_r: v[n]})
-            k_syms = law_symbols(n).extra
+            k_syms = loop.law.extra_symbols
         dev = sp.symbols(f"omega_dev1:{n + 1}", real=True)
         f = f.xreplace({w: d + S.omega_s for w, d in zip(y.omega, dev)})
         coi = sp.Add(*[m * d for m, d in zip(y.M, y.delta)]) / sp.Add(*y.M)
@@ -121,9 +118,7 @@ class _Kernel:
             loop, s = self._loop, self._loop.system
             law = loop.law
             key = {"system": "two-area", "what": "lane", "n": s.n, "lag": s.lag, "convention": s.convention,
-                   "law": None if law is None else {"svc": law.svc_machine, "reference": law.reference,
-                                                    "ref": law.ref_machine, "measurement": law.measurement,
-                                                    "speed": law.speed, "signals": law.signals},
+                   "law": None if law is None else law.lane_key(),
                    "format": _CODEGEN_FORMAT}
             name = "rhs_diag_into" if flavour == "numba" else "rhs_diag"
             self.__dict__[flavour] = compiled_module(key, lambda: ({name: self._functions()}, {}), flavour,
@@ -145,8 +140,8 @@ class TwoAreaLoop:
     Parameters
     ----------
     system : TwoAreaSystem
-    law : DecentralisedLaw16, optional
-        The controller; ``None``: the open loop (constant ``u_f``, ``P_m``, ``u_r`` at the equilibrium's).
+    law : DecentralisedLaw16 or UserNetworkLaw, optional
+        The controller (:mod:`.two_area_control`, :mod:`.two_area_user`); ``None``: the open loop (constant ``u_f``, ``P_m``, ``u_r`` at the equilibrium's).
     name : str
         The controller's name (a key of :data:`CONTROLLERS`, or the caller's).
     """

@@ -85,10 +85,33 @@ CONTROLLERS = {"open-loop": _open_loop, "decentralised-16": _decentralised,
 
 
 def closed_loop(system, controller: str):
-    """The closed loop's ``control.StateSpace`` (states: the plant's first, named as the open loop's)."""
-    from ..errors import check_choice
-    check_choice("controller", controller, CONTROLLERS)
-    return CONTROLLERS[controller](system)
+    """The closed loop's ``control.StateSpace`` (states: the plant's first, named as the open loop's).
+
+    ``controller``: a key of :data:`CONTROLLERS`, or the name of a user controller loaded in this process and
+    declared for the two-area system (:func:`user_law`; without an SVC its identically-zero ``B_L`` is left out).
+    """
+    if isinstance(controller, str) and controller in CONTROLLERS:
+        return CONTROLLERS[controller](system)
+    import control
+    A = user_law(system, controller).jacobian()
+    if not system.has_svc:
+        A = A[:-1, :-1]
+    states = list(system.symbols.state_names)[:len(A)]
+    return control.ss(A, np.zeros((len(A), 1)), np.eye(len(A)), np.zeros((len(A), 1)), states=states,
+                      name=f"two-area {controller}")
+
+
+def user_law(system, controller):
+    """The :class:`~.two_area_user.UserNetworkLaw` of a loaded user controller's name (or class) on ``system``;
+    one :class:`SmibInputError` line for anything else (an SMIB law, an unknown name)."""
+    from ..controllers import lookup
+    from ..errors import SmibInputError
+    from .two_area_user import UserNetworkLaw
+    cls = lookup(controller, load=False) if isinstance(controller, str) else controller
+    if cls is None:
+        raise SmibInputError("controller", controller, "one of " + ", ".join(CONTROLLERS) + " or a user controller "
+                             "declared with system = 'two-area' (path/file.py:Class)")
+    return UserNetworkLaw(system, cls)
 
 
 def modes_of(A, system) -> tuple:
