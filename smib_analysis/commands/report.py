@@ -89,8 +89,9 @@ def run(args) -> int:
     check_system(args.system, "report")
     if args.system != DEFAULT_SYSTEM and args.controller:
         from ..errors import SmibInputError
-        raise SmibInputError("--controller", args.controller[0], f"not with --system {args.system} (a controller "
-                             "declared for the SMIB; the two-area study has its own controllers)")
+        raise SmibInputError("--controller", args.controller[0], f"not with report --system {args.system} (the "
+                             "two-area study's controllers are fixed; a law declared with system = 'two-area' runs "
+                             "with simulate, linear and cct --system two-area)")
     # the two-area study alone is another report: by default beside the default report, never over it
     from ..report.build import DEFAULT_TWO_AREA_OUT
     out = (DEFAULT_OUT if args.system == DEFAULT_SYSTEM else DEFAULT_TWO_AREA_OUT) if args.out is None else args.out

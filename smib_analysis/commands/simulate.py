@@ -17,12 +17,13 @@ table with a ``controller`` column first (each controller's rows as its own run 
 a list of the objects above, in the order given.  ``--gain`` needs a single controller.
 
 ``--system two-area`` runs a two-area loop (the open loop, or ``--controller decentralised-16`` /
-``decentralised-16-ref1``: :class:`~smib_analysis.systems.two_area_loop.TwoAreaLoop` of its
+``decentralised-16-ref1``, or a user law declared with ``system = "two-area"``, ``--controller FILE.py:Class``:
+:class:`~smib_analysis.systems.two_area_loop.TwoAreaLoop` of its
 :class:`~smib_analysis.spec.LoopSpec`; ``--method DOPRI5`` the compiled lane) through
 ``--event`` (``line-trip``: the case's trip of ``Line_8`` at 2 s, the default; ``tie-fault``: a
 three-phase fault at bus 8 from 1 s to 1.1 s cleared by tripping ``Line_4``; ``--fault-bus``, ``--line``
 choose others); ``--json`` prints
-``{"system", "controller", "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
+``{"system", "controller", "provenance", "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
 "omega_dev_max", "omega_dev_final", "delta_final" (per machine), "v_min" (per bus)}}``; ``--plot`` draws
 every machine's delta - delta_COI, omega - omega_s, E'_q, the SVC's B_L and the bus voltages.
 """
@@ -59,10 +60,13 @@ examples:
   smib-analysis simulate --case 2 --controller backstepping_like --controller lqr --plot both.svg --csv both.csv
   smib-analysis simulate --system two-area --event tie-fault --plot two_area.png
   smib-analysis simulate --system two-area --event tie-fault --controller decentralised-16 --method DOPRI5
+  smib-analysis simulate --system two-area --controller examples/controllers/two_area_avr.py:TwoAreaAvr
 
 With --system two-area the open loop is simulated (constant field voltages, mechanical powers and
 SVC input), or with --controller decentralised-16 (or decentralised-16-ref1) the decentralised
-law (16) on every machine; --method DOPRI5 is the compiled lane.  --case, --scenario, --set,
+law (16) on every machine, or a law of your own declared with system = "two-area" (--controller
+FILE.py:Class; examples/controllers/two_area_avr.py); --svc-bus none is the network without an SVC (a law
+with an SVC input is refused there); --method DOPRI5 is the compiled lane.  --case, --scenario, --set,
 --gain, --measurement, --limits, --csv, --wall-budget and the SMIB's controllers are refused
 (--controller open_loop is that open loop).
 """
@@ -168,7 +172,9 @@ def _run_two_area(args) -> int:
         save_figure(two_area_figure(run, system.case.gen["M"], system.omega_s), args.plot)
     if args.json is not None:
         from ..jsonsafe import clean
-        out = {"system": args.system, "controller": loop.name, "scenario": scenario.name, "status": run.status,
+        out = {"system": args.system, "controller": loop.name,
+               "provenance": None if loop.law is None else loop.law.provenance,
+               "scenario": scenario.name, "status": run.status,
                "message": run.message,
                "nfev": run.nfev, "integrator": {"method": kw.get("method", "LSODA"), "rtol": kw.get("rtol", 1e-10),
                                                 "atol": kw.get("atol", 1e-12), "dt_out": kw.get("dt_out", 0.01)},
