@@ -36,8 +36,12 @@ name (MyLaw) or the new file's name (my_law.py, path/to/MyLaw.py); the others ar
 my_law <-> class MyLaw <-> file my_law.py.  The file (default NAME.py) must not exist:
 nothing is ever overwritten.  The declaration is described in docs/user_controllers.md.
 
+With --system two-area the template is a law of Kundur's two-area system instead (an AVR + speed
+stabiliser per machine and an SVC voltage regulator; gains per machine), used with --system two-area.
+
 examples:
   smib-analysis new-controller my_law
+  smib-analysis new-controller my_network_law --system two-area
   smib-analysis new-controller MyLaw
   smib-analysis new-controller controllers/my_law.py
   smib-analysis new-controller my_law --out controllers/my_law.py
@@ -140,6 +144,62 @@ if __name__ == "__main__":
               f"max delta {{result.delta.max():.4f}} rad")
 '''
 
+#: the template of ``new-controller NAME --system two-area``: a per-machine AVR with a speed stabiliser and an
+#: SVC voltage regulator declared for the two-area system; ``{name}``, ``{cls}``, ``{file}`` filled by :func:`render`
+TEMPLATE_TWO_AREA = '''"""{cls}: an AVR + speed stabiliser per machine and an SVC voltage regulator on Kundur's two-area system.
+
+A template of smib-analysis new-controller --system two-area.  Use it with --system two-area:
+
+    smib-analysis linear --system two-area --controller {file}:{cls}
+    smib-analysis simulate --system two-area --event tie-fault --controller {file}:{cls}
+    smib-analysis cct --system two-area --controller {file}:{cls}
+
+Run this file (python {file}) and it prints the closed loop's inter-area mode.
+
+The law is the ABSOLUTE input of every machine and of the SVC, [u_f1, ..., u_f4, u_r] (pu), as SymPy
+expressions of: the states d.delta, d.omega, d.E (tuples, one per machine; rad, rad/s, pu) and d.B_L (pu);
+the measured signals d.P_E, d.I_d, d.V_t (per machine, pu) and d.V_s (the SVC bus's |V|, pu); the law's
+parameters d.p.M, d.p.D, d.p.T0, d.p.X_d, d.p.X_dp, d.p.r_a (per machine), d.p.omega_s, d.p.B_C, d.p.B_L0,
+d.p.T_r; the equilibrium d.u_fe, d.V_te, d.delta_e, d.E_e, d.P_m (per machine), d.V_se; its own network
+model d.model_P_E, d.model_I_d; and the gains d.k.<name>, each a tuple of one symbol per machine.  The
+package checks the law when it is made for the system (its count, its symbols, that u(x_e) = u_e).
+With svc_input = False the law returns [u_f1, ..., u_f4] only and also runs with --svc-bus none.
+"""
+
+from smib_analysis.controllers.declare import UserController
+
+
+class {cls}(UserController):
+    """Static exciter + speed stabiliser per machine, proportional SVC voltage regulator."""
+
+    system = "two-area"    # the system the law is declared for (the default, "smib", is the paper's)
+    name = "{name}"
+    label = "{cls}: AVR + speed stabiliser, SVC regulator"
+    provenance = "template of smib-analysis new-controller --system two-area: AVR, speed stabiliser, SVC regulator"
+
+    # --- gains: one per machine (a number: the same default for every machine; or a tuple of 4 values)
+    gains = {{"K_A": 20.0, "K_S": 2.0, "K_V": 5.0}}
+    gain_units = {{"K_A": "pu/pu", "K_S": "pu s/rad", "K_V": "pu/pu"}}
+    svc_input = True       # the law sets the SVC's u_r (False: field voltages only)
+
+    def feedback(self, d):
+        k = d.k
+        u_f = [d.u_fe[i] + k.K_A[i] * (d.V_te[i] - d.V_t[i]) + k.K_S[i] * (d.omega[i] - d.p.omega_s)
+               for i in range(d.n)]
+        u_r = k.K_V[0] * (d.V_se - d.V_s)  # the SVC uses machine 1's entry of its per-machine gain
+        return u_f + [u_r]
+
+
+if __name__ == "__main__":
+    from smib_analysis.systems.two_area import TwoAreaSystem
+    from smib_analysis.systems.two_area_study import inter_area, modes_of
+    from smib_analysis.systems.two_area_user import UserNetworkLaw
+
+    system = TwoAreaSystem()
+    ia = inter_area(modes_of(UserNetworkLaw(system, {cls}).jacobian(), system))
+    print(f"{cls}: inter-area mode {{ia.eigenvalue:.4f}} 1/s, zeta {{ia.zeta:.4f}}")
+'''
+
 
 def class_name(name: str) -> str:
     """``my_law`` -> ``MyLaw`` (a letter is prepended when the result would not start with one)."""
@@ -167,8 +227,9 @@ def parse_name(text: str) -> tuple:
     return base, class_name(base) if isinstance(base, str) else base, file
 
 
-def render(name: str, file: str, cls: str | None = None) -> str:
-    """The template for the controller ``name`` (class ``cls``, default :func:`class_name`) in ``file``.
+def render(name: str, file: str, cls: str | None = None, system: str | None = None) -> str:
+    """The template for the controller ``name`` (class ``cls``, default :func:`class_name`) in ``file``, for
+    ``system`` (default the SMIB: :data:`TEMPLATE`; ``"two-area"``: :data:`TEMPLATE_TWO_AREA`).
 
     The name is checked first.
     """
@@ -180,6 +241,9 @@ def render(name: str, file: str, cls: str | None = None) -> str:
                                            "(at most 40 characters)")
     if name in REGISTRY or name == "open_loop":
         raise SmibInputError("NAME", name, "a name that is not a registry controller or 'open_loop'")
+    from ..systems import DEFAULT_SYSTEM, check_system
+    if system is not None and check_system(system).name != DEFAULT_SYSTEM:
+        return TEMPLATE_TWO_AREA.format(name=name, cls=cls or class_name(name), file=file)
     from ..parameters import TR_READINGS
     runs = "\n".join(f"    Case {c} at T_r = {TR_READINGS[r]:g} s (the {r} printed reading)" for c, r in RUNS)
     return TEMPLATE.format(name=name, cls=cls or class_name(name), file=file, runs=runs, runs_tuple=repr(RUNS))
@@ -247,6 +311,9 @@ def register(subparsers) -> None:
                         "or the new file (my_law.py); required")
     p.add_argument("--out", metavar="FILE.py", default=None, help="the new file (default: NAME.py here; never "
                                                                   "overwritten)")
+    p.add_argument("--system", default=O.SYSTEM_NAMES[0], choices=O.SYSTEM_NAMES,
+                   help=f"the system the law is declared for: {O.SYSTEM_NAMES[0]} (default: law (16) with other "
+                        f"gains) or {O.SYSTEM_NAMES[1]} (an AVR + speed stabiliser per machine and an SVC regulator)")
     p.set_defaults(func=run)
 
 
@@ -265,8 +332,13 @@ def run(args) -> int:
         out, what = file, "NAME"
     else:
         out, what = f"{name}.py", f"the default file {name}.py (from NAME; --out chooses another)"
-    text = render(name, out, cls)
+    text = render(name, out, cls, args.system)
     write_new_file(out, text, what)
+    if args.system != O.SYSTEM_NAMES[0]:
+        print(f"wrote {out} (class {cls}: an AVR + speed stabiliser per machine, an SVC regulator); use it with\n"
+              f"  smib-analysis linear --system {args.system} --controller {out}:{cls}\n"
+              f"  smib-analysis simulate --system {args.system} --controller {out}:{cls}")
+        return 0
     print(f"wrote {out} (class {cls}: law (16) with c1 = 5, c2 = c3 = 8); use it with\n"
           f"  smib-analysis simulate --controller {out}:{cls}\n"
           f"  smib-analysis report --controller {out}:{cls} --out /tmp/report-{name}")

@@ -122,3 +122,26 @@ def test_new_controller_refuses_a_bad_name(tmp_path, capsys, name):
 def test_new_controller_without_a_name(capsys):
     code, out, err = run_cli(["new-controller"], capsys)
     assert code == 2 and "NAME" in err
+
+
+def test_two_area_template_loads_and_is_the_examples_law(tmp_path, capsys, monkeypatch):
+    # the template and examples/controllers/two_area_avr.py are two declarations of the same law, written apart:
+    # the same closed loop (its Jacobian at x_e)
+    import numpy as np
+
+    from smib_analysis.systems.two_area import TwoAreaSystem
+    from smib_analysis.systems.two_area_user import UserNetworkLaw
+    monkeypatch.chdir(tmp_path)
+    name = f"net_{uuid.uuid4().hex[:6]}"
+    code, out, err = run_cli(["new-controller", name, "--system", "two-area"], capsys)
+    assert code == 0 and "--system two-area" in out, err
+    text = (tmp_path / f"{name}.py").read_text()
+    assert 'system = "two-area"' in text
+    mine = load_controller(f"{tmp_path / name}.py:{class_name(name)}")
+    example = load_controller(os.path.join(os.path.dirname(__file__), "..", "..", "examples", "controllers",
+                                           "two_area_avr.py") + ":TwoAreaAvr")
+    system = TwoAreaSystem()
+    a, b = UserNetworkLaw(system, mine).jacobian(), UserNetworkLaw(system, example).jacobian()
+    assert np.max(np.abs(a - b)) < 1e-12 * np.max(np.abs(b))
+    code, out, err = run_cli(["new-controller", "x_law", "--system", "three-area"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1
