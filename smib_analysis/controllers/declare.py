@@ -47,6 +47,13 @@ What is checked when the controller is made (every failure one
   :func:`smib_analysis.controllers.declcheck.definiteness` (``V(x_e) = 0``, ``grad V(x_e) = 0`` and a
   positive definite Hessian at ``x_e``).
 
+A law of the two-area system instead sets ``system = "two-area"`` (the default ``"smib"`` leaves every
+declaration above unchanged): gains per machine with their ``gain_units``, ``svc_input``, and a law of the
+network's states and signals, checked when it is made for the system
+(:mod:`smib_analysis.controllers.declare_network`, :mod:`smib_analysis.systems.two_area_user`); it is
+refused, one line, wherever an SMIB law is expected (:meth:`UserController.check_system`), and an SMIB law
+is refused on the two-area system.
+
 The repr names the class, the gains and a digest of the declaration (the law, the candidate
 and the claimed rate as SymPy trees): it is deterministic across processes, and a changed
 law in the same file gives another repr, so compiled code cached under the old one is never

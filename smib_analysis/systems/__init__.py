@@ -9,7 +9,8 @@ TCR-FC SVC at a tie-corridor bus: data :mod:`.kundur_data`, power flow :mod:`.po
 :mod:`.two_area_tds`, the tie fault's CCT and clearing sweep :mod:`.tie_fault_cct`,
 ANDES references :mod:`.andes_reference`; Remark 1 (the decentralised law (16) :mod:`.two_area_control`, the AVR+PSS
 baseline :mod:`.two_area_baseline`, the composite Lyapunov argument :mod:`.two_area_proof`, the study and
-verdict :mod:`.two_area_study`, the closed-loop time domain :mod:`.two_area_closed_tds`).
+verdict :mod:`.two_area_study`, the closed-loop time domain :mod:`.two_area_closed_tds`); a user's own law
+declared with ``system = "two-area"`` :mod:`.two_area_user`.
 Nothing here is imported at package import (no import-time work).
 """
 
