@@ -298,10 +298,19 @@ class UserNetworkLaw:
         z = design_symbols(n)
         return z.equilibrium + tuple(self.controller.gain_symbols) + _ctrl_parameters(n) + z.r_a
 
+    @cached_property
+    def law_digest(self) -> str:
+        """16 hex digits of sha256 over the declared law's SymPy tree (a changed law is another digest, so code
+        generated for the old one is never reused) and the declaration's identity."""
+        import hashlib
+        s = self.system
+        law = _declared(type(self.controller), self.controller.gains, s.n, s.convention)
+        text = "\0".join([self.controller.digest, sp.srepr(law)])
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
     def lane_key(self) -> dict:
-        """What identifies the law's generated code (the declaration's digest and the options)."""
-        return {"user": type(self.controller).__qualname__, "digest": self.controller.digest,
-                "measurement": self.measurement}
+        """What identifies the law's generated code (the declared law's digest and the options)."""
+        return {"user": type(self.controller).__qualname__, "digest": self.law_digest, "measurement": self.measurement}
 
     @cached_property
     def kernel(self):

@@ -239,3 +239,19 @@ def test_cli_runs_the_example_on_the_two_area_system(capsys, tmp_path):
 def test_cli_wrong_system_or_svc_is_one_line_exit_2(argv, capsys):
     code, out, err = run_cli(argv, capsys)
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+
+
+def test_a_changed_law_of_the_same_class_name_gets_other_code(system):
+    # the generated code is cached on disk by the law's digest: a class edited in a script (same name, no file
+    # digest) must not reuse the old law's code
+    def make(gain_sign):
+        attrs = {"system": "two-area", "name": "edited_law", "label": "e", "provenance": "e", "gains": {"K": 1.0},
+                 "gain_units": {"K": "pu s/rad"},
+                 "feedback": lambda self, d: [d.u_fe[i] + gain_sign * d.k.K[i] * (d.omega[i] - d.p.omega_s)
+                                              for i in range(d.n)] + [0]}
+        return type("Edited", (UserController,), attrs)
+    a, b = UserNetworkLaw(system, make(1.0)), UserNetworkLaw(system, make(-1.0))
+    assert a.lane_key() != b.lane_key()
+    x = system.equilibrium["x"].copy()
+    x[4] += 1.0  # omega_1 - omega_s = 1 rad/s
+    assert a.inputs(x)[0] - b.inputs(x)[0] == pytest.approx(2.0, abs=1e-12)
