@@ -133,11 +133,24 @@ API_CASES = [
     ("toml location string", lambda: scenario_from_dict(_ev(t=1.0, kind="fault", location="0.5")),
      "event[0].location", "[0.0, 1.0]"),
     ("toml t bool", lambda: scenario_from_dict(_ev(t=True, kind="open_line")), "event[0].t", NONNEG),
+    # the two-area system: gains per machine, an SVC law without an SVC
+    ("two-area law (16) gains of the wrong count", lambda: _two_area_spec("decentralised-16",
+                                                                          gains=(BacksteppingLikeGains(),) * 3),
+     "gains", "one per machine"),
+    ("two-area svc law without an svc", lambda: _two_area_spec("decentralised-16", svc_bus="none"), "controller",
+     "without an SVC input"),
+    ("two-area SMIB law", lambda: _two_area_spec("backstepping_like"), "controller", "an SMIB law"),
+    ("two-area B_C without an svc", lambda: _two_area_spec(None, svc_bus="none", B_C=0.3), "B_C", "no SVC"),
     # output files
     ("output path is a folder", lambda: atomic_write("/", "x"), "output file", "existing folder"),
     ("output folder missing", lambda: atomic_write("/nonexistent-dir-smib/x.csv", "x"), "output file",
      "existing folder"),
 ]
+
+
+def _two_area_spec(controller, gains=None, **system_options):
+    from smib_analysis.spec import LoopSpec
+    return LoopSpec(controller, gains=gains, system="two-area", system_options=system_options).build()
 
 
 @pytest.mark.parametrize("call, field, allowed", [c[1:] for c in API_CASES], ids=[c[0] for c in API_CASES])
@@ -227,6 +240,18 @@ CLI_CASES = [
     ("report config missing", ["report", "--config", "/nonexistent-smib/c.toml"], "config file", "readable file"),
     ("report out unwritable", ["report", "--out", "/proc/smib-report", "--quiet"], "out", "can be created and written"),
     ("verify extra argument", ["verify", "--fast"], "unrecognized arguments", "--fast"),
+    ("two-area: an SMIB user law", ["simulate", "--system", "two-area", "--controller",
+                                    "examples/controllers/pss_avr.py:PssAvr"], "controller",
+     "declared for system 'smib'"),
+    ("smib: a two-area user law", ["simulate", "--case", "1", "--controller",
+                                   "examples/controllers/two_area_avr.py:TwoAreaAvr"], "two_area_avr",
+     "a controller declared for system 'smib'"),
+    ("two-area: a user law with an SVC input without an SVC",
+     ["linear", "--system", "two-area", "--svc-bus", "none", "--controller",
+      "examples/controllers/two_area_avr.py:TwoAreaAvr"], "controller", "without an SVC input"),
+    ("two-area: law (16) without an SVC", ["cct", "--system", "two-area", "--svc-bus", "none", "--controller",
+                                           "decentralised-16"], "controller", "without an SVC input"),
+    ("two-area: svc-bus not a bus", ["linear", "--system", "two-area", "--svc-bus", "nine"], "--svc-bus", "'none'"),
     ("unknown command", ["explode"], "COMMAND", "invalid choice"),
     ("no command", [], "required", "COMMAND"),
 ]
