@@ -152,7 +152,7 @@ def _check_entries(ctrl, value, n: int, allowed: set) -> list:
             raise SmibInputError(at, e, "a SymPy expression (a string is never parsed)")
         if isinstance(e, bool) or not isinstance(e, (int, float, sp.Expr)):
             raise SmibInputError(at, type(e).__name__, "a SymPy expression or a number")
-        e = sp.sympify(e) if isinstance(e, (int, float)) else e
+        e = sp.Integer(e) if isinstance(e, int) else (sp.Float(e) if isinstance(e, float) else e)
         bad = e.atoms(AppliedUndef, sp.Derivative, sp.Integral, sp.Subs)
         if bad:
             raise SmibInputError(at, ", ".join(sorted(map(str, bad)))[:120],
