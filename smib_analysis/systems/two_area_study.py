@@ -105,12 +105,14 @@ def user_law(system, controller):
     """The :class:`~.two_area_user.UserNetworkLaw` of a loaded user controller's name (or class) on ``system``;
     one :class:`SmibInputError` line for anything else (an SMIB law, an unknown name)."""
     from ..controllers import lookup
+    from ..controllers.declare import UserController
     from ..errors import SmibInputError
     from .two_area_user import UserNetworkLaw
     cls = lookup(controller, load=False) if isinstance(controller, str) else controller
-    if cls is None:
-        raise SmibInputError("controller", controller, "one of " + ", ".join(CONTROLLERS) + " or a user controller "
-                             "declared with system = 'two-area' (path/file.py:Class)")
+    if not (isinstance(cls, type) and issubclass(cls, UserController)):
+        raise SmibInputError("controller", controller, "with system 'two-area' one of " + ", ".join(CONTROLLERS)
+                             + " or a user controller declared with system = 'two-area' (path/file.py:Class)"
+                             + ("" if cls is None else f"; {controller!r} is an SMIB law"))
     return UserNetworkLaw(system, cls)
 
 
