@@ -264,7 +264,7 @@ def two_area_from(args, command: str):
 
 def two_area_loops(args, command: str, smib_only) -> list:
     """The two-area loops of ``--controller`` (default every :data:`~smib_analysis.systems.two_area_loop.CONTROLLERS`
-    entry; a user controller declared with ``system = "two-area"``, ``FILE.py:Class``, too), each built from its :class:`~smib_analysis.spec.LoopSpec` with ``--svc-bus``, ``--case-source`` and
+    entry, the open loop alone with ``--svc-bus none``; a user controller declared with ``system = "two-area"``, ``FILE.py:Class``, too), each built from its :class:`~smib_analysis.spec.LoopSpec` with ``--svc-bus``, ``--case-source`` and
     ``--tr-reading``.  ``smib_only``: ``(option, given, value)`` of the SMIB's options, refused when given (one line).
     """
     from ..errors import SmibInputError
@@ -275,7 +275,9 @@ def two_area_loops(args, command: str, smib_only) -> list:
     for opt, given, value in smib_only:
         if given:
             raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
-    names = args.controller or list(CONTROLLERS)  # a user controller (FILE.py:Class) is checked by the spec's build
+    # a user controller (FILE.py:Class) is checked by the spec's build; without an SVC the default is the open loop
+    # alone (the decentralised laws set the SVC's input: refused there when named)
+    names = args.controller or (list(CONTROLLERS)[:1] if args.svc_bus == "none" else list(CONTROLLERS))
     opts = {k: v for k, v in (("svc_bus", args.svc_bus), ("case_source", args.case_source)) if v is not None}
     reading = {} if args.tr_reading is None else {"tr_reading": args.tr_reading}
     return [LoopSpec(None if n == next(iter(CONTROLLERS)) else n, system=args.system, system_options=opts,

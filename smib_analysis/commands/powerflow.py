@@ -67,8 +67,11 @@ def _text(d: dict) -> str:
         out.append(f"  {g:>4} {r['bus']:>4} {r['P_g']:8.4f} {r['Q_g']:8.4f} {r['delta']:10.6f} {r['E_q']:8.5f} "
                    f"{r['u_f']:8.5f} {r['P_m']:8.4f}")
     s = d["svc"]
-    out.append(f"\nSVC at bus {s['bus']}: B_L0 = B_C = {s['B_C']:g} pu (net susceptance 0), T_r = {s['T_r']:g} s, "
-               f"|V| = {s['V']:.6f} pu")
+    if s["bus"] == "none":  # the network without an SVC (TwoAreaSystem's NO_SVC)
+        out.append(f"\nNo SVC (bus 8 a plain bus), |V| = {s['V']:.6f} pu")
+    else:
+        out.append(f"\nSVC at bus {s['bus']}: B_L0 = B_C = {s['B_C']:g} pu (net susceptance 0), T_r = {s['T_r']:g} s, "
+                   f"|V| = {s['V']:.6f} pu")
     return "\n".join(out)
 
 

@@ -1,6 +1,8 @@
 """The two-area system without an SVC (``svc_bus="none"``, smib_analysis.systems.two_area): its network, its
 equilibrium, its open loop and AVR + PSS, and the refusal of a law with an SVC input."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -108,3 +110,13 @@ def test_svc_law_on_the_system_without_an_svc_is_refused_before_work():
 def test_cli_svc_law_without_an_svc_is_one_line_exit_2(argv, capsys):
     code, out, err = run_cli(argv, capsys)
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+
+
+def test_cct_without_an_svc_defaults_to_the_open_loop_and_equals_the_svc_variants(capsys):
+    # with u_r constant the SVC holds B_sh = 0: the open loop's tie-fault CCT is the same on both networks
+    code, out, err = run_cli(["cct", "--system", "two-area", "--svc-bus", "none", "--json", "-"], capsys)
+    assert code == 0, err
+    plain = json.loads(out)
+    code, out, err = run_cli(["cct", "--system", "two-area", "--controller", "open-loop", "--json", "-"], capsys)
+    assert code == 0, err
+    assert list(plain) == ["open-loop"] and plain["open-loop"]["cct"] == json.loads(out)["open-loop"]["cct"] > 0
