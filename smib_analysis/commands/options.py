@@ -120,7 +120,7 @@ def controller_names(items, *, open_loop: bool = True):
 
 def user_controllers_from(args) -> tuple:
     """The user controllers among ``--controller`` (loaded now), refusing registry names."""
-    from ..controllers.plugins import is_user_controller
+    from ..controllers.plugins import controller_class, is_user_controller
     from ..errors import SmibInputError
     out = []
     for t, n in zip(args.controller or (), controller_names(args.controller, open_loop=False) or ()):
@@ -128,6 +128,11 @@ def user_controllers_from(args) -> tuple:
             raise SmibInputError("--controller", t, f"{SPEC_WORDS} (the registry's controllers are chosen in the "
                                                     "report config: controllers, paper_controllers, "
                                                     "studies_controllers)")
+        system = controller_class(n).system  # a law declared for another system: refused before the build
+        if system != SYSTEM_NAMES[0]:
+            raise SmibInputError("--controller", t, f"a controller declared for system {SYSTEM_NAMES[0]!r} (it is "
+                                                    f"declared for {system!r}: simulate, linear and cct --system "
+                                                    f"{system} take it)")
         out.append(n)
     return tuple(out)
 

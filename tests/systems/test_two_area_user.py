@@ -255,3 +255,10 @@ def test_a_changed_law_of_the_same_class_name_gets_other_code(system):
     x = system.equilibrium["x"].copy()
     x[4] += 1.0  # omega_1 - omega_s = 1 rad/s
     assert a.inputs(x)[0] - b.inputs(x)[0] == pytest.approx(2.0, abs=1e-12)
+
+
+def test_smib_report_refuses_a_two_area_law_before_writing(capsys, tmp_path):
+    out = tmp_path / "r"
+    code, text, err = run_cli(["report", "--controller", f"{EXAMPLE}:TwoAreaAvr", "--out", str(out)], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "declared for 'two-area'" in err, err
+    assert not out.exists()
