@@ -9,7 +9,7 @@ Installed controller plug-ins (entry-point group ``smib_analysis.controllers``,
 its label (a plug-in that fails to import is listed with its error).  ``--controller SPEC`` adds a
 user controller of a file or module (imported and checked now).
 ``--json`` prints ``{"systems": [{"name", "description", "commands", "default"}], "controllers": [{"name", "label", "provenance", "gains": {name: value}}],
-"user_controllers": [{"name", "label", "provenance", "gains", "spec", "states"}], "plugins": [{"name",
+"user_controllers": [{"name", "label", "provenance", "gains", "spec", "states", "system", "gain_units"}], "plugins": [{"name",
 "value", "distribution", "label" or "error"}], "cases": [...],
 "measurements": [...], "tr_readings": [...], "model_options": {...}, "methods": [...], "limits": {...},
 "parameters": [{"name", "value", "unit"}]}``.
@@ -59,6 +59,7 @@ def _user_entry(name) -> dict:
     from ..controllers import lookup
     cls = lookup(name, load=False)
     return {"name": str(name), "label": cls.label, "provenance": cls.provenance, "states": cls.states,
+            "system": cls.system, "gain_units": dict(cls.gain_units or {}),
             "gains": dataclasses.asdict(cls.gains_type()), "spec": getattr(name, "spec", "")}
 
 
@@ -166,7 +167,8 @@ def _text(d: dict) -> str:
         for c in d["user_controllers"]:
             gains = ", ".join(f"{k}={v:g}" for k, v in c["gains"].items())
             out.append(f"  {c['name']:<29} {c['label']}: {c['provenance']}" + (f" [gains {gains}]" if gains else "")
-                       + f" ({c['states']} states; {c['spec']})")
+                       + (f" ({c['states']} states; {c['spec']})" if c["system"] == O.SYSTEM_NAMES[0]
+                          else f" (system {c['system']}; {c['spec']})"))
     out.append(f"\ninstalled controller plug-ins (entry-point group {_plugin_group()}):"
                + ("" if d["plugins"] else " none"))
     for p in d["plugins"]:

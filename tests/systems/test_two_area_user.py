@@ -262,3 +262,11 @@ def test_smib_report_refuses_a_two_area_law_before_writing(capsys, tmp_path):
     code, text, err = run_cli(["report", "--controller", f"{EXAMPLE}:TwoAreaAvr", "--out", str(out)], capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1 and "declared for 'two-area'" in err, err
     assert not out.exists()
+
+
+def test_list_records_the_system_units_and_provenance_of_a_two_area_law(capsys):
+    code, out, err = run_cli(["list", "--controller", f"{EXAMPLE}:TwoAreaAvr", "--json"], capsys)
+    assert code == 0, err
+    entry = next(c for c in json.loads(out)["user_controllers"] if c["name"] == "two_area_avr")
+    assert entry["system"] == "two-area" and entry["gain_units"]["K_S"] == "pu s/rad"
+    assert entry["gains"]["K_A_4"] == 20.0 and entry["provenance"].startswith("examples/controllers/two_area_avr.py")
