@@ -267,10 +267,11 @@ def two_area_from(args, command: str):
                          T_r=None if reading is None else TR_READINGS[reading], case_source=source)
 
 
-def two_area_loops(args, command: str, smib_only) -> list:
+def two_area_loops(args, command: str, smib_only, gains=None) -> list:
     """The two-area loops of ``--controller`` (default every :data:`~smib_analysis.systems.two_area_loop.CONTROLLERS`
     entry, the open loop alone with ``--svc-bus none``; a user controller declared with ``system = "two-area"``, ``FILE.py:Class``, too), each built from its :class:`~smib_analysis.spec.LoopSpec` with ``--svc-bus``, ``--case-source`` and
-    ``--tr-reading``.  ``smib_only``: ``(option, given, value)`` of the SMIB's options, refused when given (one line).
+    ``--tr-reading``.  ``smib_only``: ``(option, given, value)`` of the SMIB's options, refused when given (one line);
+    ``gains``: a user law's ``{NAME or NAME_i: value}`` (the spec checks them).
     """
     from ..errors import SmibInputError
     from ..spec import LoopSpec
@@ -286,7 +287,7 @@ def two_area_loops(args, command: str, smib_only) -> list:
     opts = {k: v for k, v in (("svc_bus", args.svc_bus), ("case_source", args.case_source)) if v is not None}
     reading = {} if args.tr_reading is None else {"tr_reading": args.tr_reading}
     return [LoopSpec(None if n == next(iter(CONTROLLERS)) else n, system=args.system, system_options=opts,
-                     **reading).build() for n in dict.fromkeys(names)]
+                     gains=gains, **reading).build() for n in dict.fromkeys(names)]
 
 
 def refuse_two_area_options(args) -> None:

@@ -23,7 +23,7 @@ a list of the objects above, in the order given.  ``--gain`` needs a single cont
 ``--event`` (``line-trip``: the case's trip of ``Line_8`` at 2 s, the default; ``tie-fault``: a
 three-phase fault at bus 8 from 1 s to 1.1 s cleared by tripping ``Line_4``; ``--fault-bus``, ``--line``
 choose others); ``--json`` prints
-``{"system", "controller", "provenance", "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
+``{"system", "controller", "provenance", "gains" (a user law's, per machine), "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
 "omega_dev_max", "omega_dev_final", "delta_final" (per machine), "v_min" (per bus)}}``; ``--plot`` draws
 every machine's delta - delta_COI, omega - omega_s, E'_q, the SVC's B_L and the bus voltages.
 """
@@ -65,9 +65,10 @@ examples:
 With --system two-area the open loop is simulated (constant field voltages, mechanical powers and
 SVC input), or with --controller decentralised-16 (or decentralised-16-ref1) the decentralised
 law (16) on every machine, or a law of your own declared with system = "two-area" (--controller
-FILE.py:Class; examples/controllers/two_area_avr.py); --svc-bus none is the network without an SVC (a law
+FILE.py:Class; examples/controllers/two_area_avr.py; --gain K_A=30 sets its gain on every machine,
+--gain K_A_2=30 on machine 2); --svc-bus none is the network without an SVC (a law
 with an SVC input is refused there); --method DOPRI5 is the compiled lane.  --case, --scenario, --set,
---gain, --measurement, --limits, --csv, --wall-budget and the SMIB's controllers are refused
+--gain (but for a user law), --measurement, --limits, --csv, --wall-budget and the SMIB's controllers are refused
 (--controller open_loop is that open loop).
 """
 
@@ -126,10 +127,11 @@ def _two_area_metrics(run, system) -> dict:
 
 def _run_two_area(args) -> int:
     import argparse
+    import dataclasses
 
     from ..errors import SmibInputError
     from ..systems import two_area_tds as TD
-    refused = (("--case", args.case), ("--scenario", args.scenario), ("--gain", args.gains),
+    refused = (("--case", args.case), ("--scenario", args.scenario),
                ("--measurement", args.measurement), ("--limits", args.limits), ("--csv", args.csv),
                ("--wall-budget", args.wall_budget))
     for opt, value in refused:
@@ -152,7 +154,14 @@ def _run_two_area(args) -> int:
     ns.controller = None
     O.two_area_from(ns, "simulate")
     ns.controller = None if name is None else [name]
-    loop = O.two_area_loops(ns, "simulate", ())[0]
+    gains = None
+    if args.gains:  # a user law's gains: NAME=V (every machine) or NAME_i=V (machine i)
+        from ..systems.two_area_loop import CONTROLLERS
+        if name is None or name in CONTROLLERS:
+            raise SmibInputError("--gain", args.gains, f"only with a user controller with --system {args.system} "
+                                                       "(NAME=VALUE for every machine, NAME_i=VALUE for machine i)")
+        gains = O.parse_assignments(args.gains, "--gain")
+    loop = O.two_area_loops(ns, "simulate", (), gains=gains)[0]
     system = loop.system
     t_end = 10.0 if args.t_end is None else args.t_end
     if args.event == "tie-fault":
@@ -174,6 +183,8 @@ def _run_two_area(args) -> int:
         from ..jsonsafe import clean
         out = {"system": args.system, "controller": loop.name,
                "provenance": None if loop.law is None else loop.law.provenance,
+               "gains": None if not hasattr(getattr(loop.law, "controller", None), "gains") else
+               dict(zip((f.name for f in dataclasses.fields(loop.law.gains)), loop.law.gains.values())),
                "scenario": scenario.name, "status": run.status,
                "message": run.message,
                "nfev": run.nfev, "integrator": {"method": kw.get("method", "LSODA"), "rtol": kw.get("rtol", 1e-10),

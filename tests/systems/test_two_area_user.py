@@ -270,3 +270,15 @@ def test_list_records_the_system_units_and_provenance_of_a_two_area_law(capsys):
     entry = next(c for c in json.loads(out)["user_controllers"] if c["name"] == "two_area_avr")
     assert entry["system"] == "two-area" and entry["gain_units"]["K_S"] == "pu s/rad"
     assert entry["gains"]["K_A_4"] == 20.0 and entry["provenance"].startswith("examples/controllers/two_area_avr.py")
+
+
+def test_simulate_gain_sets_a_user_laws_gain_per_machine_or_on_every_machine(capsys):
+    code, out, err = run_cli(["simulate", "--system", "two-area", "--controller", f"{EXAMPLE}:TwoAreaAvr",
+                              "--gain", "K_A=30", "--gain", "K_S_2=1", "--t-end", "3", "--json", "-"], capsys)
+    assert code == 0, err
+    g = json.loads(out)["gains"]
+    assert [g[f"K_A_{i}"] for i in range(1, 5)] == [30.0] * 4 and [g[f"K_S_{i}"] for i in range(1, 5)] == [2, 1, 2, 2]
+    for argv in (["--controller", f"{EXAMPLE}:TwoAreaAvr", "--gain", "K_Z=1"],
+                 ["--controller", "decentralised-16", "--gain", "c1=3"]):
+        code, out, err = run_cli(["simulate", "--system", "two-area", *argv], capsys)
+        assert code == 2 and len(err.strip().splitlines()) == 1 and "--gain" in err, err
