@@ -282,3 +282,17 @@ def test_simulate_gain_sets_a_user_laws_gain_per_machine_or_on_every_machine(cap
                  ["--controller", "decentralised-16", "--gain", "c1=3"]):
         code, out, err = run_cli(["simulate", "--system", "two-area", *argv], capsys)
         assert code == 2 and len(err.strip().splitlines()) == 1 and "--gain" in err, err
+
+
+@pytest.mark.parametrize("measurement", ["nominal", "oracle"])
+def test_measurement_models_mean_on_a_user_law_what_they_mean_on_law16(system, measurement):
+    # on a tripped network the three models differ (the signals or the local models see the trip or not)
+    from smib_analysis.systems.two_area_control import DecentralisedLaw16
+    user = UserNetworkLaw(system, Law16Ref1, measurement=measurement)
+    ref = DecentralisedLaw16(system, reference="machine", ref_machine=1, measurement=measurement)
+    p = system.parameter_vector(("Line_8",))
+    x = system.equilibrium["x"].copy()
+    x[:4] += np.array([0.03, -0.02, 0.01, 0.0])
+    assert np.allclose(user.inputs(x, p), ref.inputs(x, p), rtol=1e-10, atol=1e-10)
+    measured = DecentralisedLaw16(system, reference="machine", ref_machine=1)
+    assert np.max(np.abs(ref.inputs(x, p) - measured.inputs(x, p))) > 1e-4  # the models do differ here
