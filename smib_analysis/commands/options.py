@@ -120,7 +120,7 @@ def controller_names(items, *, open_loop: bool = True):
 
 def user_controllers_from(args) -> tuple:
     """The user controllers among ``--controller`` (loaded now), refusing registry names."""
-    from ..controllers.plugins import is_user_controller
+    from ..controllers.plugins import controller_class, is_user_controller
     from ..errors import SmibInputError
     out = []
     for t, n in zip(args.controller or (), controller_names(args.controller, open_loop=False) or ()):
@@ -128,6 +128,11 @@ def user_controllers_from(args) -> tuple:
             raise SmibInputError("--controller", t, f"{SPEC_WORDS} (the registry's controllers are chosen in the "
                                                     "report config: controllers, paper_controllers, "
                                                     "studies_controllers)")
+        system = controller_class(n).system  # a law declared for another system: refused before the build
+        if system != SYSTEM_NAMES[0]:
+            raise SmibInputError("--controller", t, f"a controller declared for system {SYSTEM_NAMES[0]!r} (it is "
+                                                    f"declared for {system!r}: simulate, linear and cct --system "
+                                                    f"{system} take it)")
         out.append(n)
     return tuple(out)
 
@@ -183,13 +188,25 @@ def add_quiet(p) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
 
 
+def _svc_bus(text: str):
+    """``--svc-bus``: an int bus idx, or ``"none"`` (no SVC)."""
+    if text.strip().lower() == "none":
+        return "none"
+    try:
+        return int(text)
+    except ValueError:
+        import argparse
+        raise argparse.ArgumentTypeError(f"invalid bus {text!r}: an ANDES bus idx (int) or 'none'") from None
+
+
 def add_system(p, names=SYSTEM_NAMES) -> None:
     """``--system NAME`` (default the first of ``names``) and ``--svc-bus BUS`` (the two-area SVC's bus)."""
     p.add_argument("--system", default=names[0], choices=names,
                    help=f"the system: {_choices(names, names[0])}; 'smib-analysis list' describes them")
-    p.add_argument("--svc-bus", type=int, default=None, metavar="BUS",
+    p.add_argument("--svc-bus", type=_svc_bus, default=None, metavar="BUS",
                    help="two-area only: the SVC's bus (ANDES bus idx, any but the slack bus 1; default 8, "
-                        "Kundur's bus 13 at the receiving end of the 7-8 tie)")
+                        "Kundur's bus 13 at the receiving end of the 7-8 tie), or 'none': no SVC (bus 8 a plain "
+                        "bus; a law with an SVC input is refused)")
     p.add_argument("--case-source", default=None, choices=CASE_SOURCE_NAMES,
                    help="two-area only: where the case's data come from: package (default: the transcription of "
                         "ANDES's kundur_full), andes (read through ANDES, extra 'validate'), auto (ANDES if installed)")
@@ -250,10 +267,11 @@ def two_area_from(args, command: str):
                          T_r=None if reading is None else TR_READINGS[reading], case_source=source)
 
 
-def two_area_loops(args, command: str, smib_only) -> list:
+def two_area_loops(args, command: str, smib_only, gains=None) -> list:
     """The two-area loops of ``--controller`` (default every :data:`~smib_analysis.systems.two_area_loop.CONTROLLERS`
-    entry), each built from its :class:`~smib_analysis.spec.LoopSpec` with ``--svc-bus``, ``--case-source`` and
-    ``--tr-reading``.  ``smib_only``: ``(option, given, value)`` of the SMIB's options, refused when given (one line).
+    entry, the open loop alone with ``--svc-bus none``; a user controller declared with ``system = "two-area"``, ``FILE.py:Class``, too), each built from its :class:`~smib_analysis.spec.LoopSpec` with ``--svc-bus``, ``--case-source`` and
+    ``--tr-reading``.  ``smib_only``: ``(option, given, value)`` of the SMIB's options, refused when given (one line);
+    ``gains``: a user law's ``{NAME or NAME_i: value}`` (the spec checks them).
     """
     from ..errors import SmibInputError
     from ..spec import LoopSpec
@@ -263,14 +281,13 @@ def two_area_loops(args, command: str, smib_only) -> list:
     for opt, given, value in smib_only:
         if given:
             raise SmibInputError(opt, value, f"not with --system {args.system} (the SMIB's option)")
-    names = args.controller or list(CONTROLLERS)
-    for n in names:
-        if n not in CONTROLLERS:
-            raise SmibInputError("--controller", n, f"with --system {args.system} one of " + ", ".join(CONTROLLERS))
+    # a user controller (FILE.py:Class) is checked by the spec's build; without an SVC the default is the open loop
+    # alone (the decentralised laws set the SVC's input: refused there when named)
+    names = args.controller or (list(CONTROLLERS)[:1] if args.svc_bus == "none" else list(CONTROLLERS))
     opts = {k: v for k, v in (("svc_bus", args.svc_bus), ("case_source", args.case_source)) if v is not None}
     reading = {} if args.tr_reading is None else {"tr_reading": args.tr_reading}
     return [LoopSpec(None if n == next(iter(CONTROLLERS)) else n, system=args.system, system_options=opts,
-                     **reading).build() for n in dict.fromkeys(names)]
+                     gains=gains, **reading).build() for n in dict.fromkeys(names)]
 
 
 def refuse_two_area_options(args) -> None:

@@ -17,12 +17,13 @@ table with a ``controller`` column first (each controller's rows as its own run 
 a list of the objects above, in the order given.  ``--gain`` needs a single controller.
 
 ``--system two-area`` runs a two-area loop (the open loop, or ``--controller decentralised-16`` /
-``decentralised-16-ref1``: :class:`~smib_analysis.systems.two_area_loop.TwoAreaLoop` of its
+``decentralised-16-ref1``, or a user law declared with ``system = "two-area"``, ``--controller FILE.py:Class``:
+:class:`~smib_analysis.systems.two_area_loop.TwoAreaLoop` of its
 :class:`~smib_analysis.spec.LoopSpec`; ``--method DOPRI5`` the compiled lane) through
 ``--event`` (``line-trip``: the case's trip of ``Line_8`` at 2 s, the default; ``tie-fault``: a
 three-phase fault at bus 8 from 1 s to 1.1 s cleared by tripping ``Line_4``; ``--fault-bus``, ``--line``
 choose others); ``--json`` prints
-``{"system", "controller", "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
+``{"system", "controller", "provenance", "gains" (a user law's, per machine), "scenario", "status", "message", "nfev", "integrator", "svc", "metrics": {"delta_coi_max",
 "omega_dev_max", "omega_dev_final", "delta_final" (per machine), "v_min" (per bus)}}``; ``--plot`` draws
 every machine's delta - delta_COI, omega - omega_s, E'_q, the SVC's B_L and the bus voltages.
 """
@@ -59,11 +60,15 @@ examples:
   smib-analysis simulate --case 2 --controller backstepping_like --controller lqr --plot both.svg --csv both.csv
   smib-analysis simulate --system two-area --event tie-fault --plot two_area.png
   smib-analysis simulate --system two-area --event tie-fault --controller decentralised-16 --method DOPRI5
+  smib-analysis simulate --system two-area --controller examples/controllers/two_area_avr.py:TwoAreaAvr
 
 With --system two-area the open loop is simulated (constant field voltages, mechanical powers and
 SVC input), or with --controller decentralised-16 (or decentralised-16-ref1) the decentralised
-law (16) on every machine; --method DOPRI5 is the compiled lane.  --case, --scenario, --set,
---gain, --measurement, --limits, --csv, --wall-budget and the SMIB's controllers are refused
+law (16) on every machine, or a law of your own declared with system = "two-area" (--controller
+FILE.py:Class; examples/controllers/two_area_avr.py; --gain K_A=30 sets its gain on every machine,
+--gain K_A_2=30 on machine 2); --svc-bus none is the network without an SVC (a law
+with an SVC input is refused there); --method DOPRI5 is the compiled lane.  --case, --scenario, --set,
+--gain (but for a user law), --measurement, --limits, --csv, --wall-budget and the SMIB's controllers are refused
 (--controller open_loop is that open loop).
 """
 
@@ -122,10 +127,11 @@ def _two_area_metrics(run, system) -> dict:
 
 def _run_two_area(args) -> int:
     import argparse
+    import dataclasses
 
     from ..errors import SmibInputError
     from ..systems import two_area_tds as TD
-    refused = (("--case", args.case), ("--scenario", args.scenario), ("--gain", args.gains),
+    refused = (("--case", args.case), ("--scenario", args.scenario),
                ("--measurement", args.measurement), ("--limits", args.limits), ("--csv", args.csv),
                ("--wall-budget", args.wall_budget))
     for opt, value in refused:
@@ -143,13 +149,19 @@ def _run_two_area(args) -> int:
         names = None
     elif len(names) > 1:
         raise SmibInputError("--controller", names, f"one controller with --system {args.system}")
-    from ..systems.two_area_loop import CONTROLLERS
     name = None if names is None else names[0]
-    # a two-area controller: its loop from the spec (the system checked as before); anything else is refused there
-    ns.controller = None if name is None or name in CONTROLLERS else names
-    system = O.two_area_from(ns, "simulate")
+    # the loop from the spec: a two-area controller or a user law declared for the system; the rest refused there
+    ns.controller = None
+    O.two_area_from(ns, "simulate")
     ns.controller = None if name is None else [name]
-    loop = O.two_area_loops(ns, "simulate", ())[0]
+    gains = None
+    if args.gains:  # a user law's gains: NAME=V (every machine) or NAME_i=V (machine i)
+        from ..systems.two_area_loop import CONTROLLERS
+        if name is None or name in CONTROLLERS:
+            raise SmibInputError("--gain", args.gains, f"only with a user controller with --system {args.system} "
+                                                       "(NAME=VALUE for every machine, NAME_i=VALUE for machine i)")
+        gains = O.parse_assignments(args.gains, "--gain")
+    loop = O.two_area_loops(ns, "simulate", (), gains=gains)[0]
     system = loop.system
     t_end = 10.0 if args.t_end is None else args.t_end
     if args.event == "tie-fault":
@@ -169,15 +181,19 @@ def _run_two_area(args) -> int:
         save_figure(two_area_figure(run, system.case.gen["M"], system.omega_s), args.plot)
     if args.json is not None:
         from ..jsonsafe import clean
-        out = {"system": args.system, "controller": loop.name, "scenario": scenario.name, "status": run.status,
+        out = {"system": args.system, "controller": loop.name,
+               "provenance": None if loop.law is None else loop.law.provenance,
+               "gains": None if not hasattr(getattr(loop.law, "controller", None), "gains") else
+               dict(zip((f.name for f in dataclasses.fields(loop.law.gains)), loop.law.gains.values())),
+               "scenario": scenario.name, "status": run.status,
                "message": run.message,
                "nfev": run.nfev, "integrator": {"method": kw.get("method", "LSODA"), "rtol": kw.get("rtol", 1e-10),
                                                 "atol": kw.get("atol", 1e-12), "dt_out": kw.get("dt_out", 0.01)},
                "svc": {"bus": system.svc_bus, "B_C": system.B_C, "T_r": system.T_r}, "metrics": m}
         O.emit(args.json, json.dumps(clean(out), allow_nan=False))
     if O.wants_text(args.json):
-        print(f"two-area {'open loop' if loop.law is None else loop.name} | {scenario.name} | SVC at bus "
-              f"{system.svc_bus} | t_end = {t_end:g} s")
+        svc = f"SVC at bus {system.svc_bus}" if system.has_svc else f"no SVC (bus {system.node_bus} a plain bus)"
+        print(f"two-area {'open loop' if loop.law is None else loop.name} | {scenario.name} | {svc} | t_end = {t_end:g} s")
         print(f"status: {run.status} ({run.message}); {run.nfev} evaluations")
         print("max |delta - delta_COI| (rad): " + ", ".join(f"G{i + 1} {v:.4f}" for i, v in
                                                            enumerate(m["delta_coi_max"])))

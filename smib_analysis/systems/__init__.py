@@ -9,7 +9,8 @@ TCR-FC SVC at a tie-corridor bus: data :mod:`.kundur_data`, power flow :mod:`.po
 :mod:`.two_area_tds`, the tie fault's CCT and clearing sweep :mod:`.tie_fault_cct`,
 ANDES references :mod:`.andes_reference`; Remark 1 (the decentralised law (16) :mod:`.two_area_control`, the AVR+PSS
 baseline :mod:`.two_area_baseline`, the composite Lyapunov argument :mod:`.two_area_proof`, the study and
-verdict :mod:`.two_area_study`, the closed-loop time domain :mod:`.two_area_closed_tds`).
+verdict :mod:`.two_area_study`, the closed-loop time domain :mod:`.two_area_closed_tds`); a user's own law
+declared with ``system = "two-area"`` :mod:`.two_area_user`.
 Nothing here is imported at package import (no import-time work).
 """
 
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .. import choices as _choices
 from ..errors import SmibInputError
 
 __all__ = ["SystemInfo", "SYSTEMS", "DEFAULT_SYSTEM", "CASE_SOURCES", "check_system"]
@@ -40,6 +42,7 @@ SYSTEMS = {
                            ("simulate", "linear", "powerflow", "cct", "sweep", "report")),
 }
 DEFAULT_SYSTEM = next(iter(SYSTEMS))
+_choices.check_catalogue("systems.SYSTEMS", SYSTEMS, _choices.SYSTEM_MACHINES)
 #: where :func:`.kundur_data.load_case` reads the two-area case: the transcription, ANDES, or ANDES when
 #: installed (here, not in :mod:`.kundur_data`, so that the command line lists them without NumPy)
 CASE_SOURCES = ("package", "andes", "auto")
