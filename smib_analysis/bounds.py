@@ -81,6 +81,13 @@ Limits (units in the names' comments) and why:
     Controllers of one ``simulate`` call (``--controller`` repeated): the paper's seven laws and
     the open loop fit; more lines than that make the overlaid figure unreadable, and every run
     holds its samples in memory until the outputs are written.
+:data:`CACHE_MAX_MB` = 1000 MB (1 GB, 10^6 bytes a MB)
+    Default size cap of the persistent cache (:mod:`smib_analysis.cache`), overridden by
+    ``$SMIB_ANALYSIS_CACHE_MAX_MB`` (checked by :func:`check_cache_max_mb`: a real in
+    ``[0, MAX_CACHE_MAX_MB]``); above it the least recently used entries the package wrote
+    are evicted.  One default report fills 64 MB, so the cap holds about 15 of them.
+:data:`MAX_CACHE_MAX_MB` = 10^9 MB
+    The largest cap accepted (1 PB): anything larger is a typo, not a disk.
 """
 
 from __future__ import annotations
@@ -96,8 +103,8 @@ __all__ = [
     "MAX_CCT_POINTS", "MAX_STREAMED_DRAWS", "MAX_STREAMED_REGION_POINTS", "MAX_STREAMED_CCT_POINTS",
     "MAX_CHUNK_SIZE", "MAX_TASKS", "MIN_CCT_TOL", "MAX_CCT_T_MAX", "MIN_TIME_BUDGET", "MAX_TIME_BUDGET", "MIN_MAX_STEP",
     "NFEV_BUDGET_FLOOR", "NFEV_PER_SECOND", "MAX_PARAMETER", "MIN_POSITIVE_PARAMETER", "MAX_WORKERS",
-    "MAX_INPUT_BYTES", "MAX_SIMULATE_CONTROLLERS", "LIMITS", "check_count", "check_study_size", "check_horizon", "check_samples", "check_events", "check_time_budget",
-    "check_max_step", "check_parameter", "nfev_budget",
+    "MAX_INPUT_BYTES", "MAX_SIMULATE_CONTROLLERS", "CACHE_MAX_MB", "MAX_CACHE_MAX_MB", "LIMITS", "check_count", "check_study_size", "check_horizon", "check_samples", "check_events", "check_time_budget",
+    "check_max_step", "check_parameter", "nfev_budget", "check_cache_max_mb",
 ]
 
 MAX_T_END = 3600.0
@@ -124,6 +131,8 @@ MIN_POSITIVE_PARAMETER = 1e-6
 MAX_WORKERS = 64
 MAX_INPUT_BYTES = 1 << 20
 MAX_SIMULATE_CONTROLLERS = 8
+CACHE_MAX_MB = 1000.0
+MAX_CACHE_MAX_MB = 1e9
 
 #: name -> (value, unit): every limit, for the documentation and the README's table
 LIMITS = {name: (globals()[name], unit) for name, unit in (
@@ -134,7 +143,8 @@ LIMITS = {name: (globals()[name], unit) for name, unit in (
     ("MIN_CCT_TOL", "s"), ("MAX_CCT_T_MAX", "s"), ("MIN_TIME_BUDGET", "s"), ("MAX_TIME_BUDGET", "s"),
     ("MIN_MAX_STEP", "s"), ("NFEV_BUDGET_FLOOR", "evaluations"), ("NFEV_PER_SECOND", "evaluations/s"),
     ("MAX_PARAMETER", "(pu, s, Hz)"), ("MIN_POSITIVE_PARAMETER", "(pu, s, Hz)"), ("MAX_WORKERS", "processes"),
-    ("MAX_INPUT_BYTES", "bytes"), ("MAX_SIMULATE_CONTROLLERS", "controllers"))}
+    ("MAX_INPUT_BYTES", "bytes"), ("MAX_SIMULATE_CONTROLLERS", "controllers"), ("CACHE_MAX_MB", "MB"),
+    ("MAX_CACHE_MAX_MB", "MB"))}
 
 
 def _limit(name: str) -> str:
@@ -238,3 +248,18 @@ def check_parameter(field: str, value: float, positive: bool) -> float:
 def nfev_budget(t_end: float) -> int:
     """Right-hand-side evaluations one run of horizon ``t_end`` (s) may use (see the module docstring)."""
     return int(max(NFEV_BUDGET_FLOOR, math.ceil(NFEV_PER_SECOND * min(float(t_end), sys.float_info.max / 1e5))))
+
+
+def check_cache_max_mb(field: str, value: object) -> float:
+    """A cache size cap in MB (10^6 bytes): a real, or a string of one (an environment variable), in
+    ``[0, MAX_CACHE_MAX_MB]``; ``0`` keeps no evictable entry.  Else :class:`SmibInputError`."""
+    allowed = f"a number of MB in [0, {MAX_CACHE_MAX_MB:g}] ({_limit('MAX_CACHE_MAX_MB')}; default {CACHE_MAX_MB:g})"
+    v = value
+    if isinstance(value, str):
+        try:
+            v = float(value.strip())
+        except ValueError:
+            raise SmibInputError(field, value, allowed) from None
+    if isinstance(v, bool) or not isinstance(v, Real) or not 0.0 <= float(v) <= MAX_CACHE_MAX_MB:
+        raise SmibInputError(field, value, allowed)  # nan fails the comparison too
+    return float(v)

@@ -37,6 +37,21 @@ Size
     ``verify``, per fingerprint.  Entries of other fingerprints (older versions or
     checkouts) stay until :func:`clear` ``(stale_only=True)`` (``smib-analysis cache clear
     --stale``); :func:`info` gives entries and bytes per namespace, current and stale.
+Size cap
+    At most :data:`smib_analysis.bounds.CACHE_MAX_MB` (1000 MB) or ``$SMIB_ANALYSIS_CACHE_MAX_MB``
+    (:func:`max_bytes`; a bad value is a :class:`~smib_analysis.errors.SmibInputError` at the
+    first use of the cache).  Enforced after writes: the first write of a process sums the
+    sizes of the package-named files (no hashing), later writes add their own bytes to that
+    running total, and only when it exceeds the cap does :func:`prune` run (a full, proving
+    scan) and reset it.  :func:`prune` evicts, stale entries (other fingerprints) first, then
+    the least recently used (modification time, set on a hit, see
+    :mod:`smib_analysis.cache.disk`): ``.bin`` entries of any fingerprint and generated modules
+    (with their ``__pycache__`` files) of other fingerprints -- only files :func:`scan
+    <smib_analysis.cache.disk.scan>` proves the package's; never the marker, an index, a
+    temporary file, or a generated module of the running fingerprint (a process may be about to
+    import it).  An evicted entry another process is reading stays readable to it (POSIX);
+    one opened after is a plain miss.  Generated modules are written by
+    :mod:`smib_analysis.codegen`, outside this running total; indexes keep one line per write.
 
 Caching a new result (for developers)::
 
@@ -66,6 +81,7 @@ import os
 from pathlib import Path
 from typing import Any, Callable
 
+from .. import bounds
 from ..choices import DEFAULT_MEASUREMENT
 from . import disk as _disk
 from .disk import MARKER, MISS
@@ -73,12 +89,14 @@ from .keys import CODECS, NAMESPACE_RE, canonical, check_namespace, env_digest, 
 
 __all__ = ["CODECS", "MISS", "MARKER", "ENV_DIR", "ENV_OFF", "CacheInfo", "cache_dir", "enabled", "set_enabled", "turned_off",
            "fingerprint", "key_digest", "usable_folder", "load", "store", "get_or_compute", "persistent", "info", "clear",
-           "stats"]
+           "stats", "ENV_MAX", "max_bytes", "prune"]
 
 #: environment variable naming the cache folder
 ENV_DIR = "SMIB_ANALYSIS_CACHE_DIR"
 #: environment variable that turns the cache off (``1``, ``true``, ``yes``, ``on``)
 ENV_OFF = "SMIB_ANALYSIS_NO_CACHE"
+#: environment variable giving the size cap in MB (10^6 bytes; default :data:`smib_analysis.bounds.CACHE_MAX_MB`)
+ENV_MAX = "SMIB_ANALYSIS_CACHE_MAX_MB"
 _TRUE = {"1", "true", "yes", "on"}
 _state = {"enabled": None}  # None: follow ENV_OFF; True/False: set by set_enabled
 
@@ -159,6 +177,23 @@ def usable_folder() -> Path | None:
     return None if _disk.prepare(folder) else folder
 
 
+def max_bytes(max_mb=None) -> int:
+    """The cache's size cap in bytes: ``max_mb`` (MB, 10^6 bytes), else ``$SMIB_ANALYSIS_CACHE_MAX_MB``, else
+    :data:`smib_analysis.bounds.CACHE_MAX_MB`.
+
+    Raises
+    ------
+    SmibInputError
+        A value that is not a number of MB in ``[0, MAX_CACHE_MAX_MB]``.
+    """
+    if max_mb is None:
+        raw = os.environ.get(ENV_MAX, "").strip()
+        if not raw:
+            return int(bounds.CACHE_MAX_MB * 1e6)
+        return int(bounds.check_cache_max_mb(ENV_MAX, raw) * 1e6)
+    return int(bounds.check_cache_max_mb("max_mb", max_mb) * 1e6)
+
+
 def key_digest(namespace: str, key_parts, *, codec: str = "pickle", versions=()) -> str:
     """The sha256 (hex) of the full key: the entry is the file ``<digest>.bin``."""
     return hashlib.sha256(make_key(namespace, key_parts, codec, versions)).hexdigest()
@@ -171,7 +206,21 @@ def _path(namespace: str, key: bytes) -> Path | None:
     folder = cache_dir()
     if _disk.prepare(folder):
         return None
+    max_bytes()  # a bad cap is the user's one-line error before any work, not after it
     return _disk.entry_path(folder, namespace, env_digest(), key)
+
+
+_USAGE: dict[str, int] = {}  # cache folder -> this process's running estimate of its size (bytes)
+
+
+def _written(path: Path, nbytes: int) -> None:
+    """Keep the cache under its cap after ``nbytes`` were written to the entry ``path`` (module notes)."""
+    folder = path.parents[2]
+    estimate = _USAGE.get(str(folder))
+    estimate = _disk.folder_bytes(folder, NAMESPACE_RE) if estimate is None else estimate + nbytes
+    if estimate > max_bytes():
+        estimate = prune()[2]
+    _USAGE[str(folder)] = estimate
 
 
 def load(namespace: str, key_parts, *, codec: str = "pickle", versions=()):
@@ -187,7 +236,11 @@ def store(namespace: str, key_parts, value, *, codec: str = "pickle", versions=(
     """Store ``value``; ``True`` when written (``False``: the cache off or the folder not writable)."""
     key = make_key(namespace, key_parts, codec, versions)
     path = _path(namespace, key)
-    return path is not None and _disk.write_entry(path, key, CODECS[codec][0](value))
+    payload = None if path is None else CODECS[codec][0](value)
+    if path is None or not _disk.write_entry(path, key, payload):
+        return False
+    _written(path, len(key) + len(payload))
+    return True
 
 
 def get_or_compute(namespace: str, key_parts, compute: Callable[[], Any], *, codec: str = "pickle",
@@ -224,8 +277,8 @@ def get_or_compute(namespace: str, key_parts, compute: Callable[[], Any], *, cod
     if path is None and codec != "json":
         return value
     payload = encode(value)
-    if path is not None:
-        _disk.write_entry(path, key, payload)
+    if path is not None and _disk.write_entry(path, key, payload):
+        _written(path, len(key) + len(payload))
     return decode(payload) if codec == "json" else value
 
 
@@ -342,18 +395,81 @@ def clear(namespace: str | None = None, *, stale_only: bool = False) -> tuple[in
             continue
         if _disk.ENTRY_RE.match(path.name) or _disk.MODULE_RE.match(path.name):
             count, size = count + 1, size + n
-        env = path.parent.parent if path.parent.name == "__pycache__" else path.parent
+        _tidy(path)
+    return count, size
+
+
+def _tidy(path: Path) -> None:
+    """After ``path`` was deleted: its folder's index when nothing it records is left, then empty folders."""
+    env = path.parent.parent if path.parent.name == "__pycache__" else path.parent
+    try:
+        if os.listdir(env) == [_disk.INDEX]:  # nothing left that the index records: the index goes too
+            os.unlink(env / _disk.INDEX)
+    except OSError:
+        pass
+    for empty in (path.parent, path.parent.parent, path.parent.parent.parent):
         try:
-            if os.listdir(env) == [_disk.INDEX]:  # nothing left that the index records: the index goes too
-                os.unlink(env / _disk.INDEX)
+            os.rmdir(empty)  # only succeeds when empty
         except OSError:
             pass
-        for empty in (path.parent, path.parent.parent, path.parent.parent.parent):
+
+
+def prune(max_mb=None) -> tuple[int, int, int]:
+    """Evict the package's entries, stale first then least recently used, until the cache fits its cap.
+
+    What may go and in which order: see the module notes (Size cap).  The total counted is every
+    file :func:`smib_analysis.cache.disk.scan` proves the package's.
+
+    Parameters
+    ----------
+    max_mb : float, optional
+        The cap in MB (10^6 bytes); default :func:`max_bytes` (``$SMIB_ANALYSIS_CACHE_MAX_MB`` or
+        :data:`smib_analysis.bounds.CACHE_MAX_MB`).
+
+    Returns
+    -------
+    (int, int, int)
+        Entries (and generated modules) evicted, the bytes freed, the bytes left.
+
+    Raises
+    ------
+    SmibInputError
+        A bad ``max_mb`` or ``$SMIB_ANALYSIS_CACHE_MAX_MB``.
+    """
+    cap = max_bytes(max_mb)
+    folder = cache_dir()
+    if not folder.is_dir():
+        return 0, 0, 0
+    total = 0
+    units: dict[Path, dict] = {}  # an entry, or a stale module with its __pycache__ files
+    for _ns, stale, path in list(_disk.scan(folder, NAMESPACE_RE, env_digest())):
+        try:
+            st = path.stat()
+        except OSError:
+            continue
+        total += st.st_size
+        if _disk.ENTRY_RE.match(path.name) or (stale and _disk.MODULE_RE.match(path.name)):
+            unit = path
+        elif stale and path.parent.name == "__pycache__":
+            unit = path.parent.parent / (path.name[:65] + ".py")
+        else:
+            continue
+        u = units.setdefault(unit, {"stale": stale, "used": 0.0, "paths": []})
+        u["paths"].append((path, st.st_size))
+        u["used"] = max(u["used"], st.st_mtime)
+    count = freed = 0
+    for u in sorted(units.values(), key=lambda u: (not u["stale"], u["used"])):
+        if total <= cap:
+            break
+        for i, (path, n) in enumerate(u["paths"]):
             try:
-                os.rmdir(empty)  # only succeeds when empty
-            except OSError:
-                pass
-    return count, size
+                os.unlink(path)
+            except OSError:  # gone already (another process), or refused
+                continue
+            count += i == 0
+            total, freed = total - n, freed + n
+            _tidy(path)
+    return count, freed, total
 
 
 def stats() -> dict[str, int]:

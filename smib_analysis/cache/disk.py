@@ -14,6 +14,10 @@ created, without a hash) is the cache's own record of what it wrote: :func:`scan
 SHA-256, a temporary file it lists by name, a generated module whose content has the
 SHA-256 its name ``m<sha256>.py`` gives, and the ``__pycache__`` files of such a module.
 A file that merely looks like an entry is never counted nor deleted.
+
+Last use: an entry's modification time.  A hit on an entry last touched more than
+:data:`TOUCH_AFTER` seconds ago sets it to now (:func:`os.utime`; a failure is ignored), so
+``smib_analysis.cache.prune`` evicts the least recently *used* entries, not the oldest written.
 """
 
 from __future__ import annotations
@@ -24,11 +28,12 @@ import logging
 import os
 import re
 import struct
+import time
 from pathlib import Path
 
 __all__ = ["MARKER", "MISS", "STATS", "ENTRY_RE", "MODULE_RE", "check_folder", "prepare", "entry_path", "read_entry",
            "write_entry", "scan", "atomic_write", "read_index", "INDEX", "forget_folders", "recorded_reason",
-           "debug_once"]
+           "debug_once", "TOUCH_AFTER", "folder_bytes"]
 
 #: name of the marker file that identifies a folder the package writes into
 MARKER = ".smib-analysis-cache"
@@ -48,6 +53,9 @@ _TEMP_RE = re.compile(r"\.[0-9a-f]{64}\.\d+\.[0-9a-f]{8}\.tmp\Z")
 _ENV_RE = re.compile(r"[0-9a-f]{16}\Z")
 #: the cache's own record, per ``<namespace>/<env>/`` folder, of every file it wrote there
 INDEX = ".smib-index"
+#: a hit sets the entry's modification time (its last use) when it is older than this (s): one
+#: ``utime`` per entry per hour at most, the resolution of the least-recently-used order
+TOUCH_AFTER = 3600.0
 _MARKER_TEXT = (b"This folder holds the smib-analysis cache; `smib-analysis cache clear` deletes "
                 b"only the entries the package wrote (<namespace>/<env>/<sha256>.bin).\n")
 _log = logging.getLogger("smib_analysis.cache")
@@ -190,7 +198,8 @@ def read_entry(path: Path, key: bytes, decode) -> object:
     try:
         with open(path, "rb") as fh:
             blob = fh.read()
-    except FileNotFoundError:
+            used = os.fstat(fh.fileno()).st_mtime
+    except FileNotFoundError:  # none, or evicted by another process: a plain miss
         return MISS
     except OSError as exc:  # a directory, no permission, an I/O error
         _discard(path, f"unreadable: {exc.__class__.__name__}")
@@ -205,10 +214,16 @@ def read_entry(path: Path, key: bytes, decode) -> object:
         _discard(path, "wrong length, checksum or key")
         return MISS
     try:
-        return decode(body[klen:])
+        value = decode(body[klen:])
     except Exception as exc:  # noqa: BLE001 - whatever fails to decode is recomputed, never trusted
         _discard(path, f"cannot decode: {exc.__class__.__name__}")
         return MISS
+    if time.time() - used > TOUCH_AFTER:
+        try:
+            os.utime(path)  # its last use, for the least-recently-used eviction
+        except OSError:  # a read-only folder, or evicted meanwhile
+            pass
+    return value
 
 
 def write_entry(path: Path, key: bytes, payload: bytes) -> bool:
@@ -268,3 +283,25 @@ def scan(folder: Path, namespace_re: re.Pattern, current_env: str, namespace: st
                 if _MODULE_CACHE_RE.match(name) and name[:65] in modules and (pyc / name).is_file() \
                         and not (pyc / name).is_symlink():
                     yield ns, env != current_env, pyc / name
+
+
+def folder_bytes(folder: Path, namespace_re: re.Pattern) -> int:
+    """Bytes of the files in ``folder`` named like the package's (entries, temporary files, generated modules
+    and their ``__pycache__`` files), without proving them (no hashing: a cheap upper bound of what
+    :func:`scan` counts; ``0`` without the marker)."""
+    if not (folder / MARKER).is_file():
+        return 0
+    total = 0
+    for ns in _listdir(folder):
+        if not namespace_re.match(ns):
+            continue
+        for env in (e for e in _listdir(folder / ns) if _ENV_RE.match(e)):
+            for sub, pats in (("", (ENTRY_RE, MODULE_RE, _TEMP_RE)), ("__pycache__", (_MODULE_CACHE_RE,))):
+                try:
+                    with os.scandir(folder / ns / env / sub) as it:
+                        for e in it:
+                            if any(p.match(e.name) for p in pats) and e.is_file(follow_symlinks=False):
+                                total += e.stat(follow_symlinks=False).st_size
+                except OSError:
+                    continue
+    return total

@@ -1,9 +1,12 @@
-"""``smib-analysis cache``: show (``info``, the default) or empty (``clear``) the persistent cache of derivations.
+"""``smib-analysis cache``: show (``info``, the default), empty (``clear``) or shrink (``prune``) the persistent cache.
 
 ``info --json`` prints ``{"folder", "enabled", "reason", "marker", "namespaces": {name: {"entries",
 "bytes", "stale_entries", "stale_bytes"}}, "entries", "bytes"}`` (sizes in bytes; stale entries were
 written by another version or checkout).  ``clear`` deletes only the entries the package wrote
 (``--namespace NS`` one namespace, ``--stale`` only stale entries) and prints what it removed.
+``prune [--max-mb N]`` evicts entries the package wrote, stale first then least recently used, until the
+cache holds at most N MB (10^6 bytes; default ``$SMIB_ANALYSIS_CACHE_MAX_MB`` or 1000 MB), and prints what it
+removed (:func:`smib_analysis.cache.prune`; the cache also does this by itself after writes).
 See :mod:`smib_analysis.cache` for the folder, the keys and ``SMIB_ANALYSIS_CACHE_DIR``.
 """
 
@@ -15,16 +18,19 @@ __all__ = ["register", "run", "ACTIONS"]
 
 
 def register(subparsers) -> None:
-    """Add the ``cache`` sub-command with its ``info`` and ``clear`` actions."""
-    p = subparsers.add_parser("cache", help="show or clear the persistent cache of symbolic derivations",
-                              description="Show (info, the default) or empty (clear) the persistent cache of "
-                                          "symbolic derivations.")
+    """Add the ``cache`` sub-command with its ``info``, ``clear`` and ``prune`` actions."""
+    p = subparsers.add_parser("cache", help="show, clear or prune the persistent cache of symbolic derivations",
+                              description="Show (info, the default), empty (clear) or shrink to a size cap (prune) "
+                                          "the persistent cache of symbolic derivations.")
     actions = p.add_subparsers(dest="action", metavar="ACTION", parser_class=type(p))
     pi = actions.add_parser("info", help="folder, entries and bytes per namespace")
     O.add_outputs(pi)
     pc = actions.add_parser("clear", help="delete the entries the package wrote (nothing else)")
     pc.add_argument("--namespace", default=None, help="only this namespace (e.g. model)")
     pc.add_argument("--stale", action="store_true", help="only entries of other versions or checkouts")
+    pp = actions.add_parser("prune", help="evict the least recently used entries until the cache fits a size cap")
+    pp.add_argument("--max-mb", default=None, metavar="N",
+                    help="the cap in MB (10^6 bytes; default $SMIB_ANALYSIS_CACHE_MAX_MB or 1000)")
     p.set_defaults(func=run, action="info", json=None)  # plain `smib-analysis cache`: info
 
 
@@ -66,10 +72,19 @@ def _clear(args) -> int:
     return 0
 
 
+def _prune(args) -> int:
+    from ..cache import cache_dir, max_bytes, prune
+
+    cap = max_bytes(args.max_mb)  # checked (one line, exit 2) before anything is touched
+    n, freed, left = prune(args.max_mb)
+    print(f"removed {n} entries ({_size(freed)}) from {cache_dir()}; {_size(left)} left (cap {_size(cap)})")
+    return 0
+
+
 #: action name -> handler
-ACTIONS = {"info": _info, "clear": _clear}
+ACTIONS = {"info": _info, "clear": _clear, "prune": _prune}
 
 
 def run(args) -> int:
-    """Run ``cache info`` or ``cache clear``; returns 0."""
+    """Run ``cache info``, ``cache clear`` or ``cache prune``; returns 0."""
     return ACTIONS[args.action](args)
