@@ -248,6 +248,8 @@ README_LIMITS = {
     "MIN_MAX_STEP": 1e-6, "NFEV_BUDGET_FLOOR": 200_000, "NFEV_PER_SECOND": 20_000,
     "MAX_PARAMETER": 1e6, "MIN_POSITIVE_PARAMETER": 1e-6, "MAX_WORKERS": 64, "MAX_INPUT_BYTES": 1024 * 1024,
     "MAX_SIMULATE_CONTROLLERS": 8,
+    "CACHE_MAX_MB": 1000.0,
+    "MAX_CACHE_MAX_MB": 1e9,
 }
 
 
@@ -268,3 +270,12 @@ def test_evaluation_budget_formula():
     # max(200 000, 20 000 x t_end / s): the floor holds up to t_end = 10 s
     assert bounds.nfev_budget(0.5) == 200_000 and bounds.nfev_budget(10.0) == 200_000
     assert bounds.nfev_budget(11.0) == 220_000 and bounds.nfev_budget(3600.0) == 72_000_000
+
+
+def test_cache_cap_accepts_megabytes_and_refuses_the_rest():
+    from smib_analysis.bounds import CACHE_MAX_MB, MAX_CACHE_MAX_MB, check_cache_max_mb
+    assert check_cache_max_mb("cap", " 0.5 ") == 0.5 and check_cache_max_mb("cap", 0) == 0.0
+    assert check_cache_max_mb("cap", MAX_CACHE_MAX_MB) == 1e9 and CACHE_MAX_MB == 1000.0
+    for bad in ("", "abc", "-1", "nan", "inf", "1e10", -1e-9, True, None, float("nan"), 1e9 * (1 + 1e-15)):
+        with pytest.raises(SmibInputError, match="MB"):
+            check_cache_max_mb("cap", bad)

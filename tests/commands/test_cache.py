@@ -66,3 +66,39 @@ def test_no_cache_sets_the_environment_for_the_workers_during_the_call(monkeypat
     with cache.turned_off():
         assert os.environ[cache.ENV_OFF] == "1" and not cache.enabled()
     assert cache.ENV_OFF not in os.environ
+
+
+def test_cli_cache_prune_prints_what_it_removed(cache_folder, capsys):
+    for k in range(3):
+        cache.store("t", k, b"v" * 10_000, codec="bytes")
+    sizes = sum(p.stat().st_size for p in cache_folder.rglob("*.bin"))
+    assert main(["cache", "prune"]) == 0 and "removed 0 entries" in capsys.readouterr().out  # under 1000 MB
+    assert main(["cache", "prune", "--max-mb", "0"]) == 0
+    out = capsys.readouterr().out
+    assert f"removed 3 entries ({sizes / 1e3:.1f} kB)" in out and "0 B left" in out
+    assert list(cache_folder.rglob("*.bin")) == [] and (cache_folder / cache.MARKER).is_file()
+
+
+def test_cli_a_bad_cache_cap_is_one_line_exit_2(cache_folder, monkeypatch, capsys):
+    cache.store("t", "k", "v")
+    for argv, env in ((["cache", "prune", "--max-mb", "-3"], None), (["cache", "prune", "--max-mb", "big"], None),
+                      (["cache", "prune"], "1e12"), (["cache", "clear"], None)):
+        if env is not None:
+            monkeypatch.setenv(cache.ENV_MAX, env)
+        code = main(argv)
+        err = capsys.readouterr().err
+        if argv[1] == "clear":  # clear ignores the cap
+            assert code == 0
+            continue
+        assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+        assert ("max_mb" if env is None else cache.ENV_MAX) in err
+
+
+def test_cli_a_bad_cache_cap_stops_a_command_with_one_line(cache_folder, tmp_path):
+    import subprocess
+    import sys
+    env = {**os.environ, cache.ENV_MAX: "lots", cache.ENV_DIR: str(cache_folder)}
+    r = subprocess.run([sys.executable, "-m", "smib_analysis.cli", "simulate", "--case", "1", "--csv",
+                        str(tmp_path / "out.csv")], capture_output=True, text=True, env=env, timeout=300)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and cache.ENV_MAX in r.stderr, r.stderr
+    assert not (tmp_path / "out.csv").exists() and list(cache_folder.rglob("*.bin")) == []
