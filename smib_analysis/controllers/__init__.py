@@ -19,7 +19,7 @@ from .linear import Conventional, LinearisedBacksteppingLike, Lqr
 __all__ = ["REGISTRY", "OPEN_LOOP", "get_controller", "available_controllers", "Controller", "Gains",
            "BacksteppingLike", "BacksteppingLikeGains", "Backstepping", "BacksteppingConsistent",
            "BacksteppingGains", "ImmersionInvariance", "IIGains", "UserController", "Design", "load_controller",
-           "known_controllers", "resolve_controller_name", "lookup",
+           "unregister_controller", "known_controllers", "resolve_controller_name", "lookup",
            "OPEN_LOOP"]
 
 #: the baseline every command accepts beside the registry: no controller, the constant inputs of x_e
@@ -57,6 +57,13 @@ def load_controller(spec: str) -> type:
     """
     from .plugins import load_controller as load
     return load(spec)
+
+
+def unregister_controller(name: str) -> None:
+    """Forget the user controller ``name`` in this process (:func:`.plugins.unregister_controller`); a built-in
+    name is refused (:class:`~smib_analysis.errors.SmibInputError`)."""
+    from .plugins import unregister_controller as unregister
+    unregister(name)
 
 
 def resolve_controller_name(text: str) -> str:

@@ -44,7 +44,7 @@ from .usercode import describe_class, user_call
 
 __all__ = ["ENTRY_POINT_GROUP", "ControllerRef", "parse_spec", "load_controller", "resolve", "controller_class",
            "spec_of", "user_controller_names", "installed_plugins", "rebuild_controller", "is_user_controller",
-           "SPEC_HELP"]
+           "unregister_controller", "SPEC_HELP"]
 
 #: the entry-point group of installed controller plug-ins
 ENTRY_POINT_GROUP = "smib_analysis.controllers"
@@ -97,6 +97,12 @@ def parse_spec(text) -> tuple:
     return "name", text, None
 
 
+def _file_module(path: str) -> str:
+    """The module name a controller file is imported under (see the module notes)."""
+    stem = re.sub(r"\W", "_", os.path.splitext(os.path.basename(path))[0])
+    return f"smib_user_{stem}_{hashlib.sha256(path.encode('utf-8')).hexdigest()[:12]}"
+
+
 def _import_file(path: str, spec_text: str):
     try:
         st = os.stat(path)
@@ -106,8 +112,7 @@ def _import_file(path: str, spec_text: str):
         raise SmibInputError("controller file", path, "a regular file (not a folder, FIFO or device)")
     if st.st_size > bounds.MAX_INPUT_BYTES:
         raise SmibInputError("controller file", path, f"a file of at most {bounds.MAX_INPUT_BYTES} bytes")
-    stem = re.sub(r"\W", "_", os.path.splitext(os.path.basename(path))[0])
-    name = f"smib_user_{stem}_{hashlib.sha256(path.encode('utf-8')).hexdigest()[:12]}"
+    name = _file_module(path)
     if name in sys.modules:
         return sys.modules[name]
     def execute(run, mod):
@@ -240,6 +245,35 @@ def controller_class(name) -> type:
         raise SmibInputError("controller", name, SPEC_HELP)
     spec = _SPECS[name]
     return _CLASSES[spec] if spec in _CLASSES else load_controller(spec)
+
+
+def unregister_controller(name) -> None:
+    """Forget the user controller ``name`` in this process (the inverse of :func:`load_controller`).
+
+    Its name is free again: loading the same spec imports the file afresh (an edited file gives its new
+    law), and another class may take the name.  A controller instance or :class:`ControllerRef` that is
+    still held elsewhere stays usable: unpickled or resolved, it registers its spec again.  A module
+    spec's module stays imported (it is the user's; only this registry forgets it).
+
+    Raises
+    ------
+    SmibInputError
+        ``name`` is a built-in controller (the registry's or ``"open_loop"``), or no user controller
+        registered in this process.
+    """
+    from . import REGISTRY
+    if isinstance(name, str) and (name in REGISTRY or name == "open_loop"):
+        raise SmibInputError("controller", name, "the name of a user controller (the built-in controllers "
+                                                 "cannot be unregistered)")
+    if not is_user_controller(name):
+        raise SmibInputError("controller", name, "one of the user controllers registered in this process ("
+                             + (", ".join(map(repr, map(str, _SPECS))) or "none") + ")")
+    spec = _SPECS.pop(str(name))
+    _REFS.pop(str(name), None)
+    _CLASSES.pop(spec, None)
+    kind, target, _ = parse_spec(spec)
+    if kind == "file":  # the package's own module name for the file: a later load imports it again
+        sys.modules.pop(_file_module(target), None)
 
 
 def spec_of(cls) -> str | None:

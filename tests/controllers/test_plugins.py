@@ -201,3 +201,38 @@ def test_a_file_controller_runs_on_dask_spawn_workers(tmp_path):
     with Executor("dask", workers=1) as ex:
         remote = robustness_study([name], n=2, seed=3, cases=("2",), executor=ex, quiet=True)
     assert remote.to_csv() == local.to_csv() and "pss_avr" in remote.to_csv()
+
+
+def test_unregister_frees_the_name_and_reimports_an_edited_file(tmp_path):
+    from smib_analysis.controllers import unregister_controller
+    name = f"unreg_{uuid.uuid4().hex[:6]}"
+    spec = write_controller(tmp_path, GOOD, name=name)
+    first = load_controller(spec)
+    assert plugins.is_user_controller(name) and name in known_controllers()
+    unregister_controller(name)
+    assert not plugins.is_user_controller(name) and name not in known_controllers()
+    with pytest.raises(SmibInputError, match="registry name"):
+        plugins.controller_class(name)
+    with pytest.raises(SmibInputError, match="one of"):
+        get_controller(name)
+    path = spec.split(":")[0]
+    with open(path, "a") as fh:
+        fh.write("\nEDITED = True\n")
+    again = load_controller(spec)  # imported afresh: a new class from the edited file
+    assert again is not first and again.name == name and __import__("sys").modules[again.__module__].EDITED
+    assert type(get_controller(name)) is again
+    unregister_controller(name)
+    other = load_controller(write_controller(tmp_path, GOOD, name=name))  # another file may take the name now
+    assert other.name == name and plugins.controller_class(name) is other
+    unregister_controller(name)
+
+
+@pytest.mark.parametrize("name", ["lqr", "open_loop", "no_such_law", 3, None])
+def test_unregister_refuses_builtins_and_unknown_names_with_one_line(name):
+    from smib_analysis.controllers import REGISTRY, unregister_controller
+    n = len(REGISTRY)
+    with pytest.raises(SmibInputError) as info:
+        unregister_controller(name)
+    text = str(info.value)
+    assert "\n" not in text and ("built-in" in text) == (name in ("lqr", "open_loop"))
+    assert len(REGISTRY) == n and ("lqr" not in REGISTRY or REGISTRY["lqr"] is not None)
