@@ -25,11 +25,12 @@ import numpy as np
 import sympy as sp
 
 from .. import choices as C
+from .. import symbols as S
 from ..errors import check_real
 from . import two_area_model as TM
 
 __all__ = ["AvrPssGains", "KUNDUR_AVR_PSS", "terminal_voltage", "terminal_voltage_function", "terminal_voltage_jacobian",
-           "avr_pss_closed_loop"]
+           "avr_pss_closed_loop", "AVR_PSS_STATES", "avr_pss_dynamics", "AvrPssLaw"]
 _CODEGEN_FORMAT = 1
 
 
@@ -144,3 +145,82 @@ def avr_pss_closed_loop(system, gains: AvrPssGains = KUNDUR_AVR_PSS):
     outlist = [f"plant.w_{i}" for i in range(1, n + 1)]
     return control.interconnect([plant] + ctls, connections=conns, inplist=inplist, outlist=outlist,
                                 name="two-area AVR+PSS")
+
+
+# ------------------------------------------------------------------ the nonlinear AVR + PSS for the engines
+#: states of one machine's nonlinear AVR + PSS (:func:`avr_pss_dynamics`): washout, two lead-lags, exciter
+AVR_PSS_STATES = 4
+
+
+@lru_cache(maxsize=None)
+def avr_pss_dynamics(n: int, convention: str = C.DEFAULT_CONVENTION) -> tuple:
+    """Every machine's AVR + PSS of the module docstring, nonlinear (the measured ``|V_ti|``), symbolic.
+
+    Per machine ``i`` (a realisation of the same transfer functions): with ``u_i = K_STAB dw_i``,
+    ``dw_i = (omega_i - omega_s)/omega_s`` (pu),
+
+    * washout ``dq_w/dt = (u_i - q_w)/T_w``, output ``o_1 = u_i - q_w`` (``s T_w/(1 + s T_w)``);
+    * lead-lag ``dq_1/dt = (o_1 - q_1)/T2``, ``o_2 = (T1/T2) o_1 + (1 - T1/T2) q_1`` (``(1 + s T1)/(1 + s T2)``);
+    * lead-lag ``dq_2/dt = (o_2 - q_2)/T4``, ``v_si = (T3/T4) o_2 + (1 - T3/T4) q_2`` (pu);
+    * exciter ``dz_f/dt = (K_A (V_ref,i - |V_ti| + v_si) - z_f)/T_R`` (pu/s); ``u_fi = u_fie + z_f``.
+
+    Returns
+    -------
+    tuple
+        ``(states, derivatives, du_f, k)``: the ``4 n`` controller states (machine by machine: ``q_w``, ``q_1``,
+        ``q_2``, ``z_f``), their derivatives, the ``n`` field-voltage additions ``z_f`` (pu) and the symbols
+        of the settings ``(K_A, T_R, K_STAB, T_w, T1, T2, T3, T4, V_ref,1..n, r_a1..n)`` (values:
+        :attr:`AvrPssLaw.extra`).
+    """
+    y = TM.symbols_for(n)
+    vt, ra = terminal_voltage(n, convention)
+    ka, tr, ks, tw, t1, t2, t3, t4 = sp.symbols("avr_K_A avr_T_R pss_K_STAB pss_T_w pss_T1 pss_T2 pss_T3 pss_T4",
+                                                real=True, positive=True)
+    vref = sp.symbols(f"avr_V_ref1:{n + 1}", real=True, positive=True)
+    states, dz, du = [], [], []
+    for i in range(n):
+        qw, q1, q2, zf = sp.symbols(f"pss_qw_{i + 1} pss_q1_{i + 1} pss_q2_{i + 1} avr_zf_{i + 1}", real=True)
+        u = ks * (y.omega[i] - S.omega_s) / S.omega_s
+        o1 = u - qw
+        o2 = t1 / t2 * o1 + (1 - t1 / t2) * q1
+        vs = t3 / t4 * o2 + (1 - t3 / t4) * q2
+        states += [qw, q1, q2, zf]
+        dz += [(u - qw) / tw, (o1 - q1) / t2, (o2 - q2) / t4, (ka * (vref[i] - vt[i] + vs) - zf) / tr]
+        du.append(zf)
+    return tuple(states), tuple(dz), tuple(du), (ka, tr, ks, tw, t1, t2, t3, t4) + vref + tuple(ra)
+
+
+@dataclasses.dataclass(frozen=True)
+class AvrPssLaw:
+    """The nonlinear AVR + PSS of every machine (:func:`avr_pss_dynamics`) as the controller of a
+    :class:`~.two_area_loop.TwoAreaLoop` (the compiled lanes integrate its ``4 n`` states with the plant's).
+
+    Parameters
+    ----------
+    system : TwoAreaSystem
+    gains : AvrPssGains
+        Default :data:`KUNDUR_AVR_PSS`; ``V_ref,i`` is the equilibrium's ``|V_ti|`` (pu), so ``x_e`` is kept.
+    """
+
+    system: object
+    gains: AvrPssGains = KUNDUR_AVR_PSS
+
+    name = "avr-pss"
+    label = "AVR + PSS"
+
+    @property
+    def n_states(self) -> int:
+        """The controller's states (``4 n``), integrated after the plant's."""
+        return AVR_PSS_STATES * self.system.n
+
+    def codegen_key(self) -> dict:
+        """What the generated kernel depends on besides the system (the settings are run-time values)."""
+        return {"avr-pss": AVR_PSS_STATES}
+
+    @property
+    def extra(self) -> np.ndarray:
+        """Values of the settings' symbols of :func:`avr_pss_dynamics` (s, pu)."""
+        s, g = self.system, self.gains
+        vref = terminal_voltage_function(s)(s.equilibrium["x"], s.parameter_vector())
+        return np.concatenate([[g.K_A, g.T_R, g.K_STAB, g.T_w, g.T1, g.T2, g.T3, g.T4], vref,
+                               np.asarray(s.case.gen["ra"], float)])

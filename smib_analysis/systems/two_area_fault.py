@@ -48,14 +48,10 @@ MAX_NFEV = 60_000
 RECLOSE_DELAY = 0.5
 #: fault instant (s), as the SMIB's CCT
 T_FAULT = 0.5
-#: integrator and tolerances of the fault runs (atol in rad, rad/s, pu)
-RUN_METHOD = "LSODA"
-RUN_RTOL = 1e-6
-RUN_ATOL = 1e-8
-
-
-class _Budget(Exception):
-    pass
+#: integrator and tolerances of the fault runs (atol in rad, rad/s, pu): the compiled Dormand-Prince lane
+RUN_METHOD = C.COMPILED_METHODS[0]
+RUN_RTOL = 1e-8
+RUN_ATOL = 1e-10
 
 
 @dataclass(frozen=True)
@@ -117,79 +113,22 @@ def fault_scenario(system, t_clear: float, reclose: bool, *, t_fault: float = T_
 
 
 # ------------------------------------------------------------------ closed-loop models
-class _Model:
-    """``rhs(y, pp)`` of a closed loop in ``y = (delta, omega - omega_s, E, B_L, controller states)``."""
-
-    def __init__(self, system, name, measurement):
-        self.system, self.name, self.measurement = system, name, measurement
-        n = system.n
-        self._shift = np.zeros(len(system.symbols.states))
-        self._shift[n:2 * n] = system.omega_s
-        self._u0 = np.array(system.equilibrium["u"], float)
-        self._rhs = system.kernel.rhs
-        self.n_extra = 0
-        self._law = None
-        if name.startswith("decentralised"):
-            from .two_area_control import DecentralisedLaw16
-            opts = {"reference": "machine", "ref_machine": 1} if name.endswith("ref1") else {}
-            self._law = DecentralisedLaw16(system, measurement=measurement, **opts)
-            self._kl, self._extra = self._law.kernel.law, self._law.extra
-        elif name == "avr-pss":
-            self._avr_pss()
-
-    def _avr_pss(self):
-        import control
-
-        from .two_area_baseline import KUNDUR_AVR_PSS, terminal_voltage_function
-        s, g, n = self.system, KUNDUR_AVR_PSS, self.system.n
-        sv = control.tf("s")
-        pss = g.K_STAB * (sv * g.T_w / (1 + sv * g.T_w)) * (1 + sv * g.T1) / (1 + sv * g.T2) \
-            * (1 + sv * g.T3) / (1 + sv * g.T4) / s.omega_s
-        ss = control.ss(pss)
-        self._pa, self._pb = np.asarray(ss.A, float), np.asarray(ss.B, float).ravel()
-        self._pc, self._pd = np.asarray(ss.C, float).ravel(), float(np.asarray(ss.D).ravel()[0])
-        self._np = self._pa.shape[0]
-        self._ka, self._tr = g.K_A, g.T_R
-        self._vt = terminal_voltage_function(s)
-        self._vref = self._vt(s.equilibrium["x"], s.parameter_vector())
-        self.n_extra = n * (self._np + 1)
-
-    def y0(self) -> np.ndarray:
-        s = self.system
-        y = np.concatenate([s.equilibrium["x"], np.zeros(self.n_extra)])
-        y[s.n:2 * s.n] -= s.omega_s
-        return y
-
-    def rhs(self, y, pp):
-        s, n = self.system, self.system.n
-        ns = len(self._shift)
-        x = y[:ns] + self._shift
-        u = self._u0.copy()
-        if self._law is not None:
-            v = self._kl(x, pp, self._extra)
-            u[:n], u[-1] = v[:n], v[n]
-            return np.asarray(self._rhs(x, u, pp), float)
-        if self.n_extra == 0:
-            return np.asarray(self._rhs(x, u, pp), float)
-        z = y[ns:].reshape(n, self._np + 1)
-        dw = x[n:2 * n] - s.omega_s
-        vt = self._vt(x, pp)
-        dz = np.empty_like(z)
-        for i in range(n):
-            q = z[i, :self._np]
-            vs = self._pc @ q + self._pd * dw[i]
-            dz[i, :self._np] = self._pa @ q + self._pb * dw[i]
-            dz[i, -1] = (self._ka * (self._vref[i] - vt[i] + vs) - z[i, -1]) / self._tr
-        u[:n] += z[:, -1]
-        return np.concatenate([np.asarray(self._rhs(x, u, pp), float), dz.ravel()])
-
-
-def closed_loop_model(system, controller: str, measurement: str = C.DEFAULT_MEASUREMENT) -> _Model:
-    """The closed loop of ``controller`` (:data:`FAULT_CONTROLLERS`) on ``system`` under ``measurement``
-    (:data:`smib_analysis.choices.MEASUREMENTS`; read by the decentralised law only)."""
+def closed_loop_model(system, controller: str, measurement: str = C.DEFAULT_MEASUREMENT):
+    """The :class:`~.two_area_loop.TwoAreaLoop` of ``controller`` (:data:`FAULT_CONTROLLERS`) on ``system`` under
+    ``measurement`` (:data:`smib_analysis.choices.MEASUREMENTS`; read by the decentralised law only): the open
+    loop, the nonlinear AVR + PSS (:class:`.two_area_baseline.AvrPssLaw`, its ``4 n`` states integrated with the
+    plant's) or the decentralised law (16) (:class:`.two_area_control.DecentralisedLaw16`)."""
+    from .two_area_loop import CONTROLLERS, TwoAreaLoop
     check_choice("controller", controller, FAULT_CONTROLLERS)
     check_choice("measurement", measurement, C.MEASUREMENTS)
-    return _Model(system, controller, measurement)
+    if controller == "avr-pss":
+        from .two_area_baseline import AvrPssLaw
+        return TwoAreaLoop(system, AvrPssLaw(system), controller)
+    opts = CONTROLLERS[controller]
+    if opts is None:
+        return TwoAreaLoop(system, None, controller)
+    from .two_area_control import DecentralisedLaw16
+    return TwoAreaLoop(system, DecentralisedLaw16(system, measurement=measurement, **opts), controller)
 
 
 def x_e_stable(system, controller: str) -> tuple:
@@ -201,73 +140,34 @@ def x_e_stable(system, controller: str) -> tuple:
 
 
 # ------------------------------------------------------------------ runs
+#: the compiled lane's stop statuses -> :attr:`FaultRun.status`
+_STATUS = {"ok": "ok", "lost_synchronism": "slip"}
+
+
 def simulate_fault(system, controller: str, t_clear: float, reclose: bool, *,
                    measurement: str = C.DEFAULT_MEASUREMENT, settle: float = 10.0, dt_out: float | None = 0.01,
-                   rtol: float = RUN_RTOL, atol: float = RUN_ATOL, max_nfev: int = MAX_NFEV, model=None) -> FaultRun:
+                   rtol: float = RUN_RTOL, atol: float = RUN_ATOL, max_nfev: int = MAX_NFEV, model=None,
+                   method: str = RUN_METHOD) -> FaultRun:
     """Integrate ``controller``'s closed loop from ``x_e`` through :func:`fault_scenario` (module docstring).
 
-    ``dt_out`` (s): the output grid (``None``: the stage ends only, for the CCT's verdicts).
+    ``dt_out`` (s): the output grid (``None``: the stage ends only, for the CCT's verdicts); ``rtol``, ``atol``
+    (rad, rad/s, pu) and ``max_nfev`` (right-hand-side evaluations) of the lane; ``model`` a
+    :func:`closed_loop_model` to reuse (its compiled kernel); ``method`` :data:`RUN_METHOD` (the compiled lane)
+    or a SciPy method of the event-located lane (the same loop, stop tests and stages).
     """
-    from scipy.integrate import solve_ivp
-    m = closed_loop_model(system, controller, measurement) if model is None else model
+    from .two_area_tds import run_loop
+    loop = closed_loop_model(system, controller, measurement) if model is None else model
     sc = fault_scenario(system, t_clear, reclose, settle=settle)
-    n = system.n
+    n, ns = system.n, len(system.symbols.states)
+    run = run_loop(loop, sc, rtol=rtol, atol=atol, method=method, t_out=[0.0] if dt_out is None else None,
+                   dt_out=0.01 if dt_out is None else dt_out, voltages=False, max_nfev=max_nfev)
+    status = _STATUS.get(run.status, "failed")
+    x = np.array(run.x[:, :ns], float)
     w = np.asarray(system.case.gen["M"], float)
-    w = w / w.sum()
-    ns = len(system.symbols.states)
-    count = {"nfev": 0}
-
-    def slip(t, y):
-        d = y[:n]
-        return SLIP_ANGLE - np.max(np.abs(d - d @ w))
-    slip.terminal, slip.direction = True, -1
-    ends = sc.times[1:] + (sc.t_end,)
-    y = m.y0()
-    ts, xs = [np.array([0.0])], [y[None, :ns].copy()]
-    status, message, t_stop = "ok", "reached t_end", sc.t_end
-    for t0, t1, st in zip(sc.times, ends, sc.stages):
-        if t1 <= t0:
-            continue
-        pp = system.parameter_vector(st.out_of_service, {b: 1.0 / z for b, z in st.faults})
-
-        def f(t, yy, pp=pp):
-            count["nfev"] += 1
-            count["t"], count["y"] = t, yy
-            if count["nfev"] > max_nfev:
-                raise _Budget()
-            return m.rhs(yy, pp)
-        grid = None if dt_out is None else np.arange(np.ceil(t0 / dt_out) * dt_out, t1, dt_out)
-        grid = None if grid is None else np.unique(np.concatenate([grid[(grid > t0) & (grid < t1)], [t1]]))
-        try:
-            with np.errstate(all="ignore"):
-                sol = solve_ivp(f, (t0, t1), y, method=RUN_METHOD, rtol=rtol, atol=atol, events=slip,
-                                t_eval=grid if grid is not None else [t1])
-        except _Budget:
-            yl = count["y"]
-            status, message, t_stop = "failed", (f"more than {max_nfev} right-hand-side evaluations in stage "
-                                                 f"{st.name!r} (the law's singular set or a stiff blow-up), stuck at "
-                                                 f"t = {count['t']:.4g} s with max E = {np.max(yl[2 * n:3 * n]):.3g} "
-                                                 f"pu, B_L = {yl[3 * n]:.3g} pu"), float(count["t"])
-            break
-        sy = np.asarray(sol.y, float).reshape(len(y), -1)  # SciPy leaves [] when no t_eval point was reached
-        if sol.status < 0 or not np.all(np.isfinite(sy)):
-            status, message, t_stop = "failed", f"integration failed in stage {st.name!r}: {sol.message}", t0
-            break
-        ts.append(np.asarray(sol.t, float))
-        xs.append(sy[:ns].T)
-        if sol.status == 1:
-            te = float(sol.t_events[0][0])
-            ts.append(np.array([te]))
-            xs.append(sol.y_events[0][:1, :ns])
-            status, message, t_stop = "slip", f"|delta_i - delta_COI| reached pi rad at t = {te:.4g} s", te
-            break
-        y = sy[:, -1].copy()
-    t = np.concatenate(ts)
-    x = np.concatenate(xs)
-    x[:, n:2 * n] += system.omega_s
     d = x[:, :n]
-    coi = np.abs(d - (d @ w)[:, None])
-    return FaultRun(controller, measurement, sc.name, t, x, status, message, float(t_stop), float(coi.max()),
-                    float(np.ptp(x[-1, n:2 * n])), int(count["nfev"]),
-                    {"reclose": bool(reclose), "t_clear": float(t_clear), "method": RUN_METHOD, "rtol": rtol,
-                     "atol": atol, "slip_angle": SLIP_ANGLE})
+    coi = np.abs(d - (d @ w / w.sum())[:, None])
+    t_stop = sc.t_end if status == "ok" else float(run.t[-1])
+    return FaultRun(controller, measurement, sc.name, np.asarray(run.t, float), x, status, run.message, float(t_stop),
+                    float(coi.max()), float(np.ptp(x[-1, n:2 * n])), int(run.nfev),
+                    {"reclose": bool(reclose), "t_clear": float(t_clear), "method": method, "rtol": rtol,
+                     "atol": atol, "slip_angle": SLIP_ANGLE, "max_nfev": int(max_nfev)})

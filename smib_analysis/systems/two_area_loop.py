@@ -44,6 +44,11 @@ _CODEGEN_FORMAT = 2  # 2: the law's signals reading (network or local) and its o
 _KERNEL_SIGNATURE = "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
 
 
+def _has_states(law) -> bool:
+    """Whether ``law`` is a controller with states of its own (the nonlinear AVR + PSS), not a static law."""
+    return law is not None and getattr(law, "n_states", 0) > 0
+
+
 @dataclass(frozen=True)
 class StageSegment:
     """One constant-network interval of a two-area scenario: ``t0`` to ``t1`` (s) under ``stage``."""
@@ -59,13 +64,18 @@ class _MathFunctions:
     def __init__(self, loop):
         s = loop.system
         self._rhs = s.kernel.rhs
-        self._law = None if loop.law is None else loop.law.kernel.law
+        self._law = None if loop.law is None or _has_states(loop.law) else loop.law.kernel.law
+        self._lanes = loop.kernel.numpy_function() if _has_states(loop.law) else None
+        self._nx = loop.n_states
         self._n = s.n
         self._shift = np.zeros(len(s.symbols.states))
         self._shift[s.n:2 * s.n] = s.omega_s
         self._m = np.asarray(s.case.gen["M"], float)
 
     def rhs(self, y, pp, pc, k):
+        if self._lanes is not None:  # a controller with states: its generated kernel on one lane
+            out = self._lanes(*(np.asarray(a, float)[:, None] for a in (y, pp, pc, k)))
+            return np.array([float(np.ravel(v)[0]) for v in out[:self._nx]])
         x = y + self._shift
         if self._law is None:
             return self._rhs(x, pc, pp)
@@ -100,8 +110,12 @@ class _Kernel:
         loop, s = self._loop, self._loop.system
         n, y = s.n, s.symbols
         f = TM.rhs(n, s.lag, s.convention)
-        k_syms = ()
-        if loop.law is not None:
+        k_syms, z_states = (), ()
+        if _has_states(loop.law):  # the nonlinear AVR + PSS: its states' derivatives follow the plant's
+            from .two_area_baseline import avr_pss_dynamics
+            z_states, dz, du, k_syms = avr_pss_dynamics(n, s.convention)
+            f = sp.Matrix(list(f.xreplace({u: u + d for u, d in zip(y.u_f, du)})) + list(dz))
+        elif loop.law is not None:
             from .two_area_control import decentralised_law, law_symbols
             law = loop.law
             v = decentralised_law(n, law.svc_machine - 1, law.reference, law.ref_machine - 1, law.measurement,
@@ -112,7 +126,7 @@ class _Kernel:
         f = f.xreplace({w: d + S.omega_s for w, d in zip(y.omega, dev)})
         coi = sp.Add(*[m * d for m, d in zip(y.M, y.delta)]) / sp.Add(*y.M)
         margins = [SYNC_LIMIT - sp.Abs(d - coi) for d in y.delta]
-        states = y.delta + dev + y.E + (S.B_L,)
+        states = y.delta + dev + y.E + (S.B_L,) + tuple(z_states)
         return list(f) + margins, (states, y.params, y.inputs, k_syms)
 
     def _module(self, flavour: str):
@@ -121,9 +135,9 @@ class _Kernel:
             loop, s = self._loop, self._loop.system
             law = loop.law
             key = {"system": "two-area", "what": "lane", "n": s.n, "lag": s.lag, "convention": s.convention,
-                   "law": None if law is None else {"svc": law.svc_machine, "reference": law.reference,
-                                                    "ref": law.ref_machine, "measurement": law.measurement,
-                                                    "speed": law.speed, "signals": law.signals},
+                   "law": None if law is None else law.codegen_key() if _has_states(law) else {
+                       "svc": law.svc_machine, "reference": law.reference, "ref": law.ref_machine,
+                       "measurement": law.measurement, "speed": law.speed, "signals": law.signals},
                    "format": _CODEGEN_FORMAT}
             name = "rhs_diag_into" if flavour == "numba" else "rhs_diag"
             self.__dict__[flavour] = compiled_module(key, lambda: ({name: self._functions()}, {}), flavour,
@@ -164,7 +178,8 @@ class TwoAreaLoop:
 
     @property
     def n_states(self) -> int:
-        return len(self.system.symbols.states)
+        """The integrated states: the plant's ``3 n + 1`` and the controller's own (:attr:`AvrPssLaw.n_states`)."""
+        return len(self.system.symbols.states) + (self.law.n_states if _has_states(self.law) else 0)
 
     @cached_property
     def k(self) -> np.ndarray:
@@ -208,7 +223,7 @@ class TwoAreaLoop:
         s = self.system
         y0 = np.array(s.equilibrium["x"], float)
         y0[s.n:2 * s.n] -= s.omega_s
-        return y0
+        return np.concatenate([y0, np.zeros(self.n_states - y0.size)])  # a controller's states start at 0
 
     def segments(self, scenario, plant=None) -> list:
         """``[(StageSegment, pp, pc)]``: each stage's parameter vector and the equilibrium's inputs (pu)."""

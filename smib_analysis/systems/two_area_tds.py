@@ -188,11 +188,13 @@ def simulate_open_loop(system, scenario: TwoAreaScenario, *, rtol: float = 1e-10
 
 def run_loop(loop, scenario: TwoAreaScenario, *, rtol: float = 1e-10, atol: float = 1e-12, dt_out: float = 0.01,
              method: str = C.DEFAULT_METHOD, t_out=None, tol: float | None = None, nfev_factor: int = 1,
-             voltages: bool = True) -> TwoAreaRun:
+             voltages: bool = True, max_nfev: int | None = None) -> TwoAreaRun:
     """Integrate a :class:`~.two_area_loop.TwoAreaLoop` from its equilibrium through ``scenario`` with one of the
-    package's lanes (options as :func:`simulate_open_loop`); a :class:`TwoAreaRun` (physical states).
+    package's lanes (options as :func:`simulate_open_loop`); a :class:`TwoAreaRun` (physical states, then the
+    controller's own states when it has any).
 
-    ``nfev_factor`` multiplies the evaluation budget (:func:`smib_analysis.bounds.nfev_budget` of ``t_end``).
+    ``nfev_factor`` multiplies the evaluation budget (:func:`smib_analysis.bounds.nfev_budget` of ``t_end``);
+    ``max_nfev`` (right-hand-side evaluations), when given, is the budget instead.
     """
     from ..bounds import nfev_budget
     from ..engines import compiled, tolerances
@@ -205,7 +207,7 @@ def run_loop(loop, scenario: TwoAreaScenario, *, rtol: float = 1e-10, atol: floa
     y0 = loop.equilibrium()
     grid = (np.arange(0.0, scenario.t_end + 0.5 * dt_out, dt_out) if t_out is None
             else np.unique(np.asarray(t_out, float)))
-    budget = nfev_budget(scenario.t_end) * nfev_factor
+    budget = nfev_budget(scenario.t_end) * nfev_factor if max_nfev is None else int(max_nfev)
     if method in C.COMPILED_METHODS and compiled.available():
         raw = compiled.run_lane(loop, scenario, None, y0, grid=grid, rtol=rtol, atol=atol, max_nfev=budget)
         return run_from_samples(system, scenario, raw, voltages)
@@ -264,6 +266,7 @@ def _run(system, scenario, raw, t, segidx, y, voltages) -> TwoAreaRun:
         for iseg in np.unique(segidx):
             rows = segidx == iseg
             st = raw["segments"][int(iseg)][0].stage
-            v[rows] = np.abs(system.bus_voltages(y[rows], st.out_of_service, {b: 1.0 / z for b, z in st.faults}))
+            v[rows] = np.abs(system.bus_voltages(y[rows, :len(system.symbols.states)], st.out_of_service,
+                                                 {b: 1.0 / z for b, z in st.faults}))
     return TwoAreaRun(t, y, system.symbols.state_names, raw["status"], raw["message"], raw["nfev"], v,
                       system.case.bus_ids, scenario.name)

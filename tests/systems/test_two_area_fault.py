@@ -54,17 +54,151 @@ def test_fault_scenario_stages_with_and_without_reclosing(system):
 # ---------------------------------------------------------------- the nonlinear AVR + PSS
 def test_nonlinear_avr_pss_linearises_to_the_python_control_interconnection(system):
     from smib_analysis.systems.two_area_baseline import avr_pss_closed_loop
-    m = F.closed_loop_model(system, "avr-pss")
-    y0 = m.y0()
+    loop = F.closed_loop_model(system, "avr-pss")
+    y0 = loop.equilibrium()
     pp = system.parameter_vector()
-    assert np.max(np.abs(m.rhs(y0, pp))) < 1e-9
+    pc = np.asarray(system.equilibrium["u"], float)
+    rhs = loop.functions("math").rhs  # the generated kernel (the compiled lane's expressions) on one lane
+    assert y0.size == 3 * system.n + 1 + 4 * system.n
+    assert np.max(np.abs(rhs(y0, pp, pc, loop.k))) < 1e-9
     h = 1e-6
-    J = np.column_stack([(m.rhs(y0 + h * e, pp) - m.rhs(y0 - h * e, pp)) / (2 * h) for e in np.eye(len(y0))])
+    J = np.column_stack([(rhs(y0 + h * e, pp, pc, loop.k) - rhs(y0 - h * e, pp, pc, loop.k)) / (2 * h)
+                         for e in np.eye(len(y0))])
     mine = np.sort_complex(np.linalg.eigvals(J))
     ref = np.sort_complex(np.linalg.eigvals(avr_pss_closed_loop(system).A))
     big = np.abs(ref) > 1e-4
     assert len(mine) == len(ref)
     assert np.allclose(np.sort_complex(mine[np.abs(mine) > 1e-4]), ref[big], rtol=1e-4, atol=1e-4)
+
+
+# ---------------------------------------------------------------- the compiled lane against a SciPy reference
+class _Reference:
+    """An independent closed loop for ``solve_ivp``: the system's and the law's generated ``math`` functions, and
+    the AVR + PSS as python-control's realisation of its transfer functions in Python (the pre-engine code)."""
+
+    def __init__(self, system, name, measurement=MEASURED):
+        from smib_analysis.systems.two_area_loop import CONTROLLERS
+        self.system, n = system, system.n
+        self.ns = len(system.symbols.states)
+        self.shift = np.zeros(self.ns)
+        self.shift[n:2 * n] = system.omega_s
+        self.u0 = np.array(system.equilibrium["u"], float)
+        self.law, self.n_extra = None, 0
+        if name.startswith("decentralised"):
+            from smib_analysis.systems.two_area_control import DecentralisedLaw16
+            self.law = DecentralisedLaw16(system, measurement=measurement, **CONTROLLERS[name])
+        elif name == "avr-pss":
+            import control
+
+            from smib_analysis.systems.two_area_baseline import KUNDUR_AVR_PSS as g
+            from smib_analysis.systems.two_area_baseline import terminal_voltage_function
+            sv = control.tf("s")
+            pss = g.K_STAB * (sv * g.T_w / (1 + sv * g.T_w)) * (1 + sv * g.T1) / (1 + sv * g.T2) \
+                * (1 + sv * g.T3) / (1 + sv * g.T4) / system.omega_s
+            ss = control.ss(pss)
+            self.pa, self.pb = np.asarray(ss.A, float), np.asarray(ss.B, float).ravel()
+            self.pc, self.pd = np.asarray(ss.C, float).ravel(), float(np.asarray(ss.D).ravel()[0])
+            self.np_ = self.pa.shape[0]
+            self.ka, self.tr = g.K_A, g.T_R
+            self.vt = terminal_voltage_function(system)
+            self.vref = self.vt(system.equilibrium["x"], system.parameter_vector())
+            self.n_extra = n * (self.np_ + 1)
+
+    def y0(self):
+        y = np.concatenate([self.system.equilibrium["x"], np.zeros(self.n_extra)])
+        y[self.system.n:2 * self.system.n] -= self.system.omega_s
+        return y
+
+    def rhs(self, t, y, pp):
+        s, n, ns = self.system, self.system.n, self.ns
+        x = y[:ns] + self.shift
+        u = self.u0.copy()
+        if self.law is not None:
+            v = self.law.kernel.law(x, pp, self.law.extra)
+            u[:n], u[-1] = v[:n], v[n]
+        if self.n_extra == 0:
+            return np.asarray(s.kernel.rhs(x, u, pp), float)
+        z = y[ns:].reshape(n, self.np_ + 1)
+        dw, vt = x[n:2 * n] - s.omega_s, self.vt(x, pp)
+        dz = np.empty_like(z)
+        for i in range(n):
+            q = z[i, :self.np_]
+            dz[i, :self.np_] = self.pa @ q + self.pb * dw[i]
+            dz[i, -1] = (self.ka * (self.vref[i] - vt[i] + self.pc @ q + self.pd * dw[i]) - z[i, -1]) / self.tr
+        u[:n] += z[:, -1]
+        return np.concatenate([np.asarray(s.kernel.rhs(x, u, pp), float), dz.ravel()])
+
+    def run(self, scenario, method, rtol, atol):
+        """``[(stage name, t_end of the stage or the stop, plant state there)]`` and the stop time (or None)."""
+        from scipy.integrate import solve_ivp
+        n, m = self.system.n, np.asarray(self.system.case.gen["M"], float)
+
+        def slip(t, y, pp):
+            d = y[:n]
+            return np.pi - np.max(np.abs(d - d @ m / m.sum()))
+        slip.terminal, slip.direction = True, -1
+        y, out = self.y0(), []
+        ends = scenario.times[1:] + (scenario.t_end,)
+        for t0, t1, st in zip(scenario.times, ends, scenario.stages):
+            pp = self.system.parameter_vector(st.out_of_service, {b: 1.0 / z for b, z in st.faults})
+            sol = solve_ivp(self.rhs, (t0, t1), y, method=method, rtol=rtol, atol=atol, args=(pp,), events=slip)
+            assert sol.status >= 0, sol.message
+            if sol.status == 1:
+                out.append((st.name, float(sol.t_events[0][0]), sol.y_events[0][0][:self.ns]))
+                return out, float(sol.t_events[0][0])
+            y = sol.y[:, -1]
+            out.append((st.name, t1, y[:self.ns].copy()))
+        return out, None
+
+
+def _stage_ends(run, system):
+    """The compiled run's ``(t, plant state)`` at each stage's end (each event time appears twice: the first)."""
+    y = run.x.copy()
+    y[:, system.n:2 * system.n] -= system.omega_s
+    return run.t, y
+
+
+@pytest.mark.parametrize("ctl,method", [("open-loop", "DOP853"), ("decentralised-16-ref1", "DOP853"),
+                                        ("avr-pss", "Radau")])
+def test_compiled_tie_fault_matches_a_scipy_reference_stage_by_stage(system, ctl, method):
+    # the fault cleared after 0.1 s and reclosed: four stages; the compiled lane (DOPRI5, numba, the engine's
+    # stages) against solve_ivp on an independent right-hand side at tight tolerances, at every stage's end
+    tight = 1e-10 if method == "Radau" else 1e-11  # Radau's Python Newton iterations are the slow part
+    sc = F.fault_scenario(system, 0.1, True, settle=1.0)
+    ref, t_stop = _Reference(system, ctl).run(sc, method, tight, tight / 100)
+    assert t_stop is None and [r[0] for r in ref] == ["pre-fault", "fault", "post-fault", "reclosed"]
+    run = F.simulate_fault(system, ctl, 0.1, True, settle=1.0, dt_out=None, rtol=1e-11, atol=1e-13,
+                           max_nfev=2_000_000)
+    assert run.status == "ok" and run.meta["method"] == "DOPRI5"
+    t, y = _stage_ends(run, system)
+    n = system.n
+    for name, te, yr in ref:
+        row = int(np.flatnonzero(np.isclose(t, te, rtol=0, atol=1e-12))[0])
+        assert np.max(np.abs(y[row, :n] - yr[:n])) < 2e-7, name  # rad
+        assert np.max(np.abs(y[row] - yr)) < 2e-6, name  # rad, rad/s, pu
+
+
+def test_compiled_stop_instant_of_a_lost_synchronism_matches_the_scipy_event(system):
+    # cleared after 0.6 s (beyond the open loop's CCT), not reclosed: a pole slip; the compiled lane's located
+    # stop (dense output, bisection) against solve_ivp's event on the same margin pi - |delta_i - delta_COI|
+    sc = F.fault_scenario(system, 0.6, False, settle=10.0)
+    ref, t_ref = _Reference(system, "open-loop").run(sc, "DOP853", 1e-12, 1e-14)
+    assert t_ref is not None and ref[-1][0] == "post-fault"
+    run = F.simulate_fault(system, "open-loop", 0.6, False, dt_out=None, rtol=1e-11, atol=1e-13,
+                           max_nfev=2_000_000)
+    assert run.status == "slip" and "loss of synchronism" in run.message
+    assert abs(run.t_stop - t_ref) < 1e-6  # s
+    assert np.max(np.abs(run.x[-1, :system.n] - ref[-1][2][:system.n])) < 1e-5  # rad
+    assert run.max_coi_angle == pytest.approx(np.pi, abs=1e-9)
+
+
+def test_scipy_lane_of_the_engines_gives_the_same_fault_run(system):
+    # the same loop, stages and stop tests through the event-located lane (SciPy) instead of the compiled one
+    a = F.simulate_fault(system, "avr-pss", 0.1, False, settle=2.0, dt_out=None, rtol=1e-10, atol=1e-12)
+    b = F.simulate_fault(system, "avr-pss", 0.1, False, settle=2.0, dt_out=None, rtol=1e-10, atol=1e-12,
+                         method="DOP853", max_nfev=2_000_000)
+    assert a.status == b.status == "ok"
+    assert np.max(np.abs(a.x[-1] - b.x[-1])) < 1e-6
 
 
 # ---------------------------------------------------------------- measurement models of law (16)
