@@ -289,7 +289,77 @@ def test_robustness_draw_keeps_x_e_and_judges_each_draw(system):
     assert r.summary()["open-loop"]["draws"] == 3
 
 
+def _hand_built_admittance(case, factors):
+    """The bus admittance (pu) from the case's branches with ``x`` times ``factors``: series ``1/(r + j x)`` (with
+    ANDES's documented ``1e-8`` pu added to ``r`` and ``x``), half the charging ``j b/2`` at each end (every tap
+    of the case is 1 at 0 rad)."""
+    ids = list(case.bus_ids)
+    Y = np.zeros((len(ids), len(ids)), complex)
+    for ln, f in zip(case.lines, factors):
+        assert ln["tap"] == 1.0 and ln["phi"] == 0.0 and ln["g"] == ln["g1"] == ln["b1"] == 0.0
+        i, k = ids.index(ln["bus1"]), ids.index(ln["bus2"])
+        y, sh = 1.0 / ((ln["r"] + 1e-8) + 1j * (ln["x"] * f + 1e-8)), 0.5j * ln["b"]
+        Y[i, i] += y + sh
+        Y[k, k] += y + sh
+        Y[i, k] -= y
+        Y[k, i] -= y
+    return Y
+
+
+def _mismatch(case, Y, V):
+    """Largest power mismatch (pu) of the bus voltages ``V`` on ``Y``: PQ buses inject minus their load, PV buses
+    their set power at their set voltage (the slack is free)."""
+    s = V * np.conj(Y @ V)
+    ids, bad = list(case.bus_ids), []
+    want = {b: 0j for b in ids}
+    for b, p, q in zip(case.load_bus, case.load_p, case.load_q):
+        want[b] -= p + 1j * q
+    pv = dict(zip(case.pv_bus, case.pv_p))
+    for b in ids:
+        i = ids.index(b)
+        if b == case.slack_bus:
+            continue
+        if b in pv:
+            bad.append(abs(s[i].real - (pv[b] + want[b].real)))
+        else:
+            bad.append(abs(s[i] - want[b]))
+    return max(bad)
+
+
+def test_reactance_draw_changes_the_network_and_its_power_flow(system):
+    from smib_analysis.studies.two_area_robustness import (DEFAULT_REACTANCE_SPREAD, draw_factors,
+                                                           draw_reactance_factors, drawn_system)
+    case, nl = system.case, len(system.case.lines)
+    assert DEFAULT_REACTANCE_SPREAD == 0.1
+    fx = draw_reactance_factors(0, 5, 0, 0.3, 0.1, system.n, nl)
+    assert fx.shape == (5, nl) and 0.9 <= fx.min() < 0.95 and 1.05 < fx.max() <= 1.1
+    # the machine factors of a draw are the machine-only draw's: the reactances come after them
+    assert np.array_equal(draw_factors(0, 5, 0, 0.3, system.n), draw_factors(0, 5, 0, 0.3, system.n))
+    assert np.array_equal(draw_reactance_factors(2, 5, 0, 0.3, 0.1, system.n, nl), fx[2:])
+    plant = drawn_system(system, np.ones((2, system.n)), fx[0])
+    assert [ln["x"] for ln in plant.case.lines] == pytest.approx([ln["x"] * f for ln, f in zip(case.lines, fx[0])])
+    V = plant.power_flow.phasors
+    # the drawn plant's power flow solves the hand-built admittance of the drawn branches ...
+    assert _mismatch(case, _hand_built_admittance(case, fx[0]), V) < 1e-9
+    # ... which the nominal voltages do not, and the equilibrium moves with it
+    assert _mismatch(case, _hand_built_admittance(case, fx[0]), system.power_flow.phasors) > 1e-2
+    assert _mismatch(case, _hand_built_admittance(case, np.ones(nl)), system.power_flow.phasors) < 1e-9
+    assert np.max(np.abs(plant.equilibrium["x"] - system.equilibrium["x"])) > 1e-3
+    assert np.max(np.abs(plant.reduced_admittance() - system.reduced_admittance())) > 1e-2
+
+
+def test_robustness_study_draws_the_reactances_by_default_and_not_at_zero_spread(system):
+    from smib_analysis.studies.two_area_robustness import two_area_robustness_study
+    a = two_area_robustness_study(["open-loop"], n=2, seed=0, executor=C.IN_PROCESS_EXECUTOR)
+    b = two_area_robustness_study(["open-loop"], n=2, seed=0, reactance_spread=0.0, executor=C.IN_PROCESS_EXECUTOR)
+    assert a.meta["reactance_spread"] == 0.1 and b.meta["reactance_spread"] == 0.0
+    for ra, rb in zip(a.rows(), b.rows()):
+        assert ra["M_factor_1"] == rb["M_factor_1"] and rb["x_factor_Line_4"] == 1.0 != ra["x_factor_Line_4"]
+        assert ra["inter_area_zeta"] != rb["inter_area_zeta"]  # the network moved the inter-area mode
+
+
 @pytest.mark.parametrize("kwargs,needle", [({"n": 0}, "n"), ({"seed": -1}, "seed"), ({"spread": 1.0}, "spread"),
+                                           ({"reactance_spread": -0.1}, "reactance_spread"),
                                            ({"controllers": ["x"]}, "controller")])
 def test_bad_robustness_input_is_one_input_error(kwargs, needle):
     from smib_analysis.studies.two_area_robustness import two_area_robustness_study
