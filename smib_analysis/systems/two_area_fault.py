@@ -9,21 +9,26 @@ it lasts -- cleared by tripping one of the three 7-8 tie circuits (``Line_4``), 
 Controllers (:data:`FAULT_CONTROLLERS`):
 
 * ``open-loop``: constant ``u_f``, ``u_r``;
-* ``avr-pss``: Kundur's AVR + PSS (:mod:`.two_area_baseline`) simulated **nonlinearly**: the measured
-  terminal voltage ``|V_ti|`` of the actual network stage (the compiled :func:`.two_area_baseline.terminal_voltage`),
-  the PSS's and exciter's linear blocks as a state-space realisation per machine (four states: washout and
-  two lead-lags, exciter lag); ``u_fi = u_fie + v_i``;
+* ``avr-pss``: Kundur's AVR + PSS (:mod:`.two_area_baseline`) simulated **nonlinearly**
+  (:class:`.two_area_baseline.AvrPssLaw`): the measured terminal voltage ``|V_ti|`` of the actual network
+  stage, the PSS's and exciter's blocks as four states per machine (washout, two lead-lags, exciter lag:
+  :func:`.two_area_baseline.avr_pss_dynamics`), generated into the loop's kernel; ``u_fi = u_fie + z_fi``;
 * ``decentralised-16`` (COI angles) and ``decentralised-16-ref1`` (machine 1's angle): the decentralised law
   (16) (:class:`.two_area_control.DecentralisedLaw16`) under a measurement model of
   :data:`smib_analysis.choices.MEASUREMENTS` (who sees the fault: :mod:`.two_area_control`).
 
-Integration: SciPy ``solve_ivp`` (:data:`RUN_METHOD`, ``rtol`` :data:`RUN_RTOL`, ``atol`` :data:`RUN_ATOL`)
-piecewise between the stages, restarted at each; the run stops at the first **loss of synchronism**
-(some ``|delta_i - delta_COI|`` reaches :data:`SLIP_ANGLE` = pi rad: a pole slip against the rest of the
-system; located by an event) or when the right-hand side has been evaluated :data:`MAX_NFEV` times
-(``status = "failed"``: the law's singular set or a stiff blow-up).  Speeds are integrated as deviations
-``omega_i - omega_s`` (rad/s).  (The package's events engine, :func:`smib_analysis.engines.events.run_lane`,
-is not used here: its lane carries the plant's states only and no two-area stop test.)
+Integration: the package's engines.  Each controller's closed loop is a :class:`~.two_area_loop.TwoAreaLoop`
+(:func:`closed_loop_model`), integrated by :func:`.two_area_tds.run_loop` on the compiled Dormand-Prince lane
+(:data:`RUN_METHOD`, ``rtol`` :data:`RUN_RTOL`, ``atol`` :data:`RUN_ATOL`; numba, SciPy's RK45 without it): one
+stage loop over the scenario's network stages (steps end exactly on each event), with the engine's own stop
+tests -- the run stops at the first **loss of synchronism** (some ``|delta_i - delta_COI|`` reaches
+:data:`SLIP_ANGLE` = pi rad, :meth:`TwoAreaLoop.guards`, located on the dense output: ``status = "slip"``)
+or fails (``status = "failed"``: non-finite state, step-size underflow at the law's singular set, or more
+than :data:`MAX_NFEV` right-hand-side evaluations: a stiff blow-up).  Speeds are integrated as deviations
+``omega_i - omega_s`` (rad/s).  ``method`` may name a SciPy method instead (the event-located lane,
+:func:`smib_analysis.engines.events.run_lane`, on the same loop).  Before, this module ran its own
+``solve_ivp`` loop (LSODA, ``rtol`` 1e-6); the tests keep such a loop (DOP853 and Radau on an independent
+right-hand side) as the cross-check of these runs.
 """
 
 from __future__ import annotations
@@ -33,7 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import choices as C
-from ..errors import SmibInputError, check_choice, check_real
+from ..errors import check_choice, check_real
 
 __all__ = ["FAULT_CONTROLLERS", "SLIP_ANGLE", "MAX_NFEV", "RECLOSE_DELAY", "T_FAULT", "RUN_METHOD", "RUN_RTOL",
            "RUN_ATOL", "FaultRun", "closed_loop_model", "fault_scenario", "simulate_fault", "x_e_stable"]

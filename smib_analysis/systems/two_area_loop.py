@@ -1,4 +1,5 @@
-"""The two-area closed loop for the package's engines: the open loop or the decentralised law (16), one lane protocol.
+"""The two-area closed loop for the package's engines: the open loop, the decentralised law (16) or the nonlinear
+AVR + PSS, one lane protocol.
 
 :class:`TwoAreaLoop` is what :meth:`smib_analysis.spec.LoopSpec.build` makes for ``system="two-area"``
 and what the time-domain runs (:mod:`.two_area_tds`, :mod:`.two_area_closed_tds`) hand to the engines:
@@ -9,7 +10,9 @@ the same lane protocol as a :class:`~smib_analysis.closedloop.ClosedLoop` (``fun
 integrator, no copy of the tests.
 
 * **States** are integrated as deviations ``omega_i - omega_s`` (rad/s), so that the tolerances mean the
-  same for every state: ``y = (delta_1..n (rad), omega_1..n - omega_s (rad/s), E_1..n (pu), B_L (pu))``.
+  same for every state: ``y = (delta_1..n (rad), omega_1..n - omega_s (rad/s), E_1..n (pu), B_L (pu))``,
+  then a controller's own states when it has any (the AVR + PSS of
+  :class:`~.two_area_baseline.AvrPssLaw`: ``4 n`` states, zero at ``x_e``; its ``u_fi = u_fie + z_fi``).
 * **Segments**: one per network stage of a :class:`~.two_area_tds.TwoAreaScenario`, its parameter vector
   the stage's Kron-reduced network (:meth:`TwoAreaSystem.parameter_vector`), its inputs the equilibrium's
   ``(u_f, P_m, u_r)`` (pu).  Under the law the field voltages and ``u_r`` are the law's, evaluated with
@@ -159,8 +162,9 @@ class TwoAreaLoop:
     Parameters
     ----------
     system : TwoAreaSystem
-    law : DecentralisedLaw16, optional
-        The controller; ``None``: the open loop (constant ``u_f``, ``P_m``, ``u_r`` at the equilibrium's).
+    law : DecentralisedLaw16 or AvrPssLaw, optional
+        The controller (a static law, or one with states of its own); ``None``: the open loop (constant
+        ``u_f``, ``P_m``, ``u_r`` at the equilibrium's).
     name : str
         The controller's name (a key of :data:`CONTROLLERS`, or the caller's).
     """
