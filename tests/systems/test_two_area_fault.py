@@ -258,6 +258,27 @@ def test_cct_study_on_the_serial_executor_matches_the_function(system):
     assert "cct_s" in r.to_csv().splitlines()[0]
 
 
+def test_two_area_studies_on_dask_equal_the_serial_executor():
+    # the CCT (compiled-lane runs in the worker) and the robustness draw (reactances drawn there) on a Dask
+    # worker process give the serial executor's rows
+    from smib_analysis import executor_dask
+    if not executor_dask.available():
+        pytest.skip('needs the extra "smib-analysis[dask]"')
+    from smib_analysis.executor import Executor
+    from smib_analysis.studies.two_area_cct import two_area_cct_study
+    from smib_analysis.studies.two_area_robustness import two_area_robustness_study
+    kc = dict(reclose=(False,), tol=1e-2, settle=5.0)
+    kr = dict(n=2, seed=4)
+    local = (two_area_cct_study(["avr-pss"], executor="serial", **kc),
+             two_area_robustness_study(["open-loop"], executor="serial", **kr))
+    with Executor("dask", workers=1) as ex:
+        remote = (two_area_cct_study(["avr-pss"], executor=ex, **kc),
+                  two_area_robustness_study(["open-loop"], executor=ex, **kr))
+    assert remote[0].meta["executor"] != local[0].meta["executor"]
+    for a, b in zip(remote, local):
+        assert a.rows() == b.rows()
+
+
 @pytest.mark.parametrize("kwargs,needle", [({"controllers": ["pss"]}, "controller"),
                                            ({"measurements": ["ideal"]}, "measurement"),
                                            ({"measurements": []}, "measurements"),
