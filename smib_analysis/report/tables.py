@@ -459,10 +459,14 @@ def remark1_robustness_table(result) -> Table:
     m = result.meta
     rows = [(c, v["draws"], v["stable_fraction"], v["zeta_min"], v["zeta_median"], v["rightmost_re_max"])
             for c, v in result.summary().items()]
-    return Table("remark1_robustness", "Two-area system: robustness to the machines' inertia and field time constant",
+    return Table("remark1_robustness", "Two-area system: robustness to the machines' inertia and field time constant "
+                 "and the branch reactances",
                  ("controller", "draws", "x_e stable (fraction)", "inter-area ζ min (-)", "inter-area ζ median (-)",
                   "largest rightmost Re λ (1/s)"), rows,
                  note=(f"H_i and T'_d0,i of every machine times independent factors uniform in "
-                       f"[{1 - m['spread']:g}, {1 + m['spread']:g}], seed {m['seed']} "
-                       f"({m['seeding']}); the controllers keep their nominal design "
+                       f"[{1 - m['spread']:g}, {1 + m['spread']:g}], every branch reactance x (lines and "
+                       f"transformers) times factors in [{1 - m.get('reactance_spread', 0.0):g}, "
+                       f"{1 + m.get('reactance_spread', 0.0):g}], seed {m['seed']} "
+                       f"({m['seeding']}); the controllers keep their nominal design, their set points follow "
+                       "each drawn power flow "
                        "(smib_analysis.studies.two_area_robustness)."))

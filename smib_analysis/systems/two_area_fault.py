@@ -167,12 +167,16 @@ def simulate_fault(system, controller: str, t_clear: float, reclose: bool, *,
     run = run_loop(loop, sc, rtol=rtol, atol=atol, method=method, t_out=[0.0] if dt_out is None else None,
                    dt_out=0.01 if dt_out is None else dt_out, voltages=False, max_nfev=max_nfev)
     status = _STATUS.get(run.status, "failed")
+    message = run.message
+    if message.startswith("evaluation budget exhausted") and " in segment " in message:  # MAX_NFEV, not the lane's
+        message = (f"more than {int(max_nfev)} right-hand-side evaluations (a stiff blow-up or the law's singular "
+                   "set)" + message[message.index(" in segment "):])
     x = np.array(run.x[:, :ns], float)
     w = np.asarray(system.case.gen["M"], float)
     d = x[:, :n]
     coi = np.abs(d - (d @ w / w.sum())[:, None])
     t_stop = sc.t_end if status == "ok" else float(run.t[-1])
-    return FaultRun(controller, measurement, sc.name, np.asarray(run.t, float), x, status, run.message, float(t_stop),
+    return FaultRun(controller, measurement, sc.name, np.asarray(run.t, float), x, status, message, float(t_stop),
                     float(coi.max()), float(np.ptp(x[-1, n:2 * n])), int(run.nfev),
                     {"reclose": bool(reclose), "t_clear": float(t_clear), "method": method, "rtol": rtol,
                      "atol": atol, "slip_angle": SLIP_ANGLE, "max_nfev": int(max_nfev)})
