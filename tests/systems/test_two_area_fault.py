@@ -163,11 +163,12 @@ def _stage_ends(run, system):
 def test_compiled_tie_fault_matches_a_scipy_reference_stage_by_stage(system, ctl, method):
     # the fault cleared after 0.1 s and reclosed: four stages; the compiled lane (DOPRI5, numba, the engine's
     # stages) against solve_ivp on an independent right-hand side at tight tolerances, at every stage's end
-    tight = 1e-10 if method == "Radau" else 1e-11  # Radau's Python Newton iterations are the slow part
-    sc = F.fault_scenario(system, 0.1, True, settle=1.0)
+    # Radau's finite-difference Jacobians of the Python right-hand side are the slow part: a shorter horizon
+    tight, settle = (1e-10, 0.3) if method == "Radau" else (1e-11, 1.0)
+    sc = F.fault_scenario(system, 0.1, True, settle=settle)
     ref, t_stop = _Reference(system, ctl).run(sc, method, tight, tight / 100)
     assert t_stop is None and [r[0] for r in ref] == ["pre-fault", "fault", "post-fault", "reclosed"]
-    run = F.simulate_fault(system, ctl, 0.1, True, settle=1.0, dt_out=None, rtol=1e-11, atol=1e-13,
+    run = F.simulate_fault(system, ctl, 0.1, True, settle=settle, dt_out=None, rtol=1e-11, atol=1e-13,
                            max_nfev=2_000_000)
     assert run.status == "ok" and run.meta["method"] == "DOPRI5"
     t, y = _stage_ends(run, system)
