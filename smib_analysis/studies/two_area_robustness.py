@@ -41,7 +41,8 @@ from ..executor import DEFAULT_WORKERS, resolve_executor
 from ..export import Exported
 
 __all__ = ["DRAWN", "DEFAULT_SPREAD", "DEFAULT_REACTANCE_SPREAD", "DEFAULT_DRAWS", "MAX_DRAWS", "CHUNK",
-           "CONTROLLERS", "draw_factors", "draw_reactance_factors", "drawn_system", "TwoAreaRobustnessResult", "two_area_robustness_study"]
+           "CONTROLLERS", "draw_factors", "draw_reactance_factors", "drawn_system", "TwoAreaRobustnessResult",
+           "two_area_robustness_study"]
 
 #: the machine parameters drawn (keys of ``CaseData.gen``)
 DRAWN = ("M", "Td10")
