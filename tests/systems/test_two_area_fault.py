@@ -158,8 +158,8 @@ def _stage_ends(run, system):
     return run.t, y
 
 
-@pytest.mark.parametrize("ctl,method", [("open-loop", "DOP853"), ("decentralised-16-ref1", "DOP853"),
-                                        ("avr-pss", "Radau")])
+@pytest.mark.parametrize("ctl,method", [("open-loop", "Radau"), ("decentralised-16-ref1", "DOP853"),
+                                        ("avr-pss", "DOP853")])
 def test_compiled_tie_fault_matches_a_scipy_reference_stage_by_stage(system, ctl, method):
     # the fault cleared after 0.1 s and reclosed: four stages; the compiled lane (DOPRI5, numba, the engine's
     # stages) against solve_ivp on an independent right-hand side at tight tolerances, at every stage's end
