@@ -41,6 +41,10 @@ ROOT = Path(__file__).resolve().parents[1]
 BASELINES = {"cold report": (92.7, 30.0), "warm report": (11.1, 5.0), "controller iteration": (83.0, 15.0),
              "import scipy.integrate": (1.35, None), "--help": (None, None), "list": (0.34, 0.3),
              "verify": (0.36, 0.3), "linear": (0.33, None), "simulate --case 1": (3.6, None)}
+#: what -> (wall s, CPU s = user + sys, load average) on the merged code before the performance work on
+#: item 2 (2026-12-22 05:10 UTC, the lead's quiet machine for cold; the README's figures for the others)
+BEFORE = {"cold report": (90.1, 121.7, "about 1"), "warm report": (5.3, 5.4, "about 1"),
+          "controller iteration": (92.0, 60.6, "7")}
 #: ``simulate --case 1``: at most this many times a bare ``import scipy.integrate`` (and no SymPy)
 SIMULATE_FACTOR = 2.0
 
@@ -94,6 +98,18 @@ def _line(what, seconds, cpu=None, load=None, extra="", target=None):
     else:
         t = f"<= {tgt:.3g} s " + ("met" if seconds <= tgt else "NOT met")
     print(f"{what:<28} {seconds:8.2f} s  {c}  {ld}   baseline {b}   target {t:<16} {extra}")
+    if what in BEFORE:
+        w, cp, at = BEFORE[what]
+        print(f"{'':<28} before this work: {w:.1f} s wall, cpu {cp:.1f} s at load {at}")
+
+
+def _steps(folder) -> str:
+    """The build's steps (s) from its ``data/timings.json``, the longest first."""
+    try:
+        steps = json.loads((Path(folder) / "data" / "timings.json").read_text(encoding="utf-8"))["steps"]
+    except (OSError, ValueError, KeyError):
+        return ""
+    return "steps: " + ", ".join(f"{k} {v:.1f}" for k, v in sorted(steps.items(), key=lambda kv: -kv[1]) if v >= 0.1)
 
 
 def main(argv=None):
@@ -119,8 +135,10 @@ def main(argv=None):
             report = ["report", "--out", str(out), "--quiet"]
             ld = _load()
             line("cold report", *_run(report, env)[:2], ld)
+            print(" " * 29 + _steps(out))
             ld = _load()
             line("warm report", *_run(report, env)[:2], ld)
+            print(" " * 29 + _steps(out))
             path, cls = args.controller.rsplit(":", 1)
             copy = tmp / "law" / Path(path).name
             copy.parent.mkdir()
@@ -136,6 +154,7 @@ def main(argv=None):
             ld = _load()
             wall, cpu, _ = _run(["report", "--controller", spec, "--out", str(out), "--quiet"], env)
             line("controller iteration", wall, cpu, ld, f"(gain {gain.group(1)} x 1.1)")
+            print(" " * 29 + _steps(out))
         runs = [_timed([sys.executable, "-c", "import scipy.integrate"], env)[:2] for _ in range(args.reps)]
         bare = statistics.median(w for w, _ in runs)
         line("import scipy.integrate", bare, statistics.median(c for _, c in runs), _load())

@@ -287,7 +287,7 @@ def _render(data, cfg, folder, quiet):
     try:
         with Progress(len(_sections.SECTIONS) + 1, "rendering", quiet) as prog:
             t1 = time.perf_counter()
-            doc, traces = _sections.make_document(data, tmp, prog)
+            doc, traces = _sections.make_document(data, tmp, prog, workers=cfg.workers)
             files = [os.path.join("figures", f) for fig in doc.figures() for f in fig.files.values()]
             written, walls = _write_data(tmp, data, doc, traces)
             files += written

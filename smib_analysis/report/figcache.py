@@ -22,16 +22,23 @@ ids salted with a constant), so a warm build writes the files a cold one writes.
 SymPy's printers and the MathML of every expression), keyed by the pickled bytes of the records
 (a SymPy expression has no content digest; equal pickles are equal records, and unequal pickles of
 equal records only miss).
+
+Drawing on several cores (:func:`planned`, :func:`draw_planned`): a first pass of the document collects the
+figures the cache lacks (each :func:`render` of a miss returns an empty placeholder), a pool of forked
+worker processes draws them (each figure wholly in one worker: the same function, arguments and style,
+so the same bytes as a drawing in this process), and a second pass reads every figure from the plan's
+results.  Every figure is drawn once, cache on or off.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..cache.content import VOLATILE, Unknown, content_digest
 
-__all__ = ["RenderedFigure", "render", "table", "content_digest", "DPI", "VOLATILE"]
+__all__ = ["RenderedFigure", "render", "table", "content_digest", "DPI", "VOLATILE", "Plan", "planned", "draw_planned"]
 
 #: resolution of the report's PNG files (dots per inch)
 DPI = 110
@@ -45,6 +52,63 @@ class RenderedFigure:
 
     png: bytes
     svg: bytes
+
+
+@dataclass
+class Plan:
+    """The figures of one document pass (:func:`planned`).
+
+    ``collect``: the pass collects the misses (``tasks``: ``(memo key, cache key, fn, args, kwargs)``)
+    and returns placeholders for them; ``done``: memo key -> ``(png, svg, filled lists)`` of every
+    figure drawn or read so far; ``placeholders``: how many placeholders the pass returned (an
+    uncacheable figure is one too, drawn by the second pass).
+    """
+
+    collect: bool = True
+    tasks: list = field(default_factory=list)
+    done: dict = field(default_factory=dict)
+    placeholders: int = 0
+
+
+_PLAN: list = []  # the plan of the pass in progress (at most one)
+_PLACEHOLDER = RenderedFigure(b"", b"")
+
+
+@contextlib.contextmanager
+def planned(plan: Plan):
+    """Within the block every :func:`render` goes through ``plan`` (see the module notes)."""
+    _PLAN.append(plan)
+    try:
+        yield plan
+    finally:
+        _PLAN.remove(plan)
+
+
+def _draw_task(task) -> tuple:
+    """``(png, svg, filled lists)`` of one planned figure (in a worker)."""
+    _, _, fn, args, kwargs = task
+    out = _draw(fn, args, kwargs)
+    return out.png, out.svg, [list(a) for a in _lists(args, kwargs)]
+
+
+def draw_planned(plan: Plan, workers: int) -> None:
+    """Draw the figures ``plan`` collected on up to ``workers`` forked processes; store them (cache and plan)."""
+    import multiprocessing
+
+    from .. import cache
+    from ..executor import parallel_map
+
+    if "fork" not in multiprocessing.get_all_start_methods():
+        workers = 1  # a figure's arguments (lambdas among them) reach a worker only by fork
+    tasks, plan.tasks = plan.tasks, []
+    for task, got in zip(tasks, parallel_map(_draw_task, tasks, workers=workers)):
+        memo, key = task[0], task[1]
+        plan.done[memo] = got
+        cache.store(_NAMESPACE, key, got, versions=("matplotlib", "numpy"))
+
+
+def _lists(args, kwargs) -> list:
+    return [a for a in args if isinstance(a, list)] + [a for a in kwargs.values() if isinstance(a, list)]
 
 
 def _style() -> str:
@@ -77,21 +141,37 @@ def render(fn, *args, **kwargs) -> RenderedFigure:
     """
     from .. import cache
 
-    lists = [(i, a) for i, a in enumerate(args) if isinstance(a, list)]
-    lists += [(k, a) for k, a in kwargs.items() if isinstance(a, list)]
+    lists = _lists(args, kwargs)
+    plan = _PLAN[-1] if _PLAN else None
     try:
         key = {"figure": f"{fn.__module__}.{fn.__qualname__}", "args": content_digest(fn, args, kwargs),
                "style": _style(), "dpi": DPI}
     except Unknown:
+        if plan is not None and plan.collect:
+            plan.placeholders += 1  # drawn by the second pass, in this process
+            return _PLACEHOLDER
         return _draw(fn, args, kwargs)
-    hit = cache.load(_NAMESPACE, key, versions=("matplotlib", "numpy"))
+    memo = tuple(sorted(key.items()))
+    hit = plan.done.get(memo, cache.MISS) if plan is not None else cache.MISS
+    if hit is cache.MISS:
+        hit = cache.load(_NAMESPACE, key, versions=("matplotlib", "numpy"))
     if hit is not cache.MISS:
         png, svg, filled = hit
-        for (_, a), content in zip(lists, filled):
+        if plan is not None:
+            plan.done[memo] = hit
+        for a, content in zip(lists, filled):
             a[:] = content
         return RenderedFigure(png, svg)
+    if plan is not None and plan.collect:
+        if all(t[0] != memo for t in plan.tasks):
+            plan.tasks.append((memo, key, fn, args, kwargs))
+        plan.placeholders += 1
+        return _PLACEHOLDER
     out = _draw(fn, args, kwargs)
-    cache.store(_NAMESPACE, key, (out.png, out.svg, [list(a) for _, a in lists]), versions=("matplotlib", "numpy"))
+    got = (out.png, out.svg, [list(a) for a in lists])
+    if plan is not None:
+        plan.done[memo] = got
+    cache.store(_NAMESPACE, key, got, versions=("matplotlib", "numpy"))
     return out
 
 

@@ -342,8 +342,30 @@ def two_area_document(data, folder):
     return doc, ctx.traces
 
 
-def make_document(data, folder, progress=None):
-    """Build the document; figures go to ``folder/figures``; returns ``(Document, {trace key: csv text})``."""
+def make_document(data, folder, progress=None, workers: int = 1):
+    """Build the document; figures go to ``folder/figures``; returns ``(Document, {trace key: csv text})``.
+
+    With ``workers`` > 1 the figures the cache lacks are drawn on that many processes
+    (:func:`.figcache.draw_planned`): a first pass collects them, a second builds the document from the
+    drawn bytes (the same bytes as a drawing in this process); when the first pass finds every figure
+    in the cache it is the document.
+    """
+    if workers > 1:
+        plan = figcache.Plan()
+        with figcache.planned(plan):
+            doc, traces = _make_document(data, folder)
+        if not plan.placeholders:
+            if progress is not None:
+                progress.step(len(SECTIONS))
+            return doc, traces
+        figcache.draw_planned(plan, workers)
+        plan.collect = False
+        with figcache.planned(plan):
+            return _make_document(data, folder, progress)
+    return _make_document(data, folder, progress)
+
+
+def _make_document(data, folder, progress=None):
     doc = Document(data.config.title)
     ctx = _Ctx(data, folder, doc)
     for fn in SECTIONS:

@@ -49,7 +49,7 @@ def builds(tmp_path_factory):
     cache.set_enabled(None)
     try:
         root = tmp_path_factory.mktemp("repro")
-        _build(root / "a")
+        info = _build(root / "a")
         _build(root / "b")
         real_draw, real_group = figcache._draw, pipeline.run_group
         mp.setattr(figcache, "_draw", lambda fn, a, k: drawn.append(fn.__name__) or real_draw(fn, a, k))
@@ -57,7 +57,7 @@ def builds(tmp_path_factory):
         _build(root / "c")
     finally:
         mp.undo()
-    return {"a": root / "a", "b": root / "b", "c": root / "c", "drawn": drawn, "ran": ran}
+    return {"a": root / "a", "b": root / "b", "c": root / "c", "drawn": drawn, "ran": ran, "data": info.data}
 
 
 @pytest.fixture(scope="module")
@@ -129,3 +129,35 @@ def test_a_warm_rebuild_draws_no_figure_and_runs_no_job(builds):
     assert sorted(a) == sorted(c) and sorted(k for k in a if a[k] != c[k]) in ([], sorted(B.VOLATILE))
     timings = json.loads(c[B.TIMINGS])
     assert timings["runs"] and all(r["wall_time_s"] is None for r in timings["runs"])  # all read from the cache
+
+
+@pytest.mark.slow
+def test_figures_drawn_on_two_processes_are_the_bytes_drawn_in_one(builds, tmp_path):
+    """The first build drew every figure in this process (workers=1); the same evidence rendered with the
+    cache off on two worker processes gives the same figure files and the same document (as one rendered in
+    this process: the build adds the links of its data files to its own)."""
+    import matplotlib
+
+    from smib_analysis import cache
+    from smib_analysis.report import figcache
+    from smib_analysis.report import sections as S
+
+    drawn_here = []
+    real_draw = figcache._draw
+    mp = pytest.MonkeyPatch()
+    mp.setattr(figcache, "_draw", lambda fn, a, k: drawn_here.append(fn.__name__) or real_draw(fn, a, k))
+    try:
+        with cache.turned_off(), matplotlib.rc_context():
+            matplotlib.rcdefaults()
+            doc, _ = S.make_document(builds["data"], str(tmp_path), workers=2)
+    finally:
+        mp.undo()
+    a = tree_bytes(builds["a"])
+    figs = {f"figures/{k}": v for k, v in tree_bytes(tmp_path / "figures").items()}
+    assert figs and sorted(figs) == sorted(k for k in a if k.startswith("figures/"))
+    assert [k for k in figs if figs[k] != a[k]] == []
+    assert drawn_here == []  # every figure was drawn in a worker, none twice here
+    with matplotlib.rc_context():
+        matplotlib.rcdefaults()
+        serial, _ = S.make_document(builds["data"], str(tmp_path / "serial"), workers=1)  # figures from the cache
+    assert doc.to_html() == serial.to_html() and doc.to_markdown() == serial.to_markdown()

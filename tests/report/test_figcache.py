@@ -83,3 +83,32 @@ def test_object_arrays_are_hashed_by_their_elements_not_their_addresses():
     b = np.asarray(["o" + "k", "reso" + "nance"], dtype=object)  # equal strings, other objects
     assert figcache.content_digest(a) == figcache.content_digest(b)
     assert figcache.content_digest(a) != figcache.content_digest(np.asarray(["ok", "failed"], dtype=object))
+
+
+def test_planned_figures_drawn_on_two_processes_equal_a_serial_drawing_and_fill_the_notes():
+    figs = [({"a": [1.0, 2.0, 3.0]}, "p1"), ({"a": [3.0, 1.0], "b": [0.5, 0.2]}, "p2"), ({"c": [2.0]}, "p3")]
+    cache.set_enabled(False)  # the plan alone carries the drawings from the workers to the second pass
+    try:
+        serial = [(figcache.render(_plot, s, t, notes := []), notes) for s, t in figs]
+        CALLS.clear()
+        plan = figcache.Plan()
+        with figcache.planned(plan):
+            first = [figcache.render(_plot, s, t, []) for s, t in figs]
+        assert all(r.png == b"" for r in first) and len(plan.tasks) == 3 and plan.placeholders == 3
+        figcache.draw_planned(plan, workers=2)
+        plan.collect = False
+        with figcache.planned(plan):
+            second = [(figcache.render(_plot, s, t, notes := []), notes) for s, t in figs]
+    finally:
+        cache.set_enabled(None)
+    assert CALLS == []  # drawn in the workers only, and not again by the second pass
+    assert second == serial and serial[1][1] == ["2 curves"]
+
+
+def test_a_plan_pass_with_every_figure_cached_returns_the_bytes_at_once():
+    drawn = figcache.render(_plot, {"a": [1.0, 4.0]}, "h", [])
+    plan = figcache.Plan()
+    with figcache.planned(plan):
+        notes = []
+        again = figcache.render(_plot, {"a": [1.0, 4.0]}, "h", notes)
+    assert again == drawn and notes == ["1 curves"] and plan.placeholders == 0 and CALLS == ["h"]
