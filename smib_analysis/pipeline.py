@@ -216,15 +216,6 @@ def verification(quiet: bool = True) -> tuple[list, list]:
     return (_errata_records(quiet, "verify: errata checks"), _lyapunov_records(quiet, "verify: Lyapunov checks"))
 
 
-def _code_key(job) -> tuple:
-    """What the runs of one simulation task share (:meth:`Pipeline.simulations`): the controller, where its
-    measurement model takes ``x`` from and the model options -- the key of its generated code
-    (:func:`smib_analysis.kernel.kernel_for`), which neither the ``T_r`` reading nor the limits change."""
-    from .choices import MEASUREMENTS
-    sp = job.spec
-    return (job.controller, MEASUREMENTS[sp.measurement].x_from, repr(sp.options))
-
-
 def _reproducible(result) -> bool:
     """Whether a job's result follows from its inputs alone (not a wall-clock budget's stop or fallback)."""
     opts = getattr(result, "options", None)
@@ -426,9 +417,7 @@ class Pipeline:
         jobs = jobs + self.long_jobs()
 
         def compute(todo):
-            # one task per generated code (controller, measurement source, model options), the largest first: each
-            # compiles its code once, and the paper's three laws (most of the runs) keep both workers busy to the end
-            tasks = sorted(group_jobs(todo, key=_code_key), key=lambda t: -t.size)
+            tasks = group_jobs(todo)
             with Progress(len(todo), "simulations (every reading)", self.quiet) as prog:
                 parts = parallel_map(run_group, tasks, workers=self.config.workers, progress=prog)
             done = {id(j): r for task, part in zip(tasks, parts) for j, r in zip(task.jobs, part)}
