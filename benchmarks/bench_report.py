@@ -1,6 +1,6 @@
 """The report as an incremental build, and warm commands against interpreter start-up (prints; no assertions).
 
-Run: ``python benchmarks/bench_report.py [--reps 5] [--skip-report] [--controller SPEC]``.
+Run: ``python benchmarks/bench_report.py [--reps 5] [--skip-report] [--controller SPEC] [--keep]``.
 
 Each figure is the wall time of a fresh ``smib-analysis`` process (interpreter start-up included)
 beside its CPU time (user + sys of the process and its workers) and the 1-minute load average at its
@@ -17,8 +17,12 @@ and 3, on this 2-core machine) and the target of issue 26:
    ``--help``, ``list``, ``verify``, ``linear`` and ``simulate --case 1``, and whether each imported
    SymPy (the target of ``simulate``: at most twice the bare import, without SymPy).
 
+Each report figure is followed by the same figure measured before the performance work on item 2
+(:data:`BEFORE`: wall, CPU and load) and by the build's steps (s, from its ``data/timings.json``).
+
 Only temporary folders are used (``SMIB_ANALYSIS_CACHE_DIR`` is set for every child process; the
-user's cache is never read or written); they are deleted at the end.  On a shared machine the wall
+user's cache is never read or written); they are deleted at the end (``--keep``: kept, and named, e.g. to
+render from the filled cache).  On a shared machine the wall
 times are upper bounds: compare the CPU times.
 """
 
@@ -117,6 +121,7 @@ def main(argv=None):
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--skip-report", action="store_true", help="only the start-up figures (item 4)")
     ap.add_argument("--controller", default="examples/controllers/pole_placement.py:PolePlacement")
+    ap.add_argument("--keep", action="store_true", help="keep the temporary folder (its cache and report); print it")
     args = ap.parse_args(argv)
     load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
     print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} cores; "
@@ -169,7 +174,10 @@ def main(argv=None):
                  "(imports SymPy)" if sympy else "(no SymPy)",
                  target=SIMULATE_FACTOR * bare if what == "simulate --case 1" else None)
     finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+        if args.keep:
+            print(f"kept {tmp}")
+        else:
+            shutil.rmtree(tmp, ignore_errors=True)
     print(json.dumps(out_json))
 
 
