@@ -1,6 +1,6 @@
 """The report as an incremental build, and warm commands against interpreter start-up (prints; no assertions).
 
-Run: ``python benchmarks/bench_report.py [--reps 5] [--skip-report] [--controller SPEC]``.
+Run: ``python benchmarks/bench_report.py [--reps 5] [--skip-report] [--controller SPEC] [--keep]``.
 
 Each figure is the wall time of a fresh ``smib-analysis`` process (interpreter start-up included)
 beside its CPU time (user + sys of the process and its workers) and the 1-minute load average at its
@@ -17,8 +17,12 @@ and 3, on this 2-core machine) and the target of issue 26:
    ``--help``, ``list``, ``verify``, ``linear`` and ``simulate --case 1``, and whether each imported
    SymPy (the target of ``simulate``: at most twice the bare import, without SymPy).
 
+Each report figure is followed by the same figure measured before the performance work on item 2
+(:data:`BEFORE`: wall, CPU and load) and by the build's steps (s, from its ``data/timings.json``).
+
 Only temporary folders are used (``SMIB_ANALYSIS_CACHE_DIR`` is set for every child process; the
-user's cache is never read or written); they are deleted at the end.  On a shared machine the wall
+user's cache is never read or written); they are deleted at the end (``--keep``: kept, and named, e.g. to
+render from the filled cache).  On a shared machine the wall
 times are upper bounds: compare the CPU times.
 """
 
@@ -41,6 +45,10 @@ ROOT = Path(__file__).resolve().parents[1]
 BASELINES = {"cold report": (92.7, 30.0), "warm report": (11.1, 5.0), "controller iteration": (83.0, 15.0),
              "import scipy.integrate": (1.35, None), "--help": (None, None), "list": (0.34, 0.3),
              "verify": (0.36, 0.3), "linear": (0.33, None), "simulate --case 1": (3.6, None)}
+#: what -> (wall s, CPU s = user + sys, load average) on the merged code before the performance work on
+#: item 2 (2026-12-22 05:10 UTC, the lead's quiet machine for cold; the README's figures for the others)
+BEFORE = {"cold report": (90.1, 121.7, "about 1"), "warm report": (5.3, 5.4, "about 1"),
+          "controller iteration": (92.0, 60.6, "7")}
 #: ``simulate --case 1``: at most this many times a bare ``import scipy.integrate`` (and no SymPy)
 SIMULATE_FACTOR = 2.0
 
@@ -94,6 +102,18 @@ def _line(what, seconds, cpu=None, load=None, extra="", target=None):
     else:
         t = f"<= {tgt:.3g} s " + ("met" if seconds <= tgt else "NOT met")
     print(f"{what:<28} {seconds:8.2f} s  {c}  {ld}   baseline {b}   target {t:<16} {extra}")
+    if what in BEFORE:
+        w, cp, at = BEFORE[what]
+        print(f"{'':<28} before this work: {w:.1f} s wall, cpu {cp:.1f} s at load {at}")
+
+
+def _steps(folder) -> str:
+    """The build's steps (s) from its ``data/timings.json``, the longest first."""
+    try:
+        steps = json.loads((Path(folder) / "data" / "timings.json").read_text(encoding="utf-8"))["steps"]
+    except (OSError, ValueError, KeyError):
+        return ""
+    return "steps: " + ", ".join(f"{k} {v:.1f}" for k, v in sorted(steps.items(), key=lambda kv: -kv[1]) if v >= 0.1)
 
 
 def main(argv=None):
@@ -101,6 +121,7 @@ def main(argv=None):
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--skip-report", action="store_true", help="only the start-up figures (item 4)")
     ap.add_argument("--controller", default="examples/controllers/pole_placement.py:PolePlacement")
+    ap.add_argument("--keep", action="store_true", help="keep the temporary folder (its cache and report); print it")
     args = ap.parse_args(argv)
     load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
     print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} cores; "
@@ -119,8 +140,10 @@ def main(argv=None):
             report = ["report", "--out", str(out), "--quiet"]
             ld = _load()
             line("cold report", *_run(report, env)[:2], ld)
+            print(" " * 29 + _steps(out))
             ld = _load()
             line("warm report", *_run(report, env)[:2], ld)
+            print(" " * 29 + _steps(out))
             path, cls = args.controller.rsplit(":", 1)
             copy = tmp / "law" / Path(path).name
             copy.parent.mkdir()
@@ -136,6 +159,7 @@ def main(argv=None):
             ld = _load()
             wall, cpu, _ = _run(["report", "--controller", spec, "--out", str(out), "--quiet"], env)
             line("controller iteration", wall, cpu, ld, f"(gain {gain.group(1)} x 1.1)")
+            print(" " * 29 + _steps(out))
         runs = [_timed([sys.executable, "-c", "import scipy.integrate"], env)[:2] for _ in range(args.reps)]
         bare = statistics.median(w for w, _ in runs)
         line("import scipy.integrate", bare, statistics.median(c for _, c in runs), _load())
@@ -150,7 +174,10 @@ def main(argv=None):
                  "(imports SymPy)" if sympy else "(no SymPy)",
                  target=SIMULATE_FACTOR * bare if what == "simulate --case 1" else None)
     finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+        if args.keep:
+            print(f"kept {tmp}")
+        else:
+            shutil.rmtree(tmp, ignore_errors=True)
     print(json.dumps(out_json))
 
 
