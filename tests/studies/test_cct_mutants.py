@@ -5,6 +5,9 @@ second path (one ``critical_clearing_time`` call against the study's task).  ben
 names the mutants.
 """
 
+import math
+
+import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
@@ -126,3 +129,68 @@ def test_a_controller_without_points_of_one_reclosing_does_not_hide_the_next():
 def test_bar_labels_are_turned_60_degrees():
     ax = plot_cct(CCTResult([_pt("alpha", 0.5, 0.25, True)])).axes[0]
     assert [t.get_rotation() for t in ax.get_xticklabels()] == [60.0]
+
+
+def _open_loop_post_fault_limit(P_m, p=PlantParameters()):
+    """Largest steady-state power (pu) of the open loop on one line, by hand from model (1) (not from the code).
+
+    The open loop holds the pre-fault inputs of ``x_e``: ``B_L = B_C`` (no net SVC susceptance) and the field
+    voltage ``u_f0`` that holds ``dE/dt = 0`` at ``delta_e`` on both lines, where ``E_0 = P_m X'_S /
+    (V sin delta_e)`` delivers ``P_m`` (``X'_S = X'_d + X_T + X_L``, ``X_S = X_d + X_T + X_L``)::
+
+        u_f0 = E_0 + (X_d - X'_d) (E_0 - V cos delta_e) / X'_S
+
+    With the line open (``X_th = 2 X_L``: ``X'_p = X'_d + X_T + 2 X_L``, ``X_p = X_d + X_T + 2 X_L``),
+    ``dE/dt = 0`` gives ``E = (u_f0 X'_p + (X_d - X'_d) V cos delta) / X_p``, so every equilibrium lies on
+    ``P(delta) = E V sin delta / X'_p = A sin delta + (B / 2) sin 2 delta`` with ``A = u_f0 V / X_p`` and
+    ``B = (X_d - X'_d) V^2 / (X_p X'_p)``.  Its maximum is where ``A cos d + B cos 2d = 0``, i.e.
+    ``2 B c^2 + A c - B = 0`` for ``c = cos d``.  An equilibrium ``P = P_m`` exists only if that maximum is
+    at least ``P_m``.
+    """
+    V, dxd = p.V_inf, p.X_d - p.X_d_prime
+    xs_p, xs = p.X_d_prime + p.X_T + p.X_L, p.X_d + p.X_T + p.X_L
+    e0 = P_m * xs_p / (V * math.sin(p.delta_e))
+    uf0 = e0 + dxd * (e0 - V * math.cos(p.delta_e)) / xs_p
+    assert math.isclose(uf0, xs / xs_p * e0 - dxd / xs_p * V * math.cos(p.delta_e))  # the same, regrouped
+    xp_p, xp = xs_p + p.X_L, xs + p.X_L
+    A, B = uf0 * V / xp, dxd * V * V / (xp * xp_p)
+    c = (-A + math.sqrt(A * A + 8 * B * B)) / (4 * B)
+    s = math.sqrt(1 - c * c)
+    return A * s + B * s * c
+
+
+def test_hand_derived_post_fault_limit_is_the_textbook_curve_at_the_default_point():
+    """The helper above against a brute-force maximum of the same hand curve (a check of the algebra)."""
+    p = PlantParameters()
+    for pm in (0.7, 1.0):
+        e0 = pm * 0.5 / math.sin(0.4964)  # X'_S = 0.2 + 0.1 + 0.2 = 0.5 pu, X_S = 1.4 pu, X_d - X'_d = 0.9 pu
+        uf0 = 1.4 / 0.5 * e0 - 0.9 / 0.5 * math.cos(0.4964)
+        d = np.linspace(0.0, math.pi, 100001)  # one line: X'_p = 0.7 pu, X_p = 1.6 pu
+        curve = uf0 * np.sin(d) / 1.6 + 0.9 * np.sin(d) * np.cos(d) / (1.6 * 0.7)
+        assert _open_loop_post_fault_limit(pm, p) == pytest.approx(curve.max(), abs=1e-8)
+
+
+def test_no_post_fault_equilibrium_below_the_hand_derived_limit():
+    """Below the operating point where the one-line maximum equals ``P_m`` (about 0.856 pu, by hand), the open
+    loop has no post-fault equilibrium without reclosing: every clearing time is unstable, for that reason.
+    Above it, the equilibrium exists (the verdict is the run's, whatever it is)."""
+    from scipy.optimize import brentq
+    p_star = brentq(lambda pm: _open_loop_post_fault_limit(pm) - pm, 0.5, 1.0, xtol=1e-12)
+    assert 0.85 < p_star < 0.86  # the default P_m = 1 pu is above it: its CCT (about 0.66 s) is finite
+    below, above = round(0.97 * p_star, 3), round(1.03 * p_star, 3)
+    for t_c in (cct.T_MIN, 0.3, cct.T_MAX):
+        ok, why = cct.is_stable(None, t_c, reclose=False, P_m=below)
+        assert ok is False and why.startswith("no post-fault equilibrium"), (t_c, ok, why)
+    assert not cct.is_stable(None, 0.05, reclose=False, P_m=above)[1].startswith("no post-fault equilibrium")
+
+
+def test_cct_is_zero_without_a_post_fault_equilibrium():
+    """P_m = 0.7 pu: the one-line maximum is 0.624 pu by hand (below P_m), so neither t_max nor T_MIN is stable:
+    CCT = 0, not censored, two runs (the bracket's ends), and the reason names the missing equilibrium.  With
+    reclosing the post-fault network is the pre-fault one, whose equilibrium is x_e itself: a short fault settles."""
+    assert _open_loop_post_fault_limit(0.7) == pytest.approx(0.624, abs=1e-3) and _open_loop_post_fault_limit(0.7) < 0.7
+    p = cct.critical_clearing_time(None, reclose=False, P_m=0.7)
+    assert (p.controller, p.location, p.P_m, p.reclose, p.cct, p.censored, p.runs, p.classical) == \
+        ("open_loop", 0.5, 0.7, False, 0.0, False, 2, False)
+    assert isinstance(p.reason, str) and p.reason.startswith("no post-fault equilibrium")
+    assert cct.is_stable(None, 0.05, reclose=True, P_m=0.7) == (True, "settled")
