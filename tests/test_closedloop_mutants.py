@@ -201,7 +201,9 @@ def test_error_fields_are_the_documented_names():
 def test_a_controller_of_the_wrong_type_is_told_what_is_allowed():
     with pytest.raises(SmibInputError) as exc:
         resolve_controller(42)
-    assert exc.value.allowed == "a registered name, 'open_loop', None or a Controller"
+    # the allowed kinds by their Python names (the sentence around them is free): 'open_loop', None, Controller
+    assert exc.value.field == "controller"
+    assert all(w in exc.value.allowed for w in ("'open_loop'", "None", "Controller"))
 
 
 def test_a_divisor_that_is_zero_at_the_equilibrium_has_no_guard():

@@ -142,7 +142,15 @@ def _verdict(s: _Setup, t_c, location, reclose, t0, settle):
 
 def is_stable(controller, t_c, *, location=0.5, P_m=None, reclose=True, params=None, measurement=DEFAULT_MEASUREMENT,
               classical=False, t0=T_FAULT, settle=SETTLE_TIME) -> tuple[bool, str]:
-    """``(stable, status)`` of one clearing time ``t_c`` (s) by the criterion of the module docstring."""
+    """``(stable, status)`` of one clearing time ``t_c`` (s) by the criterion of the module docstring.
+
+    The status (a documented value: it is the ``reason`` of :class:`CCTPoint` and of the CSV) is
+    ``"settled"`` (stable, full model) or ``"ok"`` (stable, classical model: synchronism kept to the
+    horizon); a stop of the run (``"lost_synchronism"``, ``"singular"``, ``"resonance"``, ``"failed"``:
+    :data:`smib_analysis.closedloop.STATUSES`); ``"not settled by the horizon"`` (the run ended outside
+    :data:`BAND`); or, for every ``t_c``, ``"no post-fault equilibrium with 0 < delta < pi"`` or
+    ``"post-fault equilibrium not locally stable"``.
+    """
     s = _setup(controller, location, P_m, reclose, params, measurement, classical)
     return _verdict(s, check_real("t_c", t_c, lo=0.0), location, reclose, t0, settle)
 
@@ -164,7 +172,8 @@ class CCTPoint:
     censored : bool
         True when ``t_max`` itself was stable (CCT >= ``t_max``).
     reason : str
-        Why unstable at the bracket's upper end (the stop status), or why every ``t_c`` is unstable.
+        Why unstable at the bracket's upper end (the status of :func:`is_stable`), or why every ``t_c``
+        is unstable; ``"stable at t_max"`` when censored.
     runs : int
         Simulations used.
     classical : bool
@@ -239,8 +248,10 @@ class CCTResult(Exported):
     ----------
     points : list of CCTPoint
     meta : dict
-        Criterion, band (rad, rad/s, pu, pu), tolerance (s), fault time (s), reclose delay (s),
-        configurations, chunk size (the same on every executor).
+        Criterion (the line "synchronism kept, no singular/resonance stop, enters BAND about the
+        post-fault equilibrium before the horizon"), band (rad, rad/s, pu, pu), tolerance (s), fault
+        time (s), reclose delay (s), horizon after the last event (s), ``t_max`` (s), measurement
+        model, configurations, chunk size (the same on every executor).
     timing : dict
         How it ran: wall time (s), tasks, executor and workers.
     """
@@ -358,6 +369,11 @@ def load_cct(study) -> CCTResult:
 
 def plot_cct(result: CCTResult, fig=None, x="location"):
     """CCT (s) against ``x`` ("location": lambda, or "P_m": pu) per controller; bars when there is one value.
+
+    Lines: one per controller and reclosing, marked "o", labelled "<controller> (reclose)" or "(no
+    reclose)", styled "-" (backstepping_like), "--" (immersion_invariance), ":" (backstepping) or "-."
+    (any other).  Bars: one per point, tick labels "<controller>\\nR" (reclosing) or "\\nNR", turned 60
+    degrees (font size 7) so that the registry's names do not overlap.
 
     Returns the :class:`matplotlib.figure.Figure` (explicit Figure/Axes, no pyplot state).
     """

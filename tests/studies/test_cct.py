@@ -56,7 +56,8 @@ def test_bisection_agrees_with_brute_force_scan():
 def test_stable_just_below_and_unstable_just_above():
     point = cct.critical_clearing_time(None, reclose=False)
     assert cct.is_stable(None, point.cct, reclose=False)[0]
-    assert not cct.is_stable(None, point.cct + 2 * cct.TOL, reclose=False)[0]
+    assert cct.is_stable(None, point.cct + 2 * cct.TOL, reclose=False) == (False, "lost_synchronism")
+    assert point.reason == "lost_synchronism"  # the open loop beyond its CCT: a pole slip, the bracket's reason
 
 
 def test_classical_needs_open_loop_and_inputs_checked():

@@ -61,10 +61,10 @@ def test_study_refuses_a_location_beyond_the_line_before_any_task(monkeypatch):
     def no_task(task):
         raise AssertionError("a task ran")
     monkeypatch.setattr(cct, "_job", no_task)
-    with pytest.raises(SmibInputError, match="lambda"):
-        cct.cct_study(["open_loop"], locations=(1.5,), reclose=(False,), workers=1)
-    with pytest.raises(SmibInputError, match="lambda"):
-        cct.cct_study(["open_loop"], locations=(-0.1,), reclose=(False,), workers=1)
+    for lam in (1.5, -0.1):
+        with pytest.raises(SmibInputError) as exc:
+            cct.cct_study(["open_loop"], locations=(lam,), reclose=(False,), workers=1)
+        assert exc.value.field == "lambda" and exc.value.value == lam
 
 
 def test_study_tasks_use_the_study_parameters():
@@ -93,11 +93,13 @@ def test_load_cct_reads_the_streamed_parts_back(tmp_path):
 def test_classical_refused_for_a_closed_loop_names_the_option():
     with pytest.raises(SmibInputError) as exc:
         cct.critical_clearing_time("lqr", classical=True)
-    assert exc.value.field == "classical" and str(exc.value).startswith("classical = True is invalid")
+    assert exc.value.field == "classical" and exc.value.value is True and "'open_loop'" in exc.value.allowed
 
 
 def test_a_run_that_ends_before_settling_says_so():
-    """A horizon of 0.3 s after clearing: the open loop's swing (lightly damped) cannot enter the 0.01 band."""
+    """A horizon of 0.3 s after clearing: the open loop's swing (lightly damped) cannot enter the 0.01 band.
+
+    The status is a documented value (``is_stable``'s docstring: it is the CSV's ``reason``)."""
     assert cct.is_stable(None, 0.1, reclose=False, settle=0.3) == (False, "not settled by the horizon")
 
 
@@ -127,8 +129,10 @@ def test_a_controller_without_points_of_one_reclosing_does_not_hide_the_next():
 
 
 def test_bar_labels_are_turned_60_degrees():
+    """The documented rotation (``plot_cct``'s docstring)."""
     ax = plot_cct(CCTResult([_pt("alpha", 0.5, 0.25, True)])).axes[0]
     assert [t.get_rotation() for t in ax.get_xticklabels()] == [60.0]
+    assert [t.get_fontsize() for t in ax.get_xticklabels()] == [7.0]
 
 
 def _open_loop_post_fault_limit(P_m, p=PlantParameters()):
@@ -193,4 +197,102 @@ def test_cct_is_zero_without_a_post_fault_equilibrium():
     assert (p.controller, p.location, p.P_m, p.reclose, p.cct, p.censored, p.runs, p.classical) == \
         ("open_loop", 0.5, 0.7, False, 0.0, False, 2, False)
     assert isinstance(p.reason, str) and p.reason.startswith("no post-fault equilibrium")
-    assert cct.is_stable(None, 0.05, reclose=True, P_m=0.7) == (True, "settled")
+    assert cct.is_stable(None, 0.05, P_m=0.7) == (True, "settled")  # reclosing is the documented default
+
+
+def test_line_styles_of_the_registry_controllers():
+    """The documented styles (``plot_cct``'s docstring): "-", "--", ":" for the three laws, "-." for the others."""
+    pts = [_pt(n, lam, 0.2, True) for n in ("backstepping_like", "immersion_invariance", "backstepping", "lqr")
+           for lam in (0.2, 0.5)]
+    ax = plot_cct(CCTResult(pts)).axes[0]
+    assert [ln.get_linestyle() for ln in ax.get_lines()] == ["-", "--", ":", "-."]
+
+
+def _fake_job(task):
+    """A stand-in worker: one point per configuration, CCT 0.1 s, so that a study's plumbing runs in no time."""
+    return [CCTPoint(task.controller, lam, pm, rc, 0.1, False, "lost_synchronism", 13) for lam, pm, rc in task.configs]
+
+
+def test_study_configurations_reach_the_tasks(monkeypatch):
+    """Both ends of the documented location range [0, 1] are accepted, the given P_m values are used (not the
+    plant's), each controller is passed to its tasks, and the timing is kept."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    res = cct.cct_study(["lqr", "open_loop"], locations=(0.0, 1.0), pms=(0.8,), reclose=(False,), workers=1)
+    assert [(p.controller, p.location, p.P_m) for p in res.points] == \
+        [("lqr", 0.0, 0.8), ("lqr", 1.0, 0.8), ("open_loop", 0.0, 0.8), ("open_loop", 1.0, 0.8)]
+    assert res.timing["tasks"] == 2 and res.timing["tasks_computed"] == 2
+
+
+def test_study_meta_is_the_documented_record(monkeypatch):
+    """The meta (exported with the points) typed in full: the criterion line, the band, the times, the measurement."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    res = cct.cct_study(["open_loop"], reclose=(True, False), workers=1)
+    assert res.meta == {
+        "criterion": "synchronism kept, no singular/resonance stop, enters BAND about the post-fault equilibrium "
+                     "before the horizon",
+        "band": (0.01, 0.01, 0.01, 0.01), "tol_s": 1e-3, "t_fault_s": 0.5, "reclose_delay_s": 0.5, "settle_s": 20.0,
+        "t_max_s": 2.0, "measurement": "measured", "configurations": 2, "chunk_size": 2}
+
+
+def test_study_size_in_memory_is_refused_before_any_task(monkeypatch):
+    """1001 configurations: above MAX_CCT_POINTS = 1000 in memory (README's limits), refused with the hint to
+    stream; the streamed limit is 20 000."""
+    def no_task(task):
+        raise AssertionError("a task ran")
+    monkeypatch.setattr(cct, "_job", no_task)
+    lams = tuple(i / 1000 for i in range(1001))
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["open_loop"], locations=lams, reclose=(False,), workers=1)
+    assert exc.value.value == 1001 and "streamed" in exc.value.allowed
+
+
+def test_study_scheduler_reaches_the_executor():
+    """A scheduler address without the Dask executor is refused (``smib_analysis.executor``), before any task."""
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["open_loop"], reclose=(False,), workers=1, scheduler="tcp://127.0.0.1:8786")
+    assert exc.value.field == "scheduler"
+
+
+def test_runs_use_the_documented_integrator(monkeypatch):
+    """Every verdict run (full and classical model) uses DOPRI5 at rtol 1e-7, atol 1e-9 (the module docstring)."""
+    seen, real = [], cct.integrate
+
+    def spy(loop, sc, **kw):
+        seen.append((kw.get("method"), kw.get("rtol"), kw.get("atol")))
+        return real(loop, sc, **kw)
+    monkeypatch.setattr(cct, "integrate", spy)
+    cct.is_stable(None, 0.05, reclose=False)
+    cct.is_stable(None, 0.05, reclose=False, classical=True, settle=1.0)
+    assert seen == [("DOPRI5", 1e-7, 1e-9)] * 2
+
+
+def test_post_fault_equilibrium_stability_margin(monkeypatch):
+    """The documented rule: locally stable only if max Re(eig) < -STABLE_MARGIN = -1e-6 1/s (strictly).  The
+    eigenvalue is replaced, at the boundary and on either side of it; the equilibrium itself is the real one."""
+    from smib_analysis.closedloop import ClosedLoop
+    for lam_max, stable in ((-1e-6, False), (-0.5e-6, False), (0.0, False), (-2e-6, True)):
+        monkeypatch.setattr(ClosedLoop, "max_real_eigenvalue", lambda self, y, stage=None, P_m=None, v=lam_max: v)
+        ok, why = cct.is_stable(None, cct.T_MIN, reclose=False, settle=0.2)
+        if stable:
+            assert why != "post-fault equilibrium not locally stable"
+        else:
+            assert (ok, why) == (False, "post-fault equilibrium not locally stable"), lam_max
+
+
+def test_a_location_outside_the_line_is_refused_by_its_name():
+    for lam in (-0.1, 1.1):
+        with pytest.raises(SmibInputError) as exc:
+            cct.critical_clearing_time(None, location=lam, reclose=False)
+        assert exc.value.field == "lambda" and exc.value.value == lam
+
+
+def test_an_operating_point_without_a_pre_fault_equilibrium_is_refused(monkeypatch):
+    """No pre-fault equilibrium (the root finder replaced by one that finds none): one SmibInputError that names
+    the operating point and says what is needed, before any run."""
+    from smib_analysis.closedloop import ClosedLoop
+    monkeypatch.setattr(ClosedLoop, "find_equilibrium", lambda self, *a, **k: None)
+    monkeypatch.setattr(cct, "integrate", lambda *a, **k: pytest.fail("a run started"))
+    with pytest.raises(SmibInputError) as exc:
+        cct.critical_clearing_time(None, reclose=False, P_m=0.9)
+    assert exc.value.field == "operating point" and exc.value.value == {"P_m": 0.9}
+    assert "pre-fault" in exc.value.allowed and "equilibrium" in exc.value.allowed
