@@ -296,3 +296,11 @@ def test_an_operating_point_without_a_pre_fault_equilibrium_is_refused(monkeypat
         cct.critical_clearing_time(None, reclose=False, P_m=0.9)
     assert exc.value.field == "operating point" and exc.value.value == {"P_m": 0.9}
     assert "pre-fault" in exc.value.allowed and "equilibrium" in exc.value.allowed
+
+
+def test_study_worker_computes_each_controllers_own_point():
+    """The real worker with a closed loop: a short t_max (0.05 s, far below any CCT here) is stable, so each
+    point is censored at it after one run, and it is the named controller's, not the open loop's."""
+    res = cct.cct_study(["lqr"], reclose=(False,), t_max=0.05, workers=1)
+    (p,) = res.points
+    assert (p.controller, p.cct, p.censored, p.runs) == ("lqr", 0.05, True, 1)
