@@ -304,3 +304,14 @@ def test_study_worker_computes_each_controllers_own_point():
     res = cct.cct_study(["lqr"], reclose=(False,), t_max=0.05, workers=1)
     (p,) = res.points
     assert (p.controller, p.cct, p.censored, p.runs) == ("lqr", 0.05, True, 1)
+
+
+def test_bad_p_m_and_t_c_are_refused_by_their_names():
+    """A negative mechanical power or clearing time: one SmibInputError naming the argument as the user typed it."""
+    for call in (lambda: cct.critical_clearing_time(None, P_m=-1.0), lambda: cct.is_stable(None, 0.1, P_m=-1.0)):
+        with pytest.raises(SmibInputError) as exc:
+            call()
+        assert exc.value.field == "P_m" and exc.value.value == -1.0
+    with pytest.raises(SmibInputError) as exc:
+        cct.is_stable(None, -0.1)
+    assert exc.value.field == "t_c" and exc.value.value == -0.1
