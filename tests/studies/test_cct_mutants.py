@@ -175,7 +175,7 @@ def test_hand_derived_post_fault_limit_is_the_textbook_curve_at_the_default_poin
 
 
 def test_no_post_fault_equilibrium_below_the_hand_derived_limit():
-    """Below the operating point where the one-line maximum equals ``P_m`` (about 0.856 pu, by hand), the open
+    """Below the operating point where the one-line maximum equals ``P_m`` (about 0.855 pu, by hand), the open
     loop has no post-fault equilibrium without reclosing: every clearing time is unstable, for that reason.
     Above it, the equilibrium exists (the verdict is the run's, whatever it is)."""
     from scipy.optimize import brentq
