@@ -1,7 +1,8 @@
 """Tests written for the surviving mutants of ``smib_analysis.studies.cct`` (tools/mutation.py, issue 27).
 
-Each expectation is typed in (the figure's documented labels and styles, hand-built points) or comes from a
-second path (one ``critical_clearing_time`` call against the study's task).  benchmarks/mutation_scores.md
+Each expectation is typed in (the figure's documented labels and styles, hand-built points, the study's
+configurations and meta), comes from a second path (one ``critical_clearing_time`` call against the study's
+task), or from a hand derivation (the open loop's steady-state power limit on one line, from model (1)).  benchmarks/mutation_scores.md
 names the mutants.
 """
 
