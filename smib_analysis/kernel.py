@@ -104,8 +104,17 @@ class ModelOptions:
 
 
 def controller_key(ctrl) -> tuple:
-    """A hashable key naming ``ctrl``'s law (class and repr: gains and design parameters); open loop for ``None``."""
-    return ("open_loop",) if ctrl is None else (type(ctrl).__module__, type(ctrl).__qualname__, repr(ctrl))
+    """A hashable key naming ``ctrl``'s law; open loop for ``None``.
+
+    The class and, for a controller that defines ``law_identity()`` (a user's declaration: the digest of its
+    law's SymPy trees, in which the gains are symbols), that identity, so that a gain changed by the user
+    reuses the generated code (the gains are arguments of it, never constants); else the repr (gains and
+    design parameters: a built-in law may fold them into its expressions).
+    """
+    if ctrl is None:
+        return ("open_loop",)
+    ident = getattr(ctrl, "law_identity", None)
+    return (type(ctrl).__module__, type(ctrl).__qualname__, ident() if callable(ident) else repr(ctrl))
 
 
 @dataclass(frozen=True)

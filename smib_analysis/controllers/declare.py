@@ -402,6 +402,13 @@ class UserController(Controller):
             self._digest = hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()[:16]
         return self._digest
 
+    def law_identity(self) -> str:
+        """What names the generated code of this law (:func:`smib_analysis.kernel.controller_key`): the
+        declaration's digest alone.  The digest covers the law as SymPy trees with the gains as symbols, so a
+        law that folds a gain's value into its expressions has another digest per value, and one that keeps
+        its gains symbolic shares its code across gain values (the values are the code's arguments)."""
+        return f"declaration=sha256:{self.digest}"
+
     def __repr__(self):
         return f"{type(self).__qualname__}(gains={self.gains!r}, declaration=sha256:{self.digest})"
 

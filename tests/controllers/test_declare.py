@@ -241,6 +241,30 @@ def test_repr_follows_the_law_not_the_file(tmp_path):
     assert a().digest == b().digest != c().digest
 
 
+def test_a_gain_change_reuses_the_generated_code_and_the_new_gain_is_the_one_that_runs(tmp_path):
+    """The code is named by the law's SymPy trees (gains as symbols), not by the gain values: a user who
+    changes a gain reuses it.  Expectation independent of the code: the law is affine in k1 and (1) affine in
+    the inputs, so rhs(k1) is affine in k1, with a non-zero slope in dE/dt and dB_L/dt only."""
+    from smib_analysis.kernel import controller_key, kernel_for
+    cls = load_controller(write_controller(tmp_path, _GOOD, name=f"gain_{uuid.uuid4().hex[:6]}"))
+    a, b, c = (cls(cls.gains_type(k1=v)) for v in (2.0, 5.0, 3.0))
+    assert controller_key(a) == controller_key(b) and repr(a) != repr(b)
+    loops = [ClosedLoop(ctrl, "measured", PlantParameters.paper()) for ctrl in (a, b, c)]
+    o = loops[0].options
+    assert kernel_for(a, "controller", o) is kernel_for(b, "controller", o)
+    y = [0.6, 0.3, 1.1, 0.32]
+    ra, rb, rc = (np.asarray(loop.rhs(y), float) for loop in loops)
+    slope = rc - ra  # per unit of k1
+    assert np.allclose(rb - ra, 3.0 * slope, rtol=1e-12, atol=1e-14)
+    assert slope[0] == 0 and slope[1] == 0 and abs(slope[2]) > 1e-3 and abs(slope[3]) > 1e-3
+    folded = _GOOD.replace("- d.k.k1 * x4", "- float(self.gains.k1) * x4")  # the value folded into the law
+    f = load_controller(write_controller(tmp_path, folded, name=f"fold_{uuid.uuid4().hex[:6]}"))
+    fa, fb = f(f.gains_type(k1=2.0)), f(f.gains_type(k1=5.0))
+    assert controller_key(fa) != controller_key(fb)  # another law per value: never the other's code
+    rf = [np.asarray(ClosedLoop(ctrl, "measured", PlantParameters.paper()).rhs(y), float) for ctrl in (fa, fb)]
+    assert np.allclose(rf[0], ra, rtol=1e-12, atol=1e-14) and np.allclose(rf[1], rb, rtol=1e-12, atol=1e-14)
+
+
 def test_a_loaded_controller_pickles_as_its_spec_and_runs_in_a_fresh_process(tmp_path):
     spec = write_controller(tmp_path, _GOOD, name=f"pick_{uuid.uuid4().hex[:6]}")
     cls = load_controller(spec)
