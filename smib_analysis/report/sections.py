@@ -297,9 +297,12 @@ def _sec_remark1(doc, ctx):
     s.p("Remark 1 says the strategy extends to multi-machine systems. On Kundur's two-area system "
         "(smib_analysis.systems.two_area_study.remark1_evidence()) law (16) is applied on every machine in local "
         "quantities and compared with the open loop and the AVR + PSS engineers install there. Criterion: "
-        + user(v["criterion"]) + ". The study's verdict: " + user(v["status"])
-        + (f"; the ledger's (claim remark1_multimachine, per angle reference): {user(r.verdict)}" if r else "")
-        + ".")
+        + user(v["criterion"]) + "."
+        + (f" Verdict under that criterion (the ledger's claim remark1_multimachine, a reading holding only when "
+           f"every part holds for it, per angle reference): {user(r.verdict)}." if r else "")
+        + " The study's summary: " + user(v["status"])
+        + (" (some reading keeps x_e stable; not every part holds for every reading)"
+           if v["status"] == "partly supported" else "") + ".")
     s.add(T.remark1_modes_table(ev["study"]))
     s.add(T.remark1_proof_table(ev["proof"]))
     if ev.get("cct") is not None:

@@ -58,3 +58,7 @@ def test_section_shows_the_cct_fault_and_robustness_and_the_ledger_reads_the_cct
     assert all(np.isfinite(r.max_coi_angle) for r in ev["faults"].values())
     md = doc.to_markdown()
     assert "critical clearing time" in md and "Conclusion:" in md
+    # the verdict under the stated criterion is the ledger's (one reading fails on its CCT), the study's
+    # "partly supported" only its summary
+    assert f"per angle reference): {claim.verdict}." in md and claim.verdict == "depends on angle reference"
+    assert "The study's summary: partly supported (some reading keeps x_e stable" in md
