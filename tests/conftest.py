@@ -106,7 +106,7 @@ def fake_build(monkeypatch):
             state["during"]()
         return _FakeEvidence()
 
-    def make_document(data, folder, prog):
+    def make_document(data, folder, prog, workers=1):
         os.makedirs(os.path.join(folder, "figures"))
         with open(os.path.join(folder, "figures", "f.png"), "wb") as fh:
             fh.write(b"png")

@@ -104,7 +104,7 @@ def compute(cfg, quiet=False):
         parallel_map(nap, list(range(4)), workers=2)
     return Data()
 
-def make_document(data, folder, prog):
+def make_document(data, folder, prog, workers=1):
     os.makedirs(os.path.join(folder, "figures"))
     open(os.path.join(folder, "figures", "f.png"), "wb").write(b"half-written")
     time.sleep(30)

@@ -184,7 +184,7 @@ def test_an_interrupt_anywhere_in_rendering_leaves_no_temporary_folder(tmp_path,
             return real(path, *a, **kw)
         monkeypatch.setattr(RF, "atomic_write", interrupt_at_the_marker)
     else:
-        def interrupted(data, folder, prog):
+        def interrupted(data, folder, prog, workers=1):
             (pathlib.Path(folder) / "figures").mkdir()
             raise KeyboardInterrupt
         monkeypatch.setattr(B._sections, "make_document", interrupted)
