@@ -316,3 +316,56 @@ def test_bad_p_m_and_t_c_are_refused_by_their_names():
     with pytest.raises(SmibInputError) as exc:
         cct.is_stable(None, -0.1)
     assert exc.value.field == "t_c" and exc.value.value == -0.1
+
+
+def test_t_max_below_the_shortest_clearing_time_is_refused_by_its_name():
+    """``t_max`` below T_MIN = 1 ms (the search's lower end): one SmibInputError naming ``t_max``, before any run."""
+    for t_max in (0.0, 0.5e-3):
+        with pytest.raises(SmibInputError) as exc:
+            cct.critical_clearing_time(None, reclose=False, t_max=t_max)
+        assert exc.value.field == "t_max" and exc.value.value == t_max
+
+
+def test_both_ends_of_the_line_are_accepted_as_fault_locations(monkeypatch):
+    """The documented range of ``location`` is the closed [0, 1]: a fault at either end is a valid scenario (the
+    run itself is replaced: only the acceptance of the input is checked here)."""
+    class Run:
+        status = "settled"
+    monkeypatch.setattr(cct, "integrate", lambda *a, **k: Run())
+    for lam in (0.0, 1.0):
+        assert cct.is_stable(None, 0.05, location=lam, reclose=False) == (True, "settled")
+        assert cct.critical_clearing_time(None, location=lam, reclose=False).location == lam
+
+
+def test_study_points_are_ordered_by_location_p_m_and_reclosing_first(monkeypatch):
+    """``cct_study``'s documented order (Returns): controller, then location, then ``P_m``, then reclosing
+    (True) before no reclosing -- whatever order the arguments were given in."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    res = cct.cct_study(["open_loop"], locations=(0.5, 0.2), pms=(1.0, 0.8), reclose=(False, True), workers=1)
+    assert [(p.location, p.P_m, p.reclose) for p in res.points] == [
+        (0.2, 0.8, True), (0.2, 0.8, False), (0.2, 1.0, True), (0.2, 1.0, False),
+        (0.5, 0.8, True), (0.5, 0.8, False), (0.5, 1.0, True), (0.5, 1.0, False)]
+
+
+def test_resuming_a_streamed_study_with_another_plant_is_refused(monkeypatch, tmp_path):
+    """``resume``: the parts on disk are reused only if the stored parameters equal this run's
+    (runner.run_plan); the plant (H = 10 s against the default 5 s) is one of them, so nothing is mixed."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    heavy = PlantParameters().replace(H=10.0)
+    st = cct.cct_study(["open_loop"], reclose=(False,), params=heavy, workers=1, out=tmp_path / "c")
+    assert st.parameters["params"]["H"] == 10.0
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["open_loop"], reclose=(False,), workers=1, out=tmp_path / "c", resume=True)
+    assert exc.value.field == "resume" and "'params'" in exc.value.allowed
+    # the same plant resumes (all parts on disk, none computed again)
+    again = cct.cct_study(["open_loop"], reclose=(False,), params=heavy, workers=1, out=tmp_path / "c", resume=True)
+    assert again.timing["tasks_computed"] == 0
+
+
+def test_a_bisected_classical_point_says_it_is_classical():
+    """``CCTPoint.classical`` records the model; a classical open-loop search that bisects (neither censored nor
+    zero) keeps it True.  With no damping nothing settles, so the classical verdict is synchronism to the horizon
+    (here 1 s after the last event, tolerance 50 ms to keep it short)."""
+    p = cct.critical_clearing_time(None, reclose=False, classical=True, settle=1.0, tol=0.05)
+    assert p.censored is False and p.cct > 0.0 and p.runs > 2
+    assert p.classical is True
