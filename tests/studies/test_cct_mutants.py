@@ -369,3 +369,21 @@ def test_a_bisected_classical_point_says_it_is_classical():
     p = cct.critical_clearing_time(None, reclose=False, classical=True, settle=1.0, tol=0.05)
     assert p.censored is False and p.cct > 0.0 and p.runs > 2
     assert p.classical is True
+
+
+def test_study_compiles_ahead_the_kernels_its_tasks_use(monkeypatch):
+    """runner's contract: the closed loops compiled in the parent before forking are the ones the workers use.
+    A built-in law folds its gains (and so the plant, H = 10 s here) into its code, so the study's loops must be
+    built on the study's plant: the same kernel as a loop built directly on it (a second path), not the default's."""
+    from smib_analysis.choices import DEFAULT_MEASUREMENT
+    from smib_analysis.spec import LoopSpec
+    seen = []
+    monkeypatch.setattr(cct, "run_plan", lambda plan, ex, **kw: (seen.append(plan), ([], {}))[1])
+    heavy = PlantParameters().replace(H=10.0)
+    cct.cct_study(["lqr"], reclose=(False,), params=heavy, workers=1)
+    (plan,) = seen
+    (loop,) = plan.loops
+    want = LoopSpec("lqr", measurement=DEFAULT_MEASUREMENT, params=heavy).build().kernel
+    default = LoopSpec("lqr", measurement=DEFAULT_MEASUREMENT).build().kernel
+    assert want is not default  # the plant reaches the generated code of a built-in law
+    assert loop.kernel is want
