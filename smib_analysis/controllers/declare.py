@@ -263,6 +263,7 @@ class UserController(Controller):
         super().__init__(gains)
         self._laws: dict = {}
         self._digest = None
+        self._law_identity = None
         key = (type(self).__module__, type(self).__qualname__, self.gains)
         if key not in _CHECKED and self.system == _net.DEFAULT_SYSTEM:  # a network law: checked on its system
             self.validate()
@@ -403,11 +404,20 @@ class UserController(Controller):
         return self._digest
 
     def law_identity(self) -> str:
-        """What names the generated code of this law (:func:`smib_analysis.kernel.controller_key`): the
-        declaration's digest alone.  The digest covers the law as SymPy trees with the gains as symbols, so a
-        law that folds a gain's value into its expressions has another digest per value, and one that keeps
-        its gains symbolic shares its code across gain values (the values are the code's arguments)."""
-        return f"declaration=sha256:{self.digest}"
+        """What names the generated code of this law (:func:`smib_analysis.kernel.controller_key`): 16 hex
+        digits of sha256 over what that code is made of -- the states, the gain names, the law (at the default
+        model options) and its declared divisors as SymPy trees, the gains as symbols.  A law that folds a
+        gain's value into its expressions has another identity per value; one that keeps its gains symbolic
+        shares its code across gain values (the values are the code's arguments), even when its Lyapunov
+        candidate, which the code does not contain, is built from the values.  A law of another system: the
+        declaration's :attr:`digest`."""
+        if self.system != _net.DEFAULT_SYSTEM:
+            return f"declaration=sha256:{self.digest}"
+        if self._law_identity is None:
+            parts = [self.states, ",".join(self._gain_names()), sp.srepr(self.law()),
+                     sp.srepr(tuple(self.singular_denominators()))]
+            self._law_identity = hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()[:16]
+        return f"law=sha256:{self._law_identity}"
 
     def __repr__(self):
         return f"{type(self).__qualname__}(gains={self.gains!r}, declaration=sha256:{self.digest})"

@@ -261,6 +261,10 @@ def test_a_gain_change_reuses_the_generated_code_and_the_new_gain_is_the_one_tha
     f = load_controller(write_controller(tmp_path, folded, name=f"fold_{uuid.uuid4().hex[:6]}"))
     fa, fb = f(f.gains_type(k1=2.0)), f(f.gains_type(k1=5.0))
     assert controller_key(fa) != controller_key(fb)  # another law per value: never the other's code
+    # a candidate V built from the values (as examples/controllers/pole_placement.py does) is not in the code
+    pp = load_controller(f"{EXAMPLES}/pole_placement.py:PolePlacement")
+    g = pp.gains_type(p1=2.2, p2=3.0, p3=5.0, p4=20.0)
+    assert controller_key(pp()) == controller_key(pp(g)) and pp().digest != pp(g).digest
     rf = [np.asarray(ClosedLoop(ctrl, "measured", PlantParameters.paper()).rhs(y), float) for ctrl in (fa, fb)]
     assert np.allclose(rf[0], ra, rtol=1e-12, atol=1e-14) and np.allclose(rf[1], rb, rtol=1e-12, atol=1e-14)
 
