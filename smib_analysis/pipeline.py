@@ -32,8 +32,8 @@ unless ``quiet``):
 ``two_area``
     only with ``config.two_area``: :func:`smib_analysis.studies.two_area_remark1.remark1_full_evidence` once
     (Remark 1 on Kundur's two-area system with the tie fault, its CCT and the robustness draw; measured
-    1459 s wall / 402 s CPU cold at load average 5-14, 1589 s wall / 402 s CPU with the cache filled at
-    load 5-14 on the shared 2-core machine), for the claim ``remark1_multimachine`` and the report's section "Remark 1 on a multi-machine system";
+    cold 94 s CPU, 252 s wall at load average 3-6 on the shared 2-core machine:
+    :data:`smib_analysis.claims.structural.TWO_AREA_COLD_S`), for the claim ``remark1_multimachine`` and the report's section "Remark 1 on a multi-machine system";
 ``claims``
     per-variant evidence (:mod:`smib_analysis.claims.evidence`) up to the figures' horizon and, for
     the asymptotic claims, on the runs continued to the long horizon (60 s), the

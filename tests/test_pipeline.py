@@ -85,7 +85,7 @@ def test_off_is_not_evaluated_with_the_reason():
     r = evaluate_claims({"v": {}}, claims=[CLAIM])[0]
     assert r.verdict == "not evaluated"
     assert "two_area = true turns it on" in r.evidence
-    assert f"about {TWO_AREA_COLD_S} s cold" in r.evidence
+    assert f"about {TWO_AREA_COLD_S} s of CPU cold" in r.evidence
 
 
 @pytest.mark.parametrize("bad", ["yes", 1, 0, None, "true"])

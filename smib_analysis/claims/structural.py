@@ -64,11 +64,13 @@ from .verdicts import Claim, MissingEvidence
 __all__ = ["STRUCTURAL_CLAIMS", "structure_evidence", "symbolic_structure", "remark1_by_reading", "remark1_result",
            "ANGLE_REFERENCE", "REMARK1_READINGS", "TWO_AREA_COLD_S"]
 
-#: wall seconds the two-area evidence takes cold (empty ``SMIB_ANALYSIS_CACHE_DIR``) on the project's shared
-#: 2-core machine: :func:`smib_analysis.studies.two_area_remark1.remark1_full_evidence` (linear study, proof,
-#: tie fault, CCT under every measurement model, 20 robustness draws) as ``report --system two-area``:
-#: 1459 s wall, 385 s user + 17 s system CPU at load average 5-14 (the linear study and proof alone: 114 s)
-TWO_AREA_COLD_S = 1459
+#: CPU seconds (user + system) the two-area evidence takes cold (empty ``SMIB_ANALYSIS_CACHE_DIR``) on the
+#: project's 2-core machine: :func:`smib_analysis.studies.two_area_remark1.remark1_full_evidence` (linear
+#: study, proof, tie fault, CCT under every measurement model, 20 robustness draws) as ``report --system
+#: two-area``, measured 2026-12-22 with the tie fault on the compiled lane: 88 s user + 6 s system (252 s wall
+#: at load average 3-6; about 47 s of it SymPy code generation for the linear study and the proof).  Before
+#: (its own ``solve_ivp`` loop): 402 s CPU, 1459 s wall.
+TWO_AREA_COLD_S = 94
 #: the axis of the Remark 1 readings (the words of its "depends on" verdict)
 ANGLE_REFERENCE = "angle reference"
 #: Remark 1 reading (value of :data:`ANGLE_REFERENCE`) -> controller of the two-area study
@@ -296,7 +298,7 @@ def c_remark1(ev):
     r = ev.get("two_area") if isinstance(ev, dict) else None
     if r is None:
         raise MissingEvidence("the two-area study is off in this report's configuration (two_area = true turns it "
-                              f"on; it costs about {TWO_AREA_COLD_S:.0f} s cold)")
+                              f"on; it costs about {TWO_AREA_COLD_S:.0f} s of CPU cold)")
     re_, im = r["rightmost"]
     bad = [(item, note) for item, holds, note in r["proof"] if not holds]
     text = (f"two-area system, law (16) decentralised ({r['controller']}): x_e "
