@@ -63,6 +63,7 @@ from ..errors import SmibInputError, check_choice
 from . import two_area_model as TM
 
 __all__ = ["REFERENCES", "MEASUREMENTS", "SIGNALS", "SPEEDS", "LawSymbols", "law_symbols", "controller_parameters",
+           "StaticNetworkLaw",
            "reference_angles", "local_speeds",
            "local_model", "local_fg",
            "decentralised_law", "DecentralisedLaw16"]
@@ -263,8 +264,41 @@ def _law_with_held_signals(n, svc_machine, reference, ref_machine, lag, conventi
     return sp.ImmutableMatrix(u_f + [u_r]), held
 
 
+class StaticNetworkLaw:
+    """The numeric closed loop of a static law of the two-area system (no states of its own): its inputs, its
+    right-hand side and its exact Jacobian from the law's generated ``kernel.law`` / ``kernel.law_jac``.
+
+    A subclass provides ``system`` (a :class:`~.two_area.TwoAreaSystem`), ``kernel``, ``params`` (the plant's
+    parameter vector) and ``extra`` (the law's further arguments): :class:`DecentralisedLaw16` and
+    :class:`~.two_area_user.UserNetworkLaw`.
+    """
+
+    def inputs(self, x, p=None) -> np.ndarray:
+        """The plant's input vector ``[u_f1..n, P_m1..n, u_r]`` (pu) under the law at states ``x``."""
+        s, n = self.system, self.system.n
+        law = np.asarray(self.kernel.law(x, self.params if p is None else p, self.extra), float)
+        u = np.array(s.equilibrium["u"], float)
+        u[:n], u[-1] = law[:n], law[n]
+        return u
+
+    def rhs(self, x, p=None) -> np.ndarray:
+        """Closed-loop ``dx/dt`` (units of the states per s)."""
+        p = self.params if p is None else p
+        return self.system.rhs(x, self.inputs(x, p), p)
+
+    def jacobian(self, x=None, p=None) -> np.ndarray:
+        """Closed-loop Jacobian ``df/dx + df/du du/dx`` (exact: compiled symbolic derivatives)."""
+        s, n = self.system, self.system.n
+        x = s.equilibrium["x"] if x is None else np.asarray(x, float)
+        p = self.params if p is None else p
+        A, B = s.jacobians(x, self.inputs(x, p), p)
+        K = np.asarray(self.kernel.law_jac(x, p, self.extra), float).reshape(n + 1, len(x))
+        return A + B[:, list(range(n)) + [B.shape[1] - 1]] @ K
+
+
+
 @dataclasses.dataclass(frozen=True)
-class DecentralisedLaw16:
+class DecentralisedLaw16(StaticNetworkLaw):
     """The decentralised law (16) on a :class:`~smib_analysis.systems.two_area.TwoAreaSystem`, numeric.
 
     Parameters
@@ -380,30 +414,6 @@ class DecentralisedLaw16:
             ref = delta[self.ref_machine - 1]
         gains = [v for g in self.gains for v in g.values()]
         return np.concatenate([eq["u"][n:2 * n], delta - ref, eq["x"][2 * n:3 * n], gains, self.params])
-
-    def inputs(self, x, p=None) -> np.ndarray:
-        """The plant's input vector ``[u_f1..n, P_m1..n, u_r]`` (pu) under the law at states ``x``."""
-        s, n = self.system, self.system.n
-        law = np.asarray(self.kernel.law(x, self.params if p is None else p, self.extra), float)
-        u = np.array(s.equilibrium["u"], float)
-        u[:n], u[-1] = law[:n], law[n]
-        return u
-
-    def rhs(self, x, p=None) -> np.ndarray:
-        """Closed-loop ``dx/dt`` (units of the states per s)."""
-        p = self.params if p is None else p
-        return self.system.rhs(x, self.inputs(x, p), p)
-
-    def jacobian(self, x=None, p=None) -> np.ndarray:
-        """Closed-loop Jacobian ``df/dx + df/du du/dx`` (exact: compiled symbolic derivatives)."""
-        s, n = self.system, self.system.n
-        x = s.equilibrium["x"] if x is None else np.asarray(x, float)
-        p = self.params if p is None else p
-        A, B = s.jacobians(x, self.inputs(x, p), p)
-        ns = len(x)
-        K = np.asarray(self.kernel.law_jac(x, p, self.extra), float).reshape(n + 1, ns)
-        cols = list(range(n)) + [B.shape[1] - 1]
-        return A + B[:, cols] @ K
 
     def equilibrium_residual(self) -> float:
         """``max |dx/dt|`` of the closed loop at the open-loop ``x_e`` and ``max |u - u_e|`` (pu): both ~0."""

@@ -47,6 +47,7 @@ from ..controllers.declcheck import EQUILIBRIUM_TOL
 from ..controllers.usercode import describe_class, user_call
 from ..errors import SmibInputError, check_choice
 from . import two_area_model as TM
+from .two_area_control import StaticNetworkLaw
 
 __all__ = ["NetworkDesign", "design_symbols", "network_design", "design_law", "UserNetworkLaw"]
 
@@ -228,7 +229,7 @@ def _gains_of(cls, gains):
 
 
 @dataclasses.dataclass(frozen=True)
-class UserNetworkLaw:
+class UserNetworkLaw(StaticNetworkLaw):
     """A user's two-area law, numeric: the interface of :class:`.two_area_control.DecentralisedLaw16`.
 
     Parameters
@@ -343,28 +344,6 @@ class UserNetworkLaw:
         vte = terminal_voltage_function(s)(x, self.params)
         return np.concatenate([eq["u"][n:2 * n], x[:n], x[2 * n:3 * n], eq["u"][:n], vte, [s.svc_voltage()],
                                self.controller.gains.values(), self.params, s.case.gen["ra"]])
-
-    def inputs(self, x, p=None) -> np.ndarray:
-        """The plant's input vector ``[u_f1..n, P_m1..n, u_r]`` (pu) under the law at states ``x``."""
-        s, n = self.system, self.system.n
-        law = np.asarray(self.kernel.law(x, self.params if p is None else p, self.extra), float)
-        u = np.array(s.equilibrium["u"], float)
-        u[:n], u[-1] = law[:n], law[n]
-        return u
-
-    def rhs(self, x, p=None) -> np.ndarray:
-        """Closed-loop ``dx/dt`` (units of the states per s)."""
-        p = self.params if p is None else p
-        return self.system.rhs(x, self.inputs(x, p), p)
-
-    def jacobian(self, x=None, p=None) -> np.ndarray:
-        """Closed-loop Jacobian ``df/dx + df/du du/dx`` (exact: compiled symbolic derivatives)."""
-        s, n = self.system, self.system.n
-        x = s.equilibrium["x"] if x is None else np.asarray(x, float)
-        p = self.params if p is None else p
-        A, B = s.jacobians(x, self.inputs(x, p), p)
-        K = np.asarray(self.kernel.law_jac(x, p, self.extra), float).reshape(n + 1, len(x))
-        return A + B[:, list(range(n)) + [B.shape[1] - 1]] @ K
 
     def equilibrium_residual(self) -> float:
         """``max |u(x_e) - u_e| / max(1, |u_e|)`` (relative, pu) at the system's equilibrium (NaN: not finite)."""
