@@ -417,7 +417,7 @@ class Pipeline:
         jobs = jobs + self.long_jobs()
 
         def compute(todo):
-            tasks = group_jobs(todo)
+            tasks = group_jobs(todo, min_tasks=self.config.workers)
             with Progress(len(todo), "simulations (every reading)", self.quiet) as prog:
                 parts = parallel_map(run_group, tasks, workers=self.config.workers, progress=prog)
             done = {id(j): r for task, part in zip(tasks, parts) for j, r in zip(task.jobs, part)}
@@ -494,7 +494,7 @@ class Pipeline:
                 jobs[key] = CCTJob(LoopSpec(n, tr_reading=tr, measurement=key[2]), rc)
 
         def compute(todo):
-            tasks = group_jobs(todo, key=lambda j: (j.controller, j.spec.measurement))
+            tasks = group_jobs(todo, key=lambda j: (j.controller, j.spec.measurement), min_tasks=cfg.workers)
             with Progress(len(todo), "CCT of the proposed law and the open loop under every reading", self.quiet) as p:
                 parts = parallel_map(run_group, tasks, workers=cfg.workers, progress=p)
             got = {id(j): pt for task, part in zip(tasks, parts) for j, pt in zip(task.jobs, part)}

@@ -6,7 +6,7 @@ measurement model, limits, ``lag``, ``convention``, ``e_dynamics``), never loose
 :func:`smib_analysis.simulate.simulate`; :class:`LinearJob` gives the same loop's small-signal
 summary at ``x_e``; :class:`CCTJob` one critical clearing time of the spec's controller at its
 reading.  :func:`group_jobs` puts the jobs of one controller in one task, so that its law is
-compiled once per worker.
+compiled once per worker (halved while there are fewer tasks than workers).
 """
 
 from __future__ import annotations
@@ -128,9 +128,22 @@ def run_group(group: _Group) -> list:
     return [j.run() for j in group.jobs]
 
 
-def group_jobs(jobs, key=lambda j: j.controller) -> list:
-    """The jobs in one task per ``key`` (default the controller: its law compiled once per worker), in first-seen order."""
+def group_jobs(jobs, key=lambda j: j.controller, min_tasks: int = 1) -> list:
+    """The jobs in one task per ``key`` (default the controller: its law compiled once per worker), in first-seen order.
+
+    With fewer keys than ``min_tasks`` (the workers), the largest task (the first of equals) is halved until there are
+    ``min_tasks`` tasks or none holds more than one job, so that every worker has work (a rebuild that runs
+    one user law only); each half then compiles the law in its own worker.  The halves keep the jobs'
+    order, next to each other.
+    """
     groups = {}
     for j in jobs:
         groups.setdefault(key(j), []).append(j)
-    return [_Group(tuple(g)) for g in groups.values()]
+    tasks = list(groups.values())
+    while len(tasks) < min_tasks:
+        k = max(range(len(tasks)), key=lambda i: len(tasks[i]), default=None)
+        if k is None or len(tasks[k]) < 2:
+            break
+        g = tasks[k]
+        tasks[k:k + 1] = [g[:(len(g) + 1) // 2], g[(len(g) + 1) // 2:]]
+    return [_Group(tuple(g)) for g in tasks]

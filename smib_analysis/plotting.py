@@ -11,7 +11,7 @@ style and colour (:data:`STYLES`), and a user's controllers heavier lines in col
   :class:`~smib_analysis.engines.result.SimulationResult` attribute it reads;
 * :func:`draw_traces` -- one signal of several results (and of every lane of each) on one Axes;
 * :func:`signals_figure` -- a grid of panels, one signal each, with one shared legend;
-* :func:`figure_bytes`, :func:`save_figure` -- PNG or SVG bytes (no timestamp or software stamp:
+* :func:`figure_bytes`, :func:`figure_formats`, :func:`save_figure` -- PNG or SVG bytes (no timestamp or software stamp:
   a new figure of the same data gives the same bytes) and an atomic write through
   :func:`smib_analysis.fileio.atomic_write`.
 """
@@ -27,7 +27,8 @@ import numpy as np
 from .errors import SmibInputError
 
 __all__ = ["STYLES", "USER_STYLES", "style", "SIGNALS", "STATE_SIGNALS", "POWER_SIGNALS", "DEFAULT_SIGNALS", "LABELS",
-           "controller_label", "trace_label", "draw_traces", "signals_figure", "figure_bytes", "save_figure",
+           "controller_label", "trace_label", "draw_traces", "signals_figure", "figure_bytes",
+           "figure_formats", "save_figure",
            "figure_format", "FIGURE_FORMATS"]
 
 #: registry name -> matplotlib line properties (Figures 3-6 captions for the first three)
@@ -241,6 +242,21 @@ def figure_bytes(fig, fmt: str = "png", dpi: int = 110) -> bytes:
             FigureCanvasSVG(fig)
             fig.savefig(buf, format="svg", metadata={"Date": None})
     return buf.getvalue()
+
+
+def figure_formats(fig, dpi: int = 110) -> dict:
+    """``{"png": bytes, "svg": bytes}`` of ``fig`` (as :func:`figure_bytes`), its layout computed once.
+
+    The PNG is drawn first, with the figure's layout engine (constrained layout: about a third of a
+    drawing's time); the SVG is then drawn at the positions that layout gave, with the engine off, so it is
+    not solved a second time (the figure's layout engine is ``"none"`` afterwards).  Positions are in figure
+    fractions, so the SVG's layout is the PNG's.
+    """
+    out = {"png": figure_bytes(fig, "png", dpi)}
+    if fig.get_layout_engine() is not None:
+        fig.set_layout_engine("none")
+    out["svg"] = figure_bytes(fig, "svg", dpi)
+    return out
 
 
 def save_figure(fig, path, dpi: int = 110) -> str:

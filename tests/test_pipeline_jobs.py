@@ -52,3 +52,21 @@ def test_pipeline_jobs_cover_every_variant_and_turn_on_model_axes():
     other = [v for v in p.data.variants if v != default]
     assert {j.controller for j in sims if j.variant in other} == set(cfg.paper_controllers)
     assert {j.variant for j in jobs if isinstance(j, LinearJob)} == set(p.data.variants)
+
+
+def test_group_jobs_one_task_per_controller_and_the_workers_kept_busy():
+    """Jobs typed by hand: a, a, b, a, b -> one task per controller in first-seen order; with one controller and
+    two workers its five jobs become the halves [3, 2] in their order; never more tasks than jobs."""
+    from types import SimpleNamespace
+
+    from smib_analysis.pipeline_jobs import group_jobs
+    jobs = [SimpleNamespace(controller=c, i=i) for i, c in enumerate("aabab")]
+    tasks = group_jobs(jobs, min_tasks=2)
+    assert [[j.i for j in t.jobs] for t in tasks] == [[0, 1, 3], [2, 4]]
+    assert [[j.i for j in t.jobs] for t in group_jobs(jobs)] == [[0, 1, 3], [2, 4]]
+    one = [j for j in jobs if j.controller == "a"] + [SimpleNamespace(controller="a", i=5),
+                                                     SimpleNamespace(controller="a", i=6)]
+    assert [[j.i for j in t.jobs] for t in group_jobs(one)] == [[0, 1, 3, 5, 6]]
+    assert [[j.i for j in t.jobs] for t in group_jobs(one, min_tasks=2)] == [[0, 1, 3], [5, 6]]
+    assert [[j.i for j in t.jobs] for t in group_jobs(one, min_tasks=4)] == [[0], [1], [3], [5, 6]]  # the first largest
+    assert len(group_jobs(one[:2], min_tasks=8)) == 2 and group_jobs([], min_tasks=2) == []

@@ -71,6 +71,30 @@ def test_figure_bytes_png_svg_and_deterministic(runs, tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.svg"]
 
 
+def test_figure_formats_solve_the_layout_once_and_keep_every_label_inside(runs, monkeypatch):
+    """The PNG is the plain :func:`figure_bytes` PNG; the SVG is drawn at the PNG's layout (the axes where the
+    constrained layout put them for the PNG, the engine not run again) with every tick label and axis label
+    inside the figure; both deterministic."""
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+    solved = []
+    execute = ConstrainedLayoutEngine.execute
+    monkeypatch.setattr(ConstrainedLayoutEngine, "execute", lambda self, fig: (solved.append(1), execute(self, fig)))
+    fig = runs["ok"].plot()
+    drawn = plotting.figure_formats(fig)
+    assert len(solved) == 1  # the PNG's; the SVG is drawn at its positions
+    assert drawn["png"] == plotting.figure_bytes(runs["ok"].plot(), "png")
+    reference = runs["ok"].plot()
+    plotting.figure_bytes(reference, "png")  # the constrained layout at the PNG's resolution
+    assert [a.get_position().bounds for a in fig.axes] == [a.get_position().bounds for a in reference.axes]
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    renderer, box = FigureCanvasAgg(fig).get_renderer(), fig.bbox
+    for ax in (a for a in fig.axes if a.get_visible()):
+        tb = ax.get_tightbbox(renderer)  # ticks, tick labels, axis labels (pixels)
+        assert box.x0 - 1 <= tb.x0 and tb.x1 <= box.x1 + 1 and box.y0 - 1 <= tb.y0 and tb.y1 <= box.y1 + 1
+    assert ET.fromstring(drawn["svg"]).tag.endswith("svg")
+    assert plotting.figure_formats(runs["ok"].plot()) == drawn
+
+
 def test_plot_into_a_given_figure_and_title(runs):
     fig = Figure()
     out = runs["ok"].plot(fig=fig, signals=["delta"], title="mine")

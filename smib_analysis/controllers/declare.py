@@ -113,6 +113,10 @@ def _reserved() -> frozenset:
 
 _CHECKED: dict = {}
 _LOADED: dict = {}
+#: ``{(class, gains): {"laws": {...}, "designs": {...}, "ids": {...}}}``: what a declaration derives, shared by
+#: every instance of one class with one gain set (a law is a function of its class and gains only), so that
+#: the many loops a report builds derive it once per process instead of once per instance
+_SHARED: dict = {}
 
 
 class Names:
@@ -182,6 +186,12 @@ class Design:
     u_e: sp.ImmutableMatrix
     V_t: sp.Expr
     P_E: sp.Expr
+
+
+def forget_class(cls) -> None:
+    """Drop what the instances of ``cls`` derived (:data:`_SHARED`): :func:`.plugins.unregister_controller`."""
+    for key in [k for k in _SHARED if k[0] is cls]:
+        del _SHARED[key]
 
 
 def paper_equilibrium_values(convention: str = DEFAULT_CONVENTION) -> dict:
@@ -261,9 +271,10 @@ class UserController(Controller):
             raise SmibInputError("controller", "UserController", "a subclass that declares a law")
         _check_class(type(self))
         super().__init__(gains)
-        self._laws: dict = {}
-        self._digest = None
-        self._law_identity = None
+        shared = _SHARED.setdefault((type(self), self.gains), {"laws": {}, "designs": {}, "ids": {}})
+        self._laws: dict = shared["laws"]
+        self._designs: dict = shared["designs"]
+        self._ids: dict = shared["ids"]
         key = (type(self).__module__, type(self).__qualname__, self.gains)
         if key not in _CHECKED and self.system == _net.DEFAULT_SYSTEM:  # a network law: checked on its system
             self.validate()
@@ -289,6 +300,12 @@ class UserController(Controller):
         if f is None or g is None:
             f, g = design_model("corrected", convention)
         f, g = sp.ImmutableMatrix(f), sp.ImmutableMatrix(g)
+        memo = (f, g, convention)
+        if memo not in self._designs:
+            self._designs[memo] = self._design_on(f, g, convention)
+        return self._designs[memo]
+
+    def _design_on(self, f, g, convention: str) -> Design:
         phys = self.states == "physical"
         ve1 = (-f[2] / g[2, 0]).xreplace(_x_e())
         ve2 = ((-f[3] - g[3, 0] * ve1) / g[3, 1]).xreplace(_x_e())
@@ -393,15 +410,15 @@ class UserController(Controller):
     @property
     def digest(self) -> str:
         """16 hex digits of sha256 over the declaration's SymPy trees (law, candidate, claimed rate, states, gains)."""
-        if self._digest is None and self.system != _net.DEFAULT_SYSTEM:  # the law is made on the network
+        if "digest" not in self._ids and self.system != _net.DEFAULT_SYSTEM:  # the law is made on the network
             src = getattr(sys.modules.get(type(self).__module__), "__smib_source_sha256__", type(self).__qualname__)
             parts = [self.system, ",".join(self._gain_names()), str(self.svc_input), src]
-            self._digest = hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()[:16]
-        if self._digest is None:
+            self._ids["digest"] = hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()[:16]
+        if "digest" not in self._ids:
             parts = [self.states, ",".join(self._gain_names()), sp.srepr(self.law()),
                      sp.srepr(self.lyapunov()), sp.srepr(self.lyapunov_rate_claim())]
-            self._digest = hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()[:16]
-        return self._digest
+            self._ids["digest"] = hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()[:16]
+        return self._ids["digest"]
 
     def law_identity(self) -> str:
         """What names the generated code of this law (:func:`smib_analysis.kernel.controller_key`): 16 hex
@@ -413,11 +430,11 @@ class UserController(Controller):
         declaration's :attr:`digest`."""
         if self.system != _net.DEFAULT_SYSTEM:
             return f"declaration=sha256:{self.digest}"
-        if self._law_identity is None:
+        if "law" not in self._ids:
             parts = [self.states, ",".join(self._gain_names()), sp.srepr(self.law()),
                      sp.srepr(tuple(self.singular_denominators()))]
-            self._law_identity = hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()[:16]
-        return f"law=sha256:{self._law_identity}"
+            self._ids["law"] = hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()[:16]
+        return f"law=sha256:{self._ids['law']}"
 
     def __repr__(self):
         return f"{type(self).__qualname__}(gains={self.gains!r}, declaration=sha256:{self.digest})"

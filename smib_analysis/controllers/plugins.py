@@ -270,7 +270,10 @@ def unregister_controller(name) -> None:
                              + (", ".join(map(repr, map(str, _SPECS))) or "none") + ")")
     spec = _SPECS.pop(str(name))
     _REFS.pop(str(name), None)
-    _CLASSES.pop(spec, None)
+    cls = _CLASSES.pop(spec, None)
+    if cls is not None:  # what its instances derived (a fresh load is another class: nothing else would read it)
+        from .declare import forget_class
+        forget_class(cls)
     kind, target, _ = parse_spec(spec)
     if kind == "file":  # the package's own module name for the file: a later load imports it again
         sys.modules.pop(_file_module(target), None)

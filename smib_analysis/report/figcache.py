@@ -119,10 +119,10 @@ def _style() -> str:
 
 
 def _draw(fn, args, kwargs) -> RenderedFigure:
-    from ..plotting import figure_bytes
+    from ..plotting import figure_formats
 
-    fig = fn(*args, **kwargs)
-    return RenderedFigure(figure_bytes(fig, "png", DPI), figure_bytes(fig, "svg", DPI))
+    drawn = figure_formats(fn(*args, **kwargs), DPI)
+    return RenderedFigure(drawn["png"], drawn["svg"])
 
 
 def render(fn, *args, **kwargs) -> RenderedFigure:

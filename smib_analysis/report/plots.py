@@ -267,12 +267,13 @@ def save_figure(fig, folder, stem: str, dpi: int = 110) -> dict:
     ``fig`` is a Matplotlib ``Figure`` (rendered here at ``dpi``) or a
     :class:`~smib_analysis.report.figcache.RenderedFigure` (its bytes written as they are).
     """
-    from ..plotting import figure_bytes
+    from ..plotting import figure_formats
 
     out = {}
+    drawn = None if isinstance(getattr(fig, "png", None), bytes) else figure_formats(fig, dpi)
     for fmt_ in ("png", "svg"):
         name = f"{stem}.{fmt_}"
-        data = getattr(fig, fmt_) if isinstance(getattr(fig, fmt_, None), bytes) else figure_bytes(fig, fmt_, dpi)
+        data = getattr(fig, fmt_) if drawn is None else drawn[fmt_]
         with open(os.path.join(folder, name), "wb") as fh:
             fh.write(data)
         out[fmt_] = name

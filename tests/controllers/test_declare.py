@@ -269,6 +269,38 @@ def test_a_gain_change_reuses_the_generated_code_and_the_new_gain_is_the_one_tha
     assert np.allclose(rf[0], ra, rtol=1e-12, atol=1e-14) and np.allclose(rf[1], rb, rtol=1e-12, atol=1e-14)
 
 
+def test_instances_of_one_class_and_gain_set_derive_the_law_once(tmp_path, monkeypatch):
+    """A report builds a loop (and so an instance) per run: the law, the design and the identity are
+    derived once per class and gain set, counted by the calls of the user's ``feedback``; another gain set
+    derives its own, and unregistering the class forgets them."""
+    from smib_analysis.controllers import unregister_controller
+    from smib_analysis.controllers.declare import _SHARED
+    name = f"memo_{uuid.uuid4().hex[:6]}"
+    cls = load_controller(write_controller(tmp_path, _GOOD, name=name))
+    calls = []
+    inner = cls.feedback
+
+    def counting(self, d):
+        calls.append(self.gains)
+        return inner(self, d)
+    monkeypatch.setattr(cls, "feedback", counting)
+    gains = cls.gains_type(k1=7.0)  # a gain set no instance has had: its validation derives the law
+    first = cls(gains)
+    law, ident = first.law(), first.law_identity()
+    n = len(calls)
+    assert n >= 1
+    for _ in range(4):
+        again = cls(cls.gains_type(k1=7.0))
+        assert again.law() is law and again.law_identity() == ident and again.design() is first.design()
+    assert len(calls) == n
+    other = cls(cls.gains_type(k1=3.0))
+    assert other.law() == law  # the gains are symbols: the same law ...
+    assert len(calls) > n and all(g == other.gains for g in calls[n:])  # ... derived for that gain set
+    assert any(k[0] is cls for k in _SHARED)
+    unregister_controller(name)
+    assert not any(k[0] is cls for k in _SHARED)
+
+
 def test_a_loaded_controller_pickles_as_its_spec_and_runs_in_a_fresh_process(tmp_path):
     spec = write_controller(tmp_path, _GOOD, name=f"pick_{uuid.uuid4().hex[:6]}")
     cls = load_controller(spec)
