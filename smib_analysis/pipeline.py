@@ -59,6 +59,8 @@ same options.
 
 from __future__ import annotations
 
+import contextlib
+
 import time
 from dataclasses import dataclass, field
 
@@ -545,42 +547,123 @@ class Pipeline:
     def claims(self):
         """The verdicts, their criterion sensitivity and the user's claims, kept in the persistent cache.
 
-        Everything this step reads is in the key: the config, every result it judges (runs, small-signal
-        summaries, CCTs, studies, the Lyapunov and complexity evidence, the two-area evidence) and the
-        identity of every controller (a user's law by its file: its checks and label); the errata and the
-        symbolic structure follow from the source tree, which every key holds.  A rebuild with the same
-        results re-reads nothing (the sensitivity sweep re-reads the runs some 1300 times).
+        Two cached parts.  The paper's claims (the ledger, the criterion sweep, the verdicts at ``t_end``,
+        the closest reading) are computed from the evidence *without* the user's controllers
+        (:meth:`_paper_view`: their runs, CCTs, study rows and checks left out), and keyed by exactly that:
+        a user who changes a gain of their law re-reads none of it (the sweep re-reads the runs some 1300
+        times).  The user's part (the evidence tables with every controller, and each user law judged
+        against the paper's) is keyed by everything.  Everything a part reads is in its key: the config,
+        the results it judges (runs, small-signal summaries, CCTs, studies, the Lyapunov and complexity
+        evidence, the two-area evidence) and the identity of every controller (a user's law by its file: its
+        checks and label); the errata and the symbolic structure follow from the source tree, which every
+        key holds.
         """
         d = self.data
-        parts = {"step": "claims", "config": self.config, "variants": d.variants, "sims": d.sims,
-                 "long_sims": d.long_sims, "variant_linear": d.variant_linear, "claim_cct": d.claim_cct,
-                 "studies": d.studies, "lyapunov_evidence": d.lyapunov_evidence, "complexity": d.complexity,
-                 "two_area": d.two_area, "labels": d.labels}
-        names = tuple(dict.fromkeys((*self.names, *d.user_controllers)))
+        users = {str(n) for n in d.user_controllers}
+        view, config = self._paper_view(users), self._paper_config(users)
+        parts = {"step": "claims", "config": config, **view, "two_area": d.two_area,
+                 "labels": {n: lab for n, lab in d.labels.items() if n not in users}}
+        paper_names = tuple(n for n in self.names if n not in users)
 
         def compute():
-            self._claims()
-            return (d.evidence, d.claims, d.flips, d.claims_at_t_end, d.closest, d.user_evidence, d.user_claims)
-        (d.evidence, d.claims, d.flips, d.claims_at_t_end, d.closest, d.user_evidence,
-         d.user_claims) = cached_step("steps", parts, names, compute)
+            with self._swapped(view, config):
+                self._claims()
+            return d.evidence, d.claims, d.flips, d.claims_at_t_end, d.closest
+        d.evidence, d.claims, d.flips, d.claims_at_t_end, d.closest = cached_step("steps", parts, paper_names,
+                                                                                  compute)
+        if not users:  # the paper's evidence is all the evidence
+            return
+        parts = {"step": "user claims", "config": self.config, "variants": d.variants, "sims": d.sims,
+                 "long_sims": d.long_sims, "variant_linear": d.variant_linear, "claim_cct": d.claim_cct,
+                 "studies": d.studies, "lyapunov_evidence": d.lyapunov_evidence, "complexity": d.complexity,
+                 "labels": d.labels, "claims": d.claims}
+        names = tuple(dict.fromkeys((*self.names, *d.user_controllers)))
+
+        def compute_user():
+            d.evidence = self._evidence_with_structure(self.config.figure_horizon)
+            self._user_claims()
+            return d.evidence, d.user_evidence, d.user_claims
+        d.evidence, d.user_evidence, d.user_claims = cached_step("steps", parts, names, compute_user)
+
+    def _paper_view(self, users: set) -> dict:
+        """The claims' inputs with the controllers in ``users`` left out (the studies without their timings)."""
+        import dataclasses
+        d = self.data
+        keep = (lambda n: str(n) not in users)
+
+        def by_case(sims):
+            return {v: {c: {n: r for n, r in by.items() if keep(n)} for c, by in bc.items()} for v, bc in sims.items()}
+
+        def study(res):
+            if res is None:
+                return None
+            if hasattr(res, "points"):
+                return dataclasses.replace(res, points=[p for p in res.points if keep(p.controller)], timing={})
+            if hasattr(res, "converged"):
+                return dataclasses.replace(res, timing={}, **{f: {c: v for c, v in getattr(res, f).items() if keep(c)}
+                                                              for f in ("converged", "status", "equilibrium")})
+            if hasattr(res, "stable"):
+                return dataclasses.replace(res, timing={}, controllers=[c for c in res.controllers if keep(c)],
+                                           **{f: {k: v for k, v in getattr(res, f).items() if keep(k[0])}
+                                              for f in ("stable", "status", "metrics")})
+            raise TypeError(f"no paper view of a study result {type(res).__name__}")
+        return {"variants": d.variants, "sims": by_case(d.sims), "long_sims": by_case(d.long_sims),
+                "variant_linear": {v: {n: s for n, s in by.items() if keep(n)} for v, by in d.variant_linear.items()},
+                "claim_cct": {k: study(r) for k, r in d.claim_cct.items()},
+                "studies": None if d.studies is None else {k: study(r) for k, r in d.studies.items()},
+                "lyapunov_evidence": {n: e for n, e in d.lyapunov_evidence.items() if keep(n)},
+                "complexity": {n: c for n, c in d.complexity.items() if keep(n)}}
+
+    def _paper_config(self, users: set):
+        """The config without the controllers in ``users`` (as if the report had no law of the user's)."""
+        import dataclasses
+        cfg = self.config
+        if not users:
+            return cfg
+
+        def drop(names):
+            return names if names is None else tuple(n for n in names if str(n) not in users)
+        return dataclasses.replace(cfg, user_controllers=(), controllers=drop(cfg.controllers),
+                                   paper_controllers=drop(cfg.paper_controllers),
+                                   studies_controllers=drop(cfg.studies_controllers))
+
+    @contextlib.contextmanager
+    def _swapped(self, view: dict, config):
+        """The evidence's fields replaced by ``view``'s (:meth:`_paper_view`) and the config by ``config`` for the
+        block, then restored."""
+        d = self.data
+        saved, saved_config = {k: getattr(d, k) for k in view}, self.config
+        try:
+            for k, v in view.items():
+                setattr(d, k, v)
+            self.config = config
+            yield
+        finally:
+            for k, v in saved.items():
+                setattr(d, k, v)
+            self.config = saved_config
+
+    def _evidence_with_structure(self, horizon):
+        from .pipeline_claims import add_structure
+        ev = self._evidence(horizon)
+        add_structure(self, ev)
+        return ev
 
     def _claims(self):
+        """The paper's claims on the evidence as it stands (:meth:`claims` gives it without the user's laws)."""
         d, cfg = self.data, self.config
         from .claims.structural import STRUCTURAL_CLAIMS
-        from .pipeline_claims import add_structure, criterion_sensitivity
+        from .pipeline_claims import criterion_sensitivity
         claims = C.CLAIMS + STRUCTURAL_CLAIMS + C.STUDY_CLAIMS
-        d.evidence = self._evidence(cfg.figure_horizon)
-        add_structure(self, d.evidence)
+        d.evidence = self._evidence_with_structure(cfg.figure_horizon)
         d.claims = C.evaluate_claims(d.evidence, d.variants, claims=claims, default=d.default_variant)
         criterion_sensitivity(self, claims)
         d.claims = self._remark1(d.claims)
         if cfg.t_end > cfg.figure_horizon:
-            at_end = self._evidence(cfg.t_end)
-            add_structure(self, at_end)
+            at_end = self._evidence_with_structure(cfg.t_end)
             d.claims_at_t_end = self._remark1(C.evaluate_claims(at_end, d.variants, claims=claims,
                                                                 default=d.default_variant))
         d.closest = C.closest_reading(d.claims, d.variants)
-        self._user_claims()
 
     def _user_claims(self):
         """Each user controller against the paper's laws, on every variant (:mod:`smib_analysis.claims.user`)."""

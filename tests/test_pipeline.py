@@ -179,3 +179,52 @@ def test_pipeline_step_on_runs_the_study_once_and_replaces_only_the_claim(monkey
     after = pipe._remark1(before)
     assert after[0] is before[0]
     assert after[1].key == "remark1_multimachine" and after[1].verdict == f"depends on {ANGLE_REFERENCE}"
+
+
+# ------------------------------------------------------------------ the claims step and the user's laws
+_LAW = '''
+    def feedback(self, d):
+        x1, x2, x3, x4 = d.x
+        return [d.v_e[0] - d.k.k1 * x2, d.v_e[1] - d.k.k1 * x4]
+'''
+
+
+@pytest.mark.slow
+def test_a_user_law_leaves_the_paper_claims_alone_and_a_gain_change_rereads_none_of_them(tmp_path, cache_folder,
+                                                                                       monkeypatch):
+    """The paper's verdicts are the same with and without a law of the user's beside them (they judge the paper's
+    laws), and a rebuild after a gain change of that law (the file rewritten, as a user does) runs the criterion
+    sweep of the paper's claims zero times while the user's own claims follow the new gain."""
+    from smib_analysis import pipeline_claims
+    from smib_analysis.commands.options import user_controllers_from
+    from smib_analysis.controllers import unregister_controller
+    from smib_analysis.pipeline import run_pipeline
+    from tests.user_helpers import write_controller
+    sweeps = []
+    real = pipeline_claims.criterion_sensitivity
+    monkeypatch.setattr(pipeline_claims, "criterion_sensitivity",
+                        lambda pipe, claims: (sweeps.append(len(pipe.data.sims)), real(pipe, claims))[1])
+    small = dict(cases=("1",), t_end=4.0, figure_horizon=4.0, compare_measurements=(), compare_tr_readings=(),
+                 sweeps=False, studies=False, workers=1)
+    base = run_pipeline(ReportConfig(**small), quiet=True)
+    assert len(sweeps) == 1
+    name = f"iter_{__import__('uuid').uuid4().hex[:6]}"
+
+    def build(k1):
+        spec = write_controller(tmp_path, _LAW, extra=f'gains = {{"k1": {k1}}}', name=name)
+        (ref,) = user_controllers_from(SimpleNamespace(controller=[spec]))
+        try:
+            return run_pipeline(ReportConfig(**small, user_controllers=(ref,)), quiet=True)
+        finally:
+            unregister_controller(name)
+    first = build(2.0)
+    verdicts = [(c.key, c.verdict, c.evidence, c.robust) for c in base.claims]
+    assert [(c.key, c.verdict, c.evidence, c.robust) for c in first.claims] == verdicts and first.flips == base.flips
+    assert len(sweeps) == 1  # the paper's claims of the default build: read back, not judged again
+    second = build(3.0)
+    assert len(sweeps) == 1 and [(c.key, c.verdict, c.evidence, c.robust) for c in second.claims] == verdicts
+    default = next(iter(first.variants))
+    runs = [b.sims[default]["1"][name] for b in (first, second)]
+    assert not np.allclose(runs[0].final, runs[1].final)  # the new gain ran
+    assert list(first.user_claims) == list(second.user_claims) == [name]
+    assert first.evidence is not second.evidence and name in str(second.evidence)  # the user's rows are in it
