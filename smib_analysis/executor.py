@@ -51,7 +51,7 @@ from . import choices as _choices
 from .errors import SmibInputError, check_choice
 
 __all__ = ["parallel_map", "EXECUTORS", "DEFAULT_WORKERS", "Executor", "TaskError", "resolve_executor",
-           "SCHEDULER_ENV"]
+           "SCHEDULER_ENV", "Background"]
 
 #: worker processes of the sweeps (this project's machine has 2 cores)
 DEFAULT_WORKERS = 2
@@ -179,6 +179,55 @@ def _processes(fn, jobs, workers, session):
     finally:
         for c in conns:
             c.close()
+
+
+def _background_main(fn, args, parent) -> None:
+    """A :class:`Background` process: the workers' signal set-up, then ``fn(*args)``; exit code 0 or 1."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _die_with_parent(parent)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
+    try:
+        fn(*args)
+    except BaseException:  # noqa: BLE001 - the parent sees the exit code and computes the work itself
+        os._exit(1)
+
+
+class Background:
+    """``fn(*args)`` in a forked process while this one goes on; what it computes it leaves in the persistent cache.
+
+    The process is forked with SIGINT and SIGTERM blocked (as the pool's workers: it never runs this
+    process's handlers), ignores SIGINT (an interruption is this process's to handle: :meth:`stop`), is
+    killed with this process (Linux), and may fork workers of its own (:func:`parallel_map`).  It returns
+    nothing: :meth:`join` says whether it ended well; the caller then reads the cache, and computes
+    whatever is missing itself.  Only where ``fork`` is available (:meth:`possible`).
+    """
+
+    def __init__(self, fn, *args):
+        ctx = multiprocessing.get_context("fork")
+        masked = hasattr(signal, "pthread_sigmask")
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS) if masked else None
+        try:
+            self._proc = ctx.Process(target=_background_main, args=(fn, args, os.getpid()), daemon=False)
+            self._proc.start()
+        finally:
+            if masked:
+                signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+    @staticmethod
+    def possible() -> bool:
+        """Whether this platform forks (the work is then done in the caller instead)."""
+        return "fork" in multiprocessing.get_all_start_methods()
+
+    def join(self) -> bool:
+        """Wait for the process; ``True`` when ``fn`` returned (exit code 0)."""
+        self._proc.join()
+        return self._proc.exitcode == 0
+
+    def stop(self) -> None:
+        """Kill the process if it still runs (an interruption, or a failure of the caller)."""
+        _kill([self._proc])
 
 
 def _dask(fn, jobs, workers, session):

@@ -8,9 +8,14 @@ unless ``quiet``):
 ``parameters``
     the plant and its equilibrium for both ``T_r`` readings;
 ``errata``
-    :func:`smib_analysis.checks.errata.run_errata`;
+    :func:`smib_analysis.checks.errata.run_errata` and the Lyapunov checks
+    (:func:`smib_analysis.checks.lyapunov.lyapunov_checks`): from the persistent cache, or, when it lacks
+    them and there are several workers, started in a background process
+    (:class:`smib_analysis.executor.Background`, on every core) that the numeric steps run beside,
+    joined at the ``claims`` step (whose time then holds the wait);
 ``lyapunov``
-    :func:`smib_analysis.checks.lyapunov.lyapunov_checks`;
+    the symbolic checks of the user's controllers (:func:`smib_analysis.checks.user.user_checks`),
+    and the paper's Lyapunov records when they were not left to the background;
 ``linear``
     :func:`linear_analysis`: exact linearisation and modal analysis of the open loop and
     every controller, the open loop per ``T_r`` reading, the laws' operation counts;
@@ -209,6 +214,29 @@ def _verification_on(workers: int, quiet: bool) -> dict:
     return out
 
 
+def _verify_into_cache(workers: int) -> None:
+    """The background process of :func:`_start_verification`: every missing record computed and cached."""
+    _verification_on(workers, True)
+    _errata_records(True, "errata")
+    _lyapunov_records(True, "Lyapunov checks")
+
+
+def _start_verification(workers: int):
+    """A :class:`~smib_analysis.executor.Background` computing the errata and Lyapunov records the persistent
+    cache lacks, or ``None`` (nothing missing, one worker, the cache off, or no ``fork``: the steps compute them).
+
+    The symbolic checks read nothing the numeric steps compute, so a cold build runs them beside the
+    linearisation, the simulations and the studies instead of before them; the claims step waits for them.
+    """
+    from . import cache
+    from .executor import Background
+    if workers <= 1 or not cache.enabled() or not Background.possible():
+        return None
+    if cache.load("verify", _ERRATA_KEY) is not cache.MISS and cache.load("verify", _LYAPUNOV_KEY) is not cache.MISS:
+        return None
+    return Background(_verify_into_cache, workers)
+
+
 def verification(quiet: bool = True) -> tuple[list, list]:
     """``(errata records, Lyapunov records)``: every check of the printed equations and of the Lyapunov claims.
 
@@ -295,6 +323,9 @@ class Pipeline:
         No progress on stderr.
     """
 
+    #: the background process of the symbolic checks while it runs (:func:`_start_verification`)
+    _background = None
+
     def __init__(self, config, quiet: bool = False):
         from .spec import LoopSpec
         self.config, self.quiet = config, quiet
@@ -307,10 +338,15 @@ class Pipeline:
     def run(self) -> Evidence:
         """Every step of :data:`STEPS` in order; returns the evidence."""
         from . import jobcache
-        with jobcache.enabled():  # every job and study task computed before is read back (smib_analysis.jobcache)
-            for step in STEPS:
-                with _Timer(self.data, step):
-                    getattr(self, step)()
+        self._background = None
+        try:
+            with jobcache.enabled():  # every job and study task computed before is read back (smib_analysis.jobcache)
+                for step in STEPS:
+                    with _Timer(self.data, step):
+                        getattr(self, step)()
+        finally:
+            if self._background is not None:  # an interruption or a failure before the claims joined it
+                self._background.stop()
         return self.data
 
     # ------------------------------------------------------------------ steps
@@ -333,23 +369,36 @@ class Pipeline:
         return self.data.params[self.config.tr_reading]
 
     def errata(self):
-        # a cold cache: the errata and the Lyapunov checks on every core at once
-        self._verified = _verification_on(self.config.workers, self.quiet)
-        self.data.errata = self._verified.get("errata") or _errata_records(self.quiet, "errata")
+        # a cold cache: the errata and the Lyapunov checks (symbolic, independent of every numeric step) in a
+        # background process, on every core, while the numeric steps run; joined before the claims
+        self._background = _start_verification(self.config.workers)
+        if self._background is None:
+            self._verified = _verification_on(self.config.workers, self.quiet)
+            self.data.errata = self._verified.get("errata") or _errata_records(self.quiet, "errata")
 
     def lyapunov(self):
-        from .checks.lyapunov import lyapunov_evidence
-        done = getattr(self, "_verified", {})
-        self.data.lyapunov = (done["lyapunov"] if "lyapunov" in done
-                              else _lyapunov_records(self.quiet, "Lyapunov checks"))
         if self.data.user_controllers:
             from .checks.user import user_checks
             with Progress(len(self.data.user_controllers), "checks of the user's controllers", self.quiet) as prog:
                 for n in self.data.user_controllers:
                     self.data.user_checks += user_checks(self.controllers[n])
                     prog.step()
-            self.data.lyapunov = list(self.data.lyapunov) + self.data.user_checks
-        self.data.lyapunov_evidence = lyapunov_evidence(self.data.lyapunov)
+        if self._background is None:
+            self._symbolic_records()
+
+    def _symbolic_records(self):
+        """The errata and Lyapunov records into the evidence (the background's, read from the cache, or computed)."""
+        from .checks.lyapunov import lyapunov_evidence
+        d = self.data
+        background, self._background = self._background, None
+        if background is not None:
+            with Progress(0, "waiting for the symbolic checks (errata, Lyapunov)", self.quiet):
+                background.join()  # what it did not leave in the cache is computed below
+            d.errata = _errata_records(self.quiet, "errata")
+        done = getattr(self, "_verified", {})
+        d.lyapunov = list(done["lyapunov"] if "lyapunov" in done else _lyapunov_records(self.quiet, "Lyapunov checks"))
+        d.lyapunov += d.user_checks
+        d.lyapunov_evidence = lyapunov_evidence(d.lyapunov)
 
     def linear(self):
         from . import linear
@@ -558,6 +607,8 @@ class Pipeline:
         checks and label); the errata and the symbolic structure follow from the source tree, which every
         key holds.
         """
+        if self._background is not None:
+            self._symbolic_records()
         d = self.data
         users = {str(n) for n in d.user_controllers}
         view, config = self._paper_view(users), self._paper_config(users)

@@ -228,3 +228,83 @@ def test_a_user_law_leaves_the_paper_claims_alone_and_a_gain_change_rereads_none
     assert not np.allclose(runs[0].final, runs[1].final)  # the new gain ran
     assert list(first.user_claims) == list(second.user_claims) == [name]
     assert first.evidence is not second.evidence and name in str(second.evidence)  # the user's rows are in it
+
+
+# ------------------------------------------------------------------ the symbolic checks in the background
+def _fake_check(tag):
+    def check():
+        return [f"record {tag} by {__import__('os').getpid()}"]
+    return check
+
+
+def _fake_checks(monkeypatch, fail_in_child=False):
+    """Cheap stand-ins of the errata and Lyapunov checks; ``fail_in_child``: they raise outside this process."""
+    import os
+
+    from smib_analysis.checks import errata, lyapunov
+    parent = os.getpid()
+
+    def guard(fn):
+        def run(*a, **k):
+            if fail_in_child and os.getpid() != parent:
+                raise RuntimeError("a background failure")
+            return fn(*a, **k)
+        return run
+    checks = [guard(_fake_check(t)) for t in ("a", "b", "c")]
+    monkeypatch.setattr(errata, "registered_checks", lambda: checks)
+    monkeypatch.setattr(errata, "_CACHE", {})
+    monkeypatch.setattr(lyapunov, "lyapunov_checks", guard(lambda: ["lyapunov record"]))
+    return parent
+
+
+def test_the_symbolic_checks_run_in_a_background_process_and_a_failed_one_is_made_up_for(cache_folder, monkeypatch):
+    """Cold cache, two workers: the records are computed by other processes (their pids in the records) and
+    cached, in the checks' order; warm, one worker or the cache off: no background.  A background that fails
+    leaves the work to the caller, which computes the same records itself."""
+    import os
+
+    from smib_analysis import cache
+    from smib_analysis import pipeline as P
+    parent = _fake_checks(monkeypatch)
+    assert P._start_verification(1) is None
+    bg = P._start_verification(2)
+    assert bg is not None and bg.join() is True
+    records = P._errata_records(True, "errata")
+    assert [r.split(" by ")[0] for r in records] == ["record a", "record b", "record c"]
+    assert all(int(r.split(" by ")[1]) != parent for r in records)
+    assert P._lyapunov_records(True, "Lyapunov") == ["lyapunov record"]
+    assert P._start_verification(2) is None  # warm: nothing is missing
+    cache.set_enabled(False)
+    try:
+        assert P._start_verification(2) is None
+    finally:
+        cache.set_enabled(None)
+    cache.clear("verify")
+    _fake_checks(monkeypatch, fail_in_child=True)
+    bg = P._start_verification(2)
+    assert bg is not None and bg.join() is False
+    records = P._errata_records(True, "errata")  # computed here, now
+    assert [r.split(" by ")[0] for r in records] == ["record a", "record b", "record c"]
+    assert all(int(r.split(" by ")[1]) == os.getpid() for r in records)
+
+
+def test_a_failing_step_stops_the_background_checks(monkeypatch, cache_folder):
+    """An error (or an interruption) after the background started: the pipeline kills it on the way out."""
+    import os
+    import time
+
+    from smib_analysis import pipeline as P
+    from smib_analysis.executor import Background
+    from tests.helpers import alive
+    started = []
+
+    def slow(workers):
+        time.sleep(30)
+    monkeypatch.setattr(P, "_start_verification", lambda workers: started.append(Background(slow, workers))
+                        or started[-1])
+    monkeypatch.setattr(P.Pipeline, "linear", lambda self: (_ for _ in ()).throw(KeyboardInterrupt()))
+    pipe = P.Pipeline(ReportConfig(cases=("1",), studies=False, sweeps=False, workers=2).resolved(), quiet=True)
+    with pytest.raises(KeyboardInterrupt):
+        pipe.run()
+    pid = started[0]._proc.pid
+    assert pid != os.getpid() and not alive(pid)

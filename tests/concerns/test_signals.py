@@ -241,6 +241,48 @@ def test_results_keep_the_order_of_the_jobs_and_use_several_processes():
     assert parallel_map(_sleepy, [(i, 0.0) for i in range(7)], workers=2) == [i * i for i in range(7)]
 
 
+# ------------------------------------------------------------------ a background process
+def _write_after(path, seconds, mode):
+    time.sleep(seconds)
+    if mode == "fail":
+        raise RuntimeError("the background work failed")
+    with open(path, "w") as fh:
+        fh.write(str(os.getpid()))
+    if mode == "pool":  # it may run a pool of its own
+        with open(path, "a") as fh:
+            fh.write(" " + " ".join(map(str, parallel_map(_pid, [0, 1], workers=2))))
+
+
+def test_background_runs_beside_the_caller_and_reports_how_it_ended(tmp_path):
+    from smib_analysis.executor import Background
+    out = tmp_path / "done"
+    t0 = time.perf_counter()
+    bg = Background(_write_after, str(out), 0.5, "pool")
+    assert time.perf_counter() - t0 < 0.4 and not out.exists()  # the caller goes on at once
+    assert bg.join() is True
+    pids = out.read_text().split()
+    assert int(pids[0]) != os.getpid() and len(set(pids[1:])) == 2 and pids[0] not in pids[1:]
+    bad = Background(_write_after, str(tmp_path / "never"), 0.0, "fail")
+    assert bad.join() is False and not (tmp_path / "never").exists()
+
+
+def test_background_ignores_ctrl_c_and_stop_kills_it(tmp_path):
+    """Ctrl-C reaches the whole process group: the background process ignores it (the caller decides); stop()
+    kills it at once, with nothing left running."""
+    from smib_analysis.executor import Background
+    before = set(_children(os.getpid()))
+    bg = Background(_write_after, str(tmp_path / "late"), 0.6, "write")
+    (pid,) = _wait_for(lambda: list(set(_children(os.getpid())) - before) or None)
+    time.sleep(0.1)
+    os.kill(pid, signal.SIGINT)
+    assert bg.join() is True and (tmp_path / "late").read_text() == str(pid)  # finished all the same
+    slow = Background(_write_after, str(tmp_path / "never"), 30.0, "write")
+    (pid,) = _wait_for(lambda: list(set(_children(os.getpid())) - before) or None)
+    t0 = time.perf_counter()
+    slow.stop()
+    assert time.perf_counter() - t0 < 3.0 and not alive(pid) and not (tmp_path / "never").exists()
+
+
 # ------------------------------------------------------------------ warnings
 def test_numpy_and_scipy_warnings_do_not_reach_the_cli_stderr(monkeypatch, capsys):
     import smib_analysis.simulate as sim
