@@ -375,7 +375,8 @@ def plot_cct(result: CCTResult, fig=None, x="location"):
     (any other).  Bars: one per point, tick labels "<controller>\\nR" (reclosing) or "\\nNR", turned 60
     degrees (font size 7) so that the registry's names do not overlap.
 
-    Returns the :class:`matplotlib.figure.Figure` (explicit Figure/Axes, no pyplot state).
+    Returns the :class:`matplotlib.figure.Figure` (explicit Figure/Axes, no pyplot state): a new one of 7 x 4 in,
+    or ``fig`` (its size kept) when given.
     """
     from matplotlib.figure import Figure
 

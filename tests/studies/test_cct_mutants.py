@@ -387,3 +387,103 @@ def test_study_compiles_ahead_the_kernels_its_tasks_use(monkeypatch):
     default = LoopSpec("lqr", measurement=DEFAULT_MEASUREMENT).build().kernel
     assert want is not default  # the plant reaches the generated code of a built-in law
     assert loop.kernel is want
+
+
+# --- round 6: the seed-6 survivors (benchmarks/mutation_scores.md, "Round 6") ---------------------------------
+
+
+def test_study_worker_passes_every_option_of_its_task(monkeypatch):
+    """``_job`` (the worker): one ``critical_clearing_time`` call per configuration of the task, with the task's
+    controller, location, P_m, reclosing, plant, measurement model, tolerance and ``t_max`` (typed in below)."""
+    calls = []
+    monkeypatch.setattr(cct, "critical_clearing_time", lambda c, **kw: (calls.append((c, kw)), "point")[1])
+    heavy = PlantParameters().replace(H=10.0)
+    task = cct.CCTTask("lqr", ((0.2, 0.8, False), (0.5, 1.0, True)), heavy, "nominal", 0.002, 1.5)
+    assert cct._job(task) == ["point", "point"]
+    common = dict(params=heavy, measurement="nominal", tol=0.002, t_max=1.5)
+    assert calls == [("lqr", dict(location=0.2, P_m=0.8, reclose=False, **common)),
+                     ("lqr", dict(location=0.5, P_m=1.0, reclose=True, **common))]
+
+
+def test_scenario_of_the_module_docstring():
+    """``cct_scenario(t_c)`` with its defaults, typed from the module docstring: a bolted fault (reactance 0) at
+    lambda = 0.5 at t0 = 0.5 s, the line opened at t0 + t_c, reclosed RECLOSE_DELAY = 0.5 s later, horizon the
+    last event + SETTLE_TIME = 20 s.  Here t_c = 0.25 s: events at 0.5, 0.75 and 1.25 s, horizon 21.25 s."""
+    sc = cct.cct_scenario(0.25)
+    assert [(e.t, e.kind) for e in sc.events] == [(0.5, "fault"), (0.75, "open_line"), (1.25, "reclose")]
+    assert dict(sc.events[0].options) == {"location": 0.5, "reactance": 0.0}
+    assert sc.t_end == 21.25
+    sc = cct.cct_scenario(0.25, location=0.2, reclose=False, t0=1.0, settle=3.0)
+    assert [(e.t, e.kind) for e in sc.events] == [(1.0, "fault"), (1.25, "open_line")]
+    assert dict(sc.events[0].options)["location"] == 0.2 and sc.t_end == 4.25
+
+
+def test_study_refuses_a_negative_p_m_by_its_name(monkeypatch):
+    """A negative operating-point power given to the study: one SmibInputError naming ``P_m``, before any task."""
+    monkeypatch.setattr(cct, "_job", lambda task: pytest.fail("a task ran"))
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["open_loop"], pms=(-0.5,), reclose=(False,), workers=1)
+    assert exc.value.field == "P_m" and exc.value.value == -0.5
+
+
+def test_study_task_count_is_configurations_over_chunk(monkeypatch):
+    """Tasks = controllers x ceil(configurations / chunk) (``cct_study``'s docstring), at most MAX_TASKS = 100 000.
+    7 configurations in chunks of 3: ceil(7/3) = 3 tasks; 1000 configurations in one chunk of 2000: 1 task (not
+    1000 x 2000); 6 controllers x 20 000 streamed configurations in chunks of 1: 120 000 tasks, refused."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    res = cct.cct_study(["open_loop"], locations=tuple(i / 10 for i in range(7)), reclose=(False,), chunk_size=3,
+                        workers=1)
+    assert res.timing["tasks"] == 3 and len(res.points) == 7
+    res = cct.cct_study(["open_loop"], locations=tuple(i / 1000 for i in range(1000)), reclose=(False,),
+                        chunk_size=2000, workers=1)
+    assert res.timing["tasks"] == 1 and len(res.points) == 1000
+    six = ["open_loop", "lqr", "backstepping", "backstepping_like", "immersion_invariance", "conventional"]
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(six, locations=tuple(i / 19999 for i in range(20000)), reclose=(False,), chunk_size=1,
+                      workers=1, out="never-written")
+    assert exc.value.field == "tasks" and exc.value.value == 120000
+
+
+def test_search_recloses_by_default(monkeypatch):
+    """``critical_clearing_time``'s documented default ``reclose=True``: the point says so and the run's scenario
+    recloses the line (the run is replaced by a settled one: one run, censored at t_max)."""
+    seen = []
+
+    class Run:
+        status = "settled"
+    monkeypatch.setattr(cct, "integrate", lambda loop, sc, **kw: (seen.append(sc), Run())[1])
+    p = cct.critical_clearing_time(None, t_max=0.05)
+    assert (p.reclose, p.censored, p.runs) == (True, True, 1)
+    assert [e.kind for e in seen[0].events] == ["fault", "open_line", "reclose"]
+
+
+def test_loading_a_study_above_the_in_memory_limit_is_refused_by_its_name():
+    """``load_cct``: 1001 configurations (above MAX_CCT_POINTS = 1000) refused, the field naming the study's size
+    as ``cct_study`` names it ("locations x pms x reclose"), before any part is read."""
+    from types import SimpleNamespace
+    study = SimpleNamespace(parameters={"points": [[0.5, 1.0, True]] * 1001},
+                            iter_rows=lambda: pytest.fail("parts read"))
+    with pytest.raises(SmibInputError) as exc:
+        cct.load_cct(study)
+    assert exc.value.field == "locations x pms x reclose" and exc.value.value == 1001
+    assert "1000" in exc.value.allowed
+
+
+def test_figure_is_seven_by_four_inches_unless_given():
+    """``plot_cct``'s documented size: a new 7 x 4 in figure; a given figure is drawn into, its size kept."""
+    res = CCTResult([_pt("alpha", 0.5, 0.25, True)])
+    assert tuple(plot_cct(res).get_size_inches()) == (7.0, 4.0)
+    mine = Figure(figsize=(3, 2))
+    assert plot_cct(res, mine) is mine and tuple(mine.get_size_inches()) == (3.0, 2.0) and len(mine.axes) == 1
+
+
+def test_result_summary_per_controller():
+    """``CCTResult.summary``: per controller the points, the censored ones, min and max CCT (s), counted by hand
+    from the points below, and the meta; a controller of the table keeps its first-seen order."""
+    pts = [_pt("beta", 0.2, 0.30, True), CCTPoint("alpha", 0.2, 1.0, True, 2.0, True, "stable at t_max", 1),
+           _pt("alpha", 0.5, 0.125, False), _pt("alpha", 0.8, 0.5, True)]
+    s = CCTResult(pts, {"tol_s": 1e-3}).summary()
+    assert s == {"cct": {"beta": {"points": 1, "censored": 0, "cct_min_s": 0.30, "cct_max_s": 0.30},
+                         "alpha": {"points": 3, "censored": 1, "cct_min_s": 0.125, "cct_max_s": 2.0}},
+                 "meta": {"tol_s": 1e-3}}
+    assert list(s["cct"]) == ["beta", "alpha"]
