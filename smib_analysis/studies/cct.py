@@ -37,7 +37,8 @@ clearing time found stable (so the true CCT is in ``[cct, cct + tol)``).
 
 Runs use the event-located engine (:func:`smib_analysis.engines.integrate`, :data:`RUN_METHOD`,
 ``rtol`` :data:`RUN_RTOL`), which stops as soon as the verdict is known (a stop test, or the
-settling band entered after the last event).
+settling band entered after the last event), and keeps no output samples (``dt_out=None``,
+``outputs=False``): only the status is read.
 """
 
 from __future__ import annotations
@@ -88,7 +89,10 @@ RUN_ATOL = 1e-9
 
 
 def cct_scenario(t_c, location=0.5, reclose=True, t0=T_FAULT, settle=SETTLE_TIME) -> Scenario:
-    """The fault / clear (/ reclose) scenario for clearing time ``t_c`` (s) after the fault at ``t0`` (s)."""
+    """The fault / clear (/ reclose) scenario for clearing time ``t_c`` (s) after the fault at ``t0`` (s).
+
+    Named ``"cct t_c=<t_c>"`` (``t_c`` in ``%g``), described ``"critical-clearing-time run"``.
+    """
     evs = [Event(t0, "fault", (("location", location), ("reactance", 0.0))), Event(t0 + t_c, "open_line")]
     if reclose:
         evs.append(Event(t0 + t_c + RECLOSE_DELAY, "reclose"))
@@ -372,8 +376,8 @@ def plot_cct(result: CCTResult, fig=None, x="location"):
 
     Lines: one per controller and reclosing, marked "o", labelled "<controller> (reclose)" or "(no
     reclose)", styled "-" (backstepping_like), "--" (immersion_invariance), ":" (backstepping) or "-."
-    (any other).  Bars: one per point, tick labels "<controller>\\nR" (reclosing) or "\\nNR", turned 60
-    degrees (font size 7) so that the registry's names do not overlap.
+    (any other), with a legend in font size 7.  Bars: one per point, tick labels "<controller>\\nR" (reclosing) or "\\nNR", turned 60
+    degrees (font size 7) so that the registry's names do not overlap.  One axes, with a grid at alpha 0.3.
 
     Returns the :class:`matplotlib.figure.Figure` (explicit Figure/Axes, no pyplot state): a new one of 7 x 4 in,
     or ``fig`` (its size kept) when given.

@@ -244,6 +244,7 @@ def test_study_size_in_memory_is_refused_before_any_task(monkeypatch):
     lams = tuple(i / 1000 for i in range(1001))
     with pytest.raises(SmibInputError) as exc:
         cct.cct_study(["open_loop"], locations=lams, reclose=(False,), workers=1)
+    assert exc.value.field == "locations x pms x reclose"
     assert exc.value.value == 1001 and "streamed" in exc.value.allowed
 
 
@@ -345,6 +346,7 @@ def test_study_points_are_ordered_by_location_p_m_and_reclosing_first(monkeypatc
     assert [(p.location, p.P_m, p.reclose) for p in res.points] == [
         (0.2, 0.8, True), (0.2, 0.8, False), (0.2, 1.0, True), (0.2, 1.0, False),
         (0.5, 0.8, True), (0.5, 0.8, False), (0.5, 1.0, True), (0.5, 1.0, False)]
+    assert res.meta["configurations"] == 2 * 2 * 2
 
 
 def test_resuming_a_streamed_study_with_another_plant_is_refused(monkeypatch, tmp_path):
@@ -487,3 +489,209 @@ def test_result_summary_per_controller():
                          "alpha": {"points": 3, "censored": 1, "cct_min_s": 0.125, "cct_max_s": 2.0}},
                  "meta": {"tol_s": 1e-3}}
     assert list(s["cct"]) == ["beta", "alpha"]
+
+
+# --- round 6: the systematic pass over cct.py (every public function's documented options and outputs) -------
+
+
+def _spy_runs(monkeypatch, status="settled"):
+    """Replace the verdict runs by one of the given status; return the list of (loop, scenario, options) seen."""
+    seen = []
+
+    class Run:
+        pass
+    Run.status = status
+    monkeypatch.setattr(cct, "integrate", lambda loop, sc, **kw: (seen.append((loop, sc, kw)), Run())[1])
+    return seen
+
+
+def test_scenario_name_and_description():
+    """The scenario's documented name ``"cct t_c=<t_c>"`` and description ``"critical-clearing-time run"``."""
+    sc = cct.cct_scenario(0.25)
+    assert (sc.name, sc.description) == ("cct t_c=0.25", "critical-clearing-time run")
+
+
+def test_options_reach_the_closed_loop_of_the_runs(monkeypatch):
+    """``is_stable`` and ``critical_clearing_time`` run the named controller, on the given plant (H = 10 s), with
+    the given measurement model ("nominal", not the default "measured") -- the loop the runs integrate."""
+    heavy = PlantParameters().replace(H=10.0)
+    seen = _spy_runs(monkeypatch)
+    assert cct.is_stable("lqr", 0.05, params=heavy, measurement="nominal") == (True, "settled")
+    p = cct.critical_clearing_time("lqr", params=heavy, measurement="nominal", t_max=0.05)
+    assert (p.controller, p.cct, p.censored, p.runs) == ("lqr", 0.05, True, 1)
+    assert len(seen) == 2
+    for loop, _, _ in seen:
+        assert (loop.name, loop.plant_params.H, loop.measurement.name) == ("lqr", 10.0, "nominal")
+
+
+def test_run_options_of_the_full_and_the_classical_model(monkeypatch):
+    """The documented run options (module docstring).  Full model: the settling band BAND about the post-fault
+    equilibrium, no output samples.  Classical model: ``E`` and ``B_L`` (states 2 and 3 of (delta, omega, E,
+    B_L)) frozen, synchronism judged down to ``-pi + DELTA_MARGIN``, no band."""
+    from smib_analysis.closedloop import DELTA_MARGIN
+    seen = _spy_runs(monkeypatch, "ok")
+    cct.is_stable(None, 0.05, reclose=False)
+    cct.is_stable(None, 0.05, reclose=False, classical=True)
+    (_, _, full), (_, _, classical) = seen
+    assert full["band"] == (0.01, 0.01, 0.01, 0.01) and full["target"] is not None
+    assert full["dt_out"] is None and full["outputs"] is False and "freeze" not in full
+    assert classical["freeze"] == (2, 3) and classical["delta_low"] == -math.pi + DELTA_MARGIN
+    assert "band" not in classical and classical["dt_out"] is None and classical["outputs"] is False
+
+
+def test_classical_stable_status_is_ok():
+    """The documented status of a stable classical run is ``"ok"`` (synchronism kept to the horizon)."""
+    assert cct.is_stable(None, 0.05, reclose=False, classical=True, settle=1.0) == (True, "ok")
+
+
+def test_post_fault_equilibrium_judged_on_the_post_fault_network(monkeypatch):
+    """The local-stability check is made at the post-fault equilibrium on the post-fault network: one line
+    (X_th = 2 X_L = 0.4 pu) without reclosing, both lines (X_th = X_L = 0.2 pu) with it."""
+    from smib_analysis.closedloop import ClosedLoop
+    seen, real = [], ClosedLoop.max_real_eigenvalue
+
+    def spy(self, y, stage=None, P_m=None):
+        seen.append((np.array(y), stage))
+        return real(self, y, stage) if P_m is None else real(self, y, stage, P_m)
+    monkeypatch.setattr(ClosedLoop, "max_real_eigenvalue", spy)
+    _spy_runs(monkeypatch)
+    cct.is_stable(None, 0.05, reclose=False)
+    cct.is_stable(None, 0.05, reclose=True)
+    (y_open, open_), (y_re, re_) = seen
+    assert (open_.name, open_.X_th) == ("line_open", 0.4) and (re_.name, re_.X_th) == ("prefault", 0.2)
+    # the points are equilibria of their networks (a second path: the loop's own residual at that point)
+    from smib_analysis.spec import LoopSpec
+    loop = LoopSpec(None).build()
+    for y, st in ((y_open, open_), (y_re, re_)):
+        assert np.allclose(loop.find_equilibrium(st, guess=y), y, atol=1e-9)
+    assert abs(y_open[0] - y_re[0]) > 0.05  # delta moves when a line is lost: the two points differ
+
+
+def test_search_error_for_a_too_small_tolerance_names_its_value_and_limit():
+    with pytest.raises(SmibInputError) as exc:
+        cct.critical_clearing_time(None, reclose=False, tol=0.9e-6)
+    assert exc.value.field == "tol" and exc.value.value == 0.9e-6 and "1e-06" in exc.value.allowed
+
+
+def _no_loops(monkeypatch):
+    """The study's ahead-of-fork compilation replaced (no kernel is built): the plan itself is what is checked."""
+    monkeypatch.setattr(cct, "loops_for", lambda names, measurement=None, params=None: {})
+
+
+def test_study_defaults_every_controller_and_both_reclosings(monkeypatch):
+    """``cct_study()`` with its defaults: the open loop and every registered controller (``available_controllers``),
+    at lambda = 0.5 and the plant's P_m = 1.0 pu, with and without reclosing: 2 configurations per controller, one
+    task each (CHUNK = 2), 2 scenarios per controller; the plan is the "cct" study."""
+    from smib_analysis.controllers import available_controllers
+    seen = []
+    _no_loops(monkeypatch)
+    monkeypatch.setattr(cct, "run_plan", lambda plan, ex, **kw: (seen.append((plan, kw)), ([], {}))[1])
+    cct.cct_study()
+    ((plan, kw),) = seen
+    names = ["open_loop", *available_controllers()]
+    assert len(names) >= 2 and plan.parameters["controllers"] == names
+    assert plan.study == "cct" and plan.parameters["points"] == [[0.5, 1.0, True], [0.5, 1.0, False]]
+    assert [t.controller for t in plan.tasks] == names and plan.scenarios == 2 * len(names)
+    assert kw == {"resume": False, "quiet": True}
+
+
+def test_a_failing_task_is_named_by_its_chunk(monkeypatch):
+    """A task that raises: one TaskError whose text names the task's controller and configurations
+    (``CCTTask.describe``), not only the cause."""
+    from smib_analysis.executor import TaskError
+
+    def boom(task):
+        raise ValueError("boom")
+    monkeypatch.setattr(cct, "_job", boom)
+    with pytest.raises(TaskError) as exc:
+        cct.cct_study(["open_loop"], locations=(0.25,), reclose=(False,), workers=1)
+    assert "CCT: controller 'open_loop'" in str(exc.value) and "lambda 0.25" in str(exc.value)
+
+
+def test_study_measurement_reaches_tasks_loops_and_meta(monkeypatch):
+    """``measurement="nominal"``: every task, the loop compiled ahead and the stored meta carry it."""
+    seen = []
+    monkeypatch.setattr(cct, "run_plan", lambda plan, ex, **kw: (seen.append(plan), ([], {}))[1])
+    cct.cct_study(["lqr"], reclose=(False,), measurement="nominal", workers=1)
+    (plan,) = seen
+    assert [t.measurement for t in plan.tasks] == ["nominal"]
+    assert [lp.measurement.name for lp in plan.loops] == ["nominal"] and plan.parameters["measurement"] == "nominal"
+
+
+def test_study_is_quiet_by_default_and_shows_progress_when_asked(monkeypatch, capsys):
+    """``quiet=True`` (default): nothing on stdout or stderr, in memory or streamed; ``quiet=False``: a progress line."""
+    import tempfile
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    cct.cct_study(["open_loop"], reclose=(False,), workers=1)
+    with tempfile.TemporaryDirectory() as d:
+        cct.cct_study(["open_loop"], reclose=(False,), workers=1, out=f"{d}/c")
+    assert capsys.readouterr() == ("", "")
+    cct.cct_study(["open_loop"], reclose=(False,), workers=1, quiet=False)
+    assert "cct" in capsys.readouterr().err
+    with tempfile.TemporaryDirectory() as d:
+        cct.cct_study(["open_loop"], reclose=(False,), workers=1, out=f"{d}/c", quiet=False)
+    assert "cct" in capsys.readouterr().err
+
+
+def test_study_executor_and_workers_are_recorded(monkeypatch):
+    """The executor and the workers asked for (not the defaults "processes" and 2) are the ones in ``timing``."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    res = cct.cct_study(["open_loop"], reclose=(False,), executor="serial", workers=1)
+    assert (res.timing["executor"], res.timing["workers"]) == ("serial", 1)
+
+
+def test_study_refuses_an_invalid_operating_point_before_any_task(monkeypatch):
+    """P_m = 1e7 pu is a real >= 0 but above MAX_PARAMETER = 1e6: refused by the plant, by its name, before any
+    task runs (each operating point is judged first)."""
+    monkeypatch.setattr(cct, "_job", lambda task: pytest.fail("a task ran"))
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["open_loop"], pms=(1e7,), reclose=(True,), workers=1)
+    assert exc.value.field == "P_m" and exc.value.value == 1e7
+
+
+def test_streamed_study_above_the_in_memory_limit(monkeypatch, tmp_path):
+    """Streamed, 1001 configurations (above MAX_CCT_POINTS = 1000, below MAX_STREAMED_CCT_POINTS = 20 000) are
+    accepted; the summary counts them (1001 points of CCT 0.1 s, none censored), the study is "cct", and
+    ``load_cct`` refuses to hold them in memory; a smaller one is read back with its timing."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    lams = tuple(i / 1000 for i in range(1001))
+    st = cct.cct_study(["open_loop"], locations=lams, reclose=(False,), chunk_size=2000, workers=1,
+                       out=tmp_path / "big")
+    assert st.study == "cct" and len(st.parameters["points"]) == 1001
+    assert st.summary["cct"] == {"open_loop": {"points": 1001, "censored": 0, "cct_min_s": 0.1, "cct_max_s": 0.1}}
+    with pytest.raises(SmibInputError):
+        cct.load_cct(st)
+    st = cct.cct_study(["open_loop"], reclose=(False,), workers=1, out=tmp_path / "small")
+    back = cct.load_cct(st)
+    assert back.timing == st.timing and back.timing["tasks"] == 1
+
+
+def test_resuming_a_streamed_study_with_another_controller_is_refused(monkeypatch, tmp_path):
+    """The stored parameters name the controllers: resuming ["open_loop"] parts as ["lqr"] (one task each) is
+    refused, naming 'controllers'."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    _no_loops(monkeypatch)
+    st = cct.cct_study(["open_loop"], reclose=(False,), workers=1, out=tmp_path / "c")
+    assert st.parameters["controllers"] == ["open_loop"]
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["lqr"], reclose=(False,), workers=1, out=tmp_path / "c", resume=True)
+    assert exc.value.field == "resume" and "'controllers'" in exc.value.allowed
+
+
+def test_result_plot_draws_into_a_given_figure():
+    res = CCTResult([_pt("alpha", 0.5, 0.25, True)])
+    mine = Figure(figsize=(3, 2))
+    assert res.plot(mine) is mine and len(mine.axes) == 1
+
+
+def test_figure_layout_markers_legend_and_grid():
+    """One axes filling the figure (1 x 1 grid); bars without lines for one location; lines marked "o", a legend
+    in font size 7 and a grid at alpha 0.3 (``plot_cct``'s docstring)."""
+    ax = plot_cct(CCTResult([_pt("alpha", 0.5, 0.25, True)])).axes[0]
+    assert ax.get_subplotspec().get_geometry() == (1, 1, 0, 0)
+    assert ax.get_lines() == [] and len(ax.patches) == 1
+    assert all(g.get_visible() and g.get_alpha() == 0.3 for g in ax.get_xgridlines() + ax.get_ygridlines())
+    ax = plot_cct(CCTResult([_pt("alpha", 0.2, 0.3, True), _pt("alpha", 0.5, 0.4, True)])).axes[0]
+    assert [ln.get_marker() for ln in ax.get_lines()] == ["o"]
+    assert [t.get_fontsize() for t in ax.get_legend().get_texts()] == [7.0]
+    assert all(g.get_visible() and g.get_alpha() == 0.3 for g in ax.get_xgridlines() + ax.get_ygridlines())
