@@ -32,7 +32,7 @@ below 0 is not a pole slip; with the full model's damping the window is ``(0, pi
 Search: stability is assumed monotone in ``t_c`` (checked by the tests with a
 brute-force scan); ``[T_MIN, t_max]`` is bracketed first -- stable at ``t_max``:
 CCT >= ``t_max`` (``censored``); unstable at :data:`T_MIN`: CCT = 0 -- then bisected
-until the bracket is below ``tol`` (default 1 ms).  The CCT returned is the largest
+until the bracket is at most ``tol`` (default 1 ms).  The CCT returned is the largest
 clearing time found stable (so the true CCT is in ``[cct, cct + tol)``).
 
 Runs use the event-located engine (:func:`smib_analysis.engines.integrate`, :data:`RUN_METHOD`,

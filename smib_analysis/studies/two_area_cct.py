@@ -13,7 +13,7 @@ cleared after ``t_c`` by tripping one 7-8 tie circuit, optionally reclosed 0.5 s
   (:func:`~smib_analysis.systems.two_area_fault.x_e_stable`) every ``t_c`` counts as unstable -- CCT = 0 with
   that reason, as the SMIB's study does for an unstable post-fault equilibrium;
 * **search**: stable at ``t_max`` -> ``censored`` (CCT >= ``t_max``); unstable at
-  :data:`~smib_analysis.studies.cct.T_MIN` -> CCT = 0; else bisection until the bracket is below ``tol``
+  :data:`~smib_analysis.studies.cct.T_MIN` -> CCT = 0; else bisection until the bracket is at most ``tol``
   (default :data:`TOL` = 2 ms).  The CCT is the largest clearing time found stable: the true CCT (under the
   monotonicity the bisection assumes) is in ``[cct, cct + tol)``; ``bracket`` holds both ends.
 

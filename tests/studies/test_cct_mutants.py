@@ -695,3 +695,37 @@ def test_figure_layout_markers_legend_and_grid():
     assert [ln.get_marker() for ln in ax.get_lines()] == ["o"]
     assert [t.get_fontsize() for t in ax.get_legend().get_texts()] == [7.0]
     assert all(g.get_visible() and g.get_alpha() == 0.3 for g in ax.get_xgridlines() + ax.get_ygridlines())
+
+
+def test_drawing_the_figure_warns_nothing():
+    """Bars, lines and grid are drawn without a matplotlib warning (e.g. conflicting grid arguments)."""
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        plot_cct(CCTResult([_pt("alpha", 0.5, 0.25, True)]))
+        plot_cct(CCTResult([_pt("alpha", 0.2, 0.3, True), _pt("alpha", 0.5, 0.4, True)]))
+
+
+def test_resume_without_an_output_folder_is_refused():
+    """``resume=True`` in memory (no ``out``): one SmibInputError naming ``resume`` (runner.run_plan), no run."""
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["open_loop"], reclose=(False,), workers=1, resume=True)
+    assert exc.value.field == "resume"
+
+
+def test_bisection_stops_when_the_bracket_is_at_most_tol(monkeypatch):
+    """The search's stopping rule (module docstring: "until the bracket is at most ``tol``"), on a bracket that
+    reaches ``tol`` exactly.  A stand-in verdict: stable iff the fault lasts under 0.3 s.  t_max = 0.501 s, tol =
+    0.25 s: the bracket [0.001, 0.501] is 0.5 s wide (exact in binary); one bisection at 0.251 s (stable) leaves
+    [0.251, 0.501], exactly 0.25 s: the search ends there, after 3 runs, with CCT 0.251 s."""
+    assert 0.501 - 0.001 == 0.5 and 0.501 - 0.5 * (0.001 + 0.501) == 0.25  # the float arithmetic is exact here
+
+    class Run:
+        def __init__(self, status):
+            self.status = status
+
+    def verdict(loop, sc, **kw):
+        return Run("settled" if sc.events[1].t - sc.events[0].t < 0.3 else "lost_synchronism")
+    monkeypatch.setattr(cct, "integrate", verdict)
+    p = cct.critical_clearing_time(None, reclose=False, t_max=0.501, tol=0.25)
+    assert (p.cct, p.censored, p.runs, p.reason) == (0.251, False, 3, "lost_synchronism")
