@@ -244,6 +244,7 @@ def test_study_size_in_memory_is_refused_before_any_task(monkeypatch):
     lams = tuple(i / 1000 for i in range(1001))
     with pytest.raises(SmibInputError) as exc:
         cct.cct_study(["open_loop"], locations=lams, reclose=(False,), workers=1)
+    assert exc.value.field == "locations x pms x reclose"
     assert exc.value.value == 1001 and "streamed" in exc.value.allowed
 
 
@@ -345,6 +346,7 @@ def test_study_points_are_ordered_by_location_p_m_and_reclosing_first(monkeypatc
     assert [(p.location, p.P_m, p.reclose) for p in res.points] == [
         (0.2, 0.8, True), (0.2, 0.8, False), (0.2, 1.0, True), (0.2, 1.0, False),
         (0.5, 0.8, True), (0.5, 0.8, False), (0.5, 1.0, True), (0.5, 1.0, False)]
+    assert res.meta["configurations"] == 2 * 2 * 2
 
 
 def test_resuming_a_streamed_study_with_another_plant_is_refused(monkeypatch, tmp_path):
@@ -387,3 +389,343 @@ def test_study_compiles_ahead_the_kernels_its_tasks_use(monkeypatch):
     default = LoopSpec("lqr", measurement=DEFAULT_MEASUREMENT).build().kernel
     assert want is not default  # the plant reaches the generated code of a built-in law
     assert loop.kernel is want
+
+
+# --- round 6: the seed-6 survivors (benchmarks/mutation_scores.md, "Round 6") ---------------------------------
+
+
+def test_study_worker_passes_every_option_of_its_task(monkeypatch):
+    """``_job`` (the worker): one ``critical_clearing_time`` call per configuration of the task, with the task's
+    controller, location, P_m, reclosing, plant, measurement model, tolerance and ``t_max`` (typed in below)."""
+    calls = []
+    monkeypatch.setattr(cct, "critical_clearing_time", lambda c, **kw: (calls.append((c, kw)), "point")[1])
+    heavy = PlantParameters().replace(H=10.0)
+    task = cct.CCTTask("lqr", ((0.2, 0.8, False), (0.5, 1.0, True)), heavy, "nominal", 0.002, 1.5)
+    assert cct._job(task) == ["point", "point"]
+    common = dict(params=heavy, measurement="nominal", tol=0.002, t_max=1.5)
+    assert calls == [("lqr", dict(location=0.2, P_m=0.8, reclose=False, **common)),
+                     ("lqr", dict(location=0.5, P_m=1.0, reclose=True, **common))]
+
+
+def test_scenario_of_the_module_docstring():
+    """``cct_scenario(t_c)`` with its defaults, typed from the module docstring: a bolted fault (reactance 0) at
+    lambda = 0.5 at t0 = 0.5 s, the line opened at t0 + t_c, reclosed RECLOSE_DELAY = 0.5 s later, horizon the
+    last event + SETTLE_TIME = 20 s.  Here t_c = 0.25 s: events at 0.5, 0.75 and 1.25 s, horizon 21.25 s."""
+    sc = cct.cct_scenario(0.25)
+    assert [(e.t, e.kind) for e in sc.events] == [(0.5, "fault"), (0.75, "open_line"), (1.25, "reclose")]
+    assert dict(sc.events[0].options) == {"location": 0.5, "reactance": 0.0}
+    assert sc.t_end == 21.25
+    sc = cct.cct_scenario(0.25, location=0.2, reclose=False, t0=1.0, settle=3.0)
+    assert [(e.t, e.kind) for e in sc.events] == [(1.0, "fault"), (1.25, "open_line")]
+    assert dict(sc.events[0].options)["location"] == 0.2 and sc.t_end == 4.25
+
+
+def test_study_refuses_a_negative_p_m_by_its_name(monkeypatch):
+    """A negative operating-point power given to the study: one SmibInputError naming ``P_m``, before any task."""
+    monkeypatch.setattr(cct, "_job", lambda task: pytest.fail("a task ran"))
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["open_loop"], pms=(-0.5,), reclose=(False,), workers=1)
+    assert exc.value.field == "P_m" and exc.value.value == -0.5
+
+
+def test_study_task_count_is_configurations_over_chunk(monkeypatch):
+    """Tasks = controllers x ceil(configurations / chunk) (``cct_study``'s docstring), at most MAX_TASKS = 100 000.
+    7 configurations in chunks of 3: ceil(7/3) = 3 tasks; 1000 configurations in one chunk of 2000: 1 task (not
+    1000 x 2000); 6 controllers x 20 000 streamed configurations in chunks of 1: 120 000 tasks, refused."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    res = cct.cct_study(["open_loop"], locations=tuple(i / 10 for i in range(7)), reclose=(False,), chunk_size=3,
+                        workers=1)
+    assert res.timing["tasks"] == 3 and len(res.points) == 7
+    res = cct.cct_study(["open_loop"], locations=tuple(i / 1000 for i in range(1000)), reclose=(False,),
+                        chunk_size=2000, workers=1)
+    assert res.timing["tasks"] == 1 and len(res.points) == 1000
+    six = ["open_loop", "lqr", "backstepping", "backstepping_like", "immersion_invariance", "conventional"]
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(six, locations=tuple(i / 19999 for i in range(20000)), reclose=(False,), chunk_size=1,
+                      workers=1, out="never-written")
+    assert exc.value.field == "tasks" and exc.value.value == 120000
+
+
+def test_search_recloses_by_default(monkeypatch):
+    """``critical_clearing_time``'s documented default ``reclose=True``: the point says so and the run's scenario
+    recloses the line (the run is replaced by a settled one: one run, censored at t_max)."""
+    seen = []
+
+    class Run:
+        status = "settled"
+    monkeypatch.setattr(cct, "integrate", lambda loop, sc, **kw: (seen.append(sc), Run())[1])
+    p = cct.critical_clearing_time(None, t_max=0.05)
+    assert (p.reclose, p.censored, p.runs) == (True, True, 1)
+    assert [e.kind for e in seen[0].events] == ["fault", "open_line", "reclose"]
+
+
+def test_loading_a_study_above_the_in_memory_limit_is_refused_by_its_name():
+    """``load_cct``: 1001 configurations (above MAX_CCT_POINTS = 1000) refused, the field naming the study's size
+    as ``cct_study`` names it ("locations x pms x reclose"), before any part is read."""
+    from types import SimpleNamespace
+    study = SimpleNamespace(parameters={"points": [[0.5, 1.0, True]] * 1001},
+                            iter_rows=lambda: pytest.fail("parts read"))
+    with pytest.raises(SmibInputError) as exc:
+        cct.load_cct(study)
+    assert exc.value.field == "locations x pms x reclose" and exc.value.value == 1001
+    assert "1000" in exc.value.allowed
+
+
+def test_figure_is_seven_by_four_inches_unless_given():
+    """``plot_cct``'s documented size: a new 7 x 4 in figure; a given figure is drawn into, its size kept."""
+    res = CCTResult([_pt("alpha", 0.5, 0.25, True)])
+    assert tuple(plot_cct(res).get_size_inches()) == (7.0, 4.0)
+    mine = Figure(figsize=(3, 2))
+    assert plot_cct(res, mine) is mine and tuple(mine.get_size_inches()) == (3.0, 2.0) and len(mine.axes) == 1
+
+
+def test_result_summary_per_controller():
+    """``CCTResult.summary``: per controller the points, the censored ones, min and max CCT (s), counted by hand
+    from the points below, and the meta; a controller of the table keeps its first-seen order."""
+    pts = [_pt("beta", 0.2, 0.30, True), CCTPoint("alpha", 0.2, 1.0, True, 2.0, True, "stable at t_max", 1),
+           _pt("alpha", 0.5, 0.125, False), _pt("alpha", 0.8, 0.5, True)]
+    s = CCTResult(pts, {"tol_s": 1e-3}).summary()
+    assert s == {"cct": {"beta": {"points": 1, "censored": 0, "cct_min_s": 0.30, "cct_max_s": 0.30},
+                         "alpha": {"points": 3, "censored": 1, "cct_min_s": 0.125, "cct_max_s": 2.0}},
+                 "meta": {"tol_s": 1e-3}}
+    assert list(s["cct"]) == ["beta", "alpha"]
+
+
+# --- round 6: the systematic pass over cct.py (every public function's documented options and outputs) -------
+
+
+def _spy_runs(monkeypatch, status="settled"):
+    """Replace the verdict runs by one of the given status; return the list of (loop, scenario, options) seen."""
+    seen = []
+
+    class Run:
+        pass
+    Run.status = status
+    monkeypatch.setattr(cct, "integrate", lambda loop, sc, **kw: (seen.append((loop, sc, kw)), Run())[1])
+    return seen
+
+
+def test_scenario_name_and_description():
+    """The scenario's documented name ``"cct t_c=<t_c>"`` and description ``"critical-clearing-time run"``."""
+    sc = cct.cct_scenario(0.25)
+    assert (sc.name, sc.description) == ("cct t_c=0.25", "critical-clearing-time run")
+
+
+def test_options_reach_the_closed_loop_of_the_runs(monkeypatch):
+    """``is_stable`` and ``critical_clearing_time`` run the named controller, on the given plant (H = 10 s), with
+    the given measurement model ("nominal", not the default "measured") -- the loop the runs integrate."""
+    heavy = PlantParameters().replace(H=10.0)
+    seen = _spy_runs(monkeypatch)
+    assert cct.is_stable("lqr", 0.05, params=heavy, measurement="nominal") == (True, "settled")
+    p = cct.critical_clearing_time("lqr", params=heavy, measurement="nominal", t_max=0.05)
+    assert (p.controller, p.cct, p.censored, p.runs) == ("lqr", 0.05, True, 1)
+    assert len(seen) == 2
+    for loop, _, _ in seen:
+        assert (loop.name, loop.plant_params.H, loop.measurement.name) == ("lqr", 10.0, "nominal")
+
+
+def test_run_options_of_the_full_and_the_classical_model(monkeypatch):
+    """The documented run options (module docstring).  Full model: the settling band BAND about the post-fault
+    equilibrium, no output samples.  Classical model: ``E`` and ``B_L`` (states 2 and 3 of (delta, omega, E,
+    B_L)) frozen, synchronism judged down to ``-pi + DELTA_MARGIN``, no band."""
+    from smib_analysis.closedloop import DELTA_MARGIN
+    seen = _spy_runs(monkeypatch, "ok")
+    cct.is_stable(None, 0.05, reclose=False)
+    cct.is_stable(None, 0.05, reclose=False, classical=True)
+    (_, _, full), (_, _, classical) = seen
+    assert full["band"] == (0.01, 0.01, 0.01, 0.01) and full["target"] is not None
+    assert full["dt_out"] is None and full["outputs"] is False and "freeze" not in full
+    assert classical["freeze"] == (2, 3) and classical["delta_low"] == -math.pi + DELTA_MARGIN
+    assert "band" not in classical and classical["dt_out"] is None and classical["outputs"] is False
+
+
+def test_classical_stable_status_is_ok():
+    """The documented status of a stable classical run is ``"ok"`` (synchronism kept to the horizon)."""
+    assert cct.is_stable(None, 0.05, reclose=False, classical=True, settle=1.0) == (True, "ok")
+
+
+def test_post_fault_equilibrium_judged_on_the_post_fault_network(monkeypatch):
+    """The local-stability check is made at the post-fault equilibrium on the post-fault network: one line
+    (X_th = 2 X_L = 0.4 pu) without reclosing, both lines (X_th = X_L = 0.2 pu) with it."""
+    from smib_analysis.closedloop import ClosedLoop
+    seen, real = [], ClosedLoop.max_real_eigenvalue
+
+    def spy(self, y, stage=None, P_m=None):
+        seen.append((np.array(y), stage))
+        return real(self, y, stage) if P_m is None else real(self, y, stage, P_m)
+    monkeypatch.setattr(ClosedLoop, "max_real_eigenvalue", spy)
+    _spy_runs(monkeypatch)
+    cct.is_stable(None, 0.05, reclose=False)
+    cct.is_stable(None, 0.05, reclose=True)
+    (y_open, open_), (y_re, re_) = seen
+    assert (open_.name, open_.X_th) == ("line_open", 0.4) and (re_.name, re_.X_th) == ("prefault", 0.2)
+    # the points are equilibria of their networks (a second path: the loop's own residual at that point)
+    from smib_analysis.spec import LoopSpec
+    loop = LoopSpec(None).build()
+    for y, st in ((y_open, open_), (y_re, re_)):
+        assert np.allclose(loop.find_equilibrium(st, guess=y), y, atol=1e-9)
+    assert abs(y_open[0] - y_re[0]) > 0.05  # delta moves when a line is lost: the two points differ
+
+
+def test_search_error_for_a_too_small_tolerance_names_its_value_and_limit():
+    with pytest.raises(SmibInputError) as exc:
+        cct.critical_clearing_time(None, reclose=False, tol=0.9e-6)
+    assert exc.value.field == "tol" and exc.value.value == 0.9e-6 and "1e-06" in exc.value.allowed
+
+
+def _no_loops(monkeypatch):
+    """The study's ahead-of-fork compilation replaced (no kernel is built): the plan itself is what is checked."""
+    monkeypatch.setattr(cct, "loops_for", lambda names, measurement=None, params=None: {})
+
+
+def test_study_defaults_every_controller_and_both_reclosings(monkeypatch):
+    """``cct_study()`` with its defaults: the open loop and every registered controller (``available_controllers``),
+    at lambda = 0.5 and the plant's P_m = 1.0 pu, with and without reclosing: 2 configurations per controller, one
+    task each (CHUNK = 2), 2 scenarios per controller; the plan is the "cct" study."""
+    from smib_analysis.controllers import available_controllers
+    seen = []
+    _no_loops(monkeypatch)
+    monkeypatch.setattr(cct, "run_plan", lambda plan, ex, **kw: (seen.append((plan, kw)), ([], {}))[1])
+    cct.cct_study()
+    ((plan, kw),) = seen
+    names = ["open_loop", *available_controllers()]
+    assert len(names) >= 2 and plan.parameters["controllers"] == names
+    assert plan.study == "cct" and plan.parameters["points"] == [[0.5, 1.0, True], [0.5, 1.0, False]]
+    assert [t.controller for t in plan.tasks] == names and plan.scenarios == 2 * len(names)
+    assert kw == {"resume": False, "quiet": True}
+
+
+def test_a_failing_task_is_named_by_its_chunk(monkeypatch):
+    """A task that raises: one TaskError whose text names the task's controller and configurations
+    (``CCTTask.describe``), not only the cause."""
+    from smib_analysis.executor import TaskError
+
+    def boom(task):
+        raise ValueError("boom")
+    monkeypatch.setattr(cct, "_job", boom)
+    with pytest.raises(TaskError) as exc:
+        cct.cct_study(["open_loop"], locations=(0.25,), reclose=(False,), workers=1)
+    assert "CCT: controller 'open_loop'" in str(exc.value) and "lambda 0.25" in str(exc.value)
+
+
+def test_study_measurement_reaches_tasks_loops_and_meta(monkeypatch):
+    """``measurement="nominal"``: every task, the loop compiled ahead and the stored meta carry it."""
+    seen = []
+    monkeypatch.setattr(cct, "run_plan", lambda plan, ex, **kw: (seen.append(plan), ([], {}))[1])
+    cct.cct_study(["lqr"], reclose=(False,), measurement="nominal", workers=1)
+    (plan,) = seen
+    assert [t.measurement for t in plan.tasks] == ["nominal"]
+    assert [lp.measurement.name for lp in plan.loops] == ["nominal"] and plan.parameters["measurement"] == "nominal"
+
+
+def test_study_is_quiet_by_default_and_shows_progress_when_asked(monkeypatch, capsys):
+    """``quiet=True`` (default): nothing on stdout or stderr, in memory or streamed; ``quiet=False``: a progress line."""
+    import tempfile
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    cct.cct_study(["open_loop"], reclose=(False,), workers=1)
+    with tempfile.TemporaryDirectory() as d:
+        cct.cct_study(["open_loop"], reclose=(False,), workers=1, out=f"{d}/c")
+    assert capsys.readouterr() == ("", "")
+    cct.cct_study(["open_loop"], reclose=(False,), workers=1, quiet=False)
+    assert "cct" in capsys.readouterr().err
+    with tempfile.TemporaryDirectory() as d:
+        cct.cct_study(["open_loop"], reclose=(False,), workers=1, out=f"{d}/c", quiet=False)
+    assert "cct" in capsys.readouterr().err
+
+
+def test_study_executor_and_workers_are_recorded(monkeypatch):
+    """The executor and the workers asked for (not the defaults "processes" and 2) are the ones in ``timing``."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    res = cct.cct_study(["open_loop"], reclose=(False,), executor="serial", workers=1)
+    assert (res.timing["executor"], res.timing["workers"]) == ("serial", 1)
+
+
+def test_study_refuses_an_invalid_operating_point_before_any_task(monkeypatch):
+    """P_m = 1e7 pu is a real >= 0 but above MAX_PARAMETER = 1e6: refused by the plant, by its name, before any
+    task runs (each operating point is judged first)."""
+    monkeypatch.setattr(cct, "_job", lambda task: pytest.fail("a task ran"))
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["open_loop"], pms=(1e7,), reclose=(True,), workers=1)
+    assert exc.value.field == "P_m" and exc.value.value == 1e7
+
+
+def test_streamed_study_above_the_in_memory_limit(monkeypatch, tmp_path):
+    """Streamed, 1001 configurations (above MAX_CCT_POINTS = 1000, below MAX_STREAMED_CCT_POINTS = 20 000) are
+    accepted; the summary counts them (1001 points of CCT 0.1 s, none censored), the study is "cct", and
+    ``load_cct`` refuses to hold them in memory; a smaller one is read back with its timing."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    lams = tuple(i / 1000 for i in range(1001))
+    st = cct.cct_study(["open_loop"], locations=lams, reclose=(False,), chunk_size=2000, workers=1,
+                       out=tmp_path / "big")
+    assert st.study == "cct" and len(st.parameters["points"]) == 1001
+    assert st.summary["cct"] == {"open_loop": {"points": 1001, "censored": 0, "cct_min_s": 0.1, "cct_max_s": 0.1}}
+    with pytest.raises(SmibInputError):
+        cct.load_cct(st)
+    st = cct.cct_study(["open_loop"], reclose=(False,), workers=1, out=tmp_path / "small")
+    back = cct.load_cct(st)
+    assert back.timing == st.timing and back.timing["tasks"] == 1
+
+
+def test_resuming_a_streamed_study_with_another_controller_is_refused(monkeypatch, tmp_path):
+    """The stored parameters name the controllers: resuming ["open_loop"] parts as ["lqr"] (one task each) is
+    refused, naming 'controllers'."""
+    monkeypatch.setattr(cct, "_job", _fake_job)
+    _no_loops(monkeypatch)
+    st = cct.cct_study(["open_loop"], reclose=(False,), workers=1, out=tmp_path / "c")
+    assert st.parameters["controllers"] == ["open_loop"]
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["lqr"], reclose=(False,), workers=1, out=tmp_path / "c", resume=True)
+    assert exc.value.field == "resume" and "'controllers'" in exc.value.allowed
+
+
+def test_result_plot_draws_into_a_given_figure():
+    res = CCTResult([_pt("alpha", 0.5, 0.25, True)])
+    mine = Figure(figsize=(3, 2))
+    assert res.plot(mine) is mine and len(mine.axes) == 1
+
+
+def test_figure_layout_markers_legend_and_grid():
+    """One axes filling the figure (1 x 1 grid); bars without lines for one location; lines marked "o", a legend
+    in font size 7 and a grid at alpha 0.3 (``plot_cct``'s docstring)."""
+    ax = plot_cct(CCTResult([_pt("alpha", 0.5, 0.25, True)])).axes[0]
+    assert ax.get_subplotspec().get_geometry() == (1, 1, 0, 0)
+    assert ax.get_lines() == [] and len(ax.patches) == 1
+    assert all(g.get_visible() and g.get_alpha() == 0.3 for g in ax.get_xgridlines() + ax.get_ygridlines())
+    ax = plot_cct(CCTResult([_pt("alpha", 0.2, 0.3, True), _pt("alpha", 0.5, 0.4, True)])).axes[0]
+    assert [ln.get_marker() for ln in ax.get_lines()] == ["o"]
+    assert [t.get_fontsize() for t in ax.get_legend().get_texts()] == [7.0]
+    assert all(g.get_visible() and g.get_alpha() == 0.3 for g in ax.get_xgridlines() + ax.get_ygridlines())
+
+
+def test_drawing_the_figure_warns_nothing():
+    """Bars, lines and grid are drawn without a matplotlib warning (e.g. conflicting grid arguments)."""
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        plot_cct(CCTResult([_pt("alpha", 0.5, 0.25, True)]))
+        plot_cct(CCTResult([_pt("alpha", 0.2, 0.3, True), _pt("alpha", 0.5, 0.4, True)]))
+
+
+def test_resume_without_an_output_folder_is_refused():
+    """``resume=True`` in memory (no ``out``): one SmibInputError naming ``resume`` (runner.run_plan), no run."""
+    with pytest.raises(SmibInputError) as exc:
+        cct.cct_study(["open_loop"], reclose=(False,), workers=1, resume=True)
+    assert exc.value.field == "resume"
+
+
+def test_bisection_stops_when_the_bracket_is_at_most_tol(monkeypatch):
+    """The search's stopping rule (module docstring: "until the bracket is at most ``tol``"), on a bracket that
+    reaches ``tol`` exactly.  A stand-in verdict: stable iff the fault lasts under 0.3 s.  t_max = 0.501 s, tol =
+    0.25 s: the bracket [0.001, 0.501] is 0.5 s wide (exact in binary); one bisection at 0.251 s (stable) leaves
+    [0.251, 0.501], exactly 0.25 s: the search ends there, after 3 runs, with CCT 0.251 s."""
+    assert 0.501 - 0.001 == 0.5 and 0.501 - 0.5 * (0.001 + 0.501) == 0.25  # the float arithmetic is exact here
+
+    class Run:
+        def __init__(self, status):
+            self.status = status
+
+    def verdict(loop, sc, **kw):
+        return Run("settled" if sc.events[1].t - sc.events[0].t < 0.3 else "lost_synchronism")
+    monkeypatch.setattr(cct, "integrate", verdict)
+    p = cct.critical_clearing_time(None, reclose=False, t_max=0.501, tol=0.25)
+    assert (p.cct, p.censored, p.runs, p.reason) == (0.251, False, 3, "lost_synchronism")
