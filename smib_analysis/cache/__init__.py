@@ -321,6 +321,9 @@ class CacheInfo:
     ``namespaces`` maps each namespace to ``{"entries", "bytes", "stale_entries",
     "stale_bytes"}``; stale entries were written under another :func:`fingerprint`.
     ``entries``/``bytes`` are totals, stale included; ``marker``: the folder has the marker.
+    ``files_bytes``: what :func:`prune` holds to ``cap_bytes`` (:func:`max_bytes`): every entry, generated
+    module and its compiled bytecode the package proves it wrote; ``index_bytes``: the indexes, one line per
+    write (not counted against the cap, never evicted: :func:`clear` removes them with the last entry).
     """
 
     folder: str
@@ -330,6 +333,9 @@ class CacheInfo:
     namespaces: dict
     entries: int
     bytes: int
+    files_bytes: int
+    cap_bytes: int
+    index_bytes: int
 
     def as_dict(self) -> dict:
         """Plain dict (JSON-ready)."""
@@ -337,7 +343,14 @@ class CacheInfo:
 
 
 def info() -> CacheInfo:
-    """Folder, on/off (and why off), entries and bytes per namespace; writes nothing."""
+    """Folder, on/off (and why off), entries and bytes per namespace, the size cap; writes nothing.
+
+    Raises
+    ------
+    SmibInputError
+        A bad ``$SMIB_ANALYSIS_CACHE_MAX_MB`` (:func:`max_bytes`).
+    """
+    cap = max_bytes()
     folder = cache_dir()
     reason = _off_reason() or _disk.recorded_reason(folder)
     if not reason and (folder.is_symlink() or os.path.lexists(folder)) and not folder.is_dir():
@@ -345,18 +358,24 @@ def info() -> CacheInfo:
     if not reason and folder.is_dir():
         reason = _disk.check_folder(folder) or ("" if os.access(folder, os.W_OK) else f"{folder} is not writable")
     spaces: dict[str, dict[str, int]] = {}
+    every = indexes = 0
+    if folder.is_dir() and (folder / MARKER).is_file():
+        for idx in folder.glob(f"*/*/{_disk.INDEX}"):
+            if NAMESPACE_RE.match(idx.parent.parent.name) and idx.is_file() and not idx.is_symlink():
+                indexes += idx.stat().st_size
     for ns, stale, path in _disk.scan(folder, NAMESPACE_RE, env_digest()) if folder.is_dir() else ():
         try:
             size = path.stat().st_size
         except OSError:
             continue
+        every += size
         if _disk.ENTRY_RE.match(path.name) or _disk.MODULE_RE.match(path.name):
             row = spaces.setdefault(ns, {"entries": 0, "bytes": 0, "stale_entries": 0, "stale_bytes": 0})
             row["stale_entries" if stale else "entries"] += 1
             row["stale_bytes" if stale else "bytes"] += size
     total = sum(r["entries"] + r["stale_entries"] for r in spaces.values())
     size = sum(r["bytes"] + r["stale_bytes"] for r in spaces.values())
-    return CacheInfo(str(folder), not reason, reason, (folder / MARKER).is_file(), spaces, total, size)
+    return CacheInfo(str(folder), not reason, reason, (folder / MARKER).is_file(), spaces, total, size, every, cap, indexes)
 
 
 def clear(namespace: str | None = None, *, stale_only: bool = False) -> tuple[int, int]:

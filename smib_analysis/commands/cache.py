@@ -46,6 +46,8 @@ def _info_table(d: dict) -> str:
         lines.append(f"{ns:<16} {r['entries']:>8} {_size(r['bytes']):>10} {r['stale_entries']:>6} "
                      f"{_size(r['stale_bytes']):>11}")
     lines.append(f"total: {d['entries']} entries, {_size(d['bytes'])}")
+    lines.append(f"size cap: {_size(d['cap_bytes'])} (cache prune); held: {_size(d['files_bytes'])} (the entries, "
+                 f"generated modules and their bytecode); indexes {_size(d['index_bytes'])}, not counted")
     return "\n".join(lines)
 
 

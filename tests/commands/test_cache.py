@@ -79,6 +79,23 @@ def test_cli_cache_prune_prints_what_it_removed(cache_folder, capsys):
     assert list(cache_folder.rglob("*.bin")) == [] and (cache_folder / cache.MARKER).is_file()
 
 
+def test_cli_cache_info_shows_the_cap_and_every_file_prune_counts(cache_folder, monkeypatch, capsys):
+    """The cap is the documented 1000 MB, or $SMIB_ANALYSIS_CACHE_MAX_MB; files_bytes (what prune holds to the
+    cap) and index_bytes are the byte sums of the entry files and of the index files, counted on disk here."""
+    cache.store("t", "k", "v" * 5000)
+    cache.store("u", "k", "w" * 300)
+    assert main(["cache", "info", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["cap_bytes"] == 1000 * 10**6
+    files = [p for p in cache_folder.rglob("*") if p.is_file()]
+    assert d["files_bytes"] == sum(p.stat().st_size for p in files if p.suffix == ".bin") > 5300
+    assert d["index_bytes"] == sum(p.stat().st_size for p in files if p.name == ".smib-index") > 0
+    monkeypatch.setenv(cache.ENV_MAX, "2.5")
+    assert main(["cache", "info"]) == 0 and "size cap: 2.5 MB" in capsys.readouterr().out
+    monkeypatch.setenv(cache.ENV_MAX, "lots")
+    assert main(["cache", "info"]) == 2 and cache.ENV_MAX in capsys.readouterr().err
+
+
 def test_cli_a_bad_cache_cap_is_one_line_exit_2(cache_folder, monkeypatch, capsys):
     cache.store("t", "k", "v")
     for argv, env in ((["cache", "prune", "--max-mb", "-3"], None), (["cache", "prune", "--max-mb", "big"], None),
