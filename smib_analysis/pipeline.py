@@ -390,10 +390,10 @@ class Pipeline:
         """The errata and Lyapunov records into the evidence (the background's, read from the cache, or computed)."""
         from .checks.lyapunov import lyapunov_evidence
         d = self.data
-        background, self._background = self._background, None
-        if background is not None:
+        if self._background is not None:
             with Progress(0, "waiting for the symbolic checks (errata, Lyapunov)", self.quiet):
-                background.join()  # what it did not leave in the cache is computed below
+                self._background.join()  # what it did not leave in the cache is computed below
+            self._background = None  # only now: an interruption of the wait still stops it (run)
             d.errata = _errata_records(self.quiet, "errata")
         done = getattr(self, "_verified", {})
         d.lyapunov = list(done["lyapunov"] if "lyapunov" in done else _lyapunov_records(self.quiet, "Lyapunov checks"))

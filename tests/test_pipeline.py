@@ -308,3 +308,26 @@ def test_a_failing_step_stops_the_background_checks(monkeypatch, cache_folder):
         pipe.run()
     pid = started[0]._proc.pid
     assert pid != os.getpid() and not alive(pid)
+
+
+def test_an_interrupted_wait_for_the_background_checks_stops_them(monkeypatch, cache_folder):
+    """Ctrl-C while the claims step waits for the background checks: the pipeline kills the background process
+    (it ignores SIGINT itself, so nothing else would stop it)."""
+    import time
+
+    from smib_analysis import pipeline as P
+    from smib_analysis.executor import Background
+    from tests.helpers import alive
+    started = []
+
+    def slow(workers):
+        time.sleep(30)
+    monkeypatch.setattr(P, "_start_verification", lambda workers: started.append(Background(slow, workers))
+                        or started[-1])
+    for step in ("linear", "sweeps", "simulations", "studies", "two_area"):
+        monkeypatch.setattr(P.Pipeline, step, lambda self: None)
+    monkeypatch.setattr(Background, "join", lambda self: (_ for _ in ()).throw(KeyboardInterrupt()))
+    pipe = P.Pipeline(ReportConfig(cases=("1",), studies=False, sweeps=False, workers=2).resolved(), quiet=True)
+    with pytest.raises(KeyboardInterrupt):
+        pipe.run()
+    assert started and not alive(started[0]._proc.pid)
