@@ -371,6 +371,12 @@ class Pipeline:
     def errata(self):
         # a cold cache: the errata and the Lyapunov checks (symbolic, independent of every numeric step) in a
         # background process, on every core, while the numeric steps run; joined before the claims
+        from . import cache
+        have = {"errata": cache.load("verify", _ERRATA_KEY), "lyapunov": cache.load("verify", _LYAPUNOV_KEY)}
+        if all(v is not cache.MISS for v in have.values()):  # warm: each record read once
+            self._verified = have
+            self.data.errata = have["errata"]
+            return
         self._background = _start_verification(self.config.workers)
         if self._background is None:
             self._verified = _verification_on(self.config.workers, self.quiet)

@@ -331,3 +331,25 @@ def test_an_interrupted_wait_for_the_background_checks_stops_them(monkeypatch, c
     with pytest.raises(KeyboardInterrupt):
         pipe.run()
     assert started and not alive(started[0]._proc.pid)
+
+
+def test_a_warm_build_reads_each_symbolic_record_once(cache_folder, monkeypatch):
+    """Warm (both records cached): the errata and Lyapunov steps read each record from the cache once, start no
+    background process, and put the cached records into the evidence."""
+    from smib_analysis import cache
+    from smib_analysis import pipeline as P
+    _fake_checks(monkeypatch)
+    cache.store("verify", P._ERRATA_KEY, ["cached errata record"])
+    cache.store("verify", P._LYAPUNOV_KEY, ["cached Lyapunov record"])
+    loads = []
+    real = cache.load
+    monkeypatch.setattr(cache, "load", lambda ns, key, **kw: (loads.append((ns, key["what"])), real(ns, key, **kw))[1])
+    monkeypatch.setattr(P, "_start_verification", lambda workers: pytest.fail("no background when warm"))
+    from smib_analysis.checks import lyapunov
+    monkeypatch.setattr(lyapunov, "lyapunov_evidence", lambda records: {"records": list(records)})
+    pipe = P.Pipeline(ReportConfig(cases=("1",), studies=False, sweeps=False, workers=2).resolved(), quiet=True)
+    pipe.errata()
+    pipe.lyapunov()
+    assert sorted(loads) == [("verify", "errata"), ("verify", "lyapunov")]
+    assert pipe.data.errata == ["cached errata record"] and pipe.data.lyapunov == ["cached Lyapunov record"]
+    assert pipe.data.lyapunov_evidence == {"records": ["cached Lyapunov record"]}
