@@ -11,8 +11,8 @@ style and colour (:data:`STYLES`), and a user's controllers heavier lines in col
   :class:`~smib_analysis.engines.result.SimulationResult` attribute it reads;
 * :func:`draw_traces` -- one signal of several results (and of every lane of each) on one Axes;
 * :func:`signals_figure` -- a grid of panels, one signal each, with one shared legend;
-* :func:`figure_bytes`, :func:`figure_formats`, :func:`save_figure` -- PNG or SVG bytes (no timestamp or software stamp:
-  a new figure of the same data gives the same bytes) and an atomic write through
+* :func:`figure_bytes`, :func:`figure_formats`, :func:`save_figure` -- PNG or SVG bytes (no timestamp or
+  software stamp: a new figure of the same data gives the same bytes) and an atomic write through
   :func:`smib_analysis.fileio.atomic_write`.
 """
 

@@ -375,7 +375,8 @@ def info() -> CacheInfo:
             row["stale_bytes" if stale else "bytes"] += size
     total = sum(r["entries"] + r["stale_entries"] for r in spaces.values())
     size = sum(r["bytes"] + r["stale_bytes"] for r in spaces.values())
-    return CacheInfo(str(folder), not reason, reason, (folder / MARKER).is_file(), spaces, total, size, every, cap, indexes)
+    return CacheInfo(str(folder), not reason, reason, (folder / MARKER).is_file(), spaces, total, size, every, cap,
+                     indexes)
 
 
 def clear(namespace: str | None = None, *, stale_only: bool = False) -> tuple[int, int]:
