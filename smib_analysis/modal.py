@@ -15,7 +15,9 @@ sums to 1 for each mode; the complex factors are kept in
 :attr:`ModalResult.participation_complex`.
 
 Damping ratio and natural frequency follow :func:`control.damp`:
-``wn = |lambda|`` (rad/s) and ``zeta = -Re(lambda)/|lambda|``.
+``wn = |lambda|`` (rad/s) and ``zeta = -Re(lambda)/|lambda|``.  A zero eigenvalue has no ratio; its
+``zeta`` is ``-1`` by convention (the least ratio there is, that of an unstable real eigenvalue), in
+:attr:`ModalResult.zeta` and :attr:`Mode.zeta` alike.
 
 Repeated eigenvalues: eigenvalues closer than :data:`REPEATED_TOL` (relative) are
 one *repeated* eigenvalue (law (16) has ``(s + 10)^2 (s^2 + 11 s + 13)``).  Their
@@ -71,7 +73,7 @@ class Mode:
     wn : float
         Natural frequency (rad/s).
     zeta : float
-        Damping ratio (-).
+        Damping ratio (-); ``-1`` for a zero eigenvalue (the module docstring).
     frequency_hz : float
         Damped frequency ``Im lambda / 2 pi`` (Hz).
     dominant_state : str
@@ -120,7 +122,7 @@ class ModalResult:
     states : tuple of str
     eigenvalues : ndarray (n,), complex (1/s), sorted by decreasing real part
     wn : ndarray (n,) natural frequency (rad/s)
-    zeta : ndarray (n,) damping ratio (-)
+    zeta : ndarray (n,) damping ratio (-), ``-1`` for a zero eigenvalue
     right : ndarray (n, n) right eigenvectors (columns; not unique for a repeated eigenvalue)
     left : ndarray (n, n) left eigenvectors (rows), ``left @ right = I``
     participation : ndarray (n, n) magnitude-normalised factors, columns sum to 1 (a repeated

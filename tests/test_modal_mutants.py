@@ -97,3 +97,27 @@ def test_projector_of_a_group_with_a_neighbour_between_two_and_three_spreads():
     A = np.diag([-1.0, -1.2, -1.35])
     P = spectral_projector(A, [-1.0, -1.2, -1.35], [0, 1])
     np.testing.assert_allclose(P, np.diag([1.0, 1.0, 0.0]), atol=1e-12)
+
+
+def test_a_state_space_model_gives_its_a_matrix_and_its_state_names():
+    """The documented input ``control.StateSpace``: ``A`` is read from it, the names from its ``state_labels``.
+    A = [[-1, 2], [0, -3]] is triangular, so its eigenvalues are the diagonal; the right eigenvectors (1, 0) and
+    (1, -1) with left ones (1, 1) and (0, -1) give p = phi_k psi_k = identity (the docstring example)."""
+    control = pytest.importorskip("control")
+    s = control.ss([[-1.0, 2.0], [0.0, -3.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]], states=["p", "q"])
+    r = modal_analysis(s)
+    assert r.states == ("p", "q")
+    np.testing.assert_allclose(r.eigenvalues, [-1.0, -3.0], atol=1e-12)
+    np.testing.assert_allclose(r.participation, np.eye(2), atol=1e-12)
+    assert [m.dominant_state for m in r.modes] == ["p", "q"]
+
+
+def test_a_zero_eigenvalue_has_the_documented_damping_ratio_minus_one():
+    """diag(0, -2): wn = 0 and zeta = -1 (the convention in the module docstring) for the zero eigenvalue, in the
+    array and in its Mode; the other mode is real and stable, zeta = 1."""
+    r = modal_analysis([[0.0, 0.0], [0.0, -2.0]], states=["a", "b"])
+    np.testing.assert_array_equal(r.eigenvalues, [0.0, -2.0])
+    assert r.wn.tolist() == [0.0, 2.0] and r.zeta.tolist() == [-1.0, 1.0]
+    zero, stable = r.modes
+    assert zero.eigenvalue == 0 and zero.wn == 0.0 and zero.zeta == -1.0 and zero.frequency_hz == 0.0
+    assert stable.zeta == 1.0 and stable.wn == 2.0
