@@ -213,3 +213,56 @@ def test_a_divisor_that_is_zero_at_the_equilibrium_has_no_guard():
     law = loop.guards()[4]
     assert law.margin([0.5, 0, 1, 0.3], [1, 1, 1, 0.0]) == math.inf
     assert law.margin([0.5, 0, 1, 0.3], [1, 1, 1, 0.2]) == math.inf
+
+
+def test_the_deprecated_design_parameter_name_is_reported_for_closed_loop():
+    """``ctrl_params`` (the old name) warns, naming the class; given with ``design_params`` it is refused by the
+    field ``ClosedLoop: ctrl_params`` (errors.renamed's ``where`` prefix)."""
+    with pytest.warns(DeprecationWarning, match=r"^ClosedLoop: ctrl_params is deprecated, use design_params"):
+        loop = ClosedLoop(None, ctrl_params=P)
+    assert loop.design_params is P
+    with pytest.raises(SmibInputError) as e:
+        ClosedLoop(None, design_params=P, ctrl_params=P)
+    assert e.value.field == "ClosedLoop: ctrl_params"
+
+
+def test_newton_with_the_stage_jacobian_needs_no_fallback(monkeypatch):
+    """The documented method: Newton's method with the *exact* Jacobian of the stage asked for.  Under ``oracle`` the
+    law follows the stage and ``P_m``, so the Jacobian must be the stage's (not the nominal law's); from the plant's
+    own equilibrium, Newton then converges (quadratically) without calling ``scipy.optimize.root``.  The point found
+    has a residual below EQ_TOL, and the Jacobian equals central differences of the right-hand side there."""
+    import scipy.optimize
+
+    from smib_analysis.closedloop import EQ_TOL
+
+    def no_fallback(*args, **kwargs):
+        raise AssertionError("scipy.optimize.root called: Newton did not converge")
+    loop = ClosedLoop("immersion_invariance", "oracle")
+    pp, pc = loop.plant_vector(None, 0.8), loop.law_vector(None, 0.8)
+    monkeypatch.setattr(scipy.optimize, "root", no_fallback)
+    y = loop.find_equilibrium(None, 0.8)
+    assert y is not None and np.max(np.abs(loop.rhs(y, pp, pc))) < EQ_TOL
+    h = 1e-6
+    num = np.column_stack([(np.asarray(loop.rhs(y + h * e, pp, pc)) - np.asarray(loop.rhs(y - h * e, pp, pc))) / (2 * h)
+                           for e in np.eye(4)])
+    np.testing.assert_allclose(loop.jacobian(y, pp, pc), num, rtol=1e-5, atol=1e-6)
+
+
+@pytest.mark.parametrize("name, measurement, stage, pm", [("lqr", "nominal", "line_open", None),
+                                                          ("backstepping", "oracle", None, 0.8),
+                                                          ("immersion_invariance", "nominal", "line_open", 1.2)])
+def test_the_root_fallback_alone_reaches_eq_tol(monkeypatch, name, measurement, stage, pm):
+    """When Newton does not converge (replaced here by one that always gives up), ``scipy.optimize.root`` (hybrid
+    method) must still reach a residual below EQ_TOL = 1e-9: the same equilibrium as Newton's (a second method),
+    within 1e-9."""
+    import smib_analysis.closedloop as cl
+    loop = ClosedLoop(name, measurement)
+    st = None if stage is None else getattr(network, stage)(loop.plant_params)
+    by_newton = loop.find_equilibrium(st, pm)
+    assert by_newton is not None
+    monkeypatch.setattr(cl, "_newton", lambda f, jac, y0, steps=12: None)
+    by_root = loop.find_equilibrium(st, pm)
+    assert by_root is not None
+    np.testing.assert_allclose(by_root, by_newton, atol=1e-9)
+    pp, pc = loop.plant_vector(st, pm), loop.law_vector(st, pm)
+    assert np.max(np.abs(loop.rhs(by_root, pp, pc))) < cl.EQ_TOL
