@@ -50,7 +50,9 @@ def test_compiled_plant_and_closed_rhs_against_model_1_by_hand(name):
     assert (out["u_f_cmd"], out["u_r"]) == pytest.approx(tuple(uc), rel=1e-14, abs=1e-14)
 
 
-@pytest.mark.parametrize("name", [None, "lqr"])
+# lqr and conventional: a law whose dv/dP_m reads neither x (lqr) nor the gains; immersion_invariance: one whose
+# dv/dP_m depends on the state and on the gains (the chain rule must pass both)
+@pytest.mark.parametrize("name", [None, "lqr", "conventional", "immersion_invariance"])
 def test_jacobian_and_pm_derivative_against_central_differences(name):
     loop = ClosedLoop(name, "oracle")
     st = network.line_open(P)
@@ -120,3 +122,14 @@ def test_numba_kernel_equals_the_compiled_rhs_and_diagnostics():
     f = loop.kernel.numba_function()
     f(np.array(Y, float), np.array(pp, float), np.array(pc, float), np.array(loop.k, float), out)
     np.testing.assert_allclose(out, want, rtol=1e-12, atol=1e-12)
+
+
+def test_the_module_symbols_y_and_pc_are_made_on_first_use():
+    """The documented module attributes: ``Y`` the integrated states (delta, omega - omega_s, E, B_L), ``PC`` the
+    controller's copy of every parameter symbol (one per PARAM_ORDER entry); other names fail."""
+    from smib_analysis import kernel
+    from smib_analysis import symbols as S
+    assert len(kernel.Y) == 4 and kernel.Y[0] is S.delta and kernel.Y[2] is S.E and kernel.Y[3] is S.B_L
+    assert len(kernel.PC) == len(S.PARAM_ORDER) and not set(kernel.PC) & set(S.PARAM_ORDER)  # copies, not the plant's
+    with pytest.raises(AttributeError, match="no attribute 'Z'"):
+        kernel.Z  # noqa: B018
