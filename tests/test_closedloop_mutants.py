@@ -266,3 +266,24 @@ def test_the_root_fallback_alone_reaches_eq_tol(monkeypatch, name, measurement, 
     np.testing.assert_allclose(by_root, by_newton, atol=1e-9)
     pp, pc = loop.plant_vector(st, pm), loop.law_vector(st, pm)
     assert np.max(np.abs(loop.rhs(by_root, pp, pc))) < cl.EQ_TOL
+
+
+def test_refusals_name_their_field_and_the_value_given():
+    """Seed-4 survivors: each refusal names the argument given and carries the value given (the documented
+    SmibInputError fields), and the deprecated ``design_parameters`` of resolve_controller is named as such."""
+    from smib_analysis.controllers import get_controller
+    c = get_controller("lqr")
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller(c, gains=c.gains)
+    assert exc.value.field == "gains" and exc.value.value is c.gains
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop("lqr", u0=(1.0, 0.0))
+    assert exc.value.field == "u0" and exc.value.value == (1.0, 0.0)
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop(None).with_plant("not a plant")
+    assert exc.value.field == "plant_params" and exc.value.value == "not a plant" and "PlantParameters" in exc.value.allowed
+    with pytest.warns(DeprecationWarning, match=r"^resolve_controller: design_parameters is deprecated, use design_params"):
+        assert resolve_controller(None, design_parameters=P) is None
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller(None, design_params=P, design_parameters=P)
+    assert exc.value.field == "resolve_controller: design_parameters"
