@@ -226,3 +226,162 @@ def test_overshoot_on_coarse_grids_by_hand():
     # two samples after t0 are enough
     assert overshoot([0.0, 1.0], [0.0, 1.0]) == 0.0
     assert overshoot([0.0, 1.0, 2.0], [0.0, 0.0, 1.0], t0=1.0) == 0.0
+
+
+# ---------------------------------------------------------------- round 6: the survivors of the run on every mutant
+# every expectation below is worked out by hand on a 1 s (or 2 s) grid, where linear interpolation is exact
+
+
+def test_settling_time_with_a_given_final_value():
+    t = np.arange(0.0, 21.0)
+    y = np.full_like(t, 0.01)
+    y[:2] = [1.0, 0.5]
+    # y_final = 0: A = 1, band 0.02; last exit t = 1 (0.5), next t = 2 (0.01): 1 + 0.48/0.49
+    assert settling_time(t, y, 0.02, y_final=0.0) == pytest.approx(1.0 + 0.48 / 0.49, abs=1e-12)
+    # the default final value is the last sample, 0.01: A = 0.99, band 0.0198: 1 + 0.4702/0.49
+    assert settling_time(t, y, 0.02) == pytest.approx(1.0 + 0.4702 / 0.49, abs=1e-12)
+
+
+def test_settling_time_reads_the_last_sample_not_the_one_before():
+    t = np.arange(0.0, 21.0)
+    y = np.zeros_like(t)
+    y[:2], y[-1] = [1.0, 0.5], 0.01                         # y[-2] = 0, y[-1] = 0.01
+    # y_f = 0.01: |y - y_f| = 0.99, 0.49, 0.01, ...: A = 0.99, band 0.0198: 1 + 0.4702/0.48
+    assert settling_time(t, y, 0.02) == pytest.approx(1.0 + 0.4702 / 0.48, abs=1e-12)
+
+
+def test_two_samples_are_enough_for_a_settling_time_and_the_tail_boundary_is_settled():
+    # dev 1, 0; band 5 %: crossing 0 + 0.95/1 = 0.95 s, exactly the start of the last 5 % (1 - 0.05): settled
+    assert settling_time([0.0, 1.0], [1.0, 0.0], 0.05) == 0.95
+    # band 2 %: crossing at 0.98 s, inside the last 5 %: not settled
+    assert math.isnan(settling_time([0.0, 1.0], [1.0, 0.0], 0.02))
+
+
+def test_the_unsettled_tail_is_a_fraction_of_the_window_from_its_first_sample():
+    from smib_analysis.metrics import settled_after
+    t = np.arange(10.0, 31.0, 2.0)                          # 10, 12, ..., 30 s: window 20 s, 10 % tail = 2 s
+    dev = np.zeros_like(t)
+    dev[:10] = 1.0                                          # outside up to t = 28, inside at t = 30
+    # lim 0.95: crossing 28 + 2 * 0.05 = 28.1 s > 30 - 2 = 28: in the tail
+    assert settled_after(t, dev, 0.95, 10.0, 0.1) is None
+    dev = np.zeros_like(t)
+    dev[:9] = 1.0                                           # outside up to t = 26
+    # lim 0.5: crossing 26 + 2 * 0.5 = 27 s <= 28: settled, 17 s after t0 = 10 s
+    assert settled_after(t, dev, 0.5, 10.0, 0.1) == pytest.approx(17.0, abs=1e-12)
+
+
+def test_integer_samples_are_read_as_reals():
+    t = np.arange(0.0, 21.0)
+    # an unsigned-integer signal rising to 10: y - y_f must not wrap around (0 - 10 is -10, not 246)
+    y = np.full(21, 10, dtype=np.uint8)
+    y[:3] = [0, 4, 8]
+    # |y - 10| = 10, 6, 2, 0, ...: A = 10, band 0.2; last exit t = 2 (2), next t = 3 (0): 2 + 1.8/2 = 2.9 s
+    assert settling_time(t, y, 0.02) == pytest.approx(2.9, abs=1e-12)
+    z = np.zeros(21, dtype=np.uint8)
+    z[:3] = [10, 6, 2]
+    m = signal_metrics(t, z)
+    assert m["final_offset"] == -10.0 and m["peak_deviation"] == -10.0 and m["settling_2"] == pytest.approx(2.9)
+
+
+def test_control_effort_of_two_samples():
+    # |u - 1| = 0, 2 over 2 s: peak 2, trapezoid 0.5 * (0 + 2) * 2 = 2
+    assert control_effort([0.0, 2.0], [1.0, 3.0], 1.0) == (2.0, 2.0)
+
+
+def test_nan_max_of_no_finite_sample_is_nan():
+    from smib_analysis.metrics import _nan_max
+    assert math.isnan(_nan_max(np.array([])))
+    assert _nan_max([1.0, math.nan, 3.0]) == 3.0
+
+
+def test_signal_metrics_of_no_sample_names_every_documented_metric():
+    m = signal_metrics(np.array([]), np.array([]))
+    # the keys typed from signal_metrics' docstring
+    assert set(m) == {"peak_deviation", "max", "min", "final", "final_offset", "overshoot", "settling_2",
+                      "settling_5"}
+    assert all(math.isnan(v) for v in m.values())
+
+
+def test_signal_metrics_of_one_sample():
+    m = signal_metrics([0.0], [2.0])
+    assert (m["max"], m["min"], m["final"], m["final_offset"], m["peak_deviation"]) == (2.0, 2.0, 2.0, 0.0, 0.0)
+    assert math.isnan(m["overshoot"]) and math.isnan(m["settling_2"])
+
+
+def test_signal_metrics_count_from_zero_by_default():
+    t = np.arange(0.0, 11.0)
+    y = np.array([2.0, 3.0, 2.5, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0])
+    # t0 = 0: A = 1 (t = 1), 2 %: last exit t = 2 (0.5), next t = 3 (0): 2 + 0.48/0.5 = 2.96 s from 0
+    m = signal_metrics(t, y)
+    assert m["settling_2"] == pytest.approx(2.96, abs=1e-12) and m["settling_5"] == pytest.approx(2.9, abs=1e-12)
+
+
+def test_signal_metrics_final_is_the_last_sample():
+    t = np.arange(0.0, 11.0)
+    y = np.array([0.0, 2.0, 1.5, 1.2, 1.1, 1.05, 1.0, 1.0, 1.0, 1.0, 0.99])
+    m = signal_metrics(t, y)
+    assert m["final"] == 0.99 and m["final_offset"] == 0.99
+
+
+def test_signal_metrics_overshoot_uses_the_given_t0_and_y0():
+    t = np.arange(0.0, 11.0)
+    y = np.array([0.5, 0.5, 1.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+    # a step from y0 = 0 to 1 with a 1.2 peak after t0 = 1: overshoot 0.2 / 1 (0.4 with y0 = y[0] = 0.5)
+    assert signal_metrics(t, y, t0=1.0, y0=0.0)["overshoot"] == pytest.approx(0.2, abs=1e-12)
+    assert signal_metrics(t, y, t0=1.0)["overshoot"] == pytest.approx(0.4, abs=1e-12)
+
+
+class _FakeLaneResult(_FakeResult):
+    """A _FakeResult with the field voltage and the SVC susceptance that exact_metrics reads."""
+
+    def __init__(self, status="ok"):
+        super().__init__(status)
+        self.events = [{"t": 1.0, "kind": "fault"}, {"t": 3.0, "kind": "clear"}]
+        self.E = np.array([1.0, 1.0, 2.0, 1.5, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+        # self.B_L (from _FakeResult): 0.3 except -0.7 at t = 3
+
+
+def test_exact_metrics_of_a_lane_by_hand():
+    from smib_analysis.metrics import exact_metrics
+    m = exact_metrics(_FakeLaneResult())
+    assert set(m) == {"result", "extra"}
+    # the result metrics as result_metrics gives them (values by hand in test_result_metrics_by_hand)
+    assert m["result"]["delta_max"] == 1.5 and m["result"]["settling_time_delta"] == pytest.approx(2.95, abs=1e-12)
+    # counted from the first event, t0 = 1 s.  E: A = 1 (t = 2); 2 %: last exit t = 3 (0.5), next t = 4 (0):
+    # 3 + 0.48/0.5 - 1 = 2.96 s; 5 %: 3 + 0.45/0.5 - 1 = 2.9 s.  B_L: A = 1 (t = 3), next t = 4 (0):
+    # 3 + 0.98 - 1 = 2.98 s; 5 %: 2.95 s
+    expected = {"e_max": 2.0, "e_min": 1.0, "e_final": 1.0, "e_final_offset": 0.0, "e_peak_deviation": 1.0,
+                "e_overshoot": 0.0, "e_settling_2": 2.96, "e_settling_5": 2.9,
+                "bl_max": 0.3, "bl_min": -0.7, "bl_final": 0.3, "bl_final_offset": 0.0, "bl_peak_deviation": -1.0,
+                "bl_overshoot": 0.0, "bl_settling_2": 2.98, "bl_settling_5": 2.95}
+    assert m["extra"] == pytest.approx(expected, abs=1e-12)
+    assert set(m["extra"]) == set(expected)
+
+
+def test_exact_metrics_without_events_or_of_a_run_that_stopped_early():
+    from smib_analysis.metrics import exact_metrics
+    r = _FakeLaneResult()
+    r.events = []
+    m = exact_metrics(r)["extra"]
+    # counted from t = 0: E 3.96 s, B_L 3.98 s (2 % band)
+    assert m["e_settling_2"] == pytest.approx(3.96, abs=1e-12) and m["bl_settling_2"] == pytest.approx(3.98, abs=1e-12)
+    m = exact_metrics(_FakeLaneResult(status="lost_synchronism"))["extra"]
+    assert all(math.isnan(m[k]) for k in ("e_settling_2", "e_settling_5", "bl_settling_2", "bl_settling_5"))
+    assert m["e_max"] == 2.0
+
+
+def test_result_metrics_returns_the_metrics_the_engine_stored_for_one_lane():
+    from smib_analysis.metrics import result_metrics, stored_exact
+    stored = {"result": {"delta_max": 9.0}, "extra": {}}
+    r = _FakeResult()
+    r._lanes, r.n_lanes = {"exact": [stored]}, 1
+    assert stored_exact(r) is stored
+    m = result_metrics(r)
+    assert m == {"delta_max": 9.0} and m is not stored["result"]
+    # several lanes, no stored metrics, or no lanes at all: computed from the samples (delta_max 1.5 rad)
+    r.n_lanes = 2
+    assert stored_exact(r) is None and result_metrics(r)["delta_max"] == 1.5
+    r._lanes, r.n_lanes = {"exact": [None]}, 1
+    assert stored_exact(r) is None and result_metrics(r)["delta_max"] == 1.5
+    r._lanes = {}
+    assert stored_exact(r) is None
