@@ -89,13 +89,30 @@ def _die_with_parent(parent: int) -> None:
         os._exit(1)
 
 
-def _worker(conn, fn, jobs, parent) -> None:
-    """Worker loop: receive a job index, send ``(index, ok, result or exception, traceback)``; ``None`` ends it."""
+def _child_signals(parent) -> None:
+    """In a forked child: ignore SIGINT (the parent decides), default SIGTERM, die with ``parent``, unblock both."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     _die_with_parent(parent)
     if hasattr(signal, "pthread_sigmask"):
         signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
+
+
+@contextlib.contextmanager
+def _signals_blocked():
+    """SIGINT and SIGTERM blocked for the block (while forking: a child never runs the parent's handlers)."""
+    masked = hasattr(signal, "pthread_sigmask")
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS) if masked else None
+    try:
+        yield
+    finally:
+        if masked:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _worker(conn, fn, jobs, parent) -> None:
+    """Worker loop: receive a job index, send ``(index, ok, result or exception, traceback)``; ``None`` ends it."""
+    _child_signals(parent)
     while True:
         try:
             i = conn.recv()
@@ -127,11 +144,9 @@ def _processes(fn, jobs, workers, session):
     ctx = multiprocessing.get_context("fork") if "fork" in multiprocessing.get_all_start_methods() else None
     ctx = ctx or multiprocessing.get_context()
     procs, conns, busy = [], [], {}
-    masked = hasattr(signal, "pthread_sigmask")
     nxt = 0
     try:
-        old = signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS) if masked else None
-        try:  # signals blocked while forking: a worker never runs the parent's handlers
+        with _signals_blocked():
             for _ in range(min(workers, len(jobs))):
                 mine, theirs = ctx.Pipe()
                 p = ctx.Process(target=_worker, args=(theirs, fn, jobs, os.getpid()), daemon=True)
@@ -139,9 +154,6 @@ def _processes(fn, jobs, workers, session):
                 theirs.close()
                 procs.append(p)
                 conns.append(mine)
-        finally:
-            if masked:
-                signal.pthread_sigmask(signal.SIG_SETMASK, old)
         for c in conns:
             if nxt < len(jobs):
                 c.send(nxt)
@@ -183,11 +195,7 @@ def _processes(fn, jobs, workers, session):
 
 def _background_main(fn, args, parent) -> None:
     """A :class:`Background` process: the workers' signal set-up, then ``fn(*args)``; exit code 0 or 1."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    _die_with_parent(parent)
-    if hasattr(signal, "pthread_sigmask"):
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
+    _child_signals(parent)
     try:
         fn(*args)
     except BaseException:  # noqa: BLE001 - the parent sees the exit code and computes the work itself
@@ -206,14 +214,9 @@ class Background:
 
     def __init__(self, fn, *args):
         ctx = multiprocessing.get_context("fork")
-        masked = hasattr(signal, "pthread_sigmask")
-        old = signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS) if masked else None
-        try:
+        with _signals_blocked():
             self._proc = ctx.Process(target=_background_main, args=(fn, args, os.getpid()), daemon=False)
             self._proc.start()
-        finally:
-            if masked:
-                signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
     @staticmethod
     def possible() -> bool:
