@@ -18,7 +18,7 @@ from .optional import LazyModule
 
 sp = LazyModule("sympy")
 
-__all__ = ["TOLERANCE", "as_basic", "reduce_trig", "exact_difference", "exact_test", "symbolic_zero"]
+__all__ = ["TOLERANCE", "as_basic", "reduce_trig", "exact_difference", "exact_test", "exact_verdict", "symbolic_zero"]
 
 #: the one tolerance of every numeric opinion: relative to the sample-wide scale (dimensionless;
 #: the policy is in :mod:`smib_analysis.checks.engine`)
@@ -70,7 +70,11 @@ def exact_difference(diff) -> sp.Expr:
     ``s^2 + c^2 = 1`` and the declared radicals).
     """
     e = reduce_trig(diff)
-    return e if e == 0 else sp.cancel(sp.together(e))
+    if e == 0:
+        return e
+    # ``doit`` evaluates what SymPy's ``cancel`` can leave unevaluated: it returns ``9/49 - 9/49`` as an
+    # unevaluated sum for ``(x - 3/7)**2 - x**2 + 6*x/7 - 9/49`` (SymPy 1.14), which is not ``== 0``
+    return sp.cancel(sp.together(e)).doit()
 
 
 def _reduce_algebraic(num, algebraic):
@@ -128,8 +132,108 @@ def _exact_test(diff, algebraic: tuple) -> tuple[bool | None, sp.Expr]:
 
 
 def symbolic_zero(diff, algebraic: dict | None = None) -> bool | None:
-    """Exact test of ``diff == 0``: True, False, or None (the verdict of :func:`exact_test`)."""
-    return exact_test(diff, algebraic)[0]
+    """Exact test of ``diff == 0``: True, False, or None (:func:`exact_verdict`, the verdict of :func:`exact_test`)."""
+    return exact_verdict(diff, algebraic)
+
+
+def exact_verdict(diff, algebraic: dict | None = None) -> bool | None:
+    """The verdict of :func:`exact_test` on ``diff == 0`` (True, False or None), without the readable difference.
+
+    The same decision, by the same reduction (trigonometry to ``s, c``, aggregates to their definitions,
+    ``s^2 + c^2 = 1``), computed faster where it can be: a difference that is a rational function with
+    rational coefficients of its symbols and the ``s, c`` of :func:`reduce_trig` (no declared radicals, no
+    floats, no other function) is brought over one common denominator in FLINT's sparse multivariate
+    polynomials (python-flint, exact rational arithmetic in C), and its numerator is reduced modulo
+    ``s^2 + c^2 - 1`` for each angle (lexicographic order with ``c`` leading, so the remainder has degree
+    <= 1 in each ``c``, zero exactly when the numerator vanishes on the circles).  Anything else -- and any
+    machine without python-flint -- takes the path of :func:`exact_test` (SymPy's ``cancel``), which is
+    also the reference the tests compare this one with.  Memoised per process.
+    """
+    return _exact_verdict(as_basic(diff), tuple(sorted((algebraic or {}).items(), key=str)))
+
+
+@lru_cache(maxsize=512)
+def _exact_verdict(diff, algebraic: tuple) -> bool | None:
+    if not algebraic:
+        fast = _flint_verdict(reduce_trig(diff))
+        if fast is not None:
+            return fast
+    return _exact_test(diff, algebraic)[0]
+
+
+class _Unsupported(Exception):
+    """The expression is not a rational function with rational coefficients (the SymPy path decides)."""
+
+
+def _flint_verdict(e) -> bool | None:
+    """``e == 0`` on the circles ``s^2 + c^2 = 1`` by FLINT arithmetic, or None when ``e`` is not supported."""
+    try:
+        import flint
+    except ImportError:
+        return None
+    if e == 0:
+        return True
+    symbols = sorted(e.free_symbols, key=lambda x: (x.name, str(x.assumptions0)))
+    circles = [(s, c) for _theta, s, c in _angles() if s in e.free_symbols or c in e.free_symbols]
+    lead = [c for _s, c in circles]
+    order = lead + [x for x in symbols if x not in lead] + [s for s, _c in circles if s not in symbols]
+    if not order:
+        return None  # a number SymPy did not reduce to 0: let SymPy decide
+    ctx = flint.fmpq_mpoly_ctx.get(tuple(f"v{i}" for i in range(len(order))), "lex")
+    gens = dict(zip(order, ctx.gens()))
+    one = ctx.from_dict({(0,) * len(order): 1})
+    try:
+        num, den = _to_fraction(e, gens, one, {})
+    except _Unsupported:
+        return None
+    mods = [gens[c] ** 2 + gens[s] ** 2 - 1 for s, c in circles]
+    for g in mods:
+        num = num % g
+        den = den % g
+    if den == 0:
+        return None  # the denominator vanishes on the circle: not a function there, SymPy decides
+    return num == 0
+
+
+def _to_fraction(e, gens, one, memo):
+    """``(numerator, denominator)`` of ``e`` as FLINT polynomials (no cancellation: a zero test needs none)."""
+    got = memo.get(e)
+    if got is not None:
+        return got
+    if e.is_Symbol:
+        out = (gens[e], one)
+    elif e.is_Rational:
+        out = (one * int(e.p), one * int(e.q))
+    elif e.is_Add:
+        groups: dict = {}
+        for a in e.args:
+            n, d = _to_fraction(a, gens, one, memo)
+            key = d.repr()
+            if key in groups:
+                groups[key][0] += n
+            else:
+                groups[key] = [n, d]
+        parts = list(groups.values())
+        num, den = parts[0]
+        for n, d in parts[1:]:
+            num, den = num * d + n * den, den * d
+        out = (num, den)
+    elif e.is_Mul:
+        num, den = one, one
+        for a in e.args:
+            n, d = _to_fraction(a, gens, one, memo)
+            num, den = num * n, den * d
+        out = (num, den)
+    elif e.is_Pow and e.exp.is_Integer:
+        n, d = _to_fraction(e.base, gens, one, memo)
+        k = int(e.exp)
+        out = (n ** k, d ** k) if k >= 0 else (d ** -k, n ** -k)
+        if out[1] == 0:
+            raise _Unsupported(e)
+    else:
+        raise _Unsupported(e)  # floats, radicals, functions, infinities
+    memo[e] = out
+    return out
 
 
 def as_basic(value):

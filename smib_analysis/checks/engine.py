@@ -15,6 +15,10 @@ The zero test (:func:`compare`)
    The numerator is then reduced with ``r^2 = q`` for every declared algebraic
    symbol ``r`` (e.g. the I&I ``Delta``) and modulo ``s^2 + c^2 - 1`` for each angle.
    Result: True, False, or None (undecided: functions or radicals left).
+   A rational difference without radicals is decided in FLINT's exact polynomial arithmetic
+   (:func:`exact_verdict`: one common denominator, the numerator reduced modulo the circles; the
+   same verdict, hundreds of times faster on the largest items), everything else by SymPy; the
+   readable cancelled difference (:attr:`Comparison.difference`) is computed only when read.
 2. **Numeric** (:func:`~smib_analysis.checks.numeric.numeric_residual`): the relative
    residual at random points of the valid region
    (:func:`~smib_analysis.checks.numeric.sample_env`), evaluated by a small tree
@@ -50,12 +54,13 @@ Two expressions ``a, b`` agree numerically on a sample of ``n`` points when::
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import lru_cache
 
-from ..zerotest import TOLERANCE, exact_difference, exact_test, reduce_trig, symbolic_zero
+from ..zerotest import TOLERANCE, as_basic, exact_difference, exact_test, exact_verdict, reduce_trig, symbolic_zero
 from .numeric import components, default_env, numeric_residual
 
-__all__ = ["TOLERANCE", "Comparison", "reduce_trig", "exact_difference", "exact_test", "symbolic_zero",
+__all__ = ["TOLERANCE", "Comparison", "reduce_trig", "exact_difference", "exact_test", "exact_verdict", "symbolic_zero",
            "compare", "resolve_expr"]
 
 
@@ -66,18 +71,26 @@ class Comparison:
     Attributes
     ----------
     symbolic : bool or None
-        Exact zero test (:func:`exact_test`; all components for vectors); None = undecided
-        or not run.
+        Exact zero test (:func:`exact_verdict`, the verdict of :func:`exact_test`; all components for
+        vectors); None = undecided or not run.
     residual : float
         Relative numeric residual (:func:`numeric_residual`, dimensionless).
-    difference : tuple or None
-        The exact difference of each component (:func:`exact_difference`); None when the
-        exact test did not run.
+    components : tuple or None
+        The differences ``printed - derived`` of each component as given (None when the exact test did
+        not run); :attr:`difference` reduces them.
     """
 
     symbolic: bool | None
     residual: float
-    difference: tuple | None = None
+    components: tuple | None = field(default=None, repr=False)
+
+    @property
+    def difference(self) -> tuple | None:
+        """The exact difference of each component (:func:`exact_difference`), or None when the exact test did
+        not run; cancelled on first access (the verdict does not need it; memoised per process)."""
+        if self.components is None:
+            return None
+        return tuple(_difference(c) for c in self.components)
 
     @property
     def numeric(self) -> bool:
@@ -138,7 +151,12 @@ def compare(printed, derived, resolve=None, env=None, exact: bool = True, algebr
     res = numeric_residual(p, d, env)
     if not exact:
         return Comparison(None, res)
-    tests = [exact_test(a - b, algebraic) for a, b in zip(p, d)]
-    verdicts = [t[0] for t in tests]
+    diffs = tuple(as_basic(a - b) for a, b in zip(p, d))
+    verdicts = [exact_verdict(x, algebraic) for x in diffs]
     sym = False if False in verdicts else (None if None in verdicts else True)
-    return Comparison(sym, res, tuple(t[1] for t in tests))
+    return Comparison(sym, res, diffs)
+
+
+@lru_cache(maxsize=256)
+def _difference(diff):
+    return exact_difference(diff)

@@ -7,7 +7,7 @@ Run when a :class:`~smib_analysis.controllers.declare.UserController` is made (i
 * :func:`check_expressions`: the shape (two components for the law, one for ``V`` or a claimed rate)
   and the free symbols (declared states, plant parameters, declared gains; no undefined function,
   nothing complex or infinite);
-* :func:`check_equilibrium`: ``f(x_e) + g(x_e) u(x_e) = 0``, exactly (:func:`smib_analysis.zerotest.exact_test`)
+* :func:`check_equilibrium`: ``f(x_e) + g(x_e) u(x_e) = 0``, exactly (:func:`smib_analysis.zerotest.exact_verdict`)
   or within :data:`EQUILIBRIUM_TOL` at the paper's parameters under both ``T_r`` readings;
 * :func:`definiteness`: ``V`` positive definite near ``x_e`` (the rule is documented in
   :mod:`smib_analysis.checks.user`, whose records use the same test).
@@ -26,7 +26,7 @@ from .. import model
 from .. import symbols as S
 from ..errors import SmibInputError
 from ..optional import LazyModule
-from ..zerotest import TOLERANCE, exact_test
+from ..zerotest import TOLERANCE, exact_verdict
 
 __all__ = ["check_expressions", "check_equilibrium", "definiteness", "Definiteness", "SCALES", "EQUILIBRIUM_TOL",
            "paper_values", "exact_values", "tr_readings", "exact_minors"]
@@ -149,7 +149,7 @@ def check_equilibrium(ctrl, law) -> dict:
             raise SmibInputError(f"controller {ctrl.name}: law[{i}] at x_e", str(val),
                                  "a finite real value at the paper's parameters (a division by zero at x_e?)")
     diff = [(a + b).xreplace({S.delta_e: S.delta}) for a, b in zip(fe, gu)]  # sin(delta_e) -> sin(delta): reduced
-    if all(exact_test(d)[0] is True for d in diff):
+    if all(exact_verdict(d) is True for d in diff):
         return {"exact": True, "residual": 0.0, "note": "f(x_e) + g(x_e) u(x_e) = 0 exactly, for every parameter value"}
     worst = 0.0
     for reading in tr_readings():
@@ -214,7 +214,7 @@ def definiteness(expr, gains: dict, sign: int = 1, exact: bool = True) -> Defini
     if exact:
         v0 = E.xreplace(_xe())
         grad = [sp.diff(E, x).xreplace(_xe()) for x in S.X]
-        zero = [exact_test(e.xreplace({S.delta_e: S.delta}))[0] for e in (v0, *grad)]
+        zero = [exact_verdict(e.xreplace({S.delta_e: S.delta})) for e in (v0, *grad)]
         if all(z is True for z in zero):
             H = sp.hessian(E, S.X).xreplace(_xe())
             sym = exact_minors(H)

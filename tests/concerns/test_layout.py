@@ -76,7 +76,6 @@ EXEMPT = {
     "smib_analysis.transcription.model_eqs": "Sections 2 and 4 as printed: tests/checks/errata/test_errata.py",
     "smib_analysis.transcription.section3": "Section 3 as printed: tests/checks/errata/test_section3_checks.py",
     "smib_analysis.zdynamics": "law (16) in z: tests/test_linear.py",
-    "smib_analysis.zerotest": "the exact zero test: tests/checks/test_engine.py, tests/controllers/test_declare.py",
 }
 
 
