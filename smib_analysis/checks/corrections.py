@@ -20,7 +20,7 @@ import sympy as sp
 
 from .. import symbols as S
 from .engine import TOLERANCE, Comparison, compare, resolve_expr, symbolic_zero
-from .numeric import as_basic, default_env, numeric_residual
+from .numeric import as_basic, default_env, numeric_eval, numeric_residual
 from .record import CONSISTENT, INCONSISTENT, MISPRINT, CheckRecord
 
 __all__ = ["CONSTANT_FACTORS", "DEFAULT_FACTOR_SYMBOLS", "SYMBOL_KINDS", "Correction",
@@ -176,14 +176,16 @@ def search_correction(printed, derived, resolve=None, env=None, max_size: int = 
     env = default_env() if env is None else env
     screen = {k: (v[:24] if isinstance(v, np.ndarray) else v) for k, v in env.items()}
     memo_s, memo_f = {}, {}
+    screen, resolved_in_env = _with_references(screen, resolve, memo_s)
     found, best = [], None
     for size, desc, cand in candidate_edits(printed, derived, factor_symbols, max_size):
         if best is not None and size > best:
             break
-        rc = resolve_expr(cand, resolve)
         try:
-            if numeric_residual(rc, derived, screen, memo_s) >= TOLERANCE:
+            if numeric_residual(cand if resolved_in_env else resolve_expr(cand, resolve), derived, screen,
+                                memo_s) >= TOLERANCE:
                 continue
+            rc = resolve_expr(cand, resolve)
             res = numeric_residual(rc, derived, env, memo_f)
         except (TypeError, KeyError):
             continue
@@ -198,6 +200,23 @@ def search_correction(printed, derived, resolve=None, env=None, max_size: int = 
         found.append(corr)
         best = size
     return found if all_solutions else None
+
+
+def _with_references(env, resolve, memo):
+    """``(env, True)`` with the value of every cross reference of ``resolve`` added to ``env``, so that a
+    candidate is screened without substituting them (the values of the substituted trees, evaluated once);
+    ``(env, False)`` when a reference is not a symbol, is a symbol of ``env`` itself, or cannot be evaluated."""
+    if not resolve:
+        return env, True
+    if any(not isinstance(k, sp.Symbol) or k in env for k in resolve):
+        return env, False
+    out = dict(env)
+    try:
+        for k, v in resolve.items():
+            out[k] = numeric_eval(resolve_expr(v, resolve), env, memo)
+    except (TypeError, KeyError):
+        return env, False
+    return out, True
 
 
 def judge(item, derived, resolve=None, env=None, note: str = "", max_size: int = 2,
