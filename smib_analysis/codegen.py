@@ -83,6 +83,12 @@ def _printer(flavour: str):
     return _PRINTERS[flavour]
 
 
+@lru_cache(maxsize=64)
+def _cse(flat: tuple) -> tuple:
+    """``sympy.cse`` of ``flat`` (memoised: a module's flavours and the numba module print the same expressions)."""
+    return sp.cse(list(flat), symbols=sp.numbered_symbols("_c"))
+
+
 def function_source(name: str, exprs, arg_groups: Sequence[Sequence[sp.Symbol]], flavour: str = "math") -> str:
     """Python source of ``def name(a0, a1, ...)`` evaluating ``exprs`` (cse'd, aggregates expanded).
 
@@ -103,7 +109,7 @@ def function_source(name: str, exprs, arg_groups: Sequence[Sequence[sp.Symbol]],
         raise ValueError("expressions have symbols that are not arguments: "
                          + ", ".join(sorted(str(s) for s in free)))
     flat = [e.xreplace(names) for e in flat]
-    reps, reduced = sp.cse(flat, symbols=sp.numbered_symbols("_c"))
+    reps, reduced = _cse(tuple(flat))
     pr = _printer("numpy" if flavour == "numpy" else "math")
     used = set().union(*(e.free_symbols for e in reduced), *(e.free_symbols for _, e in reps)) if flat else set()
     args = [f"a{g}" for g in range(len(arg_groups))] + (["out"] if flavour == "numba" else [])
