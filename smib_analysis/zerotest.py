@@ -171,6 +171,8 @@ def _flint_verdict(e) -> bool | None:
         import flint
     except ImportError:
         return None
+    if not hasattr(flint, "fmpq_mpoly_ctx"):  # python-flint before 0.7 has no multivariate polynomials
+        return None
     if e == 0:
         return True
     symbols = sorted(e.free_symbols, key=lambda x: (x.name, str(x.assumptions0)))
