@@ -133,3 +133,46 @@ def test_the_module_symbols_y_and_pc_are_made_on_first_use():
     assert len(kernel.PC) == len(S.PARAM_ORDER) and not set(kernel.PC) & set(S.PARAM_ORDER)  # copies, not the plant's
     with pytest.raises(AttributeError, match="no attribute 'Z'"):
         kernel.Z  # noqa: B018
+
+
+class _Declared:
+    """A stand-in for a declared law: it names its generated code by ``law_identity()``."""
+
+    def __init__(self, gain):
+        self.gain = gain
+
+    def law_identity(self):
+        return "law=sha256:0123456789abcdef"
+
+    def __repr__(self):
+        return f"_Declared(gain={self.gain})"
+
+
+class _NotCallable:
+    """``law_identity`` present but not a method: the key falls back to the repr, as for a built-in law."""
+
+    law_identity = "not a method"
+
+    def __repr__(self):
+        return "_NotCallable()"
+
+
+def test_controller_key_uses_a_declared_law_identity_else_the_repr():
+    """The docstring of ``controller_key``: module, class and, for a controller that defines ``law_identity()``,
+    that identity; else the repr.  Expected tuples typed from it, with this file's module and class names."""
+    here = __name__
+    assert controller_key(_Declared(1.0)) == (here, "_Declared", "law=sha256:0123456789abcdef")
+    assert controller_key(_NotCallable()) == (here, "_NotCallable", "_NotCallable()")
+    # a gain changed by the user (another repr) keeps the key, so the generated code is reused
+    assert controller_key(_Declared(2.0)) == controller_key(_Declared(1.0))
+
+
+def test_kernel_for_keys_on_the_controller():
+    """Each law has its own kernel, holding that law (shared by the process: an equal controller made by an
+    earlier test may be the one it holds); the same law gets the same kernel."""
+    from smib_analysis.controllers import get_controller
+    o = ModelOptions()
+    c = get_controller("lqr")
+    k = kernel_for(c, "plant", o)
+    assert type(k.ctrl) is type(c) and repr(k.ctrl) == repr(c) and k is not kernel_for(None, "plant", o)
+    assert kernel_for(get_controller("lqr"), "plant", o) is k   # an equal repr is the same law
