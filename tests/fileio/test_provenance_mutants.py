@@ -182,3 +182,46 @@ def test_file_digest_where_os_lacks_the_posix_flags(tmp_path, monkeypatch):
     assert P.file_digest(str(tmp_path / "abc")) == (3, ABC_SHA256)
     monkeypatch.delattr(os, "O_NOFOLLOW")
     assert P.file_digest(str(tmp_path / "abc")) == (3, ABC_SHA256)
+
+
+def test_walk_and_record_never_enter_a_symlinked_folder(tmp_path):
+    """"symlinks not followed" (module docstring): a symlink to a folder is one entry, its kind "symlink", and
+    nothing under it is listed or recorded -- the files it points at are not the package's."""
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "elsewhere" / "mine.txt").write_bytes(b"abc")
+    (tmp_path / "rep").mkdir()
+    (tmp_path / "rep" / "r.txt").write_bytes(b"abc")
+    os.symlink(tmp_path / "elsewhere", tmp_path / "rep" / "ln")
+    rep = str(tmp_path / "rep")
+    assert P.walk(rep) == [("ln", "symlink"), ("r.txt", "regular file")]
+    assert P.record(rep) == {"r.txt": {"bytes": 3, "sha256": ABC_SHA256}}
+
+
+def test_walk_leaves_out_an_entry_gone_before_its_lstat_and_lists_the_rest(tmp_path, monkeypatch):
+    """An entry that vanishes between the listing and its ``lstat`` (another process removed it) is left out;
+    the entries after it, in the same folder and below, are still listed."""
+    for name in ("a.txt", "b.txt", "c.txt"):
+        (tmp_path / name).write_bytes(b"")
+    (tmp_path / "d").mkdir()
+    (tmp_path / "d" / "e.txt").write_bytes(b"")
+    real = os.lstat
+    gone = str(tmp_path / "b.txt")
+
+    def lstat(path, *a, **kw):
+        if os.fspath(path) == gone:
+            raise FileNotFoundError(2, "No such file or directory", path)
+        return real(path, *a, **kw)
+    monkeypatch.setattr(os, "lstat", lstat)
+    assert P.walk(str(tmp_path)) == [("a.txt", "regular file"), ("c.txt", "regular file"), ("d", "folder"),
+                                     ("d/e.txt", "regular file")]
+
+
+def test_read_json_reads_a_marker_larger_than_the_input_limit(tmp_path):
+    """A marker is read up to MAX_RECORD_BYTES (16 MiB), not the 1 MiB limit of other input files: the record of
+    a report with many files is long.  About 1.7 MiB of JSON: a list of 150 000 strings "abcdefgh" (ten bytes
+    each with the quotes, two for each of the 149 999 ", " separators, two brackets: 1 800 000 bytes)."""
+    value = ["abcdefgh"] * 150_000
+    text = json.dumps(value)
+    assert len(text) == 150_000 * 10 + 149_999 * 2 + 2 and 1 << 20 < len(text) < P.MAX_RECORD_BYTES
+    (tmp_path / "m.json").write_text(text)
+    assert P.read_json(str(tmp_path / "m.json")) == value
