@@ -62,8 +62,8 @@ def test_walk_and_record_of_a_hand_made_tree(tmp_path):
 
 
 # "draft ." and "a . b/c": a component may hold a space and a dot; only a component that *is* "." or ".." is
-# refused (components are split at "/", not at white space)
-@pytest.mark.parametrize("path", ["a", "a/b.txt", "a b/c", ".hidden", "a/..b", "draft .", "a . b/c"])
+# refused (components are split at "/", not at white space); ".XX/XXa" has the components ".XX" and "XXa"
+@pytest.mark.parametrize("path", ["a", "a/b.txt", "a b/c", ".hidden", "a/..b", "draft .", "a . b/c", ".XX/XXa"])
 def test_valid_record_accepts_normal_relative_paths(path):
     assert P.valid_record({path: {"bytes": 0, "sha256": HEX}})
 
