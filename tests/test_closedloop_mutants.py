@@ -287,3 +287,276 @@ def test_refusals_name_their_field_and_the_value_given():
     with pytest.raises(SmibInputError) as exc:
         resolve_controller(None, design_params=P, design_parameters=P)
     assert exc.value.field == "resolve_controller: design_parameters"
+
+
+# ---------------------------------------------------------------- round 7: the systematic pass (every mutant listed)
+
+def _refused(exc, field, value):
+    """A refusal names the field, carries the value given and says what is allowed (a non-empty text)."""
+    assert exc.value.field == field
+    assert exc.value.value == value
+    assert isinstance(exc.value.allowed, str) and exc.value.allowed.strip()
+
+
+def _cube(y):
+    return y ** 3
+
+
+def _cube_jac(y):
+    return np.diag(3 * y ** 2)
+
+
+def test_newton_stops_at_the_first_residual_below_a_hundredth_of_eq_tol():
+    """f(y) = y^3 from 1: each Newton step is y -> 2y/3 (full steps, |f| falls), so y_n = (2/3)^n and
+    |f(y_n)| = (8/27)^n.  The first n with (8/27)^n < 1e-2 EQ_TOL = 1e-11 is n = 21 ((8/27)^20 = 2.7e-11,
+    (8/27)^21 = 8.1e-12): Newton must stop there (given enough steps), not earlier at (8/27)^18 = 3.1e-10."""
+    from smib_analysis.closedloop import _newton
+    y = _newton(_cube, _cube_jac, [1.0], steps=25)
+    assert y[0] == pytest.approx((2 / 3) ** 21, rel=1e-12)
+
+
+def test_newton_takes_twelve_steps_by_default():
+    """The documented budget ``steps = 12``: from y0 = 1e-3 * 1.5^12.5, |f| after 12 steps is
+    1e-9 * (27/8)^0.5 = 1.8e-9 >= EQ_TOL (None), after 13 steps 1e-9 * (8/27)^0.5 = 5.4e-10 < EQ_TOL
+    (accepted at the end although above 1e-11)."""
+    from smib_analysis.closedloop import _newton
+    y0 = 1e-3 * 1.5 ** 12.5
+    assert _newton(_cube, _cube_jac, [y0]) is None
+    y = _newton(_cube, _cube_jac, [y0], steps=13)
+    assert y is not None and y[0] == pytest.approx(y0 * (2 / 3) ** 13, rel=1e-12)
+
+
+def test_newton_backtracking_accepts_only_a_decrease():
+    """A plateau |f| = 1 for y < 5.5, then f = y - 6: every full step from 0 (dy = +1) leaves |f| = 1, no step
+    lowers it, so the backtracking gives up (None); accepting equal residuals would walk to the root 6."""
+    from smib_analysis.closedloop import _newton
+
+    def f(y):
+        return np.where(y < 5.5, 1.0, y - 6.0)
+
+    def jac(y):
+        return np.diag(np.where(y < 5.5, -1.0, 1.0))
+    assert _newton(f, jac, [0.0]) is None
+
+
+def test_a_law_declared_for_another_system_is_refused_by_name():
+    """A user law of the two-area system is refused where an SMIB law is expected (declare.check_system's field
+    ``controller NAME``, the declared system as the value, the SMIB's name 'smib' in ``allowed``)."""
+    from smib_analysis.controllers.declare import UserController
+    cls = type("NetCl", (UserController,), {"system": "two-area", "name": "net_closedloop_r7", "label": "n",
+                                            "provenance": "n", "gains": {"K": 2.0}, "gain_units": {"K": "pu/pu"},
+                                            "feedback": lambda self, d: None})
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller(cls())
+    assert exc.value.field == "controller net_closedloop_r7"
+    assert exc.value.value == "declared for system 'two-area'" and "'smib'" in exc.value.allowed
+
+
+def test_a_named_controller_gets_the_gains_and_design_parameters_given():
+    """``gains`` reach a named controller; ``design_params`` reach a numerically designed one (LQR), through
+    resolve_controller and through ClosedLoop (whose plant defaults to the design)."""
+    from smib_analysis.controllers import get_controller
+    g = type(get_controller("lqr").gains)(x1_max=0.3)
+    assert resolve_controller("lqr", gains=g).gains == g
+    p2 = P.replace(X_L=0.25, H=4.0)
+    assert resolve_controller("lqr", None, p2).design_parameters is p2
+    loop = ClosedLoop("lqr", design_params=p2, gains=g)
+    assert loop.design_params is p2 and loop.plant_params is p2 and loop.controller.design_parameters is p2
+    assert loop.k == tuple(g.values()) and loop.k[0] == 0.3
+
+
+def test_resolve_controller_refusals_carry_the_value_given():
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller("open_loop", gains=(1.0,))
+    _refused(exc, "gains", (1.0,))
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller(42)
+    _refused(exc, "controller", 42)
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller("pid")
+    _refused(exc, "controller", "pid")
+    assert "'lqr'" in exc.value.allowed  # the registry's names are the choices
+    from smib_analysis.controllers import get_controller
+    c = get_controller("lqr")
+    with pytest.raises(SmibInputError) as exc:
+        resolve_controller(c, gains=c.gains)
+    _refused(exc, "gains", c.gains)
+
+
+def test_closed_loop_refusals_carry_the_value_given():
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop("lqr", "psychic")
+    _refused(exc, "measurement", "psychic")
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop("lqr", design_params="paper")
+    _refused(exc, "design_params", "paper")
+    assert "PlantParameters" in exc.value.allowed
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop(None, u0=(1.0,))
+    _refused(exc, "u0", (1.0,))
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop("lqr", u0=(1.0, 0.0))
+    _refused(exc, "u0", (1.0, 0.0))
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop("lqr", limits="on")
+    _refused(exc, "limits", "on")
+    bad = Limits(0.0, 1.3, 0.0, 1.0)
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop("lqr", limits=bad)
+    _refused(exc, "limits", {"uf_min": 0.0, "uf_max": 1.3, "bl_min": 0.0, "bl_max": 1.0})
+    with pytest.raises(SmibInputError) as exc:
+        ClosedLoop(None, design_params=P, plant_params=P.replace(P_m=5.0)).equilibrium()
+    _refused(exc, "operating point", {"controller": "open_loop", "P_m": 5.0})
+
+
+def test_the_model_options_reach_the_kernel():
+    from smib_analysis.kernel import ModelOptions, kernel_for
+    loop = ClosedLoop(None, e_dynamics="network")
+    assert loop.options == ModelOptions("corrected", "printed", "network")
+    assert loop.kernel is kernel_for(None, "plant", ModelOptions("corrected", "printed", "network"))
+
+
+def test_the_pickled_state_has_no_kernel_and_the_old_name_is_read():
+    """``__getstate__`` drops the compiled code (``kernel`` None); a state pickled under the old name
+    ``ctrl_params`` is read as ``design_params`` (and the old key is gone)."""
+    p2 = P.replace(X_L=0.25)
+    loop = ClosedLoop("backstepping_like", "oracle", p2, P)
+    state = loop.__getstate__()
+    assert "kernel" in state and state["kernel"] is None
+    state["ctrl_params"] = state.pop("design_params")
+    other = object.__new__(ClosedLoop)
+    other.__setstate__(state)
+    assert other.design_params is p2 and "ctrl_params" not in other.__dict__ and other.kernel is loop.kernel
+    np.testing.assert_array_equal(other.rhs(Y), loop.rhs(Y))
+
+
+def test_vectors_and_segments_on_another_plant():
+    """``plant=`` replaces the loop's plant: its pre-fault X_th = X_L and its P_m (the hand values), in
+    plant_vector, in the oracle's law_vector, and in segments (whose P_m is the segment's factor times it)."""
+    i_xl, i_pm = _param_indices()
+    q = P.replace(X_L=0.3, P_m=0.9)
+    loop = ClosedLoop("lqr", "oracle", P, P.replace(X_L=0.22, P_m=0.95))
+    pp = loop.plant_vector(plant=q)
+    assert (pp[i_xl], pp[i_pm]) == (pytest.approx(0.3, rel=1e-12), 0.9)
+    pc = loop.law_vector(plant=q)
+    assert (pc[i_xl], pc[i_pm]) == (pytest.approx(0.3, rel=1e-12), 0.9)
+    pc = loop.law_vector()  # oracle, default: the loop's own plant, its P_m
+    assert (pc[i_xl], pc[i_pm]) == (pytest.approx(0.22, rel=1e-12), 0.95)
+    sc = Scenario("s", (Event(1.0, "set_pm", (("factor", 0.8),)),), 2.0, "")
+    (s0, pp0, pc0), (s1, pp1, pc1) = loop.segments(sc, plant=q)
+    assert (pp0[i_xl], pp0[i_pm], pc0[i_pm]) == (pytest.approx(0.3, rel=1e-12), 0.9, 0.9)
+    assert (pp1[i_pm], pc1[i_pm]) == (pytest.approx(0.72, rel=1e-12), pytest.approx(0.72, rel=1e-12))
+
+
+def _param_indices():
+    from smib_analysis import symbols as S
+    return S.PARAM_ORDER.index(S.X_L), S.PARAM_ORDER.index(S.P_m)
+
+
+def test_max_real_eigenvalue_at_a_stage_and_p_m_under_oracle():
+    """Under ``oracle`` the law sees the stage and P_m: the eigenvalue at (line open, P_m = 0.9) is that of
+    central differences of the right-hand side with those vectors."""
+    loop = ClosedLoop("immersion_invariance", "oracle")
+    st = network.line_open(P)
+    pp, pc = loop.plant_vector(st, 0.9), loop.law_vector(st, 0.9)
+    J = np.column_stack([(loop.rhs(Y + 1e-6 * e, pp, pc) - loop.rhs(Y - 1e-6 * e, pp, pc)) / 2e-6
+                         for e in np.eye(4)])
+    ref = float(np.max(np.linalg.eigvals(J).real))
+    assert loop.max_real_eigenvalue(Y, st, 0.9) == pytest.approx(ref, rel=1e-4, abs=1e-5)
+    for other in (loop.max_real_eigenvalue(Y, st), loop.max_real_eigenvalue(Y, None, 0.9)):
+        assert other != pytest.approx(ref, rel=1e-3, abs=1e-4)
+
+
+def test_find_equilibrium_uses_the_stage_vectors_and_the_plants_own_guess(monkeypatch):
+    """Spies: every right-hand side and Jacobian evaluated is the stage's (plant and law vectors, oracle), the
+    default guess is the plant's own equilibrium (delta, 0, E, B_L), and the root fallback is given the exact
+    Jacobian as well."""
+    import smib_analysis.closedloop as cl
+    plant = P.replace(X_L=0.22)
+    loop = ClosedLoop("immersion_invariance", "oracle", P, plant)
+    st = network.line_open(plant)
+    pp, pc = loop.plant_vector(st, 0.9), loop.law_vector(st, 0.9)
+    seen = {"rhs": [], "jac": [], "y0": []}
+    real_rhs, real_jac, real_newton = loop.rhs, loop.jacobian, cl._newton
+
+    def rhs(y, a=None, b=None):
+        seen["rhs"].append((tuple(a), tuple(b)))
+        return real_rhs(y, a, b)
+
+    def jac(y, a=None, b=None):
+        seen["jac"].append((tuple(a), tuple(b)))
+        return real_jac(y, a, b)
+
+    def newton(f, j, y0, steps=12):
+        seen["y0"].append(np.array(y0))
+        return real_newton(f, j, y0, steps)
+    loop.rhs, loop.jacobian = rhs, jac
+    monkeypatch.setattr(cl, "_newton", newton)
+    y = loop.find_equilibrium(st, 0.9)
+    assert y is not None
+    eq = plant.equilibrium()
+    np.testing.assert_array_equal(seen["y0"][0], [eq.delta, 0.0, eq.E, eq.B_L])
+    assert seen["rhs"] and seen["jac"]
+    assert set(seen["rhs"]) == {(tuple(pp), tuple(pc))} and set(seen["jac"]) == {(tuple(pp), tuple(pc))}
+    # the fallback alone (Newton gives up): root is given the same exact Jacobian
+    seen["jac"].clear()
+    monkeypatch.setattr(cl, "_newton", lambda f, j, y0, steps=12: None)
+    by_root = loop.find_equilibrium(st, 0.9)
+    assert by_root is not None and seen["jac"] and set(seen["jac"]) == {(tuple(pp), tuple(pc))}
+    np.testing.assert_allclose(by_root, y, atol=1e-9)
+
+
+def test_failed_evaluations_give_none_without_floating_point_warnings():
+    """I&I at E = 0 (its law divides by E: NumPy floating-point warnings) and at delta = 0 (a Python
+    ZeroDivisionError, replaced by the large penalty residual): no equilibrium near, ``None``, and the
+    floating-point trouble stays inside (no RuntimeWarning, even with warnings as errors)."""
+    import warnings
+    loop = ClosedLoop("immersion_invariance")
+    for guess in ([0.5, 0.0, 0.0, 0.3], [0.0, 0.0, 1.0, 0.3]):
+        with warnings.catch_warnings(), np.errstate(all="warn"):
+            warnings.simplefilter("error")
+            assert loop.find_equilibrium(guess=guess) is None
+
+
+def test_only_equilibria_with_delta_in_0_pi_and_positive_e_are_accepted():
+    """delta_e - 2 pi is a root of the (2 pi periodic) open loop but outside (0, pi): None.  An open loop with
+    u0 = (1.0, u_r0 - 0.35) pu has an equilibrium with E < 1 pu and B_L < 0 (both accepted: only E > 0 is asked);
+    its power balance by hand: P_m = 1 = E sin(delta) / (X_1 + X_L - X_1 X_L (B_L - B_C)), X_1 = 0.3 pu."""
+    eq = P.equilibrium()
+    loop = ClosedLoop(None)
+    assert loop.find_equilibrium(guess=[eq.delta - 2 * math.pi, 0.0, eq.E, eq.B_L]) is None
+    low = ClosedLoop(None, u0=(1.0, eq.u_r - 0.35))  # B_L follows u_r: B_L0 - 0.35 = -0.05 pu
+    y = low.find_equilibrium()
+    assert y is not None and 0.0 < y[2] < 1.0 and y[3] < 0.0
+    d, E, BL = y[0], y[2], y[3]
+    assert E * math.sin(d) / (0.3 + 0.2 - 0.3 * 0.2 * (BL - P.B_C)) == pytest.approx(1.0, rel=1e-9)
+
+
+def test_equilibrium_is_analytic_at_the_design_point_and_solved_elsewhere():
+    """At the design point no root finding (a spy that refuses); at P_m = 0.8, and from a guess near
+    pi - delta_e (another root than x_e), the root's by hand: P_m = E sin(delta) / 0.5 (B_L = B_C) and
+    E = u_f0 - 0.9 (E - cos(delta)) / 0.5."""
+    eq = P.equilibrium()
+    loop = ClosedLoop("lqr")
+
+    def refuse(*a, **k):
+        raise AssertionError("root finding at the design point")
+    loop.find_equilibrium = refuse
+    np.testing.assert_array_equal(loop.equilibrium(), [eq.delta, 0.0, eq.E, eq.B_L])
+    ol = ClosedLoop(None)
+    for kw, pm in (({"P_m": 0.8}, 0.8), ({"guess": (math.pi - eq.delta, 0.0, eq.E, eq.B_L)}, 1.0)):
+        y = ol.equilibrium(**kw)
+        d, E = y[0], y[2]
+        assert E * math.sin(d) / 0.5 == pytest.approx(pm, rel=1e-9)
+        assert E == pytest.approx(eq.u_f - 0.9 * (E - math.cos(d)) / 0.5, rel=1e-9)
+        # the guess picks another root than the analytic delta_e = 0.4964 rad; less power, a smaller angle
+        assert (d > eq.delta + 0.5) if "guess" in kw else (d < eq.delta)
+
+
+def test_law_scales_are_at_the_designs_equilibrium_and_its_guard_is_singular():
+    """The declared divisor's scale is |d(x_e)| of the nominal (design) equilibrium: the same whatever the plant;
+    its guard reports ``singular``."""
+    ref = ClosedLoop("immersion_invariance").law_scales()
+    other = ClosedLoop("immersion_invariance", "measured", P, P.replace(X_L=0.3, P_m=0.9))
+    assert other.law_scales() == ref and len(ref) == 1
+    assert other.guards()[4].status == "singular"
