@@ -434,23 +434,25 @@ def test_vectors_and_segments_on_another_plant():
     """``plant=`` replaces the loop's plant: its pre-fault X_th = X_L and its P_m (the hand values), in
     plant_vector, in the oracle's law_vector, and in segments (whose P_m is the segment's factor times it)."""
     i_xl, i_pm = _param_indices()
-    q = P.replace(X_L=0.3, P_m=0.9)
+    i_d = _param_indices("D")[0]
+    q = P.replace(X_L=0.3, P_m=0.9, D=0.5)
     loop = ClosedLoop("lqr", "oracle", P, P.replace(X_L=0.22, P_m=0.95))
     pp = loop.plant_vector(plant=q)
-    assert (pp[i_xl], pp[i_pm]) == (pytest.approx(0.3, rel=1e-12), 0.9)
+    assert (pp[i_xl], pp[i_pm], pp[i_d]) == (pytest.approx(0.3, rel=1e-12), 0.9, 0.5)
     pc = loop.law_vector(plant=q)
     assert (pc[i_xl], pc[i_pm]) == (pytest.approx(0.3, rel=1e-12), 0.9)
     pc = loop.law_vector()  # oracle, default: the loop's own plant, its P_m
     assert (pc[i_xl], pc[i_pm]) == (pytest.approx(0.22, rel=1e-12), 0.95)
     sc = Scenario("s", (Event(1.0, "set_pm", (("factor", 0.8),)),), 2.0, "")
     (s0, pp0, pc0), (s1, pp1, pc1) = loop.segments(sc, plant=q)
-    assert (pp0[i_xl], pp0[i_pm], pc0[i_pm]) == (pytest.approx(0.3, rel=1e-12), 0.9, 0.9)
+    assert (pp0[i_xl], pp0[i_pm], pc0[i_pm], pp0[i_d]) == (pytest.approx(0.3, rel=1e-12), 0.9, 0.9, 0.5)
+    assert pp1[i_d] == 0.5  # the plant's own damping D (pu), not the loop's plant's, with a stage given
     assert (pp1[i_pm], pc1[i_pm]) == (pytest.approx(0.72, rel=1e-12), pytest.approx(0.72, rel=1e-12))
 
 
-def _param_indices():
+def _param_indices(*names):
     from smib_analysis import symbols as S
-    return S.PARAM_ORDER.index(S.X_L), S.PARAM_ORDER.index(S.P_m)
+    return tuple(S.PARAM_ORDER.index(S.PARAMETER_SYMBOLS[n]) for n in (names or ("X_L", "P_m")))
 
 
 def test_max_real_eigenvalue_at_a_stage_and_p_m_under_oracle():
