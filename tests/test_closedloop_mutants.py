@@ -562,3 +562,19 @@ def test_law_scales_are_at_the_designs_equilibrium_and_its_guard_is_singular():
     other = ClosedLoop("immersion_invariance", "measured", P, P.replace(X_L=0.3, P_m=0.9))
     assert other.law_scales() == ref and len(ref) == 1
     assert other.guards()[4].status == "singular"
+
+
+def test_outputs_use_the_law_vector_given():
+    """Seed-11 survivor ``outputs__mutmut_7``: the law's outputs are those of the ``pc`` given.  Under ``oracle``
+    at (line open, P_m = 0.9) the commanded inputs are u_f = T'_0 v1, u_r = T_r v2 of the law evaluated by hand
+    (``law_function()``) at the measured x and that stage's law vector, not at the pre-fault one."""
+    loop = ClosedLoop("immersion_invariance", "oracle")
+    st = network.line_open(P)
+    pp, pc = loop.plant_vector(st, 0.9), loop.law_vector(st, 0.9)
+    out = loop.outputs(Y, pp, pc)
+    x = [out[n] for n in ("x1", "x2", "x3", "x4")]
+    c = loop.controller
+    v = c.law_function()(x, pc, c.gains.values())
+    assert (out["u_f_cmd"], out["u_r"]) == (pytest.approx(P.T_d0 * v[0], rel=1e-12), pytest.approx(P.T_r * v[1], rel=1e-12))
+    v0 = c.law_function()(x, loop.law_vector(), c.gains.values())
+    assert out["u_f_cmd"] != pytest.approx(P.T_d0 * v0[0], rel=1e-6)  # the pre-fault law vector differs
