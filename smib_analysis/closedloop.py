@@ -363,8 +363,8 @@ class ClosedLoop:
 
         Newton's method with the exact Jacobian from ``guess`` (default: the plant's own
         equilibrium), falling back to :func:`scipy.optimize.root` (hybrid method, given the same exact
-        Jacobian) when Newton does not converge in a few steps; accepted only with finite values, ``0 < delta < pi``, ``E > 0``
-        and a residual below :data:`EQ_TOL`.
+        Jacobian) when Newton does not converge in a few steps; accepted only with finite values,
+        ``0 < delta < pi``, ``E > 0`` and a residual below :data:`EQ_TOL`.
         """
         pp, pc = self.plant_vector(stage, P_m), self.law_vector(stage, P_m)
         if guess is None:

@@ -575,6 +575,7 @@ def test_outputs_use_the_law_vector_given():
     x = [out[n] for n in ("x1", "x2", "x3", "x4")]
     c = loop.controller
     v = c.law_function()(x, pc, c.gains.values())
-    assert (out["u_f_cmd"], out["u_r"]) == (pytest.approx(P.T_d0 * v[0], rel=1e-12), pytest.approx(P.T_r * v[1], rel=1e-12))
+    assert out["u_f_cmd"] == pytest.approx(P.T_d0 * v[0], rel=1e-12)
+    assert out["u_r"] == pytest.approx(P.T_r * v[1], rel=1e-12)
     v0 = c.law_function()(x, loop.law_vector(), c.gains.values())
     assert out["u_f_cmd"] != pytest.approx(P.T_d0 * v0[0], rel=1e-6)  # the pre-fault law vector differs
