@@ -19,7 +19,7 @@ Damping ratio and natural frequency follow :func:`control.damp`:
 ``zeta`` is ``-1`` by convention (the least ratio there is, that of an unstable real eigenvalue), in
 :attr:`ModalResult.zeta` and :attr:`Mode.zeta` alike.
 
-Repeated eigenvalues: eigenvalues closer than :data:`REPEATED_TOL` (relative) are
+Repeated eigenvalues: eigenvalues at most :data:`REPEATED_TOL` (relative) apart are
 one *repeated* eigenvalue (law (16) has ``(s + 10)^2 (s^2 + 11 s + 13)``).  Their
 individual eigenvectors are not unique (any basis of the eigenspace, or of the
 generalised eigenspace of a Jordan block, will do), so neither are per-eigenvalue
@@ -46,7 +46,7 @@ import numpy as np
 
 __all__ = ["STATE_LABELS", "ModalResult", "Mode", "modal_analysis", "REPEATED_TOL", "spectral_projector"]
 
-#: eigenvalues closer than this (relative to max(1, |lambda|)) are one repeated eigenvalue.  A double
+#: eigenvalues at most this far apart (relative to the larger of 1 and their moduli) are one repeated eigenvalue.  A double
 #: eigenvalue of a Jordan block is split by rounding to about sqrt(eps) |lambda| ~ 1e-8 |lambda|; closer
 #: than 1e-6 the per-eigenvalue participation is ill-conditioned anyway.
 REPEATED_TOL = 1e-6
@@ -187,7 +187,9 @@ def modal_analysis(sys, states=None, pair_tol=1e-9) -> ModalResult:
     states : sequence of str, optional
         State names (default: ``sys.state_labels`` or ``x0, x1, ...``).
     pair_tol : float
-        Relative tolerance to recognise complex-conjugate partners.
+        Relative tolerance to recognise complex-conjugate partners (-): an eigenvalue with
+        ``|Im lambda| <= pair_tol * max(1, |lambda|)`` counts as real (its own mode, ``Im`` set to 0);
+        above that bound it and its conjugate are one mode.
 
     Returns
     -------
@@ -254,7 +256,8 @@ def modal_analysis(sys, states=None, pair_tol=1e-9) -> ModalResult:
 
 
 def _clusters(lam, tol=REPEATED_TOL) -> list:
-    """Index groups of eigenvalues closer than ``tol`` (relative, transitively), in index order."""
+    """Index groups of eigenvalues at most ``tol`` apart (relative to ``max(1, |lambda_i|, |lambda_j|)``,
+    transitively), in index order."""
     n = len(lam)
     root = list(range(n))
 
@@ -278,6 +281,11 @@ def spectral_projector(A, eigenvalues, indices) -> np.ndarray:
     ``P = Q1 (Y1^T Q1)^{-1} Y1^T`` with ``Q1`` (``Y1``) an orthonormal basis of the right (left)
     invariant subspace from an ordered complex Schur form of ``A`` (``A^T``).  ``P`` is unique:
     it does not depend on how the eigenvectors of a repeated eigenvalue are chosen.
+
+    The Schur forms select the eigenvalues in the closed disc around the group's centre (mean) of radius
+    ``max(d / 2, 2 s)``, ``d`` the distance from the centre to the nearest other eigenvalue and ``s`` the
+    group's spread (the largest distance of a member from the centre); :class:`ValueError` if the disc
+    holds another eigenvalue (a group not separated from the others).
 
     Parameters
     ----------
