@@ -319,3 +319,15 @@ def test_the_notebook_view_is_the_modal_table():
     html = r._repr_html_()
     assert html == modal_html(r)
     assert "ModalResult: 2 eigenvalues of the states delta, omega" in html
+
+
+def test_participation_with_a_negative_complex_factor_is_normalised_by_the_magnitudes():
+    """x'' + 3 x' + 2 x = 0, lambda = -1, -2.  Companion form: right (1, lambda), left (lambda + 3, 1) / (2 lambda + 3):
+    p(-1) = (2, -1), p(-2) = (-1, 2) (each sums to 1); the magnitudes sum to 3, so the reported factors are
+    (2/3, 1/3) and (1/3, 2/3)."""
+    r = modal_analysis([[0.0, 1.0], [-2.0, -3.0]], states=["delta", "E"])
+    np.testing.assert_allclose(r.eigenvalues, [-1.0, -2.0], atol=1e-12)
+    np.testing.assert_allclose(r.participation_complex, [[2.0, -1.0], [-1.0, 2.0]], atol=1e-12)
+    np.testing.assert_allclose(r.participation, [[2 / 3, 1 / 3], [1 / 3, 2 / 3]], atol=1e-12)
+    assert [m.label for m in r.modes] == ["electromechanical", "field"]
+    assert [m.dominant_state for m in r.modes] == ["delta", "E"]
