@@ -46,9 +46,9 @@ import numpy as np
 
 __all__ = ["STATE_LABELS", "ModalResult", "Mode", "modal_analysis", "REPEATED_TOL", "spectral_projector"]
 
-#: eigenvalues at most this far apart (relative to the larger of 1 and their moduli) are one repeated eigenvalue.  A double
-#: eigenvalue of a Jordan block is split by rounding to about sqrt(eps) |lambda| ~ 1e-8 |lambda|; closer
-#: than 1e-6 the per-eigenvalue participation is ill-conditioned anyway.
+#: eigenvalues at most this far apart (relative to the larger of 1 and their moduli) are one repeated
+#: eigenvalue.  A double eigenvalue of a Jordan block is split by rounding to about sqrt(eps) |lambda| ~
+#: 1e-8 |lambda|; closer than 1e-6 the per-eigenvalue participation is ill-conditioned anyway.
 REPEATED_TOL = 1e-6
 
 #: physical (and paper) state name -> the kind of mode it indicates

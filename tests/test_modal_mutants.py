@@ -240,7 +240,8 @@ def test_two_pairs_with_the_same_real_part_are_paired_with_their_own_conjugates(
     assert fast.eigenvalue == pytest.approx(-1 + 2j, abs=1e-12) and slow.eigenvalue == pytest.approx(-1 + 1j, abs=1e-12)
     assert fast.wn == pytest.approx(math.sqrt(5)) and fast.zeta == pytest.approx(1 / math.sqrt(5))
     assert slow.wn == pytest.approx(math.sqrt(2)) and slow.zeta == pytest.approx(1 / math.sqrt(2))
-    assert fast.frequency_hz == pytest.approx(2 / (2 * math.pi)) and slow.frequency_hz == pytest.approx(1 / (2 * math.pi))
+    assert fast.frequency_hz == pytest.approx(2 / (2 * math.pi))
+    assert slow.frequency_hz == pytest.approx(1 / (2 * math.pi))
     assert fast.label == "electromechanical" and slow.label == "mixed (field, SVC)"
     assert r.labels == ("electromechanical", "mixed (field, SVC)", "mixed (field, SVC)", "electromechanical")
 
