@@ -22,6 +22,10 @@ lock file ``.NAME.lock`` carry their own marker (the build identifier and the ra
 files are still the ones its marker records).  A user's ``.NAME.tmp-mine`` is left alone
 and named in a warning on stderr.  Never, even with ``force``: the current directory, its
 parents, the home folder, ``/``.
+
+The markers are JSON with one key per line, keys sorted, and a final newline (the same files give the
+same bytes), and they are written without ``fsync``: a crash leaves at worst a folder or a marker that
+the next build judges again.
 """
 
 from __future__ import annotations
