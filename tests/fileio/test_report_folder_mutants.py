@@ -465,3 +465,36 @@ def test_force_refuses_a_symlink_named_like_a_report_file(tmp_path):
     with pytest.raises(SmibInputError, match=r"'index.html' \(a symlink\)"):
         with RF.ReportFolder(old, force=True, legacy_entries=("index.html",)):
             pass
+
+
+# ------------------------------------------------------------------ a leftover that cannot be removed
+def _rmdir_refused_for(monkeypatch, prefix):
+    """``os.rmdir`` refuses (``EACCES``) every folder whose name starts with ``prefix`` (as on a read-only mount)."""
+    real = os.rmdir
+
+    def rmdir(path, *a, **k):
+        if os.path.basename(os.fsdecode(path)).startswith(prefix):
+            raise PermissionError(13, "Permission denied", path)
+        return real(path, *a, **k)
+    monkeypatch.setattr(os, "rmdir", rmdir)
+
+
+def test_a_proven_leftover_that_cannot_be_removed_does_not_stop_the_build(tmp_path, monkeypatch):
+    rf = RF.ReportFolder(tmp_path / "rep").__enter__()  # a build that dies after making its temporary folder
+    left = rf.new_temp()
+    os.close(rf.lock.fd)
+    _rmdir_refused_for(monkeypatch, ".rep.tmp-")
+    with RF.ReportFolder(tmp_path / "rep"):  # the removal fails: the build goes on, the folder stays
+        pass
+    monkeypatch.undo()
+    assert _listing(tmp_path) == [os.path.basename(left)]
+
+
+def test_a_failed_build_removes_its_other_temporary_folders_when_one_cannot_be_removed(tmp_path, monkeypatch):
+    with pytest.raises(RuntimeError):
+        with RF.ReportFolder(tmp_path / "rep") as rf:
+            first, second = rf.new_temp(), rf.new_temp()
+            _rmdir_refused_for(monkeypatch, os.path.basename(first))
+            raise RuntimeError("the build failed")
+    monkeypatch.undo()
+    assert os.path.isdir(first) and not os.path.exists(second)
