@@ -87,7 +87,8 @@ MODULES = {
                      (*_FILEIO, "tests/fileio/test_provenance.py", "tests/concerns/test_atomic_writes.py",
                       "tests/fileio/test_provenance_mutants.py")),
     "report_folder": Target("smib_analysis/fileio/report_folder.py",
-                            (*_FILEIO, "tests/fileio/test_provenance.py", "tests/fileio/test_report_folder_mutants.py")),
+                            (*_FILEIO, "tests/fileio/test_provenance.py",
+                             "tests/fileio/test_report_folder_mutants.py")),
 }
 
 _STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests", 34: "skipped",
