@@ -182,10 +182,10 @@ def search_correction(printed, derived, resolve=None, env=None, max_size: int = 
         if best is not None and size > best:
             break
         try:
-            if numeric_residual(cand if resolved_in_env else resolve_expr(cand, resolve), derived, screen,
-                                memo_s) >= TOLERANCE:
+            rc = None if resolved_in_env else resolve_expr(cand, resolve)  # substituted once, when needed
+            if numeric_residual(cand if rc is None else rc, derived, screen, memo_s) >= TOLERANCE:
                 continue
-            rc = resolve_expr(cand, resolve)
+            rc = resolve_expr(cand, resolve) if rc is None else rc
             res = numeric_residual(rc, derived, env, memo_f)
         except (TypeError, KeyError):
             continue
