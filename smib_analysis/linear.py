@@ -53,7 +53,7 @@ __all__ = [
     "STATE_NAMES", "INPUT_NAMES", "OUTPUT_NAMES", "statespace", "iosystem", "open_loop_statespace",
     "open_loop_system", "closed_loop_statespace", "closed_loop_system", "closed_loop_equilibrium",
     "open_loop_equilibrium", "symbolic_closed_loop_jacobian", "linear_systems",
-    "open_loop_by_tr_reading",
+    "open_loop_by_tr_reading", "statespace_data", "closed_loop_statespace_data", "open_loop_statespace_data",
 ]
 
 #: physical state names, in the order of :data:`smib_analysis.symbols.PHYS`
@@ -83,6 +83,24 @@ def _at(loop, at):
     return phys - np.array([0.0, loop.plant_params.omega_s, 0.0, 0.0])
 
 
+def statespace_data(loop: ClosedLoop, at=None, name=None) -> dict:
+    """What :func:`statespace` makes a ``control.StateSpace`` of, without importing python-control.
+
+    Returns
+    -------
+    dict
+        ``A`` (4, 4) (1/s), ``B`` (4, 1), ``C`` (4, 4), ``D`` (4, 1) (float arrays), ``states``, ``inputs``,
+        ``outputs`` (the labels of :func:`statespace`), ``name`` and ``dt`` (0: continuous time), so that
+        ``control.StateSpace(A, B, C, D, states=..., inputs=..., outputs=..., name=..., dt=...)`` is the system.
+    """
+    y = _at(loop, at)
+    A = np.array(loop.jacobian(y), float).reshape(4, 4)
+    B = np.array(loop.pm_derivative(y), float).reshape(4, 1)
+    C = np.array(_output_pieces(loop.options.convention)[1](y, loop.plant_vector()), float).reshape(4, 4)
+    return {"A": A, "B": B, "C": C, "D": np.zeros((4, 1)), "states": list(STATE_NAMES), "inputs": list(INPUT_NAMES),
+            "outputs": list(OUTPUT_NAMES), "name": name or loop.name, "dt": 0}
+
+
 def statespace(loop: ClosedLoop, at=None, name=None):
     """Exact linearisation of ``loop`` at ``at`` (physical ``(delta, omega, E, B_L)``; default its equilibrium).
 
@@ -92,13 +110,14 @@ def statespace(loop: ClosedLoop, at=None, name=None):
         States ``delta, omega, E, B_L``; input ``dP_m`` (pu); outputs ``delta`` (rad),
         ``omega_dev`` (rad/s), ``P_E`` (pu), ``V_t`` (pu); named after the controller.
     """
+    return _system(statespace_data(loop, at, name))
+
+
+def _system(d: dict):
+    """The ``control.StateSpace`` of a :func:`statespace_data`."""
     import control
-    y = _at(loop, at)
-    A = loop.jacobian(y)
-    B = loop.pm_derivative(y).reshape(4, 1)
-    C = np.array(_output_pieces(loop.options.convention)[1](y, loop.plant_vector()), float).reshape(4, 4)
-    return control.ss(A, B, C, np.zeros((4, 1)), states=list(STATE_NAMES), inputs=list(INPUT_NAMES),
-                      outputs=list(OUTPUT_NAMES), name=name or loop.name)
+    return control.ss(d["A"], d["B"], d["C"], d["D"], states=d["states"], inputs=d["inputs"], outputs=d["outputs"],
+                      name=d["name"])
 
 
 def iosystem(loop: ClosedLoop, name=None):
@@ -159,7 +178,14 @@ def open_loop_statespace(params, *, design_params=None, lag=DEFAULT_LAG, convent
     >>> sys.nstates, sys.state_labels[0]
     (4, 'delta')
     """
-    return statespace(_loop(None, params, design_params, DEFAULT_MEASUREMENT, lag, convention, e_dynamics), at)
+    return _system(open_loop_statespace_data(params, design_params=design_params, lag=lag, convention=convention,
+                                             e_dynamics=e_dynamics, at=at))
+
+
+def open_loop_statespace_data(params, *, design_params=None, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
+                              e_dynamics=DEFAULT_E_DYNAMICS, at=None) -> dict:
+    """:func:`statespace_data` of :func:`open_loop_statespace` (same arguments), without importing python-control."""
+    return statespace_data(_loop(None, params, design_params, DEFAULT_MEASUREMENT, lag, convention, e_dynamics), at)
 
 
 def open_loop_system(params, *, design_params=None, lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION,
@@ -210,8 +236,16 @@ def closed_loop_statespace(controller, params, *, design_params=None, measuremen
     control.StateSpace
         As :func:`statespace`, named after the controller.
     """
+    return _system(closed_loop_statespace_data(controller, params, design_params=design_params, measurement=measurement,
+                                               lag=lag, convention=convention, e_dynamics=e_dynamics, at=at))
+
+
+def closed_loop_statespace_data(controller, params, *, design_params=None, measurement=DEFAULT_MEASUREMENT,
+                                lag=DEFAULT_LAG, convention=DEFAULT_CONVENTION, e_dynamics=DEFAULT_E_DYNAMICS,
+                                at=None) -> dict:
+    """:func:`statespace_data` of :func:`closed_loop_statespace` (same arguments), without importing python-control."""
     loop = _loop(controller, params, design_params, measurement, lag, convention, e_dynamics)
-    return statespace(loop, _equilibrium(loop) if at is None else at)
+    return statespace_data(loop, _equilibrium(loop) if at is None else at)
 
 
 def closed_loop_system(controller, params, *, design_params=None, measurement=DEFAULT_MEASUREMENT,

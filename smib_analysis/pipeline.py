@@ -261,15 +261,9 @@ def _from_cache(result) -> None:
         opts["wall_time_s"] = None
 
 
-def _statespace_state(sys_) -> dict:
-    """What defines a ``control.StateSpace`` (its matrices, labels, name and time base): picklable, unlike the
-    system itself (it holds two lambdas), so that the linearisations are kept in the persistent cache."""
-    return {"A": sys_.A, "B": sys_.B, "C": sys_.C, "D": sys_.D, "name": sys_.name, "inputs": sys_.input_labels,
-            "outputs": sys_.output_labels, "states": sys_.state_labels, "dt": sys_.dt}
-
-
 def _statespace_from(state: dict):
-    """The ``control.StateSpace`` of :func:`_statespace_state`."""
+    """The ``control.StateSpace`` of a :func:`smib_analysis.linear.statespace_data` (kept in the persistent cache:
+    a system itself does not pickle, it holds two lambdas)."""
     import control
     st = dict(state)
     return control.StateSpace(st.pop("A"), st.pop("B"), st.pop("C"), st.pop("D"), **st)
@@ -335,8 +329,12 @@ class Pipeline:
         self.controllers = {n: LoopSpec(n, tr_reading=config.tr_reading).resolved_controller() for n in self.names}
         self.data = Evidence(config)
 
-    def run(self) -> Evidence:
-        """Every step of :data:`STEPS` in order; returns the evidence."""
+    def run(self, after=None) -> Evidence:
+        """Every step of :data:`STEPS` in order; returns the evidence.
+
+        ``after``: optional ``after(step, evidence)``, called after each step (e.g. the report's figure
+        prefetch, :class:`smib_analysis.report.prefetch.Prefetch`); it must not change the evidence.
+        """
         from . import jobcache
         self._background = None
         try:
@@ -344,6 +342,8 @@ class Pipeline:
                 for step in STEPS:
                     with _Timer(self.data, step):
                         getattr(self, step)()
+                    if after is not None:
+                        after(step, self.data)
         finally:
             if self._background is not None:  # an interruption or a failure before the claims joined it
                 self._background.stop()
@@ -409,20 +409,30 @@ class Pipeline:
     def linear(self):
         from . import linear
         from .modal import modal_analysis
-        d, ctrls = self.data, [self.controllers[n] for n in self.names]
+        d, cfg = self.data, self.config
+        # one cache entry per system: a rebuild after a change of one law linearises that law alone
+        base = {"plant": self.plant, "measurement": cfg.measurement, "design": cfg.tr_reading}
 
-        def compute():
-            with Progress(len(self.names) + 3, "linearisation and modal analysis", self.quiet) as prog:
-                modal, systems = linear_analysis(self.plant, ctrls, measurement=self.config.measurement)
-                prog.step(len(self.names) + 1)
-                by_reading = {}
-                for r, s in linear.open_loop_by_tr_reading().items():
-                    by_reading[r] = modal_analysis(s)
-                    prog.step()
-            return modal, {n: _statespace_state(sys_) for n, sys_ in systems.items()}, by_reading
-        parts = {"step": "linear", "plant": self.plant, "measurement": self.config.measurement,
-                 "design": self.config.tr_reading, "names": list(self.names)}
-        d.modal, states, d.modal_by_reading = cached_step("steps", parts, self.names, compute)
+        def modal(st):
+            return modal_analysis(st["A"], states=st["states"])
+
+        def open_loop():  # python-control is imported only when a system is read (_Systems)
+            from .parameters import TR_READINGS, PlantParameters
+            st = linear.open_loop_statespace_data(self.plant)
+            by_reading = {r: modal(linear.open_loop_statespace_data(PlantParameters.paper(r))) for r in TR_READINGS}
+            return modal(st), st, by_reading
+
+        def closed_loop(n):
+            st = linear.closed_loop_statespace_data(self.controllers[n], self.plant, measurement=cfg.measurement)
+            return modal(st), st
+        with Progress(len(self.names) + 1, "linearisation and modal analysis", self.quiet) as prog:
+            modal0, state0, d.modal_by_reading = cached_step("steps", dict(base, step="linear open loop"), (), open_loop)
+            d.modal, states = {"open_loop": modal0}, {"open_loop": state0}
+            prog.step()
+            for n in self.names:
+                d.modal[n], states[n] = cached_step("steps", dict(base, step="linear", name=n), [n],
+                                                    lambda n=n: closed_loop(n))
+                prog.step()
         d.linear = _Systems(states)
         d.complexity = {n: cached_step("steps", {"step": "complexity", "name": n}, [n],
                                        lambda c=c: C.complexity_proxies(c))
@@ -431,15 +441,23 @@ class Pipeline:
     def sweeps(self):
         if not self.config.sweeps:
             return
-        from .studies.sweeps import SWEEPS, eigenvalue_sweep
-        ctrls = [self.controllers[n] for n in self.names]
+        from .studies.sweeps import SWEEPS, eigenvalue_sweep, merge_sweeps
+        cfg = self.config
+        # the paper's and built-in laws in one cached sweep, each user law in its own (a changed law alone re-swept)
+        users = set(self.data.user_controllers)
+        groups = [g for g in [tuple(n for n in self.names if n not in users)] + [(n,) for n in self.names if n in users]
+                  if g] or [()]
         for par in SWEEPS:
-            parts = {"step": "sweep", "parameter": par, "plant": self.plant, "measurement": self.config.measurement,
-                     "design": self.config.tr_reading, "names": list(self.names)}
-            self.data.sweeps[par] = cached_step(
-                "steps", parts, self.names,
-                lambda par=par: eigenvalue_sweep(par, nominal=self.plant, controllers=ctrls,
-                                                 measurement=self.config.measurement, quiet=self.quiet))
+            parts = []
+            for names in groups:
+                key = {"step": "sweep", "parameter": par, "plant": self.plant, "measurement": cfg.measurement,
+                       "design": cfg.tr_reading, "names": list(names)}
+                ctrls = [self.controllers[n] for n in names]
+                parts.append(cached_step(
+                    "steps", key, names,
+                    lambda par=par, ctrls=ctrls: eigenvalue_sweep(par, nominal=self.plant, controllers=ctrls,
+                                                                  measurement=cfg.measurement, quiet=self.quiet)))
+            self.data.sweeps[par] = merge_sweeps(parts, order=("open_loop", *self.names))
 
     def jobs(self) -> list:
         """The :class:`SimulationJob` s (every controller at the default reading, the paper's under every
@@ -736,8 +754,11 @@ class Pipeline:
             d.user_claims[n] = C.evaluate_claims(d.user_evidence, d.variants, claims=claims, default=d.default_variant)
 
 
-def run_pipeline(config=None, quiet: bool = False) -> Evidence:
-    """Run every step for ``config`` (a :class:`~smib_analysis.config.ReportConfig`; default its defaults)."""
+def run_pipeline(config=None, quiet: bool = False, after=None) -> Evidence:
+    """Run every step for ``config`` (a :class:`~smib_analysis.config.ReportConfig`; default its defaults).
+
+    ``after``: as in :meth:`Pipeline.run`.
+    """
     from .config import ReportConfig
     cfg = (config if config is not None else ReportConfig()).resolved()
-    return Pipeline(cfg, quiet).run()
+    return Pipeline(cfg, quiet).run(after)

@@ -100,7 +100,7 @@ def fake_build(monkeypatch):
 
     state = {"computed": 0, "during": None}
 
-    def compute(cfg, quiet=False):
+    def compute(cfg, quiet=False, after=None):
         state["computed"] += 1
         if state["during"] is not None:
             state["during"]()

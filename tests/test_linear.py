@@ -221,3 +221,30 @@ def test_cli_linear_json(capsys):
         assert all(re < 0 for re, _ in d["eigenvalues"])
         assert {"eigenvalues", "damping", "wn", "participation", "modes"} <= set(d)
     assert main(["linear", "--tr-reading", "third"]) == 2
+
+
+def test_statespace_data_is_made_without_python_control_and_is_the_systems_definition():
+    """The pipeline and the sweeps keep the matrices only: made in a process that never imports python-control,
+    they are the matrices and labels of the python-control systems built here."""
+    import subprocess
+    import sys
+    code = ("import json, sys\nfrom smib_analysis import linear as L\nfrom smib_analysis.controllers import get_controller\n"
+            "from smib_analysis.parameters import PlantParameters\np = PlantParameters.paper()\n"
+            "out = {'open_loop': L.open_loop_statespace_data(p),\n"
+            "       'backstepping_like': L.closed_loop_statespace_data(get_controller('backstepping_like'), p,"
+            " measurement='nominal')}\n"
+            "print(json.dumps({n: {k: (v.tolist() if hasattr(v, 'tolist') else v) for k, v in d.items()}"
+            " for n, d in out.items()}))\nprint('control' in sys.modules)\n")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=True)
+    lines = res.stdout.strip().splitlines()
+    assert lines[-1] == "False"
+    got = json.loads(lines[-2])
+    systems = {"open_loop": L.open_loop_statespace(NOMINAL),
+               "backstepping_like": L.closed_loop_statespace(get_controller("backstepping_like"), NOMINAL,
+                                                             measurement="nominal")}
+    for n, sys_ in systems.items():
+        d = got[n]
+        for m in "ABCD":
+            assert np.array_equal(np.array(d[m]), getattr(sys_, m)), (n, m)
+        assert (d["states"], d["inputs"], d["outputs"], d["name"], d["dt"]) == (
+            sys_.state_labels, sys_.input_labels, sys_.output_labels, sys_.name, sys_.dt)

@@ -221,7 +221,13 @@ def test_a_user_law_leaves_the_paper_claims_alone_and_a_gain_change_rereads_none
     verdicts = [(c.key, c.verdict, c.evidence, c.robust) for c in base.claims]
     assert [(c.key, c.verdict, c.evidence, c.robust) for c in first.claims] == verdicts and first.flips == base.flips
     assert len(sweeps) == 1  # the paper's claims of the default build: read back, not judged again
+    from smib_analysis import linear
+    linearised = []
+    real_data = linear.closed_loop_statespace_data
+    monkeypatch.setattr(linear, "closed_loop_statespace_data",
+                        lambda c, *a, **k: (linearised.append(c.name), real_data(c, *a, **k))[1])
     second = build(3.0)
+    assert set(linearised) == {name}  # the paper's laws' linearisations are read back, one entry per law
     assert len(sweeps) == 1 and [(c.key, c.verdict, c.evidence, c.robust) for c in second.claims] == verdicts
     default = next(iter(first.variants))
     runs = [b.sims[default]["1"][name] for b in (first, second)]

@@ -61,6 +61,7 @@ from ..fileio import MARKER, VOLATILE_MARKER, ReportFolder, atomic_write, replac
 from ..progress import Progress
 from .. import pipeline
 from . import sections as _sections
+from .prefetch import Prefetch
 from ..config import ReportConfig, library_versions, to_toml
 
 __all__ = ["build_report", "build_two_area_report", "BuildInfo", "DEFAULT_OUT", "replace_folder", "REPORT_ENTRIES", "REPORT_FILES",
@@ -238,8 +239,15 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     cfg = (config if config is not None else ReportConfig()).resolved()
     source_date_epoch()  # a bad SOURCE_DATE_EPOCH is refused before any work
     with ReportFolder(out, force=force, legacy_entries=REPORT_ENTRIES, report_files=REPORT_FILES) as folder:
-        data = pipeline.run_pipeline(cfg, quiet)
-        files = _render(data, cfg, folder, quiet)
+        # the figures whose data the simulations complete are drawn beside the studies and the claims
+        prefetch, ok = Prefetch(cfg.workers), False
+        try:
+            data = pipeline.run_pipeline(cfg, quiet, after=prefetch.after_step)
+            prefetch.stop()  # the document draws what the prefetch did not
+            files = _render(data, cfg, folder, quiet)
+            ok = True
+        finally:
+            prefetch.close(ok)
     return BuildInfo(folder.target, tuple(files), time.perf_counter() - t0, data)
 
 

@@ -38,7 +38,8 @@ from dataclasses import dataclass, field
 
 from ..cache.content import VOLATILE, Unknown, content_digest
 
-__all__ = ["RenderedFigure", "render", "table", "content_digest", "DPI", "VOLATILE", "Plan", "planned", "draw_planned"]
+__all__ = ["RenderedFigure", "render", "table", "content_digest", "DPI", "VOLATILE", "Plan", "planned", "draw_planned",
+           "draw_tasks"]
 
 #: resolution of the report's PNG files (dots per inch)
 DPI = 110
@@ -89,6 +90,18 @@ def _draw_task(task) -> tuple:
     _, _, fn, args, kwargs = task
     out = _draw(fn, args, kwargs)
     return out.png, out.svg, [list(a) for a in _lists(args, kwargs)]
+
+
+def draw_tasks(tasks) -> list:
+    """Draw planned figure tasks (:attr:`Plan.tasks`) in this process and store them in the cache; their results."""
+    from .. import cache
+
+    out = []
+    for task in tasks:
+        got = _draw_task(task)
+        cache.store(_NAMESPACE, task[1], got, versions=("matplotlib", "numpy"))
+        out.append(got)
+    return out
 
 
 def draw_planned(plan: Plan, workers: int) -> None:

@@ -21,7 +21,7 @@ from . import verdicts as V
 from .document import Document, FigureRef
 from .user_section import user_controllers_section
 
-__all__ = ["make_document", "METRIC_COLUMNS", "STATED", "SECTIONS"]
+__all__ = ["make_document", "figure_tasks", "METRIC_COLUMNS", "STATED", "SECTIONS", "AFTER_SIMULATIONS"]
 
 METRIC_COLUMNS = F.METRIC_COLUMNS
 
@@ -333,6 +333,9 @@ def _sec_claims(doc, ctx):
 SECTIONS = (_sec_summary, _sec_model, _sec_parameters, _sec_errata, _sec_lyapunov, _sec_linear, F.figures_sections,
             F.linear_vs_nonlinear_section, F.metrics_section, _sec_studies, _sec_remark1, _sec_claims, user_controllers_section,
             _sec_repro)
+#: the sections whose figures have all their data after the simulations step (the studies and the claims never
+#: change what they draw): drawn while the pipeline still runs (:mod:`.prefetch`)
+AFTER_SIMULATIONS = (_sec_linear, F.figures_sections, F.linear_vs_nonlinear_section)
 
 
 def two_area_document(data, folder):
@@ -343,6 +346,27 @@ def two_area_document(data, folder):
     _sec_remark1(doc, ctx)
     _sec_repro(doc, ctx)
     return doc, ctx.traces
+
+
+def figure_tasks(data, sections) -> list:
+    """The figure tasks (:attr:`.figcache.Plan.tasks`) the cache lacks for the document's ``sections`` (functions
+    of :data:`SECTIONS`) of ``data``: the sections walked as :func:`make_document` walks them, nothing written."""
+    import tempfile
+
+    class _Walk(_Ctx):  # no figure file, no trace kept
+        def figure(self, sec, fig, stem, caption):
+            return None
+
+        def trace(self, vname, case, name):
+            return None
+
+    plan = figcache.Plan()
+    with tempfile.TemporaryDirectory(prefix="smib-analysis-walk-") as tmp, figcache.planned(plan):
+        doc = Document(data.config.title)
+        ctx = _Walk(data, tmp, doc)
+        for fn in sections:
+            fn(doc, ctx)
+    return plan.tasks
 
 
 def make_document(data, folder, progress=None, workers: int = 1):

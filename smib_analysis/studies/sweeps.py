@@ -26,7 +26,7 @@ from ..choices import DEFAULT_CONVENTION, DEFAULT_E_DYNAMICS, DEFAULT_LAG, DEFAU
 from ..errors import SmibInputError, check_choice, check_real
 from ..export import Exported
 
-__all__ = ["SWEEPS", "SweepResult", "eigenvalue_sweep", "plot_sweep"]
+__all__ = ["SWEEPS", "SweepResult", "eigenvalue_sweep", "merge_sweeps", "plot_sweep"]
 
 #: swept plant parameter -> (start, stop, unit)
 SWEEPS = {"P_m": (0.2, 1.4, "pu"), "X_L": (0.2, 0.4, "pu"), "H": (2.0, 10.0, "s"), "D": (0.0, 1.0, "pu/(rad/s)")}
@@ -184,6 +184,36 @@ def eigenvalue_sweep(parameter="P_m", values=None, *, n=13, nominal=None, contro
     return SweepResult(parameter, SWEEPS[parameter][2], values, systems, ev, eq, ok, meta)
 
 
+def merge_sweeps(parts, order=None) -> SweepResult:
+    """One :class:`SweepResult` of the systems of ``parts`` (sweeps of one parameter, values and metadata).
+
+    Each system's rows are its own sweep's (a system is swept alone: :func:`eigenvalue_sweep` runs one task
+    per system), so the merge of sweeps of disjoint controller sets equals one sweep of them all.  A system
+    in several parts (``open_loop`` is in each) is taken from the first; ``order`` (system names) orders the
+    result, default the parts' order.  Parts that differ in parameter, values or metadata are refused.
+    """
+    parts = list(parts)
+    if not parts:
+        raise SmibInputError("parts", parts, "at least one SweepResult")
+    first = parts[0]
+    for p in parts[1:]:
+        if (p.parameter, p.unit, p.metadata) != (first.parameter, first.unit, first.metadata) or not np.array_equal(
+                p.values, first.values):
+            raise SmibInputError("parts", p.parameter, f"sweeps of {first.parameter!r} over the same values, with "
+                                                       "the same nominal plant, measurement and model options")
+    rows = {}
+    for p in parts:
+        for i, name in enumerate(p.systems):
+            rows.setdefault(name, (p, i))
+    names = tuple(rows) if order is None else tuple(order)
+    if set(names) != set(rows) or len(names) != len(rows):
+        raise SmibInputError("order", list(names), f"each of the swept systems {sorted(rows)} once")
+    pick = [rows[n] for n in names]
+    return SweepResult(first.parameter, first.unit, first.values, names,
+                       np.array([p.eigenvalues[i] for p, i in pick]), np.array([p.equilibria[i] for p, i in pick]),
+                       np.array([p.converged[i] for p, i in pick]), dict(first.metadata))
+
+
 @dataclass(frozen=True)
 class _System:
     """One task: the sweep of one system (``controller`` None: the open loop); parameters only."""
@@ -224,12 +254,12 @@ def _sweep_system(task: _System):
         x = _solve(linear, c, plant, nominal, task.measurement, opts, guesses + [None])
         if x is None:
             continue
-        if c is None:
-            sys = linear.open_loop_statespace(plant, design_params=nominal, at=x, **opts)
+        if c is None:  # the matrices only: python-control is not imported for a sweep
+            sys = linear.open_loop_statespace_data(plant, design_params=nominal, at=x, **opts)
         else:
-            sys = linear.closed_loop_statespace(c, plant, design_params=nominal, measurement=task.measurement,
-                                                at=x, **opts)
-        lam = np.linalg.eigvals(sys.A)
+            sys = linear.closed_loop_statespace_data(c, plant, design_params=nominal, measurement=task.measurement,
+                                                     at=x, **opts)
+        lam = np.linalg.eigvals(sys["A"])
         ev[j] = lam[np.lexsort((-lam.imag, -lam.real))]
         eq[j], ok[j] = x, True
     return ev, eq, ok

@@ -99,7 +99,7 @@ class Data:
     config = None
     sims, metrics, claims, sweeps, variants, timings = {{}}, {{}}, [], {{}}, {{}}, {{}}
 
-def compute(cfg, quiet=False):
+def compute(cfg, quiet=False, after=None):
     if {in_compute}:
         parallel_map(nap, list(range(4)), workers=2)
     return Data()

@@ -120,7 +120,7 @@ def test_interrupted_build_leaves_previous_report_untouched(built, monkeypatch, 
     target = built.folder
     before = {f: open(os.path.join(target, f), "rb").read() for f in ("index.html", "report.md", "config.toml")}
     listing = sorted(os.listdir(os.path.dirname(target)))
-    monkeypatch.setattr(B.pipeline, "run_pipeline", lambda cfg, quiet=False: built.data)
+    monkeypatch.setattr(B.pipeline, "run_pipeline", lambda cfg, quiet=False, after=None: built.data)
 
     def boom(doc, ctx):
         raise KeyboardInterrupt("interrupted half-way")
@@ -139,7 +139,7 @@ def test_interrupted_build_leaves_previous_report_untouched(built, monkeypatch, 
 def test_rebuild_replaces_the_report(built, monkeypatch):
     import dataclasses
 
-    monkeypatch.setattr(B.pipeline, "run_pipeline", lambda cfg, quiet=False: built.data)
+    monkeypatch.setattr(B.pipeline, "run_pipeline", lambda cfg, quiet=False, after=None: built.data)
     cfg = dataclasses.replace(built.data.config, title="second build")
     built.data.config = cfg
     try:

@@ -76,3 +76,28 @@ def test_sweep_is_the_same_on_local_processes(pm_sweep):
     par = eigenvalue_sweep("P_m", [0.9, 1.0, 1.1], controllers=ctrls, executor="processes", workers=2)
     assert np.array_equal(par.eigenvalues, pm_sweep.eigenvalues, equal_nan=True)
     assert np.array_equal(par.equilibria, pm_sweep.equilibria) and par.metadata == pm_sweep.metadata
+
+
+def test_merged_sweeps_of_disjoint_controllers_equal_one_sweep_of_them_all(pm_sweep):
+    """The report sweeps the paper's laws and each user law apart (a changed law alone is swept again) and merges."""
+    from smib_analysis.studies.sweeps import merge_sweeps
+    parts = [eigenvalue_sweep("P_m", [0.9, 1.0, 1.1], controllers=[get_controller(n)]) for n in ("lqr", "backstepping_like")]
+    m = merge_sweeps(parts, order=("open_loop", "backstepping_like", "lqr"))
+    assert m.systems == pm_sweep.systems and m.metadata == pm_sweep.metadata and m.unit == pm_sweep.unit
+    for f in ("values", "eigenvalues", "equilibria", "converged"):
+        a, b = getattr(m, f), getattr(pm_sweep, f)
+        assert a.dtype == b.dtype and np.array_equal(a, b, equal_nan=f != "converged"), f
+    assert merge_sweeps(parts).systems == ("open_loop", "lqr", "backstepping_like")  # default: the parts' order
+
+
+def test_merge_refuses_sweeps_that_do_not_fit():
+    from smib_analysis.studies.sweeps import merge_sweeps
+    a = eigenvalue_sweep("P_m", [0.9, 1.0], controllers=[])
+    with pytest.raises(SmibInputError, match="same values"):
+        merge_sweeps([a, eigenvalue_sweep("P_m", [0.9, 1.1], controllers=[])])
+    with pytest.raises(SmibInputError, match="same values"):
+        merge_sweeps([a, eigenvalue_sweep("H", [3.0, 4.0], controllers=[])])
+    with pytest.raises(SmibInputError, match="once"):
+        merge_sweeps([a], order=("open_loop", "lqr"))
+    with pytest.raises(SmibInputError, match="at least one"):
+        merge_sweeps([])
