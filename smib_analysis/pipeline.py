@@ -362,6 +362,12 @@ class Pipeline:
             d.notes.append("not in the controller registry of this version: " + ", ".join(missing))
         d.params = {r: PlantParameters.paper(r) for r in TR_READINGS}
         d.equilibria = {r: p.equilibrium() for r, p in d.params.items()}
+        self._variants()
+
+    def _variants(self):
+        """The variants (the configuration's readings) and the default one, known before any run."""
+        self.data.variants = variants_of(self.config)
+        self.data.default_variant = next(iter(self.data.variants))
 
     @property
     def plant(self):
@@ -463,8 +469,7 @@ class Pipeline:
         """The :class:`SimulationJob` s (every controller at the default reading, the paper's under every
         reading) and the :class:`LinearJob` s of the paper's controllers under every reading."""
         cfg, d = self.config, self.data
-        d.variants = variants_of(cfg)
-        d.default_variant = next(iter(d.variants))
+        self._variants()
         out = []
         for key, r in d.variants.items():
             names = self.names if key == d.default_variant else tuple(cfg.paper_controllers)

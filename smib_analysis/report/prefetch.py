@@ -1,43 +1,39 @@
-"""Figures drawn while the pipeline still runs: the figures whose data the simulations step completes.
+"""Figures drawn while the pipeline still runs, as soon as the step that completes their data has run.
 
-After the ``simulations`` step of :class:`~smib_analysis.pipeline.Pipeline` the figures of the sections
-:data:`.sections.AFTER_SIMULATIONS` (small-signal analysis: poles and sweeps; Figures 3-6 at the default reading; every reading at
-a glance; linear versus nonlinear designs) have all their data: the later steps (the studies and the claims)
-never change what they draw.  :class:`Prefetch` then forks one process
-(:class:`~smib_analysis.executor.Background`) that walks those sections as the document does, inside
-:func:`.figcache.planned` (so the same plotting functions, arguments and style, hence the same cache keys, and
-the very bytes the document would draw), and draws each figure the cache lacks into the cache, one after another,
-while this process computes the studies and the claims.  The document then reads them from the cache
-(:mod:`.figcache`) and draws only what is left.
+Each section of :data:`.sections.PREFETCHED` draws only what one step of
+:class:`~smib_analysis.pipeline.Pipeline` and the steps before it compute: after ``sweeps`` the small-signal
+section (poles and sweeps), after ``simulations`` Figures 3-6 at the default reading, every reading at a glance
+and linear versus nonlinear designs; the later steps (the studies, the claims) never change what they draw.
+After that step :class:`Prefetch` forks one process (:class:`~smib_analysis.executor.Background`) that walks
+those sections as the document does (:func:`.sections.figure_tasks`, inside :func:`.figcache.planned`: the same
+plotting functions, arguments and style, hence the same cache keys and the very bytes the document would draw)
+and draws each figure the cache lacks into the cache, one after another, while this process goes on with the
+next steps.  The document then reads them from the cache (:mod:`.figcache`) and draws only what is left.
 
-A figure that depends on the claims (the reading closest to the paper's figures) is not known yet and is left
-to the document.  Before the document starts, :meth:`Prefetch.stop` asks the process to stop after the figure it
-is drawing (the document may draw that one too: the same bytes under the same key, stored atomically), and
-:meth:`Prefetch.close` waits for it, or kills it after a failure or an interruption.  Nothing is prefetched with
-one worker, with the cache off, or where processes cannot ``fork``: the document then draws every figure, as
-before.  The background process draws on one core: the studies' pool holds the others meanwhile, and the
-wait for the claims is where a core is otherwise idle.
+A figure that depends on the claims (the reading closest to the paper's figures) is left to the document.
+Before the document starts, :meth:`Prefetch.stop` asks the processes to start no further figure (the document
+may draw the one a process is drawing too: the same bytes under the same key, stored atomically), and
+:meth:`Prefetch.close` waits for them, or kills them after a failure or an interruption.  Nothing is prefetched
+with one worker, with the cache off, or where processes cannot ``fork``: the document then draws every figure,
+as before.  Each process draws on one core: the steps' pools hold the others meanwhile, and the serial parts of
+the steps (the claims, the tail of a study) are where a core is otherwise idle.
 """
 
 from __future__ import annotations
 
-__all__ = ["Prefetch", "prefetch_figures", "AFTER_STEP"]
-
-#: the step after which the figures of :data:`.sections.AFTER_SIMULATIONS` have their data (one of
-#: :data:`smib_analysis.pipeline.STEPS`)
-AFTER_STEP = "simulations"
+__all__ = ["Prefetch", "prefetch_figures"]
 
 
-def prefetch_figures(data, stop=None) -> int:
-    """Draw the figures of :data:`.sections.AFTER_SIMULATIONS` for ``data`` that the cache lacks into the cache;
-    how many were drawn.
+def prefetch_figures(data, sections, stop=None) -> int:
+    """Draw the figures of ``sections`` (of :data:`.sections.SECTIONS`) for ``data`` that the cache lacks into the
+    cache; how many were drawn.
 
     ``stop``: an event (``is_set()``) read before each figure; once set, no further figure is started.
     """
     from . import figcache
-    from .sections import AFTER_SIMULATIONS, figure_tasks
+    from .sections import figure_tasks
     n = 0
-    for task in figure_tasks(data, AFTER_SIMULATIONS):
+    for task in figure_tasks(data, sections):
         if stop is not None and stop.is_set():
             break
         figcache.draw_tasks([task])
@@ -46,7 +42,7 @@ def prefetch_figures(data, stop=None) -> int:
 
 
 class Prefetch:
-    """The background drawing of the figures of :data:`.sections.AFTER_SIMULATIONS` (see the module docstring).
+    """The background drawing of the figures of :data:`.sections.PREFETCHED` (see the module docstring).
 
     Parameters
     ----------
@@ -58,30 +54,32 @@ class Prefetch:
         from .. import cache
         from ..executor import Background
         self.active = workers > 1 and cache.enabled() and Background.possible()
-        self._proc = self._stop = None
+        self._procs: list = []
+        self._stop = None
 
     def after_step(self, step: str, data) -> None:
-        """The pipeline's hook (:meth:`Pipeline.run` ``after``): starts the drawing after :data:`AFTER_STEP`."""
-        if step != AFTER_STEP or not self.active or self._proc is not None:
+        """The pipeline's hook (:meth:`Pipeline.run` ``after``): draws the sections ``step`` completes."""
+        from .sections import PREFETCHED
+        if not self.active or step not in PREFETCHED:
             return
         import multiprocessing
 
         from ..executor import Background
-        self._stop = multiprocessing.get_context("fork").Event()
-        self._proc = Background(prefetch_figures, data, self._stop)
+        if self._stop is None:
+            self._stop = multiprocessing.get_context("fork").Event()
+        self._procs.append(Background(prefetch_figures, data, PREFETCHED[step], self._stop))
 
     def stop(self) -> None:
-        """Ask the process to start no further figure (the one it is drawing is finished and stored)."""
+        """Ask the processes to start no further figure (the one each is drawing is finished and stored)."""
         if self._stop is not None:
             self._stop.set()
 
     def close(self, ok: bool = True) -> None:
-        """Wait for the process (``ok``: after :meth:`stop`, at most the figure it is drawing) or kill it (after
-        a failure or an interruption)."""
-        if self._proc is None:
-            return
-        proc, self._proc = self._proc, None
-        if ok:
-            proc.join()
-        else:
-            proc.stop()
+        """Wait for the processes (``ok``: after :meth:`stop`, at most the figure each is drawing) or kill them
+        (after a failure or an interruption)."""
+        procs, self._procs = self._procs, []
+        for proc in procs:
+            if ok:
+                proc.join()
+            else:
+                proc.stop()

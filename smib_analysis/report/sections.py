@@ -21,7 +21,7 @@ from . import verdicts as V
 from .document import Document, FigureRef
 from .user_section import user_controllers_section
 
-__all__ = ["make_document", "figure_tasks", "METRIC_COLUMNS", "STATED", "SECTIONS", "AFTER_SIMULATIONS"]
+__all__ = ["make_document", "figure_tasks", "METRIC_COLUMNS", "STATED", "SECTIONS", "PREFETCHED"]
 
 METRIC_COLUMNS = F.METRIC_COLUMNS
 
@@ -333,9 +333,9 @@ def _sec_claims(doc, ctx):
 SECTIONS = (_sec_summary, _sec_model, _sec_parameters, _sec_errata, _sec_lyapunov, _sec_linear, F.figures_sections,
             F.linear_vs_nonlinear_section, F.metrics_section, _sec_studies, _sec_remark1, _sec_claims, user_controllers_section,
             _sec_repro)
-#: the sections whose figures have all their data after the simulations step (the studies and the claims never
-#: change what they draw): drawn while the pipeline still runs (:mod:`.prefetch`)
-AFTER_SIMULATIONS = (_sec_linear, F.figures_sections, F.linear_vs_nonlinear_section)
+#: pipeline step -> the sections whose figures have all their data once it has run (the later steps never change
+#: what they draw): drawn while the pipeline still runs (:mod:`.prefetch`)
+PREFETCHED = {"sweeps": (_sec_linear,), "simulations": (F.figures_sections, F.linear_vs_nonlinear_section)}
 
 
 def two_area_document(data, folder):

@@ -29,9 +29,25 @@ def _figure_bytes(folder):
     return {p.name: p.read_bytes() for p in (folder / "figures").iterdir()}
 
 
-def test_the_step_it_follows_is_a_pipeline_step_before_the_studies_and_the_claims():
-    assert PF.AFTER_STEP in STEPS
-    assert STEPS.index(PF.AFTER_STEP) < STEPS.index("studies") < STEPS.index("claims")
+_ALL = [f for fns in S.PREFETCHED.values() for f in fns]
+
+
+def test_each_stage_draws_at_its_step_what_the_finished_evidence_draws(cache_folder):
+    """The sections' figures known right after their step (the evidence as it then is) are the finished
+    evidence's: the later steps change nothing they draw, so the prefetched figures are the document's."""
+    assert set(S.PREFETCHED) <= set(STEPS) and all(STEPS.index(s) < STEPS.index("claims") for s in S.PREFETCHED)
+    early = {}
+
+    def after(step, data):
+        if step in S.PREFETCHED:
+            early[step] = _keys(S.figure_tasks(data, S.PREFETCHED[step]))
+    data = run_pipeline(ReportConfig(**dict(_SMALL, sweeps=True)), quiet=True, after=after)
+    assert set(early) == set(S.PREFETCHED) and all(early.values())
+    for step, fns in S.PREFETCHED.items():
+        final = _keys(S.figure_tasks(data, fns))
+        # the reading closest to the paper's figures is known only after the claims: its figures are extra
+        assert early[step] == final or (step == "simulations" and data.closest.variant != data.default_variant
+                                        and set(early[step]) < set(final)), step
 
 
 def test_prefetched_figures_are_the_documents_own_and_give_its_bytes(evidence, cache_folder, tmp_path):
@@ -40,12 +56,12 @@ def test_prefetched_figures_are_the_documents_own_and_give_its_bytes(evidence, c
         S.make_document(evidence, str(tmp_path / "ref"), workers=1)
     finally:
         cache.set_enabled(None)
-    before = S.figure_tasks(evidence, S.AFTER_SIMULATIONS)
+    before = S.figure_tasks(evidence, _ALL)
     names = {t[2].__name__ for t in before}
     assert {"fig_pole_map", "fig_states", "fig_power_voltage", "fig_readings"} <= names
-    assert PF.prefetch_figures(evidence) == len(before)
-    assert S.figure_tasks(evidence, S.AFTER_SIMULATIONS) == []  # each one now read from the cache
-    others = [f for f in S.SECTIONS if f not in S.AFTER_SIMULATIONS]
+    assert PF.prefetch_figures(evidence, _ALL) == len(before)
+    assert S.figure_tasks(evidence, _ALL) == []  # each one now read from the cache
+    others = [f for f in S.SECTIONS if f not in _ALL]
     # what the whole document still lacks is exactly the other sections' figures
     assert _keys(S.figure_tasks(evidence, S.SECTIONS)) == _keys(S.figure_tasks(evidence, others))
     S.make_document(evidence, str(tmp_path / "new"), workers=2)
@@ -57,29 +73,31 @@ def test_prefetched_figures_are_the_documents_own_and_give_its_bytes(evidence, c
 def test_no_figure_is_started_once_stop_is_set(evidence, cache_folder):
     stop = threading.Event()
     stop.set()
-    n = len(S.figure_tasks(evidence, S.AFTER_SIMULATIONS))
-    assert PF.prefetch_figures(evidence, stop) == 0
-    assert len(S.figure_tasks(evidence, S.AFTER_SIMULATIONS)) == n > 0
+    n = len(S.figure_tasks(evidence, _ALL))
+    assert PF.prefetch_figures(evidence, _ALL, stop) == 0
+    assert len(S.figure_tasks(evidence, _ALL)) == n > 0
 
 
-def test_background_draws_after_the_simulations_step_only_and_close_waits(evidence, cache_folder):
+def test_background_draws_each_stage_after_its_step_and_close_waits(evidence, cache_folder):
     assert not PF.Prefetch(1).active  # one worker: the document draws everything, as before
     pre = PF.Prefetch(2)
     assert pre.active
-    for step in STEPS[:STEPS.index(PF.AFTER_STEP)]:
+    first = STEPS.index(min(S.PREFETCHED, key=STEPS.index))
+    for step in STEPS[:first]:
         pre.after_step(step, evidence)
-    assert pre._proc is None
-    pre.after_step(PF.AFTER_STEP, evidence)
-    assert pre._proc is not None
-    pre.close(ok=True)  # waits: every figure is in the cache afterwards, drawn by the other process
-    assert S.figure_tasks(evidence, S.AFTER_SIMULATIONS) == []
+    assert pre._procs == []
+    for step in STEPS[first:]:
+        pre.after_step(step, evidence)
+    assert len(pre._procs) == len(S.PREFETCHED)
+    pre.close(ok=True)  # waits: every figure is in the cache afterwards, drawn by the other processes
+    assert S.figure_tasks(evidence, _ALL) == []
     pre.close(ok=True)  # a second close does nothing
 
 
 def test_close_after_a_failure_kills_the_process(evidence, cache_folder):
     pre = PF.Prefetch(2)
-    pre.after_step(PF.AFTER_STEP, evidence)
-    pid = pre._proc._proc.pid
+    pre.after_step("simulations", evidence)
+    pid = pre._procs[0]._proc.pid
     pre.close(ok=False)
     assert pid not in [p.pid for p in multiprocessing.active_children()]
 
@@ -88,7 +106,7 @@ def test_nothing_is_prefetched_with_the_cache_off(evidence, cache_folder):
     cache.set_enabled(False)
     try:
         pre = PF.Prefetch(2)
-        pre.after_step(PF.AFTER_STEP, evidence)
-        assert not pre.active and pre._proc is None
+        pre.after_step("simulations", evidence)
+        assert not pre.active and pre._procs == []
     finally:
         cache.set_enabled(None)
