@@ -133,8 +133,11 @@ def group_jobs(jobs, key=lambda j: j.controller, min_tasks: int = 1) -> list:
 
     With fewer keys than ``min_tasks`` (the workers), the largest task (the first of equals) is halved until there are
     ``min_tasks`` tasks or none holds more than one job, so that every worker has work (a rebuild that runs
-    one user law only); each half then compiles the law in its own worker.  The halves keep the jobs'
-    order, next to each other.
+    one user law only); each half then compiles the law in its own worker.  A task is halved by taking every
+    other job (the first, third, ... and the second, fourth, ...), so that the halves cost alike when the jobs
+    come in runs of unequal cost (a law's runs to the figures' horizon, then its runs to the long horizon: the
+    halves of a user law's 60 jobs took 2.8 s and 5.5 s of CPU, every other job 4.0 s and 3.8 s; measured
+    2026-12-22); each half keeps the jobs' order.
     """
     groups = {}
     for j in jobs:
@@ -145,5 +148,5 @@ def group_jobs(jobs, key=lambda j: j.controller, min_tasks: int = 1) -> list:
         if k is None or len(tasks[k]) < 2:
             break
         g = tasks[k]
-        tasks[k:k + 1] = [g[:(len(g) + 1) // 2], g[(len(g) + 1) // 2:]]
+        tasks[k:k + 1] = [g[0::2], g[1::2]]
     return [_Group(tuple(g)) for g in tasks]

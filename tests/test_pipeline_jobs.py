@@ -56,7 +56,8 @@ def test_pipeline_jobs_cover_every_variant_and_turn_on_model_axes():
 
 def test_group_jobs_one_task_per_controller_and_the_workers_kept_busy():
     """Jobs typed by hand: a, a, b, a, b -> one task per controller in first-seen order; with one controller and
-    two workers its five jobs become the halves [3, 2] in their order; never more tasks than jobs."""
+    two workers its five jobs become the halves [3, 2], every other job (the costs of runs to two horizons, listed
+    one horizon after the other, are then shared alike); never more tasks than jobs."""
     from types import SimpleNamespace
 
     from smib_analysis.pipeline_jobs import group_jobs
@@ -67,6 +68,6 @@ def test_group_jobs_one_task_per_controller_and_the_workers_kept_busy():
     one = [j for j in jobs if j.controller == "a"] + [SimpleNamespace(controller="a", i=5),
                                                      SimpleNamespace(controller="a", i=6)]
     assert [[j.i for j in t.jobs] for t in group_jobs(one)] == [[0, 1, 3, 5, 6]]
-    assert [[j.i for j in t.jobs] for t in group_jobs(one, min_tasks=2)] == [[0, 1, 3], [5, 6]]
-    assert [[j.i for j in t.jobs] for t in group_jobs(one, min_tasks=4)] == [[0], [1], [3], [5, 6]]  # the first largest
+    assert [[j.i for j in t.jobs] for t in group_jobs(one, min_tasks=2)] == [[0, 3, 6], [1, 5]]
+    assert [[j.i for j in t.jobs] for t in group_jobs(one, min_tasks=4)] == [[0], [6], [3], [1, 5]]  # the first largest
     assert len(group_jobs(one[:2], min_tasks=8)) == 2 and group_jobs([], min_tasks=2) == []
