@@ -6,7 +6,7 @@ the evidence.  Steps, in order (:data:`STEPS`; each timed, progress on stderr
 unless ``quiet``):
 
 ``parameters``
-    the plant and its equilibrium for both ``T_r`` readings;
+    the plant and its equilibrium for both ``T_r`` readings, and the variants (the configured readings);
 ``errata``
     :func:`smib_analysis.checks.errata.run_errata` and the Lyapunov checks
     (:func:`smib_analysis.checks.lyapunov.lyapunov_checks`): from the persistent cache, or, when it lacks
@@ -47,9 +47,12 @@ unless ``quiet``):
     (:func:`smib_analysis.claims.closest_reading`); the user's controllers against the paper's laws
     (:mod:`smib_analysis.claims.user`).
 
-Every simulation, linear summary and study task, the linearisations, the laws' operation counts and
-the sweeps are kept in the persistent cache under what they compute (:mod:`smib_analysis.jobcache`): a
-rebuild computes only what changed -- after an edit of a user controller's file, that controller's jobs.
+Every simulation, linear summary and study task, the linearisations (one entry per law), the laws' operation
+counts and the sweeps (the built-in laws in one entry, each user law in its own) are kept in the persistent
+cache under what they compute (:mod:`smib_analysis.jobcache`): a rebuild computes only what changed -- after
+an edit of a user controller's file, that controller's jobs, linearisation and sweeps.  :meth:`Pipeline.run`
+takes a hook called after every step (the report draws the figures a step completed beside the next steps:
+:mod:`smib_analysis.report.prefetch`).
 
 A user's controllers (``config.user_controllers``, brought in by ``report --controller SPEC``) are in
 the resolved config's ``controllers``, ``paper_controllers`` and ``studies_controllers``: they go
