@@ -239,7 +239,7 @@ def build_report(config: ReportConfig | None = None, out=DEFAULT_OUT, quiet: boo
     cfg = (config if config is not None else ReportConfig()).resolved()
     source_date_epoch()  # a bad SOURCE_DATE_EPOCH is refused before any work
     with ReportFolder(out, force=force, legacy_entries=REPORT_ENTRIES, report_files=REPORT_FILES) as folder:
-        # the figures whose data the simulations complete are drawn beside the studies and the claims
+        # the figures whose data a step completes are drawn beside the next steps (report.prefetch)
         prefetch, ok = Prefetch(cfg.workers), False
         try:
             data = pipeline.run_pipeline(cfg, quiet, after=prefetch.after_step)

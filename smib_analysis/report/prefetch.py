@@ -67,7 +67,10 @@ class Prefetch:
         from ..executor import Background
         if self._stop is None:
             self._stop = multiprocessing.get_context("fork").Event()
-        self._procs.append(Background(prefetch_figures, data, PREFETCHED[step], self._stop))
+        try:
+            self._procs.append(Background(prefetch_figures, data, PREFETCHED[step], self._stop))
+        except OSError:  # no process to be had (a limit of the machine): the document draws these figures itself
+            self.active = False
 
     def stop(self) -> None:
         """Ask the processes to start no further figure (the one each is drawing is finished and stored)."""

@@ -110,3 +110,17 @@ def test_nothing_is_prefetched_with_the_cache_off(evidence, cache_folder):
         assert not pre.active and pre._procs == []
     finally:
         cache.set_enabled(None)
+
+
+def test_a_process_that_cannot_be_forked_leaves_the_figures_to_the_document(evidence, cache_folder, monkeypatch):
+    from smib_analysis import executor
+
+    def refuse(*args):
+        raise OSError(11, "Resource temporarily unavailable")
+    pre = PF.Prefetch(2)
+    assert pre.active
+    monkeypatch.setattr(executor.Background, "__init__", refuse)
+    pre.after_step("simulations", evidence)  # no error: the build goes on
+    assert not pre.active and pre._procs == []
+    pre.close(ok=True)
+    assert S.figure_tasks(evidence, _ALL)  # nothing was drawn: the document draws it
