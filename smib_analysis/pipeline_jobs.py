@@ -80,14 +80,16 @@ class LinearJob:
     def run(self):
         """``{"max_real", "min_damping", "eigenvalues"}`` of :func:`smib_analysis.linear.statespace`, or ``None``.
 
-        ``None`` (missing evidence) when the loop has no equilibrium at its operating point.
+        ``None`` (missing evidence) when the loop has no equilibrium at its operating point.  From the matrices
+        (:func:`~smib_analysis.linear.statespace_data`): a worker does not import python-control for them.
         """
         from .claims import linear_summary
         from .errors import SmibInputError
-        from .linear import statespace
+        from .linear import statespace_data
         from .modal import modal_analysis
         try:
-            m = modal_analysis(statespace(self.spec.build()))
+            st = statespace_data(self.spec.build())
+            m = modal_analysis(st["A"], states=st["states"])
         except SmibInputError:
             return None
         return dict(linear_summary(m), eigenvalues=[complex(z) for z in m.eigenvalues])
