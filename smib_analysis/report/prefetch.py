@@ -65,11 +65,11 @@ class Prefetch:
         import multiprocessing
 
         from ..executor import Background
-        if self._stop is None:
-            self._stop = multiprocessing.get_context("fork").Event()
         try:
+            if self._stop is None:
+                self._stop = multiprocessing.get_context("fork").Event()
             self._procs.append(Background(prefetch_figures, data, PREFETCHED[step], self._stop))
-        except OSError:  # no process to be had (a limit of the machine): the document draws these figures itself
+        except OSError:  # no process or semaphore to be had (a limit of the machine): the document draws them
             self.active = False
 
     def stop(self) -> None:
