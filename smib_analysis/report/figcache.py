@@ -44,6 +44,8 @@ __all__ = ["RenderedFigure", "render", "table", "content_digest", "DPI", "VOLATI
 #: resolution of the report's PNG files (dots per inch)
 DPI = 110
 _NAMESPACE = "figures"
+#: the libraries whose versions key a figure's cache entry
+_VERSIONS = ("matplotlib", "numpy")
 _SKIP_RC = ("backend", "backend_fallback", "interactive", "webagg.", "savefig.directory")
 
 
@@ -92,20 +94,9 @@ def _draw_task(task) -> tuple:
     return out.png, out.svg, [list(a) for a in _lists(args, kwargs)]
 
 
-def draw_tasks(tasks) -> list:
-    """Draw planned figure tasks (:attr:`Plan.tasks`) in this process and store them in the cache; their results."""
-    from .. import cache
-
-    out = []
-    for task in tasks:
-        got = _draw_task(task)
-        cache.store(_NAMESPACE, task[1], got, versions=("matplotlib", "numpy"))
-        out.append(got)
-    return out
-
-
-def draw_planned(plan: Plan, workers: int) -> None:
-    """Draw the figures ``plan`` collected on up to ``workers`` forked processes; store them (cache and plan)."""
+def draw_tasks(tasks, workers: int = 1) -> list:
+    """Draw planned figure tasks (:attr:`Plan.tasks`) on up to ``workers`` forked processes (1: in this one) and
+    store each in the cache; their results ``(png, svg, filled lists)``, in order."""
     import multiprocessing
 
     from .. import cache
@@ -113,11 +104,17 @@ def draw_planned(plan: Plan, workers: int) -> None:
 
     if "fork" not in multiprocessing.get_all_start_methods():
         workers = 1  # a figure's arguments (lambdas among them) reach a worker only by fork
+    results = parallel_map(_draw_task, tasks, workers=workers)
+    for task, got in zip(tasks, results):
+        cache.store(_NAMESPACE, task[1], got, versions=_VERSIONS)
+    return results
+
+
+def draw_planned(plan: Plan, workers: int) -> None:
+    """Draw the figures ``plan`` collected on up to ``workers`` forked processes; store them (cache and plan)."""
     tasks, plan.tasks = plan.tasks, []
-    for task, got in zip(tasks, parallel_map(_draw_task, tasks, workers=workers)):
-        memo, key = task[0], task[1]
-        plan.done[memo] = got
-        cache.store(_NAMESPACE, key, got, versions=("matplotlib", "numpy"))
+    for task, got in zip(tasks, draw_tasks(tasks, workers)):
+        plan.done[task[0]] = got
 
 
 def _lists(args, kwargs) -> list:
@@ -167,7 +164,7 @@ def render(fn, *args, **kwargs) -> RenderedFigure:
     memo = tuple(sorted(key.items()))
     hit = plan.done.get(memo, cache.MISS) if plan is not None else cache.MISS
     if hit is cache.MISS:
-        hit = cache.load(_NAMESPACE, key, versions=("matplotlib", "numpy"))
+        hit = cache.load(_NAMESPACE, key, versions=_VERSIONS)
     if hit is not cache.MISS:
         png, svg, filled = hit
         if plan is not None:
@@ -184,7 +181,7 @@ def render(fn, *args, **kwargs) -> RenderedFigure:
     got = (out.png, out.svg, [list(a) for a in lists])
     if plan is not None:
         plan.done[memo] = got
-    cache.store(_NAMESPACE, key, got, versions=("matplotlib", "numpy"))
+    cache.store(_NAMESPACE, key, got, versions=_VERSIONS)
     return out
 
 
